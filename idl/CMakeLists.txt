@@ -1,0 +1,4 @@
+# idl/: the wire types. Generated at build time (fastddsgen for Fast DDS, idlc for Cyclone).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/generate.cmake)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/generate.cmake)
+endif()
