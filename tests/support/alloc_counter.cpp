@@ -8,7 +8,9 @@ thread_local std::uint64_t t_allocations = 0;
 
 void* counted_alloc(std::size_t size, std::size_t align) {
   ++t_allocations;
-  if (size == 0) size = 1;
+  if (size == 0) {
+    size = 1;
+  }
   void* p = nullptr;
   if (align <= alignof(std::max_align_t)) {
     p = std::malloc(size);
@@ -16,17 +18,25 @@ void* counted_alloc(std::size_t size, std::size_t align) {
     // aligned_alloc requires size to be a multiple of the alignment.
     p = std::aligned_alloc(align, (size + align - 1) / align * align);
   }
-  if (p == nullptr) throw std::bad_alloc();
+  if (p == nullptr) {
+    throw std::bad_alloc();
+  }
   return p;
 }
 }  // namespace
 
 namespace fuzzynav::testing {
-std::uint64_t thread_allocation_count() noexcept { return t_allocations; }
+std::uint64_t thread_allocation_count() noexcept {
+  return t_allocations;
+}
 }  // namespace fuzzynav::testing
 
-void* operator new(std::size_t n) { return counted_alloc(n, alignof(std::max_align_t)); }
-void* operator new[](std::size_t n) { return counted_alloc(n, alignof(std::max_align_t)); }
+void* operator new(std::size_t n) {
+  return counted_alloc(n, alignof(std::max_align_t));
+}
+void* operator new[](std::size_t n) {
+  return counted_alloc(n, alignof(std::max_align_t));
+}
 void* operator new(std::size_t n, std::align_val_t a) {
   return counted_alloc(n, static_cast<std::size_t>(a));
 }
@@ -47,11 +57,27 @@ void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
     return nullptr;
   }
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}

@@ -21,7 +21,9 @@ TEST(AllocCounter, CountsNewOnThisThread) {
 TEST(AllocCounter, QuietCodeCountsZero) {
   AllocationScope scope;
   double acc = 0.0;
-  for (int i = 0; i < 1000; ++i) acc += i * 0.5;
+  for (int i = 0; i < 1000; ++i) {
+    acc += i * 0.5;
+  }
   EXPECT_GT(acc, 0.0);
   EXPECT_EQ(scope.allocations(), 0U);
 }
