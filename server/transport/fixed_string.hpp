@@ -1,0 +1,53 @@
+#pragma once
+// A bounded string stored inline: copying it never allocates, so samples holding robot ids
+// and status texts can cross the real-time boundary by plain copy.
+#include <algorithm>
+#include <array>
+#include <cstddef>
+#include <string_view>
+
+namespace fuzzynav::server::transport {
+
+template <std::size_t Capacity>
+class FixedString {
+ public:
+  static constexpr std::size_t kCapacity = Capacity;
+
+  constexpr FixedString() noexcept = default;
+  constexpr FixedString(std::string_view text) noexcept {
+    assign(text);
+  }  // NOLINT: implicit by design
+
+  // Longer text is truncated: wire bounds are fixed (see idl/fuzzynav_msgs.idl).
+  constexpr void assign(std::string_view text) noexcept {
+    size_ = std::min(text.size(), Capacity);
+    std::copy_n(text.data(), size_, chars_.begin());
+    chars_[size_] = '\0';
+  }
+  [[nodiscard]] constexpr std::string_view view() const noexcept { return {chars_.data(), size_}; }
+  [[nodiscard]] constexpr const char* c_str() const noexcept { return chars_.data(); }
+  [[nodiscard]] constexpr std::size_t size() const noexcept { return size_; }
+  [[nodiscard]] constexpr bool empty() const noexcept { return size_ == 0; }
+
+  friend constexpr bool operator==(const FixedString& a, const FixedString& b) noexcept {
+    return a.view() == b.view();
+  }
+  friend constexpr bool operator==(const FixedString& a, std::string_view b) noexcept {
+    return a.view() == b;
+  }
+
+ private:
+  std::array<char, Capacity + 1> chars_{};
+  std::size_t size_ = 0;
+};
+
+// Bounds shared with the IDL (string<63>, string<31>, string<127>).
+inline constexpr std::size_t kMaxRobotIdLength = 63;
+inline constexpr std::size_t kMaxLabelLength = 31;
+inline constexpr std::size_t kMaxErrorLength = 127;
+
+using RobotId = FixedString<kMaxRobotIdLength>;
+using Label = FixedString<kMaxLabelLength>;
+using ErrorText = FixedString<kMaxErrorLength>;
+
+}  // namespace fuzzynav::server::transport

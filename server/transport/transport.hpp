@@ -1,0 +1,246 @@
+#pragma once
+// The backend-neutral transport of fuzzynav (Fast DDS and Cyclone DDS implement it).
+//
+// Data flow (role kService):
+//   DDS listener threads ──deliver_*()──▶ per-robot LatestTable (triple buffers)
+//                                              │ latest_*() : the control thread, lock-free
+//   control thread ──publish(Command|Status)──▶ SpscQueue outbox ──publisher thread──▶ write_*()
+// The robot role (fuzzynav-sim) publishes sonar, pose and goal and reads commands; the operator
+// role (fuzzynav-ctl) publishes goals and reads statuses. Samples are plain structs
+// (samples.hpp); no DDS type crosses this header.
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "server/transport/robot_table.hpp"
+#include "server/transport/samples.hpp"
+#include "server/transport/spsc_queue.hpp"
+
+namespace fuzzynav::server::transport {
+
+enum class Role : std::uint8_t { kService, kRobot, kOperator };
+enum class Topic : std::uint8_t { kSonar, kPose, kGoal, kCommand, kStatus };
+inline constexpr std::size_t kTopicCount = 5;
+
+std::string_view to_string(Role r) noexcept;
+std::string_view to_string(Topic t) noexcept;
+// Whether `role` publishes / subscribes `topic`.
+bool publishes(Role role, Topic topic) noexcept;
+bool subscribes(Role role, Topic topic) noexcept;
+
+struct TransportOptions {
+  std::string backend = "fastdds";
+  int domain_id = 0;
+  // QoS source of truth: Fast DDS XML profiles (or the Cyclone config). Empty: the backend's
+  // built-in defaults (loopback unicast discovery is then not guaranteed).
+  std::string qos_file;
+  std::string topic_prefix = "fuzzynav";  // topics are <prefix>/sonar, <prefix>/cmd, ...
+  std::string participant_name = "fuzzynav";
+  Role role = Role::kService;
+  std::size_t max_robots = 64;
+};
+
+class TransportError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Event counters; each is monotonic over the transport's life.
+struct EventCounters {
+  std::uint64_t received[kTopicCount] = {};
+  std::uint64_t published[kTopicCount] = {};
+  std::uint64_t outbox_dropped[kTopicCount] = {};   // publish() found the outbox full
+  std::uint64_t write_failed[kTopicCount] = {};     // the DDS write returned an error
+  std::uint64_t deadline_missed[kTopicCount] = {};  // requested (reader) or offered (writer)
+  std::uint64_t liveliness_lost = 0;                // our writers lost liveliness
+  std::uint64_t liveliness_changed = 0;             // a matched remote writer stopped being alive
+  std::uint64_t samples_lost = 0;
+  std::uint64_t robots_rejected = 0;  // samples of robots beyond max_robots or with a bad id
+  std::uint64_t invalid_wire = 0;     // samples the backend could not convert
+};
+
+class Transport {
+ public:
+  explicit Transport(const TransportOptions& options);
+  virtual ~Transport();
+  Transport(const Transport&) = delete;
+  Transport& operator=(const Transport&) = delete;
+
+  // Creates DDS entities and starts the publisher thread; throws TransportError.
+  virtual void start() = 0;
+  // Flushes the outbox (bounded wait), then tears down. Idempotent.
+  virtual void stop() noexcept = 0;
+  [[nodiscard]] virtual std::string_view backend_name() const noexcept = 0;
+  // Remote endpoints matched on `topic`: readers when we publish it, writers when we read it.
+  [[nodiscard]] virtual std::size_t matched(Topic topic) const noexcept = 0;
+
+  [[nodiscard]] const TransportOptions& options() const noexcept { return options_; }
+  [[nodiscard]] std::string topic_name(Topic topic) const;
+
+  // --- reading (one reader thread per topic; lock-free, allocation-free) ---
+  [[nodiscard]] const RobotDirectory& robots() const noexcept { return robots_; }
+  [[nodiscard]] const SonarSample* latest_sonar(std::size_t slot) noexcept {
+    return sonar_.latest(slot);
+  }
+  [[nodiscard]] const PoseSample* latest_pose(std::size_t slot) noexcept {
+    return pose_.latest(slot);
+  }
+  [[nodiscard]] const GoalSample* latest_goal(std::size_t slot) noexcept {
+    return goal_.latest(slot);
+  }
+  [[nodiscard]] const CommandSample* latest_command(std::size_t slot) noexcept {
+    return command_.latest(slot);
+  }
+  [[nodiscard]] const StatusSample* latest_status(std::size_t slot) noexcept {
+    return status_.latest(slot);
+  }
+
+  // --- publishing (one producer thread per topic): never blocks, never allocates, never
+  // throws; false (and counted) when the outbox is full or the role does not publish it ---
+  bool publish(const SonarSample& s) noexcept { return enqueue(Topic::kSonar, sonar_out_, s); }
+  bool publish(const PoseSample& s) noexcept { return enqueue(Topic::kPose, pose_out_, s); }
+  bool publish(const GoalSample& s) noexcept { return enqueue(Topic::kGoal, goal_out_, s); }
+  bool publish(const CommandSample& s) noexcept {
+    return enqueue(Topic::kCommand, command_out_, s);
+  }
+  bool publish(const StatusSample& s) noexcept { return enqueue(Topic::kStatus, status_out_, s); }
+
+  [[nodiscard]] EventCounters counters() const noexcept;
+  // True once the outbox is empty and the publisher thread is idle.
+  [[nodiscard]] bool outbox_empty() const noexcept;
+
+ protected:
+  // --- for backends: DDS listener threads deliver received samples. fill(Sample&) converts
+  // in place and returns false when the wire sample is unusable. ---
+  template <class Fill>
+  void deliver_sonar(std::string_view robot_id, Fill&& fill) {
+    deliver(Topic::kSonar, sonar_, robot_id, fill);
+  }
+  template <class Fill>
+  void deliver_pose(std::string_view robot_id, Fill&& fill) {
+    deliver(Topic::kPose, pose_, robot_id, fill);
+  }
+  template <class Fill>
+  void deliver_goal(std::string_view robot_id, Fill&& fill) {
+    deliver(Topic::kGoal, goal_, robot_id, fill);
+  }
+  template <class Fill>
+  void deliver_command(std::string_view robot_id, Fill&& fill) {
+    deliver(Topic::kCommand, command_, robot_id, fill);
+  }
+  template <class Fill>
+  void deliver_status(std::string_view robot_id, Fill&& fill) {
+    deliver(Topic::kStatus, status_, robot_id, fill);
+  }
+
+  // Called on the publisher thread for each dequeued sample; return false on a write error.
+  virtual bool write(const SonarSample& s) = 0;
+  virtual bool write(const PoseSample& s) = 0;
+  virtual bool write(const GoalSample& s) = 0;
+  virtual bool write(const CommandSample& s) = 0;
+  virtual bool write(const StatusSample& s) = 0;
+
+  void start_publisher_thread();
+  // Drains what is queued (up to `drain_timeout_ns`), then joins the publisher thread.
+  void stop_publisher_thread(std::int64_t drain_timeout_ns) noexcept;
+
+  // Listener-side event counting (relaxed atomics).
+  void count_deadline_missed(Topic topic, std::uint64_t n = 1) noexcept;
+  void count_liveliness_lost(std::uint64_t n = 1) noexcept;
+  void count_liveliness_changed(std::uint64_t n = 1) noexcept;
+  void count_samples_lost(std::uint64_t n = 1) noexcept;
+  void count_invalid_wire() noexcept;
+
+  // CLOCK_MONOTONIC in ns: the receive time stamped on every delivered sample.
+  [[nodiscard]] static std::int64_t monotonic_now_ns() noexcept;
+
+ private:
+  template <class Sample>
+  bool enqueue(Topic topic, SpscQueue<Sample>& queue, const Sample& sample) noexcept;
+  template <class Sample, class Fill>
+  void deliver(Topic topic, LatestTable<Sample>& table, std::string_view robot_id, Fill& fill);
+  void publisher_loop();
+  bool drain_once();
+  void wake_publisher() noexcept;
+
+  struct AtomicCounters {
+    std::atomic<std::uint64_t> received[kTopicCount] = {};
+    std::atomic<std::uint64_t> published[kTopicCount] = {};
+    std::atomic<std::uint64_t> outbox_dropped[kTopicCount] = {};
+    std::atomic<std::uint64_t> write_failed[kTopicCount] = {};
+    std::atomic<std::uint64_t> deadline_missed[kTopicCount] = {};
+    std::atomic<std::uint64_t> liveliness_lost{0};
+    std::atomic<std::uint64_t> liveliness_changed{0};
+    std::atomic<std::uint64_t> samples_lost{0};
+    std::atomic<std::uint64_t> robots_rejected{0};
+    std::atomic<std::uint64_t> invalid_wire{0};
+  };
+
+  TransportOptions options_;
+  RobotDirectory robots_;
+  LatestTable<SonarSample> sonar_;
+  LatestTable<PoseSample> pose_;
+  LatestTable<GoalSample> goal_;
+  LatestTable<CommandSample> command_;
+  LatestTable<StatusSample> status_;
+  SpscQueue<SonarSample> sonar_out_;
+  SpscQueue<PoseSample> pose_out_;
+  SpscQueue<GoalSample> goal_out_;
+  SpscQueue<CommandSample> command_out_;
+  SpscQueue<StatusSample> status_out_;
+  AtomicCounters counters_;
+  // Publisher wake-up: producers bump `pending_` and notify (a futex wake, never a wait).
+  std::atomic<std::uint32_t> pending_{0};
+  std::atomic<bool> publisher_running_{false};
+  std::atomic<bool> publisher_busy_{false};
+  std::thread publisher_;
+};
+
+template <class Sample>
+bool Transport::enqueue(Topic topic, SpscQueue<Sample>& queue, const Sample& sample) noexcept {
+  const auto t = static_cast<std::size_t>(topic);
+  if (!publishes(options_.role, topic) || !queue.push(sample)) {
+    counters_.outbox_dropped[t].fetch_add(1, std::memory_order_relaxed);
+    return false;
+  }
+  wake_publisher();
+  return true;
+}
+
+template <class Sample, class Fill>
+void Transport::deliver(Topic topic, LatestTable<Sample>& table, std::string_view robot_id,
+                        Fill& fill) {
+  const auto t = static_cast<std::size_t>(topic);
+  const auto slot = robots_.find_or_claim(robot_id);
+  if (!slot) {
+    counters_.robots_rejected.fetch_add(1, std::memory_order_relaxed);
+    return;
+  }
+  const std::int64_t now_ns = monotonic_now_ns();
+  const bool converted = table.write(*slot, [&](Sample& s) {
+    if (!fill(s)) {
+      return false;
+    }
+    s.robot_id.assign(robot_id);
+    s.receive_ns = now_ns;
+    return true;
+  });
+  counters_.received[t].fetch_add(1, std::memory_order_relaxed);
+  if (!converted) {
+    counters_.invalid_wire.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+// Backend names this build knows, e.g. {"fastdds", "cyclonedds"}.
+std::vector<std::string> available_backends();
+// The backend named by options.backend; throws TransportError naming the built backends when
+// it is unknown or not built.
+std::unique_ptr<Transport> make_transport(const TransportOptions& options);
+
+}  // namespace fuzzynav::server::transport
