@@ -1,6 +1,8 @@
 # fuzzynav::transport_core — the backend-neutral interface, mailboxes and outbox (backends link it).
 # fuzzynav::transport      — transport_core + make_transport() over every backend that is built.
-add_library(fuzzynav_transport_core STATIC transport.cpp)
+add_library(fuzzynav_transport_core STATIC transport.cpp config_search.cpp)
+target_compile_definitions(fuzzynav_transport_core PRIVATE
+  FUZZYNAV_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_library(fuzzynav::transport_core ALIAS fuzzynav_transport_core)
 target_include_directories(fuzzynav_transport_core PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
 target_link_libraries(fuzzynav_transport_core PUBLIC Threads::Threads PRIVATE fuzzynav::options)

@@ -14,9 +14,9 @@ class FixedString {
   static constexpr std::size_t kCapacity = Capacity;
 
   constexpr FixedString() noexcept = default;
-  constexpr FixedString(std::string_view text) noexcept {
-    assign(text);
-  }  // NOLINT: implicit by design
+  // Implicit on purpose: sample.robot_id = "r1" reads naturally.
+  constexpr FixedString(std::string_view text) noexcept { assign(text); }  // NOLINT
+  constexpr FixedString(const char* text) noexcept { assign(text); }       // NOLINT
 
   // Longer text is truncated: wire bounds are fixed (see idl/fuzzynav_msgs.idl).
   constexpr void assign(std::string_view text) noexcept {

@@ -1,0 +1,161 @@
+<?xml version="1.0" encoding="UTF-8" ?>
+<!-- fuzzynav QoS for Fast DDS: the one place where QoS is set (the code only names profiles).
+     Discovery is unicast to 127.0.0.1 (loopback has no multicast); user data goes over shared
+     memory between processes of this host, with segments sized for 16 kB sonar scans.
+     Deadlines: writers offer less than readers request (offered <= requested is the DDS rule). -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>fuzzynav_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <interfaceWhiteList>
+          <address>127.0.0.1</address>
+        </interfaceWhiteList>
+        <!-- initial peers probe participant ids 0..N-1 on 127.0.0.1: room for a small fleet -->
+        <maxInitialPeersRange>32</maxInitialPeersRange>
+      </transport_descriptor>
+      <transport_descriptor>
+        <transport_id>fuzzynav_shm</transport_id>
+        <type>SHM</type>
+        <!-- the 512 kB default segment throttles reliable traffic; 4 MB holds >200 scans -->
+        <segment_size>4194304</segment_size>
+        <port_queue_capacity>1024</port_queue_capacity>
+      </transport_descriptor>
+    </transport_descriptors>
+
+    <participant profile_name="fuzzynav_participant" is_default_profile="true">
+      <rtps>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <userTransports>
+          <transport_id>fuzzynav_shm</transport_id>
+          <transport_id>fuzzynav_udp_loopback</transport_id>
+        </userTransports>
+        <builtin>
+          <discovery_config>
+            <leaseDuration><sec>10</sec></leaseDuration>
+            <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
+            <initialAnnouncements>
+              <count>10</count>
+              <period><nanosec>100000000</nanosec></period>
+            </initialAnnouncements>
+          </discovery_config>
+          <initialPeersList>
+            <locator>
+              <udpv4>
+                <address>127.0.0.1</address>
+              </udpv4>
+            </locator>
+          </initialPeersList>
+        </builtin>
+      </rtps>
+    </participant>
+
+    <!-- robot -> service: newest sample only -->
+    <data_writer profile_name="sonar_writer">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>250000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>2</sec></lease_duration>
+          <announcement_period><nanosec>500000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="sonar_reader">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>500000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <data_writer profile_name="pose_writer">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>250000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>2</sec></lease_duration>
+          <announcement_period><nanosec>500000000</nanosec></announcement_period></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="pose_reader">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>500000000</nanosec></period></deadline>
+        <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec></lease_duration></liveliness>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- operator -> service: a late-joining daemon still gets the current goal -->
+    <data_writer profile_name="goal_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="goal_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>TRANSIENT_LOCAL</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- service -> robot: reliable so a final stop is not lost; keep last 1 per robot -->
+    <data_writer profile_name="cmd_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>250000000</nanosec></period></deadline>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <times>
+        <heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="cmd_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>500000000</nanosec></period></deadline>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+
+    <!-- service -> operators -->
+    <data_writer profile_name="status_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_writer>
+    <data_reader profile_name="status_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+    </data_reader>
+  </profiles>
+</dds>
