@@ -1,0 +1,15 @@
+# fuzzynav::planner — the planner interface, the paper's fuzzy planner, Khatib's APF, VFH+,
+# the shared command mapping and trap escape, and the YAML configuration + factory.
+add_library(fuzzynav_planner STATIC
+  perception.cpp
+  command_mapping.cpp
+  local_planner.cpp
+  trap_escape.cpp
+  apf_planner.cpp
+  planner_config.cpp
+  planner_factory.cpp)
+add_library(fuzzynav::planner ALIAS fuzzynav_planner)
+target_include_directories(fuzzynav_planner PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
+target_link_libraries(fuzzynav_planner
+  PUBLIC fuzzynav::params fuzzynav::geometry yaml-cpp
+  PRIVATE fuzzynav::options)

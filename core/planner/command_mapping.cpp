@@ -1,0 +1,74 @@
+#include "core/planner/command_mapping.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fuzzynav::core {
+
+namespace {
+
+double finite_or(double v, double fallback) noexcept {
+  return std::isfinite(v) ? v : fallback;
+}
+
+double rate_limit(double target, double previous, double max_rate, double dt_s) noexcept {
+  const double step = max_rate * dt_s;
+  return std::clamp(target, previous - step, previous + step);
+}
+
+}  // namespace
+
+double step_dt_s(const PlannerState& state, std::int64_t now_ns,
+                 const CommandParams& params) noexcept {
+  if (state.last_step_ns < 0) return std::clamp(params.first_step_dt_s, kMinStepDtS, kMaxStepDtS);
+  const double dt = static_cast<double>(now_ns - state.last_step_ns) * 1e-9;
+  return std::clamp(dt, kMinStepDtS, kMaxStepDtS);
+}
+
+double heading_to_steering(double heading_error_rad, const CommandParams& params) noexcept {
+  return std::clamp(finite_or(heading_error_rad, 0.0) / params.heading_full_turn_rad, -1.0, 1.0);
+}
+
+Command map_command(const MotionRequest& request, const PlannerInput& input,
+                    const PlannerState& state, const CommandParams& params, double goal_distance_m,
+                    double dt_s) noexcept {
+  const RobotLimits& lim = input.limits;
+  const double tau = std::clamp(finite_or(request.steering, 0.0), -1.0, 1.0);
+  double fraction = std::clamp(finite_or(request.speed_fraction, 0.0), 0.0, 1.0);
+  fraction *= 1.0 - params.turn_slowdown * std::abs(tau);
+  if (params.goal_slowdown_m > 0.0 && goal_distance_m < params.goal_slowdown_m) {
+    fraction *= std::max(params.min_goal_speed_fraction, goal_distance_m / params.goal_slowdown_m);
+  }
+  // The previous command is the reference for acceleration limits; on the first step, the
+  // measured velocity.
+  const bool first = state.last_step_ns < 0;
+  const double v_prev = first ? finite_or(input.linear_mps, 0.0) : state.last_command.linear_mps;
+  const double w_prev =
+      first ? finite_or(input.angular_radps, 0.0) : state.last_command.angular_radps;
+
+  Command cmd;
+  cmd.steering = tau;
+  const double v_target = fraction * lim.max_linear_mps;
+  if (lim.drive == DriveType::kAckermann) {
+    // Fixed curvature from the steering angle; speed is reduced if the turn rate would exceed
+    // its limit, so the path curvature is what the planner asked for.
+    const double curvature = std::tan(tau * lim.max_steer_rad) / lim.wheelbase_m;
+    double v = rate_limit(v_target, v_prev, lim.max_linear_accel_mps2, dt_s);
+    v = std::clamp(v, 0.0, lim.max_linear_mps);
+    if (std::abs(curvature * v) > lim.max_angular_radps) {
+      v = lim.max_angular_radps / std::abs(curvature);
+    }
+    cmd.linear_mps = v;
+    cmd.angular_radps = curvature * v;
+  } else {
+    const double w_target = tau * lim.max_angular_radps;
+    cmd.linear_mps = std::clamp(rate_limit(v_target, v_prev, lim.max_linear_accel_mps2, dt_s), 0.0,
+                                lim.max_linear_mps);
+    cmd.angular_radps = std::clamp(rate_limit(w_target, w_prev, lim.max_angular_accel_radps2, dt_s),
+                                   -lim.max_angular_radps, lim.max_angular_radps);
+  }
+  if (!std::isfinite(cmd.linear_mps) || !std::isfinite(cmd.angular_radps)) return Command{};
+  return cmd;
+}
+
+}  // namespace fuzzynav::core

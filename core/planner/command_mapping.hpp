@@ -1,0 +1,33 @@
+#pragma once
+// Shared by all planners: a motion request (normalised steering tau, speed fraction) becomes
+// a (v, omega) command for a differential-drive or Ackermann robot, within its velocity and
+// acceleration limits. dt comes from the planner state's last step stamp, clamped to
+// [1 ms, 0.5 s] so a late or repeated step cannot produce a jump.
+#include <cstdint>
+
+#include "core/planner/planner.hpp"
+#include "core/planner/planner_config.hpp"
+
+namespace fuzzynav::core {
+
+struct MotionRequest {
+  double steering = 0.0;        // tau in [-1, 1], positive = left
+  double speed_fraction = 0.0;  // of the robot's max linear speed, [0, 1]
+};
+
+inline constexpr double kMinStepDtS = 0.001;
+inline constexpr double kMaxStepDtS = 0.5;
+
+// Step duration for the acceleration limits.
+double step_dt_s(const PlannerState& state, std::int64_t now_ns,
+                 const CommandParams& params) noexcept;
+
+// Heading error (robot frame, rad) -> tau; |error| >= heading_full_turn_rad gives |tau| = 1.
+double heading_to_steering(double heading_error_rad, const CommandParams& params) noexcept;
+
+// The request is clamped (NaN -> 0); the result is always finite.
+Command map_command(const MotionRequest& request, const PlannerInput& input,
+                    const PlannerState& state, const CommandParams& params, double goal_distance_m,
+                    double dt_s) noexcept;
+
+}  // namespace fuzzynav::core

@@ -1,0 +1,125 @@
+#include "core/planner/local_planner.hpp"
+
+#include <cmath>
+
+#include "core/planner/trap_escape.hpp"
+
+namespace fuzzynav::core {
+
+std::string_view to_string(PlannerStatus s) noexcept {
+  switch (s) {
+    case PlannerStatus::kOk:
+      return "ok";
+    case PlannerStatus::kGoalReached:
+      return "goal_reached";
+    case PlannerStatus::kNoGoal:
+      return "no_goal";
+    case PlannerStatus::kInvalidInput:
+      return "invalid_input";
+    case PlannerStatus::kStaleInput:
+      return "stale_input";
+    case PlannerStatus::kNoRuleFired:
+      return "no_rule_fired";
+    case PlannerStatus::kTrapped:
+      return "trapped";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(PlannerMode m) noexcept {
+  switch (m) {
+    case PlannerMode::kGoalSeeking:
+      return "goal_seeking";
+    case PlannerMode::kAvoiding:
+      return "avoiding";
+    case PlannerMode::kEscaping:
+      return "escaping";
+    case PlannerMode::kStopped:
+      return "stopped";
+  }
+  return "unknown";
+}
+
+namespace {
+
+bool finite_positive(double v) noexcept {
+  return std::isfinite(v) && v > 0.0;
+}
+
+bool limits_valid(const RobotLimits& l) noexcept {
+  return std::isfinite(l.radius_m) && l.radius_m >= 0.0 && finite_positive(l.max_linear_mps) &&
+         finite_positive(l.max_angular_radps) && finite_positive(l.max_linear_accel_mps2) &&
+         finite_positive(l.max_angular_accel_radps2) &&
+         (l.drive == DriveType::kDifferential ||
+          (finite_positive(l.wheelbase_m) && finite_positive(l.max_steer_rad)));
+}
+
+bool pose_valid(const Pose2D& p) noexcept {
+  return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad);
+}
+
+// A stop is immediate (the robot's own controller ramps it): no acceleration limit applies.
+PlannerOutput stop(PlannerOutput out, PlannerStatus status, PlannerState& state,
+                   std::int64_t now_ns) noexcept {
+  out.command = Command{};
+  out.status = status;
+  out.diag.mode = PlannerMode::kStopped;
+  out.diag.trap_events = state.trap_events;
+  state.last_command = out.command;
+  state.last_step_ns = now_ns;
+  return out;
+}
+
+}  // namespace
+
+PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
+                                 std::int64_t now_ns) const noexcept {
+  PlannerOutput out;
+  if (input.inputs_stale) return stop(out, PlannerStatus::kStaleInput, state, now_ns);
+  if (!pose_valid(input.pose) || !limits_valid(input.limits)) {
+    return stop(out, PlannerStatus::kInvalidInput, state, now_ns);
+  }
+  if (!input.goal.active) {
+    reset_trap(state, now_ns);
+    return stop(out, PlannerStatus::kNoGoal, state, now_ns);
+  }
+  if (!std::isfinite(input.goal.x_m) || !std::isfinite(input.goal.y_m) ||
+      !std::isfinite(input.goal.tolerance_m)) {
+    return stop(out, PlannerStatus::kInvalidInput, state, now_ns);
+  }
+
+  Perception perception;
+  perceive(input, perception);
+  out.diag.point_count = perception.reading_count;
+  out.diag.invalid_readings = perception.invalid_readings;
+  out.diag.goal_distance_m = perception.goal_distance_m;
+  if (perception.goal_distance_m <= input.goal.tolerance_m) {
+    reset_trap(state, now_ns);
+    return stop(out, PlannerStatus::kGoalReached, state, now_ns);
+  }
+  if (perception.usable_readings == 0) {
+    return stop(out, PlannerStatus::kInvalidInput, state, now_ns);
+  }
+
+  const double dt_s = step_dt_s(state, now_ns, config_.command);
+  PlanResult plan_result = plan(perception, input, state, out.diag);
+  if (!plan_result.fired) return stop(out, PlannerStatus::kNoRuleFired, state, now_ns);
+
+  out.status = PlannerStatus::kOk;
+  if (config_.mode == TrapMode::kEscape &&
+      update_trap(perception, input, state, config_.trap, config_.fuzzy.barrier_margin_m, now_ns,
+                  dt_s)) {
+    plan_result.request = follow_boundary(perception, state, config_.trap, config_.command);
+    plan_result.mode = PlannerMode::kEscaping;
+    out.status = PlannerStatus::kTrapped;
+  }
+  out.command = map_command(plan_result.request, input, state, config_.command,
+                            perception.goal_distance_m, dt_s);
+  out.diag.mode = plan_result.mode;
+  out.diag.trap_events = state.trap_events;
+  state.last_command = out.command;
+  state.last_step_ns = now_ns;
+  return out;
+}
+
+}  // namespace fuzzynav::core

@@ -1,0 +1,44 @@
+#pragma once
+// What every planner sees in one step: the range readings turned into obstacle points in the
+// robot frame (clearances, i.e. the robot radius subtracted), and the goal in the robot frame.
+// A reading at or beyond its max range means "nothing seen": usable, but not an obstacle.
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+
+#include "core/geometry/frames.hpp"
+#include "core/planner/planner.hpp"
+
+namespace fuzzynav::core {
+
+struct ObstaclePoint {
+  geometry::Vec2 position_m;  // robot frame
+  double distance_m = 0.0;    // from the robot centre
+  double clearance_m = 0.0;   // distance - radius; <= 0 means contact
+  double angle_rad = 0.0;     // bearing from the robot centre, (-pi, pi]
+  std::uint16_t reading = 0;  // index of the reading it came from
+};
+
+struct Perception {
+  std::array<ObstaclePoint, kMaxReadings> points;
+  std::size_t point_count = 0;
+  std::size_t reading_count = 0;     // readings considered (at most kMaxReadings)
+  std::size_t usable_readings = 0;   // valid, obstacle or "nothing seen"
+  std::size_t invalid_readings = 0;  // invalid flag, NaN/inf, or below min range
+  double min_clearance_m = 1e300;
+  geometry::Vec2 goal_m{0.0, 0.0};  // goal in the robot frame
+  double goal_distance_m = 0.0;
+  double goal_angle_rad = 0.0;
+
+  std::span<const ObstaclePoint> obstacles() const noexcept { return {points.data(), point_count}; }
+};
+
+// Fills `out` from the input (pose and goal must be finite; checked by the caller).
+void perceive(const PlannerInput& input, Perception& out) noexcept;
+
+// True when no obstacle point bars the straight way from the robot to the goal: none lies
+// between them (along the way) closer laterally than radius + margin.
+bool goal_way_clear(const Perception& p, double radius_m, double margin_m) noexcept;
+
+}  // namespace fuzzynav::core

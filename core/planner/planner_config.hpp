@@ -1,0 +1,80 @@
+#pragma once
+// Configuration of every planner, as loaded from config/planner.yaml (see planner_schema()).
+// Plain values: the simulator and the daemon may override fields (kind, mode, robot radius)
+// after loading and before make_planner().
+#include <string>
+
+#include "core/planner/planner.hpp"
+
+namespace fuzzynav::core {
+
+enum class PlannerKind : std::uint8_t { kFuzzy, kApf, kVfh };
+// paper: the method as published (no trap handling); escape: trap detection + escape.
+enum class TrapMode : std::uint8_t { kPaper, kEscape };
+
+std::string_view to_string(PlannerKind k) noexcept;
+std::string_view to_string(TrapMode m) noexcept;
+
+// Shared by all planners: (steering tau, speed fraction) -> (v, omega) under the limits.
+struct CommandParams {
+  double turn_slowdown = 0.7;            // speed factor 1 - turn_slowdown * |tau|
+  double goal_slowdown_m = 1.0;          // speed ramps down linearly within this of the goal
+  double min_goal_speed_fraction = 0.2;  // floor of that ramp, so the goal is still reached
+  double heading_full_turn_rad = 1.2;    // heading error that maps to |tau| = 1 (APF, VFH+, escape)
+  double first_step_dt_s = 0.1;          // dt assumed on the first step (no previous stamp)
+};
+
+struct FuzzyParams {
+  std::string level1_rules;             // distance, angle -> danger (per point)
+  std::string level2_rules;             // danger, angle -> steering (per point)
+  std::string goal_level1_rules;        // offset, position -> goal_danger (per barrier point)
+  std::string goal_level2_rules;        // goal_danger, goal_angle -> goal_steering, attention
+  double danger_weight_exponent = 2.0;  // per-point steering weight = danger^exponent
+  double danger_speed_gain = 0.8;       // speed factor 1 - gain * max danger
+  double barrier_margin_m = 0.1;        // extra lateral clearance for the goal's straight way
+};
+
+struct ApfParams {
+  double attractive_gain = 1.0;          // k_att [1/s]: F_att = k_att * (goal - x), saturated
+  double attractive_saturation_m = 2.0;  // beyond this the attraction has constant magnitude
+  double repulsive_gain = 0.5;           // eta [m^3/s]: F_rep = eta (1/rho - 1/rho0) / rho^2
+  double influence_distance_m = 1.0;     // rho0: obstacles farther (in clearance) do not repel
+  double min_clearance_m = 0.02;         // rho is clamped below to keep the force finite
+  double slow_clearance_m = 0.6;         // speed factor min(1, clearance ahead / this)
+};
+
+struct VfhParams {
+  int sector_count = 72;           // histogram sectors over 360 deg (at most 128)
+  double safety_distance_m = 0.1;  // d_s added to the robot radius for enlargement
+  double window_m = 2.5;           // d_max: points beyond do not enter the histogram
+  double threshold_low = 0.6;      // binary histogram hysteresis: below -> free
+  double threshold_high = 1.2;     //                              above -> blocked
+  int wide_valley_sectors = 16;    // s_max: a valley at least this wide is "wide"
+  double mu_target = 5.0;          // cost weights; mu_target > mu_heading + mu_previous
+  double mu_heading = 2.0;
+  double mu_previous = 2.0;
+  double speed_density = 2.0;  // h_m: speed factor 1 - min(H(chosen), h_m) / h_m
+};
+
+struct TrapParams {
+  double stall_time_s = 8.0;         // no progress for this long => trapped
+  double progress_m = 0.3;           // progress means the goal distance drops by this
+  double spin_limit_rad = 12.6;      // net rotation without progress => trapped (loop/oscillation)
+  double follow_clearance_m = 0.35;  // boundary following keeps this clearance
+  double escape_timeout_s = 30.0;    // give up one side after this long, try the other
+  double leave_margin_m = 0.2;       // leave when closer to the goal than at the trap by this
+};
+
+struct PlannerConfig {
+  PlannerKind kind = PlannerKind::kFuzzy;
+  TrapMode mode = TrapMode::kEscape;
+  RobotLimits limits;
+  CommandParams command;
+  FuzzyParams fuzzy;
+  ApfParams apf;
+  VfhParams vfh;
+  TrapParams trap;
+  std::string source_file;  // the YAML it came from ("" for built-in defaults)
+};
+
+}  // namespace fuzzynav::core
