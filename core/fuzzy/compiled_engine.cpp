@@ -1,0 +1,394 @@
+#include "core/fuzzy/compiled_engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace fuzzynav::core::fuzzy {
+
+namespace {
+std::string compose_what(const std::string& file, std::size_t line, const std::string& message) {
+  if (file.empty()) return message;
+  if (line == 0) return file + ": " + message;
+  return file + ":" + std::to_string(line) + ": " + message;
+}
+}  // namespace
+
+LoadError::LoadError(std::string file, std::size_t line, std::string message, std::string token,
+                     std::string context)
+    : std::runtime_error(compose_what(file, line, message)),
+      file_(std::move(file)),
+      line_(line),
+      message_(std::move(message)),
+      token_(std::move(token)),
+      context_(std::move(context)) {}
+
+void Workspace::reset() noexcept {
+  std::fill(output_values_.begin(), output_values_.end(), kNaN);
+  std::fill(previous_values_.begin(), previous_values_.end(), kNaN);
+  std::fill(activated_count_.begin(), activated_count_.end(), 0U);
+}
+
+std::size_t CompiledEngine::input_index(std::string_view name) const {
+  for (std::size_t i = 0; i < inputs_.size(); ++i) {
+    if (inputs_[i].name == name) return i;
+  }
+  throw std::out_of_range("engine <" + name_ + "> has no input variable <" + std::string(name) +
+                          ">");
+}
+
+std::size_t CompiledEngine::output_index(std::string_view name) const {
+  for (std::size_t i = 0; i < outputs_.size(); ++i) {
+    if (outputs_[i].name == name) return i;
+  }
+  throw std::out_of_range("engine <" + name_ + "> has no output variable <" + std::string(name) +
+                          ">");
+}
+
+Workspace CompiledEngine::make_workspace() const {
+  Workspace ws;
+  ws.input_values_.assign(inputs_.size(), kNaN);
+  ws.term_memberships_.assign(terms_.size(), kNaN);
+  ws.output_values_.assign(outputs_.size(), kNaN);
+  ws.previous_values_.assign(outputs_.size(), kNaN);
+  std::size_t activated = 0;
+  for (const auto& out : outputs_) activated += out.activated_capacity;
+  ws.activated_.assign(activated, ActivatedTerm{});
+  ws.activated_count_.assign(outputs_.size(), 0U);
+  ws.stack_.assign(std::max<std::size_t>(1, max_stack_), 0.0);
+  ws.samples_.assign(max_resolution_, 0.0);
+  ws.samples_right_.assign(max_resolution_, 0.0);
+  ws.term_degree_.assign(terms_.size(), kNaN);
+  ws.touched_.assign(terms_.size(), 0U);
+  return ws;
+}
+
+TermContext CompiledEngine::term_context(const Workspace& ws) const noexcept {
+  return TermContext{points_, coefficients_, ws.input_values_, eps_};
+}
+
+void CompiledEngine::process(std::span<const double> inputs, std::span<double> outputs,
+                             Workspace& ws) const noexcept {
+  if (inputs.size() != inputs_.size() || outputs.size() != outputs_.size() ||
+      ws.input_values_.size() != inputs_.size() || ws.output_values_.size() != outputs_.size() ||
+      ws.term_memberships_.size() != terms_.size()) {
+    std::fill(outputs.begin(), outputs.end(), kNaN);
+    return;
+  }
+  for (std::size_t i = 0; i < inputs_.size(); ++i) {
+    const auto& in = inputs_[i];
+    ws.input_values_[i] = in.lock_range ? fl_bound(inputs[i], in.minimum, in.maximum) : inputs[i];
+  }
+  const TermContext ctx = term_context(ws);
+  for (const auto& used : input_terms_used_) {
+    ws.term_memberships_[used.term] =
+        membership(terms_[used.term], ws.input_values_[used.input], ctx);
+  }
+  std::fill(ws.activated_count_.begin(), ws.activated_count_.end(), 0U);
+
+  for (const auto& block : blocks_) {
+    if (!block.enabled) continue;
+    for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r) {
+      const Rule& rule = rules_[r];
+      // fuzzylite computes the degree of a disabled rule too, but never fires it.
+      if (!rule.enabled) continue;
+      const double degree = rule.weight * antecedent(rule, block, ws);
+      if (is_gt(degree, 0.0, eps_)) fire(rule, block, degree, ws);
+    }
+  }
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    defuzzify(o, ws);
+    outputs[o] = ws.output_values_[o];
+  }
+}
+
+double CompiledEngine::apply_hedges(std::uint32_t begin, std::uint32_t count,
+                                    double x) const noexcept {
+  // fuzzylite applies a proposition's hedges from the innermost (last written) outwards.
+  for (std::uint32_t h = begin + count; h > begin; --h) x = apply(hedges_[h - 1], x, eps_);
+  return x;
+}
+
+double CompiledEngine::proposition_degree(const Proposition& p,
+                                          const Workspace& ws) const noexcept {
+  const bool enabled = p.is_output ? outputs_[p.variable].enabled : inputs_[p.variable].enabled;
+  if (!enabled) return 0.0;
+  if (p.ends_with_any) return apply_hedges(p.hedge_begin, p.hedge_count - 1, 1.0);
+  double result;
+  if (p.is_output) {
+    // fl::Aggregated::activationDegree over what has fired so far in this call.
+    const auto& out = outputs_[p.variable];
+    const ActivatedTerm* fired = ws.activated_.data() + out.activated_begin;
+    const std::uint32_t n = ws.activated_count_[p.variable];
+    result = 0.0;
+    for (std::uint32_t k = 0; k < n; ++k) {
+      if (fired[k].term != p.term) continue;
+      result = out.has_aggregation ? apply(out.aggregation, result, fired[k].degree, eps_)
+                                   : result + fired[k].degree;
+    }
+  } else {
+    result = ws.term_memberships_[p.term];
+  }
+  return apply_hedges(p.hedge_begin, p.hedge_count, result);
+}
+
+double CompiledEngine::antecedent(const Rule& rule, const RuleBlock& block,
+                                  Workspace& ws) const noexcept {
+  double* stack = ws.stack_.data();
+  std::size_t top = 0;
+  for (std::uint32_t k = rule.code_begin; k < rule.code_begin + rule.code_count; ++k) {
+    const Instruction& ins = code_[k];
+    switch (ins.op) {
+      case OpCode::kProposition:
+        stack[top++] = proposition_degree(propositions_[ins.proposition], ws);
+        break;
+      case OpCode::kAnd: {
+        const double right = stack[--top];
+        stack[top - 1] = apply(block.conjunction, stack[top - 1], right, eps_);
+        break;
+      }
+      case OpCode::kOr: {
+        const double right = stack[--top];
+        stack[top - 1] = apply(block.disjunction, stack[top - 1], right, eps_);
+        break;
+      }
+    }
+  }
+  return stack[0];
+}
+
+void CompiledEngine::fire(const Rule& rule, const RuleBlock& block, double degree,
+                          Workspace& ws) const noexcept {
+  // fl::Consequent::modify: hedges of one conclusion carry over to the next ones.
+  for (std::uint32_t c = rule.conclusion_begin; c < rule.conclusion_begin + rule.conclusion_count;
+       ++c) {
+    const Conclusion& conclusion = conclusions_[c];
+    const Output& out = outputs_[conclusion.output];
+    if (!out.enabled) continue;
+    degree = apply_hedges(conclusion.hedge_begin, conclusion.hedge_count, degree);
+    std::uint32_t& n = ws.activated_count_[conclusion.output];
+    ws.activated_[out.activated_begin + n] =
+        ActivatedTerm{conclusion.term, degree, block.implication, block.has_implication};
+    ++n;
+  }
+}
+
+void CompiledEngine::defuzzify(std::size_t o, Workspace& ws) const noexcept {
+  const Output& out = outputs_[o];
+  if (!out.enabled) return;
+  double& value = ws.output_values_[o];
+  double& previous = ws.previous_values_[o];
+  if (is_finite(value)) previous = value;
+  const std::span<const ActivatedTerm> fired(ws.activated_.data() + out.activated_begin,
+                                             ws.activated_count_[o]);
+  double result;
+  if (!fired.empty()) {
+    result = is_integral(out.defuzzifier) ? integral(out, fired, ws) : weighted(out, fired, ws);
+  } else if (out.lock_previous && !std::isnan(previous)) {
+    result = previous;
+  } else {
+    result = out.default_value;
+  }
+  value = out.lock_range ? fl_bound(result, out.minimum, out.maximum) : result;
+}
+
+double CompiledEngine::weighted(const Output& out, std::span<const ActivatedTerm> fired,
+                                const Workspace& ws) const noexcept {
+  const TermContext ctx = term_context(ws);
+  double sum = 0.0;
+  double weights = 0.0;
+  for (const ActivatedTerm& a : fired) {
+    const double w = a.degree;
+    const Term& term = terms_[a.term];
+    const double z = out.weighted_type == WeightedType::kTakagiSugeno
+                         ? membership(term, w, ctx)
+                         : tsukamoto(term, w, out.minimum, out.maximum, ctx);
+    sum += w * z;
+    weights += w;
+  }
+  return out.defuzzifier == DefuzzifierKind::kWeightedAverage ? sum / weights : sum;
+}
+
+void CompiledEngine::aggregate(const Output& out, std::span<const ActivatedTerm> fired, bool right,
+                               std::uint32_t lo, std::uint32_t hi, double* y,
+                               Workspace& ws) const noexcept {
+  const auto resolution = static_cast<std::size_t>(out.resolution);
+  const double* rows = grid_.data() + (right ? out.right_begin : out.grid_begin);
+  auto row_of = [&](std::uint32_t term) { return rows + (term - out.term_begin) * resolution; };
+
+  // Maximum of Minimum (or of AlgebraicProduct over non-negative rows) distributes over the
+  // fired terms: max_k min(m, d_k) == min(m, max_k d_k) exactly in floating point. Group the
+  // degrees per term and sweep each term's support once; the result is bit-identical to
+  // fuzzylite's per-sample fold. NaN degrees or memberships break the identity (fl::Op::max
+  // skips NaN), so they take the general path.
+  bool grouped = !right && out.has_aggregation && out.aggregation == SNorm::kMaximum;
+  const TNorm implication = fired.front().implication;
+  if (implication != TNorm::kMinimum && implication != TNorm::kAlgebraicProduct) grouped = false;
+  for (std::size_t k = 0; grouped && k < fired.size(); ++k) {
+    const ActivatedTerm& a = fired[k];
+    const RowInfo& info = row_info_[a.term];
+    if (a.implication != implication || std::isnan(a.degree) || info.has_nan ||
+        (implication == TNorm::kAlgebraicProduct && !info.non_negative)) {
+      grouped = false;
+    }
+  }
+
+  if (grouped) {
+    std::uint32_t touched = 0;
+    for (const ActivatedTerm& a : fired) {
+      double& d = ws.term_degree_[a.term];
+      if (std::isnan(d)) {
+        ws.touched_[touched++] = a.term;
+        d = a.degree;
+      } else {
+        d = d > a.degree ? d : a.degree;
+      }
+    }
+    std::fill(y + lo, y + hi, 0.0);
+    for (std::uint32_t k = 0; k < touched; ++k) {
+      const std::uint32_t t = ws.touched_[k];
+      const double d = ws.term_degree_[t];
+      ws.term_degree_[t] = kNaN;
+      const RowInfo& info = row_info_[t];
+      const std::uint32_t b = std::max(lo, info.lo);
+      const std::uint32_t e = std::min(hi, info.hi);
+      const double* row = row_of(t);
+      if (implication == TNorm::kMinimum) {
+        for (std::uint32_t i = b; i < e; ++i) {
+          const double v = row[i] < d ? row[i] : d;
+          y[i] = y[i] > v ? y[i] : v;
+        }
+      } else {
+        for (std::uint32_t i = b; i < e; ++i) {
+          const double v = row[i] * d;
+          y[i] = y[i] > v ? y[i] : v;
+        }
+      }
+    }
+    return;
+  }
+
+  for (std::uint32_t i = lo; i < hi; ++i) {
+    double mu = 0.0;
+    for (const ActivatedTerm& a : fired) {
+      const double v = apply(a.implication, row_of(a.term)[i], a.degree, eps_);
+      mu = apply(out.aggregation, mu, v, eps_);
+    }
+    y[i] = mu;
+  }
+}
+
+double CompiledEngine::integral(const Output& out, std::span<const ActivatedTerm> fired,
+                                Workspace& ws) const noexcept {
+  if (!out.finite_range) return kNaN;
+  const double minimum = out.minimum;
+  const double maximum = out.maximum;
+  const auto resolution = static_cast<std::uint32_t>(std::max(0, out.resolution));
+  const double* xs = grid_x_.data() + out.x_begin;
+  double* y = ws.samples_.data();
+
+  switch (out.defuzzifier) {
+    case DefuzzifierKind::kCentroid: {
+      // Samples where every fired term is exactly zero aggregate to the value below; when it
+      // is zero they add nothing to either sum and are skipped.
+      double zero = 0.0;
+      for (const ActivatedTerm& a : fired) {
+        zero = apply(out.aggregation, zero, apply(a.implication, 0.0, a.degree, eps_), eps_);
+      }
+      std::uint32_t lo = 0;
+      std::uint32_t hi = resolution;
+      if (zero == 0.0) {
+        lo = resolution;
+        hi = 0;
+        for (const ActivatedTerm& a : fired) {
+          lo = std::min(lo, row_info_[a.term].lo);
+          hi = std::max(hi, row_info_[a.term].hi);
+        }
+        if (lo >= hi) return kNaN;  // fuzzylite: 0 / 0
+      }
+      aggregate(out, fired, false, lo, hi, y, ws);
+      double xcentroid = 0.0;
+      double area = 0.0;
+      for (std::uint32_t i = lo; i < hi; ++i) {
+        xcentroid += y[i] * xs[i];
+        area += y[i];
+      }
+      return xcentroid / area;
+    }
+    case DefuzzifierKind::kBisector: {
+      double* yr = ws.samples_right_.data();
+      aggregate(out, fired, false, 0, resolution, y, ws);
+      aggregate(out, fired, true, 0, resolution, yr, ws);
+      const double dx = (maximum - minimum) / out.resolution;
+      int counter = out.resolution;
+      int left = 0;
+      int right = 0;
+      double left_area = 0.0;
+      double right_area = 0.0;
+      double x_left = minimum;
+      double x_right = maximum;
+      while (counter-- > 0) {
+        if (is_le(left_area, right_area, eps_)) {
+          x_left = minimum + (left + 0.5) * dx;
+          left_area += y[left];
+          ++left;
+        } else {
+          x_right = maximum - (right + 0.5) * dx;
+          right_area += yr[right];
+          ++right;
+        }
+      }
+      return (left_area * x_right + right_area * x_left) / (left_area + right_area);
+    }
+    case DefuzzifierKind::kMeanOfMaximum: {
+      aggregate(out, fired, false, 0, resolution, y, ws);
+      double ymax = -1.0;
+      double xsmallest = minimum;
+      double xlargest = maximum;
+      bool same_plateau = false;
+      for (std::uint32_t i = 0; i < resolution; ++i) {
+        if (is_gt(y[i], ymax, eps_)) {
+          ymax = y[i];
+          xsmallest = xs[i];
+          xlargest = xs[i];
+          same_plateau = true;
+        } else if (same_plateau && is_eq(y[i], ymax, eps_)) {
+          xlargest = xs[i];
+        } else if (is_lt(y[i], ymax, eps_)) {
+          same_plateau = false;
+        }
+      }
+      return 0.5 * (xlargest + xsmallest);
+    }
+    case DefuzzifierKind::kSmallestOfMaximum: {
+      aggregate(out, fired, false, 0, resolution, y, ws);
+      double ymax = -1.0;
+      double xsmallest = minimum;
+      for (std::uint32_t i = 0; i < resolution; ++i) {
+        if (is_gt(y[i], ymax, eps_)) {
+          xsmallest = xs[i];
+          ymax = y[i];
+        }
+      }
+      return xsmallest;
+    }
+    case DefuzzifierKind::kLargestOfMaximum: {
+      aggregate(out, fired, false, 0, resolution, y, ws);
+      double ymax = -1.0;
+      double xlargest = maximum;
+      for (std::uint32_t i = 0; i < resolution; ++i) {
+        if (is_ge(y[i], ymax, eps_)) {
+          ymax = y[i];
+          xlargest = xs[i];
+        }
+      }
+      return xlargest;
+    }
+    case DefuzzifierKind::kWeightedAverage:
+    case DefuzzifierKind::kWeightedSum:
+      break;
+  }
+  return kNaN;
+}
+
+}  // namespace fuzzynav::core::fuzzy

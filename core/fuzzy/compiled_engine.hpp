@@ -1,0 +1,207 @@
+#pragma once
+// A fuzzylite rule base compiled into flat arrays and evaluated without allocation.
+//
+// Data flow:  file (FLL/FIS/FCL) ──fuzzylite importer──▶ fl::Engine ──compile──▶ CompiledEngine
+//             inputs ──process(inputs, outputs, workspace)──▶ outputs
+//
+// Evaluation reproduces fl::Engine::process() of fuzzylite 6.0 step by step (range locks,
+// antecedents, rule weights, consequent hedges, implication, aggregation order, defuzzifier
+// sampling, default / lock-previous), so outputs agree with fuzzylite to the last bits. The
+// engine is immutable and can be shared between threads; all per-call state, including the
+// previous output values that lock-previous needs, lives in the caller-owned Workspace.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/fuzzy/defuzzifier.hpp"
+#include "core/fuzzy/hedge.hpp"
+#include "core/fuzzy/load_error.hpp"
+#include "core/fuzzy/norm.hpp"
+#include "core/fuzzy/term.hpp"
+
+namespace fl {
+class Engine;
+}
+
+namespace fuzzynav::core::fuzzy {
+
+class CompiledEngine;
+
+// One fired consequent: the term of an output, its degree and its implication.
+struct ActivatedTerm {
+  std::uint32_t term = 0;  // global term index
+  double degree = 0.0;
+  TNorm implication = TNorm::kMinimum;
+  bool has_implication = false;
+};
+
+// Caller-owned scratch memory and the memory between calls (previous output values).
+class Workspace {
+ public:
+  Workspace() = default;
+  // Forget previous outputs, as fl::Engine::restart() does.
+  void reset() noexcept;
+
+ private:
+  friend class CompiledEngine;
+  std::vector<double> input_values_;      // after lock-range
+  std::vector<double> term_memberships_;  // per global term, input terms only
+  std::vector<double> output_values_;     // current value of each output (persists)
+  std::vector<double> previous_values_;   // fl::OutputVariable::_previousValue
+  std::vector<ActivatedTerm> activated_;  // per output, fixed slices
+  std::vector<std::uint32_t> activated_count_;
+  std::vector<double> stack_;           // antecedent evaluation
+  std::vector<double> samples_;         // aggregated membership on the left grid
+  std::vector<double> samples_right_;   // Bisector's right grid
+  std::vector<double> term_degree_;     // per global term, for grouped aggregation
+  std::vector<std::uint32_t> touched_;  // terms with a degree this call
+};
+
+class CompiledEngine {
+ public:
+  // Import (by extension: .fll, .fis, .fcl) and compile; throws LoadError "FILE:LINE: msg".
+  static CompiledEngine load_file(const std::string& path);
+  // Compile an engine already in memory; throws LoadError naming what is unsupported.
+  static CompiledEngine compile(const fl::Engine& engine);
+
+  std::string_view name() const noexcept { return name_; }
+  std::size_t input_count() const noexcept { return inputs_.size(); }
+  std::size_t output_count() const noexcept { return outputs_.size(); }
+  // Throw std::out_of_range naming the variable when there is none of that name.
+  std::size_t input_index(std::string_view name) const;
+  std::size_t output_index(std::string_view name) const;
+  std::string_view input_name(std::size_t i) const { return inputs_.at(i).name; }
+  std::string_view output_name(std::size_t i) const { return outputs_.at(i).name; }
+  double input_min(std::size_t i) const noexcept { return inputs_[i].minimum; }
+  double input_max(std::size_t i) const noexcept { return inputs_[i].maximum; }
+  double output_min(std::size_t i) const noexcept { return outputs_[i].minimum; }
+  double output_max(std::size_t i) const noexcept { return outputs_[i].maximum; }
+  std::size_t rule_count() const noexcept { return rules_.size(); }
+  std::size_t rule_block_count() const noexcept { return blocks_.size(); }
+
+  // Allocates; make one per thread and reuse it for every call.
+  Workspace make_workspace() const;
+
+  // Real-time safe: no allocation, no exception, no lock. Requires inputs.size() ==
+  // input_count(), outputs.size() == output_count() and a workspace of this engine; otherwise
+  // every output is NaN. NaN and infinite inputs behave exactly as in fuzzylite.
+  void process(std::span<const double> inputs, std::span<double> outputs,
+               Workspace& ws) const noexcept;
+
+ private:
+  friend class EngineCompiler;
+
+  struct Variable {
+    std::string name;
+    double minimum = 0.0;
+    double maximum = 1.0;
+    bool enabled = true;
+    bool lock_range = false;
+    std::uint32_t term_begin = 0;
+    std::uint32_t term_end = 0;
+  };
+  struct Output : Variable {
+    DefuzzifierKind defuzzifier = DefuzzifierKind::kCentroid;
+    WeightedType weighted_type = WeightedType::kAutomatic;
+    int resolution = 0;  // integral defuzzifiers
+    bool has_aggregation = false;
+    SNorm aggregation = SNorm::kMaximum;
+    double default_value = 0.0;
+    bool lock_previous = false;
+    bool finite_range = true;       // min + max is finite; otherwise integral result is NaN
+    std::uint32_t grid_begin = 0;   // row r of term t at grid_begin + (t - term_begin) * resolution
+    std::uint32_t right_begin = 0;  // same for the Bisector's right-hand grid
+    std::uint32_t x_begin = 0;      // sample abscissae in grid_x_
+    std::uint32_t activated_begin = 0;
+    std::uint32_t activated_capacity = 0;
+  };
+  // Support of a precomputed row: the samples [lo, hi) where membership is not exactly zero.
+  struct RowInfo {
+    std::uint32_t lo = 0;
+    std::uint32_t hi = 0;
+    bool has_nan = false;
+    bool non_negative = true;
+  };
+  struct Proposition {
+    std::uint32_t variable = 0;
+    std::uint32_t term = 0;  // global term index; unused when ends_with_any
+    std::uint32_t hedge_begin = 0;
+    std::uint32_t hedge_count = 0;
+    bool is_output = false;  // degree read from that output's fired terms
+    bool ends_with_any = false;
+  };
+  enum class OpCode : std::uint8_t { kProposition, kAnd, kOr };
+  struct Instruction {
+    OpCode op = OpCode::kProposition;
+    std::uint32_t proposition = 0;
+  };
+  struct Conclusion {
+    std::uint32_t output = 0;
+    std::uint32_t term = 0;
+    std::uint32_t hedge_begin = 0;
+    std::uint32_t hedge_count = 0;
+  };
+  struct Rule {
+    std::uint32_t code_begin = 0;  // postfix antecedent
+    std::uint32_t code_count = 0;
+    std::uint32_t conclusion_begin = 0;
+    std::uint32_t conclusion_count = 0;
+    double weight = 1.0;
+    bool enabled = true;
+  };
+  struct RuleBlock {
+    std::uint32_t rule_begin = 0;
+    std::uint32_t rule_end = 0;
+    TNorm conjunction = TNorm::kMinimum;
+    SNorm disjunction = SNorm::kMaximum;
+    TNorm implication = TNorm::kMinimum;
+    bool has_implication = false;
+    bool enabled = true;
+  };
+
+  CompiledEngine() = default;
+
+  TermContext term_context(const Workspace& ws) const noexcept;
+  double antecedent(const Rule& rule, const RuleBlock& block, Workspace& ws) const noexcept;
+  double proposition_degree(const Proposition& p, const Workspace& ws) const noexcept;
+  double apply_hedges(std::uint32_t begin, std::uint32_t count, double x) const noexcept;
+  void fire(const Rule& rule, const RuleBlock& block, double degree, Workspace& ws) const noexcept;
+  void defuzzify(std::size_t o, Workspace& ws) const noexcept;
+  double integral(const Output& out, std::span<const ActivatedTerm> fired,
+                  Workspace& ws) const noexcept;
+  double weighted(const Output& out, std::span<const ActivatedTerm> fired,
+                  const Workspace& ws) const noexcept;
+  // Aggregated membership at samples [lo, hi) of the left (or right) grid into `y`.
+  void aggregate(const Output& out, std::span<const ActivatedTerm> fired, bool right,
+                 std::uint32_t lo, std::uint32_t hi, double* y, Workspace& ws) const noexcept;
+
+  std::string name_;
+  double eps_ = 1e-6;
+  std::vector<Variable> inputs_;
+  std::vector<Output> outputs_;
+  std::vector<Term> terms_;
+  std::vector<std::string> term_names_;
+  std::vector<DiscretePoint> points_;
+  std::vector<double> coefficients_;
+  struct InputTerm {
+    std::uint32_t term = 0;
+    std::uint32_t input = 0;
+  };
+  std::vector<InputTerm> input_terms_used_;  // input terms that rules read
+  std::vector<Proposition> propositions_;
+  std::vector<Hedge> hedges_;
+  std::vector<Instruction> code_;
+  std::vector<Conclusion> conclusions_;
+  std::vector<Rule> rules_;
+  std::vector<RuleBlock> blocks_;
+  std::vector<double> grid_x_;     // per integral output: its sample abscissae
+  std::vector<double> grid_;       // precomputed output-term memberships
+  std::vector<RowInfo> row_info_;  // per global term (output terms of integral outputs)
+  std::size_t max_stack_ = 0;
+  std::size_t max_resolution_ = 0;
+};
+
+}  // namespace fuzzynav::core::fuzzy

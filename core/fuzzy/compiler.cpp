@@ -1,0 +1,498 @@
+// fl::Engine -> CompiledEngine: resolves every name, pointer and virtual call of the
+// fuzzylite object graph into indices and enums, and samples output terms on the
+// defuzzifier's grid. Anything fuzzylite 6.0 has that fuzzynav does not reproduce is refused
+// here, naming it, so that evaluation never meets an unsupported case.
+#include <fl/Headers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/fuzzy/compiled_engine.hpp"
+
+namespace fuzzynav::core::fuzzy {
+
+namespace {
+
+constexpr int kMaxResolution = 1'000'000;
+
+[[noreturn]] void refuse(const std::string& message, const std::string& token = {},
+                         const std::string& context = {}) {
+  throw LoadError({}, 0, message, token, context);
+}
+
+}  // namespace
+
+std::optional<DefuzzifierKind> defuzzifier_from_name(std::string_view class_name) noexcept {
+  if (class_name == "Centroid") return DefuzzifierKind::kCentroid;
+  if (class_name == "Bisector") return DefuzzifierKind::kBisector;
+  if (class_name == "MeanOfMaximum") return DefuzzifierKind::kMeanOfMaximum;
+  if (class_name == "SmallestOfMaximum") return DefuzzifierKind::kSmallestOfMaximum;
+  if (class_name == "LargestOfMaximum") return DefuzzifierKind::kLargestOfMaximum;
+  if (class_name == "WeightedAverage") return DefuzzifierKind::kWeightedAverage;
+  if (class_name == "WeightedSum") return DefuzzifierKind::kWeightedSum;
+  return std::nullopt;
+}
+
+std::string_view name_of(DefuzzifierKind kind) noexcept {
+  switch (kind) {
+    case DefuzzifierKind::kCentroid:
+      return "Centroid";
+    case DefuzzifierKind::kBisector:
+      return "Bisector";
+    case DefuzzifierKind::kMeanOfMaximum:
+      return "MeanOfMaximum";
+    case DefuzzifierKind::kSmallestOfMaximum:
+      return "SmallestOfMaximum";
+    case DefuzzifierKind::kLargestOfMaximum:
+      return "LargestOfMaximum";
+    case DefuzzifierKind::kWeightedAverage:
+      return "WeightedAverage";
+    case DefuzzifierKind::kWeightedSum:
+      return "WeightedSum";
+  }
+  return "";
+}
+
+class EngineCompiler {
+ public:
+  explicit EngineCompiler(const fl::Engine& engine) : engine_(engine) {}
+
+  CompiledEngine run() {
+    e_.name_ = engine_.getName();
+    e_.eps_ = fl::fuzzylite::macheps();
+    if (engine_.numberOfOutputVariables() == 0) refuse("engine has no output variables");
+    for (const fl::InputVariable* in : engine_.inputVariables()) {
+      CompiledEngine::Variable v;
+      variable_common(*in, v);
+      e_.inputs_.push_back(std::move(v));
+    }
+    for (const fl::OutputVariable* out : engine_.outputVariables()) add_output(*out);
+    for (const fl::RuleBlock* block : engine_.ruleBlocks()) add_block(*block);
+    std::uint32_t begin = 0;
+    for (auto& out : e_.outputs_) {
+      out.activated_begin = begin;
+      begin += out.activated_capacity;
+    }
+    sample_outputs();
+    return std::move(e_);
+  }
+
+ private:
+  void variable_common(const fl::Variable& var, CompiledEngine::Variable& v) {
+    v.name = var.getName();
+    v.minimum = var.getMinimum();
+    v.maximum = var.getMaximum();
+    v.enabled = var.isEnabled();
+    v.lock_range = var.isLockValueInRange();
+    v.term_begin = static_cast<std::uint32_t>(e_.terms_.size());
+    for (const fl::Term* t : var.terms()) {
+      e_.terms_.push_back(convert_term(*t, var.getName()));
+      e_.term_names_.push_back(t->getName());
+    }
+    v.term_end = static_cast<std::uint32_t>(e_.terms_.size());
+  }
+
+  Term convert_term(const fl::Term& t, const std::string& variable) {
+    const std::string cls = t.className();
+    const auto kind = term_kind_from_name(cls);
+    if (!kind) {
+      refuse("term <" + t.getName() + "> of variable <" + variable + ">: " + cls +
+                 " terms are not supported",
+             t.getName(), cls);
+    }
+    Term r;
+    r.kind = *kind;
+    r.height = t.getHeight();
+    auto& p = r.p;
+    switch (*kind) {
+      case TermKind::kTriangle: {
+        const auto& x = dynamic_cast<const fl::Triangle&>(t);
+        p = {x.getVertexA(), x.getVertexB(), x.getVertexC(), 0.0};
+        break;
+      }
+      case TermKind::kTrapezoid: {
+        const auto& x = dynamic_cast<const fl::Trapezoid&>(t);
+        p = {x.getVertexA(), x.getVertexB(), x.getVertexC(), x.getVertexD()};
+        break;
+      }
+      case TermKind::kRamp: {
+        const auto& x = dynamic_cast<const fl::Ramp&>(t);
+        p = {x.getStart(), x.getEnd(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kRectangle: {
+        const auto& x = dynamic_cast<const fl::Rectangle&>(t);
+        p = {x.getStart(), x.getEnd(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kDiscrete: {
+        const auto& x = dynamic_cast<const fl::Discrete&>(t);
+        if (x.xy().empty()) {
+          refuse("Discrete term <" + t.getName() + "> of variable <" + variable + "> has no points",
+                 t.getName(), cls);
+        }
+        r.pool_begin = static_cast<std::uint32_t>(e_.points_.size());
+        r.pool_count = static_cast<std::uint32_t>(x.xy().size());
+        e_.points_.insert(e_.points_.end(), x.xy().begin(), x.xy().end());
+        break;
+      }
+      case TermKind::kConstant:
+        p[0] = dynamic_cast<const fl::Constant&>(t).getValue();
+        break;
+      case TermKind::kLinear: {
+        const auto& x = dynamic_cast<const fl::Linear&>(t);
+        if (x.getEngine() != &engine_) {
+          refuse("Linear term <" + t.getName() + "> of variable <" + variable +
+                     "> does not refer to this engine",
+                 t.getName(), cls);
+        }
+        r.pool_begin = static_cast<std::uint32_t>(e_.coefficients_.size());
+        r.pool_count = static_cast<std::uint32_t>(x.coefficients().size());
+        e_.coefficients_.insert(e_.coefficients_.end(), x.coefficients().begin(),
+                                x.coefficients().end());
+        break;
+      }
+      case TermKind::kSigmoid: {
+        const auto& x = dynamic_cast<const fl::Sigmoid&>(t);
+        p = {x.getInflection(), x.getSlope(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kSigmoidProduct: {
+        const auto& x = dynamic_cast<const fl::SigmoidProduct&>(t);
+        p = {x.getLeft(), x.getRising(), x.getFalling(), x.getRight()};
+        break;
+      }
+      case TermKind::kSigmoidDifference: {
+        const auto& x = dynamic_cast<const fl::SigmoidDifference&>(t);
+        p = {x.getLeft(), x.getRising(), x.getFalling(), x.getRight()};
+        break;
+      }
+      case TermKind::kConcave: {
+        const auto& x = dynamic_cast<const fl::Concave&>(t);
+        p = {x.getInflection(), x.getEnd(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kGaussian: {
+        const auto& x = dynamic_cast<const fl::Gaussian&>(t);
+        p = {x.getMean(), x.getStandardDeviation(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kGaussianProduct: {
+        const auto& x = dynamic_cast<const fl::GaussianProduct&>(t);
+        p = {x.getMeanA(), x.getStandardDeviationA(), x.getMeanB(), x.getStandardDeviationB()};
+        break;
+      }
+      case TermKind::kCosine: {
+        const auto& x = dynamic_cast<const fl::Cosine&>(t);
+        p = {x.getCenter(), x.getWidth(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kSShape: {
+        const auto& x = dynamic_cast<const fl::SShape&>(t);
+        p = {x.getStart(), x.getEnd(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kZShape: {
+        const auto& x = dynamic_cast<const fl::ZShape&>(t);
+        p = {x.getStart(), x.getEnd(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kPiShape: {
+        const auto& x = dynamic_cast<const fl::PiShape&>(t);
+        p = {x.getBottomLeft(), x.getTopLeft(), x.getTopRight(), x.getBottomRight()};
+        break;
+      }
+      case TermKind::kBell: {
+        const auto& x = dynamic_cast<const fl::Bell&>(t);
+        p = {x.getCenter(), x.getWidth(), x.getSlope(), 0.0};
+        break;
+      }
+      case TermKind::kSpike: {
+        const auto& x = dynamic_cast<const fl::Spike&>(t);
+        p = {x.getCenter(), x.getWidth(), 0.0, 0.0};
+        break;
+      }
+      case TermKind::kBinary: {
+        const auto& x = dynamic_cast<const fl::Binary&>(t);
+        p = {x.getStart(), x.getDirection(), 0.0, 0.0};
+        break;
+      }
+    }
+    return r;
+  }
+
+  void add_output(const fl::OutputVariable& var) {
+    CompiledEngine::Output o;
+    variable_common(var, o);
+    const std::string& name = var.getName();
+    o.default_value = var.getDefaultValue();
+    o.lock_previous = var.isLockPreviousValue();
+    const fl::Defuzzifier* d = var.getDefuzzifier();
+    if (d == nullptr) refuse("output variable <" + name + "> has no defuzzifier", name);
+    const auto kind = defuzzifier_from_name(d->className());
+    if (!kind) {
+      refuse("output variable <" + name + ">: defuzzifier " + d->className() + " is not supported",
+             d->className());
+    }
+    o.defuzzifier = *kind;
+    if (const auto* integral = dynamic_cast<const fl::IntegralDefuzzifier*>(d)) {
+      o.resolution = integral->getResolution();
+      if (o.resolution > kMaxResolution) {
+        refuse("output variable <" + name + ">: resolution " + std::to_string(o.resolution) +
+                   " exceeds " + std::to_string(kMaxResolution),
+               d->className());
+      }
+    } else if (const auto* w = dynamic_cast<const fl::WeightedDefuzzifier*>(d)) {
+      switch (w->getType()) {
+        case fl::WeightedDefuzzifier::Automatic:
+          o.weighted_type = WeightedType::kAutomatic;
+          break;
+        case fl::WeightedDefuzzifier::TakagiSugeno:
+          o.weighted_type = WeightedType::kTakagiSugeno;
+          break;
+        case fl::WeightedDefuzzifier::Tsukamoto:
+          o.weighted_type = WeightedType::kTsukamoto;
+          break;
+      }
+    }
+    if (const fl::SNorm* agg = var.getAggregation()) {
+      const auto s = snorm_from_name(agg->className());
+      if (!s) {
+        refuse(
+            "output variable <" + name + ">: aggregation " + agg->className() + " is not supported",
+            agg->className());
+      }
+      o.has_aggregation = true;
+      o.aggregation = *s;
+    } else if (is_integral(o.defuzzifier)) {
+      refuse("output variable <" + name + ">: defuzzifier " + d->className() +
+                 " needs an aggregation operator",
+             name);
+    }
+    if (is_integral(o.defuzzifier)) {
+      for (const fl::Term* t : var.terms()) {
+        if (t->className() == "Linear") {
+          refuse("term <" + t->getName() + "> of output variable <" + name +
+                     ">: Linear terms need a weighted defuzzifier",
+                 t->getName(), "Linear");
+        }
+      }
+    }
+    e_.outputs_.push_back(std::move(o));
+  }
+
+  std::uint32_t input_of(const fl::Variable* v, bool& is_output) const {
+    const auto& ins = engine_.inputVariables();
+    for (std::size_t i = 0; i < ins.size(); ++i) {
+      if (ins[i] == v) {
+        is_output = false;
+        return static_cast<std::uint32_t>(i);
+      }
+    }
+    const auto& outs = engine_.outputVariables();
+    for (std::size_t i = 0; i < outs.size(); ++i) {
+      if (outs[i] == v) {
+        is_output = true;
+        return static_cast<std::uint32_t>(i);
+      }
+    }
+    refuse("rule refers to variable <" + v->getName() + "> of another engine", v->getName());
+  }
+
+  std::uint32_t term_of(const CompiledEngine::Variable& v, const fl::Variable& var,
+                        const fl::Term* term) const {
+    for (std::size_t i = 0; i < var.terms().size(); ++i) {
+      if (var.terms()[i] == term) return v.term_begin + static_cast<std::uint32_t>(i);
+    }
+    refuse("rule refers to a term that variable <" + var.getName() + "> does not have",
+           var.getName());
+  }
+
+  std::uint32_t add_hedges(const std::vector<fl::Hedge*>& hedges, const std::string& rule) {
+    const auto begin = static_cast<std::uint32_t>(e_.hedges_.size());
+    for (const fl::Hedge* h : hedges) {
+      const auto hedge = hedge_from_name(h->name());
+      if (!hedge) refuse("hedge <" + h->name() + "> is not supported", rule);
+      e_.hedges_.push_back(*hedge);
+    }
+    return begin;
+  }
+
+  // Antecedent tree -> postfix code; returns the stack depth it needs.
+  std::size_t emit(const fl::Expression* node, const fl::RuleBlock& block, const std::string& rule,
+                   std::size_t depth) {
+    if (node == nullptr) refuse("rule has an empty antecedent", rule);
+    if (node->type() == fl::Expression::Proposition) {
+      const auto* prop = static_cast<const fl::Proposition*>(node);
+      CompiledEngine::Proposition p;
+      p.variable = input_of(prop->variable, p.is_output);
+      p.hedge_count = static_cast<std::uint32_t>(prop->hedges.size());
+      p.hedge_begin = add_hedges(prop->hedges, rule);
+      p.ends_with_any = !prop->hedges.empty() && prop->hedges.back()->name() == "any";
+      if (!p.ends_with_any) {
+        if (prop->term == nullptr) refuse("rule has a proposition without a term", rule);
+        if (p.is_output) {
+          p.term = term_of(e_.outputs_[p.variable], *prop->variable, prop->term);
+        } else {
+          p.term = term_of(e_.inputs_[p.variable], *prop->variable, prop->term);
+          const bool known = std::any_of(e_.input_terms_used_.begin(), e_.input_terms_used_.end(),
+                                         [&](const auto& u) { return u.term == p.term; });
+          if (!known) e_.input_terms_used_.push_back({p.term, p.variable});
+        }
+      }
+      e_.code_.push_back({CompiledEngine::OpCode::kProposition,
+                          static_cast<std::uint32_t>(e_.propositions_.size())});
+      e_.propositions_.push_back(p);
+      return depth + 1;
+    }
+    const auto* op = static_cast<const fl::Operator*>(node);
+    const bool is_and = op->name == fl::Rule::andKeyword();
+    if (!is_and && op->name != fl::Rule::orKeyword()) {
+      refuse("operator <" + op->name + "> is not supported", rule);
+    }
+    if (is_and && block.getConjunction() == nullptr) {
+      refuse("rule block <" + block.getName() + "> has no conjunction for rule: " + rule, rule);
+    }
+    if (!is_and && block.getDisjunction() == nullptr) {
+      refuse("rule block <" + block.getName() + "> has no disjunction for rule: " + rule, rule);
+    }
+    const std::size_t left = emit(op->left, block, rule, depth);
+    const std::size_t right = emit(op->right, block, rule, depth + 1);
+    e_.code_.push_back({is_and ? CompiledEngine::OpCode::kAnd : CompiledEngine::OpCode::kOr, 0});
+    return std::max(left, right);
+  }
+
+  template <typename Norm, typename Lookup>
+  Norm norm_or_refuse(const Norm fallback, const fl::Norm* norm, Lookup lookup, bool& present,
+                      const char* what, const fl::RuleBlock& block) {
+    present = norm != nullptr;
+    if (!present) return fallback;
+    const auto n = lookup(norm->className());
+    if (!n) {
+      refuse("rule block <" + block.getName() + ">: " + what + " " + norm->className() +
+                 " is not supported",
+             norm->className());
+    }
+    return *n;
+  }
+
+  void add_block(const fl::RuleBlock& block) {
+    CompiledEngine::RuleBlock b;
+    b.enabled = block.isEnabled();
+    if (const fl::Activation* a = block.getActivation(); a && a->className() != "General") {
+      refuse("rule block <" + block.getName() + ">: activation " + a->className() +
+                 " is not supported (only General)",
+             a->className());
+    }
+    bool present = false;
+    b.conjunction = norm_or_refuse(TNorm::kMinimum, block.getConjunction(), tnorm_from_name,
+                                   present, "conjunction", block);
+    b.disjunction = norm_or_refuse(SNorm::kMaximum, block.getDisjunction(), snorm_from_name,
+                                   present, "disjunction", block);
+    b.implication = norm_or_refuse(TNorm::kMinimum, block.getImplication(), tnorm_from_name,
+                                   b.has_implication, "implication", block);
+    b.rule_begin = static_cast<std::uint32_t>(e_.rules_.size());
+    for (const fl::Rule* rule : block.rules()) add_rule(*rule, block, b);
+    b.rule_end = static_cast<std::uint32_t>(e_.rules_.size());
+    e_.blocks_.push_back(b);
+  }
+
+  void add_rule(const fl::Rule& rule, const fl::RuleBlock& block,
+                const CompiledEngine::RuleBlock& b) {
+    const std::string text = rule.getText();
+    if (!rule.isLoaded()) {
+      // The importers log and keep rules that fail to parse; parse again to say why.
+      fl::Rule probe(text);
+      try {
+        probe.load(&engine_);
+      } catch (const std::exception& ex) {
+        std::string what = ex.what();
+        what = what.substr(0, what.find("\n{"));
+        refuse(what, text);
+      }
+      refuse("rule could not be loaded: " + text, text);
+    }
+    CompiledEngine::Rule r;
+    r.weight = rule.getWeight();
+    r.enabled = rule.isEnabled();
+    r.code_begin = static_cast<std::uint32_t>(e_.code_.size());
+    e_.max_stack_ =
+        std::max(e_.max_stack_, emit(rule.getAntecedent()->getExpression(), block, text, 0));
+    r.code_count = static_cast<std::uint32_t>(e_.code_.size()) - r.code_begin;
+    r.conclusion_begin = static_cast<std::uint32_t>(e_.conclusions_.size());
+    for (const fl::Proposition* prop : rule.getConsequent()->conclusions()) {
+      CompiledEngine::Conclusion c;
+      bool is_output = false;
+      c.output = input_of(prop->variable, is_output);
+      if (!is_output)
+        refuse("consequent names input variable <" + prop->variable->getName() + ">", text);
+      if (prop->term == nullptr) refuse("consequent without a term", text);
+      auto& out = e_.outputs_[c.output];
+      c.term = term_of(out, *prop->variable, prop->term);
+      c.hedge_count = static_cast<std::uint32_t>(prop->hedges.size());
+      c.hedge_begin = add_hedges(prop->hedges, text);
+      if (is_integral(out.defuzzifier) && !b.has_implication) {
+        refuse(
+            "rule block <" + block.getName() + "> has no implication for output <" + out.name + ">",
+            text);
+      }
+      ++out.activated_capacity;
+      e_.conclusions_.push_back(c);
+    }
+    r.conclusion_count = static_cast<std::uint32_t>(e_.conclusions_.size()) - r.conclusion_begin;
+    e_.rules_.push_back(r);
+  }
+
+  // Every output term of an integral output, sampled where fuzzylite's defuzzifier samples.
+  void sample_outputs() {
+    e_.row_info_.assign(e_.terms_.size(), CompiledEngine::RowInfo{});
+    const TermContext ctx{e_.points_, e_.coefficients_, {}, e_.eps_};
+    for (auto& out : e_.outputs_) {
+      if (!is_integral(out.defuzzifier)) continue;
+      out.finite_range = is_finite(out.minimum + out.maximum);
+      const int resolution = std::max(0, out.resolution);
+      if (!out.finite_range) continue;
+      e_.max_resolution_ = std::max(e_.max_resolution_, static_cast<std::size_t>(resolution));
+      const double minimum = out.minimum;
+      const double maximum = out.maximum;
+      const double dx = (maximum - minimum) / out.resolution;
+      out.x_begin = static_cast<std::uint32_t>(e_.grid_x_.size());
+      for (int i = 0; i < resolution; ++i) e_.grid_x_.push_back(minimum + (i + 0.5) * dx);
+      out.grid_begin = static_cast<std::uint32_t>(e_.grid_.size());
+      for (std::uint32_t t = out.term_begin; t < out.term_end; ++t) {
+        auto& info = e_.row_info_[t];
+        info.lo = static_cast<std::uint32_t>(resolution);
+        info.hi = 0;
+        for (int i = 0; i < resolution; ++i) {
+          const double m = membership(e_.terms_[t], e_.grid_x_[out.x_begin + i], ctx);
+          e_.grid_.push_back(m);
+          if (std::isnan(m)) info.has_nan = true;
+          if (m < 0.0) info.non_negative = false;
+          if (m != 0.0) {  // NaN counts as support
+            info.lo = std::min(info.lo, static_cast<std::uint32_t>(i));
+            info.hi = static_cast<std::uint32_t>(i) + 1;
+          }
+        }
+        if (info.lo > info.hi) info.lo = info.hi;
+      }
+      out.right_begin = static_cast<std::uint32_t>(e_.grid_.size());
+      if (out.defuzzifier == DefuzzifierKind::kBisector) {
+        for (std::uint32_t t = out.term_begin; t < out.term_end; ++t) {
+          for (int j = 0; j < resolution; ++j) {
+            e_.grid_.push_back(membership(e_.terms_[t], maximum - (j + 0.5) * dx, ctx));
+          }
+        }
+      }
+    }
+  }
+
+  const fl::Engine& engine_;
+  CompiledEngine e_;
+};
+
+CompiledEngine CompiledEngine::compile(const fl::Engine& engine) {
+  return EngineCompiler(engine).run();
+}
+
+}  // namespace fuzzynav::core::fuzzy

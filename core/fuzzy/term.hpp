@@ -1,0 +1,65 @@
+#pragma once
+// Membership functions of fuzzylite 6.0 as tagged structs: one enum and up to four parameters
+// per term, variable-length data (Discrete points, Linear coefficients) in pools owned by the
+// compiled engine. Each formula and each tolerance test is the one of fuzzylite's src/term/.
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <utility>
+
+namespace fuzzynav::core::fuzzy {
+
+enum class TermKind : std::uint8_t {
+  kTriangle,           // a b c
+  kTrapezoid,          // a b c d
+  kRamp,               // start end
+  kRectangle,          // start end
+  kDiscrete,           // points in the pool
+  kConstant,           // value
+  kLinear,             // coefficients in the pool, one per input (+ constant)
+  kSigmoid,            // inflection slope
+  kSigmoidProduct,     // left rising falling right
+  kSigmoidDifference,  // left rising falling right
+  kConcave,            // inflection end
+  kGaussian,           // mean standard-deviation
+  kGaussianProduct,    // meanA sigmaA meanB sigmaB
+  kCosine,             // center width
+  kSShape,             // start end
+  kZShape,             // start end
+  kPiShape,            // bottom-left top-left top-right bottom-right
+  kBell,               // center width slope
+  kSpike,              // center width
+  kBinary,             // start direction
+};
+
+std::optional<TermKind> term_kind_from_name(std::string_view class_name) noexcept;
+std::string_view name_of(TermKind kind) noexcept;
+
+struct Term {
+  TermKind kind = TermKind::kConstant;
+  double height = 1.0;
+  std::array<double, 4> p{};
+  std::uint32_t pool_begin = 0;  // first Discrete point or Linear coefficient
+  std::uint32_t pool_count = 0;
+};
+
+using DiscretePoint = std::pair<double, double>;  // same layout as fl::Discrete::Pair
+
+// What a membership evaluation may read besides x.
+struct TermContext {
+  std::span<const DiscretePoint> points;  // Discrete pool
+  std::span<const double> coefficients;   // Linear pool
+  std::span<const double> inputs;         // current (range-locked) input values, for Linear
+  double eps = 1e-6;                      // fl::fuzzylite::macheps() at compile time
+};
+
+double membership(const Term& term, double x, const TermContext& ctx) noexcept;
+
+// fl::Term::tsukamoto: the inverse of a monotonic term at activation degree w; for the other
+// terms fuzzylite falls back to membership(w), and so do we.
+double tsukamoto(const Term& term, double w, double minimum, double maximum,
+                 const TermContext& ctx) noexcept;
+
+}  // namespace fuzzynav::core::fuzzy
