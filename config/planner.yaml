@@ -37,8 +37,8 @@ vfh:
   sector_count: 72
   safety_distance_m: 0.1
   window_m: 2.5
-  threshold_low: 0.6
-  threshold_high: 1.2
+  threshold_low: 0.5
+  threshold_high: 0.65
   wide_valley_sectors: 16
 
 trap:

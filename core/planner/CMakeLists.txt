@@ -6,10 +6,12 @@ add_library(fuzzynav_planner STATIC
   local_planner.cpp
   trap_escape.cpp
   apf_planner.cpp
+  fuzzy_planner.cpp
+  vfh_planner.cpp
   planner_config.cpp
   planner_factory.cpp)
 add_library(fuzzynav::planner ALIAS fuzzynav_planner)
 target_include_directories(fuzzynav_planner PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
 target_link_libraries(fuzzynav_planner
-  PUBLIC fuzzynav::params fuzzynav::geometry yaml-cpp
+  PUBLIC fuzzynav::params fuzzynav::geometry fuzzynav::fuzzy yaml-cpp
   PRIVATE fuzzynav::options)

@@ -1,6 +1,8 @@
 #include "core/planner/planner_factory.hpp"
 
 #include "core/planner/apf_planner.hpp"
+#include "core/planner/fuzzy_planner.hpp"
+#include "core/planner/vfh_planner.hpp"
 
 namespace fuzzynav::core {
 
@@ -9,11 +11,11 @@ std::unique_ptr<Planner> make_planner(const PlannerConfig& config) {
     case PlannerKind::kApf:
       return std::make_unique<ApfPlanner>(config);
     case PlannerKind::kVfh:
+      return std::make_unique<VfhPlanner>(config);
     case PlannerKind::kFuzzy:
-      break;
+      return std::make_unique<FuzzyPlanner>(config);
   }
-  throw std::runtime_error("make_planner: planner '" + std::string(to_string(config.kind)) +
-                           "' is not available yet");
+  throw std::logic_error("make_planner: unknown planner kind");
 }
 
 }  // namespace fuzzynav::core
