@@ -12,6 +12,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 
+# Installed like a Debian package (binaries in /usr/bin, config in /etc/fuzzynav), so the
+# units configured at build time match both `cmake --install` and the .deb.
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(CMAKE_INSTALL_PREFIX /usr CACHE PATH "Install prefix" FORCE)
+endif()
+
 option(FUZZYNAV_WERROR "Treat warnings in fuzzynav's own code as errors" ON)
 option(FUZZYNAV_WITH_FASTDDS "Build the Fast DDS transport backend" ON)
 option(FUZZYNAV_WITH_CYCLONEDDS "Build the Cyclone DDS transport backend" ON)
@@ -56,6 +62,8 @@ if(FUZZYNAV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+# Last: install rules and packaging refer to the targets defined above.
+add_subdirectory(deploy)
 
 # One command for both linters: cmake --build --preset release --target lint
 add_custom_target(lint
