@@ -2,5 +2,11 @@ fuzzynav_add_gtest(NAME test_planner_params LABEL unit
   SOURCES params_test.cpp planner_config_test.cpp
   LIBS fuzzynav::params fuzzynav::planner)
 fuzzynav_add_gtest(NAME test_planner LABEL unit
-  SOURCES planner_behaviour_test.cpp
+  SOURCES planner_behaviour_test.cpp trap_escape_test.cpp command_geometry_test.cpp
   LIBS fuzzynav::planner)
+fuzzynav_add_gtest(NAME test_planner_rules LABEL unit
+  SOURCES rule_table_test.cpp
+  LIBS fuzzynav::planner PkgConfig::FUZZYLITE)
+fuzzynav_add_gtest(NAME test_planner_realtime LABEL unit
+  SOURCES realtime_test.cpp
+  LIBS fuzzynav::planner fuzzynav::alloc_counter)

@@ -1,0 +1,144 @@
+// Geometry (angles, frames) and the shared command mapping, as tables.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "core/geometry/frames.hpp"
+#include "core/planner/command_mapping.hpp"
+#include "tests/planner/planner_test_support.hpp"
+
+namespace fuzzynav::core {
+namespace {
+
+using geometry::kPi;
+
+TEST(Geometry, NormalizeAngle) {
+  const std::pair<double, double> rows[] = {
+      {0.0, 0.0},
+      {kPi, kPi},
+      {-kPi, kPi},
+      {3 * kPi, kPi},
+      {-3 * kPi, kPi},
+      {1.5 * kPi, -0.5 * kPi},
+      {-1.5 * kPi, 0.5 * kPi},
+      {2 * kPi, 0.0},
+      {0.1, 0.1},
+      {-0.1, -0.1},
+      {100.0, 100.0 - 32 * kPi},
+  };
+  for (const auto& [in, expected] : rows) {
+    const double out = geometry::normalize_angle(in);
+    EXPECT_NEAR(out, expected, 1e-12) << in;
+    EXPECT_GT(out, -kPi);
+    EXPECT_LE(out, kPi);
+  }
+  EXPECT_TRUE(std::isnan(geometry::normalize_angle(std::numeric_limits<double>::quiet_NaN())));
+  EXPECT_NEAR(geometry::angle_diff(-3.0, 3.0), 2 * kPi - 6.0, 1e-12);
+}
+
+TEST(Geometry, FramesRoundTripAndReadingPoint) {
+  const geometry::Pose robot{{1.0, 2.0}, kPi / 2};
+  const geometry::Vec2 ahead = geometry::robot_to_world(robot, {1.0, 0.0});
+  EXPECT_NEAR(ahead.x(), 1.0, 1e-12);
+  EXPECT_NEAR(ahead.y(), 3.0, 1e-12);
+  const geometry::Vec2 back = geometry::world_to_robot(robot, ahead);
+  EXPECT_NEAR(back.x(), 1.0, 1e-12);
+  EXPECT_NEAR(back.y(), 0.0, 1e-12);
+  // A sonar mounted 0.2 m left, looking left, sees a point at 0.5 m: (0, 0.7) in the robot.
+  const geometry::Vec2 p = geometry::reading_point({0.0, 0.2}, kPi / 2, 0.5);
+  EXPECT_NEAR(p.x(), 0.0, 1e-12);
+  EXPECT_NEAR(p.y(), 0.7, 1e-12);
+  const auto s = geometry::segment_coordinates({0, 0}, {4, 0}, {1, -0.5});
+  EXPECT_NEAR(s.along, 0.25, 1e-12);
+  EXPECT_NEAR(s.lateral_m, -0.5, 1e-12);
+}
+
+class CommandMapping : public ::testing::Test {
+ protected:
+  PlannerConfig config_ = testing::shipped_config(PlannerKind::kApf);
+  PlannerInput input_;
+  PlannerState state_;
+  void SetUp() override { input_.limits = config_.limits; }
+};
+
+TEST_F(CommandMapping, AccelerationLimitsFromRest) {
+  state_.last_step_ns = 0;
+  const double dt = step_dt_s(state_, 100'000'000, config_.command);
+  EXPECT_DOUBLE_EQ(dt, 0.1);
+  const Command c = map_command({1.0, 1.0}, input_, state_, config_.command, 10.0, dt);
+  EXPECT_NEAR(c.linear_mps, config_.limits.max_linear_accel_mps2 * dt, 1e-12);
+  EXPECT_NEAR(c.angular_radps, config_.limits.max_angular_accel_radps2 * dt, 1e-12);
+  EXPECT_DOUBLE_EQ(c.steering, 1.0);
+}
+
+TEST_F(CommandMapping, DtIsClamped) {
+  state_.last_step_ns = 0;
+  EXPECT_DOUBLE_EQ(step_dt_s(state_, 10'000'000'000, config_.command), kMaxStepDtS);
+  EXPECT_DOUBLE_EQ(step_dt_s(state_, 0, config_.command), kMinStepDtS);
+  EXPECT_DOUBLE_EQ(step_dt_s(state_, -5, config_.command), kMinStepDtS);
+  state_.last_step_ns = -1;
+  EXPECT_DOUBLE_EQ(step_dt_s(state_, 123, config_.command), config_.command.first_step_dt_s);
+}
+
+TEST_F(CommandMapping, SteadyStateAndSlowdowns) {
+  struct Row {
+    MotionRequest request;
+    double goal_distance_m;
+    double expected_v_fraction;
+  };
+  const CommandParams& p = config_.command;
+  const Row rows[] = {
+      {{0.0, 1.0}, 10.0, 1.0},
+      {{0.5, 1.0}, 10.0, 1.0 - p.turn_slowdown * 0.5},
+      {{-1.0, 0.5}, 10.0, 0.5 * (1.0 - p.turn_slowdown)},
+      {{0.0, 1.0}, 0.5 * p.goal_slowdown_m, 0.5},
+      {{0.0, 1.0}, 0.0, p.min_goal_speed_fraction},
+      {{std::nan(""), std::nan("")}, 10.0, 0.0},
+      {{3.0, 7.0}, 10.0, 1.0 - p.turn_slowdown},  // clamped to tau 1, fraction 1
+  };
+  for (const Row& row : rows) {
+    // Previous command equal to the target: no acceleration limit in play.
+    const double tau =
+        std::isfinite(row.request.steering) ? std::clamp(row.request.steering, -1.0, 1.0) : 0.0;
+    state_.last_step_ns = 0;
+    state_.last_command.linear_mps = row.expected_v_fraction * config_.limits.max_linear_mps;
+    state_.last_command.angular_radps = tau * config_.limits.max_angular_radps;
+    const Command c = map_command(row.request, input_, state_, p, row.goal_distance_m, 0.1);
+    EXPECT_NEAR(c.linear_mps, row.expected_v_fraction * config_.limits.max_linear_mps, 1e-12);
+    EXPECT_NEAR(c.angular_radps, tau * config_.limits.max_angular_radps, 1e-12);
+  }
+}
+
+TEST_F(CommandMapping, AckermannFollowsItsCurvature) {
+  input_.limits.drive = DriveType::kAckermann;
+  input_.limits.wheelbase_m = 0.5;
+  input_.limits.max_steer_rad = 0.5;
+  state_.last_step_ns = 0;
+  state_.last_command.linear_mps = 0.4;
+  const Command c = map_command({0.5, 0.5}, input_, state_, config_.command, 10.0, 0.1);
+  const double curvature = std::tan(0.25) / 0.5;
+  EXPECT_GT(c.linear_mps, 0.0);
+  EXPECT_NEAR(c.angular_radps, curvature * c.linear_mps, 1e-12);
+  // Full lock at full speed would exceed the turn-rate limit: speed drops instead.
+  state_.last_command.linear_mps = config_.limits.max_linear_mps;
+  input_.limits.max_angular_radps = 0.3;
+  const Command sharp = map_command({1.0, 1.0}, input_, state_, config_.command, 10.0, 0.1);
+  EXPECT_NEAR(std::abs(sharp.angular_radps), 0.3, 1e-12);
+  EXPECT_NEAR(sharp.angular_radps / sharp.linear_mps, std::tan(0.5) / 0.5, 1e-12);
+  // An Ackermann robot cannot turn in place.
+  const Command stopped = map_command({1.0, 0.0}, input_, PlannerState{}, config_.command, 10, 0.1);
+  EXPECT_EQ(stopped.linear_mps, 0.0);
+  EXPECT_EQ(stopped.angular_radps, 0.0);
+}
+
+TEST_F(CommandMapping, DifferentialTurnsInPlace) {
+  state_.last_step_ns = 0;
+  state_.last_command.angular_radps = config_.limits.max_angular_radps;
+  const Command c = map_command({1.0, 0.0}, input_, state_, config_.command, 10.0, 0.1);
+  EXPECT_EQ(c.linear_mps, 0.0);
+  EXPECT_DOUBLE_EQ(c.angular_radps, config_.limits.max_angular_radps);
+}
+
+}  // namespace
+}  // namespace fuzzynav::core

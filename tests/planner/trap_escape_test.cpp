@@ -1,0 +1,126 @@
+// Trap detection (stalled progress, spinning) and escape, fake clock; off in paper mode.
+#include "core/planner/trap_escape.hpp"
+
+#include <gtest/gtest.h>
+
+#include "tests/planner/planner_test_support.hpp"
+
+namespace fuzzynav::core {
+namespace {
+
+using testing::empty_ring;
+using testing::kStepNs;
+using testing::make_input;
+using testing::see;
+using testing::shipped_config;
+
+std::vector<RangeReading> u_trap() {
+  auto ring = empty_ring(32);
+  for (const RangeReading& r : std::vector<RangeReading>(ring)) {
+    if (std::abs(r.bearing_rad) < 1.7) see(ring, r.bearing_rad, 0.7);
+  }
+  return ring;
+}
+
+TEST(TrapEscape, StalledProgressTriggersEscapeInEscapeModeOnly) {
+  for (const TrapMode mode : {TrapMode::kEscape, TrapMode::kPaper}) {
+    const PlannerConfig config = shipped_config(PlannerKind::kFuzzy, mode);
+    const auto planner = make_planner(config);
+    const auto ring = u_trap();
+    const PlannerInput in = make_input(ring, 6.0, 0.0, config);  // the robot never moves
+    PlannerState state;
+    const int stall_steps = static_cast<int>(config.trap.stall_time_s * 1e9 / kStepNs);
+    PlannerOutput out;
+    int first_trapped = -1;
+    for (int i = 0; i <= stall_steps + 5; ++i) {
+      out = planner->step(in, state, i * kStepNs);
+      if (out.status == PlannerStatus::kTrapped && first_trapped < 0) first_trapped = i;
+    }
+    if (mode == TrapMode::kEscape) {
+      // Not before the stall time (unless spinning in place trips the spin limit first).
+      EXPECT_GT(first_trapped, 0);
+      EXPECT_LE(first_trapped, stall_steps + 1);
+      EXPECT_EQ(out.status, PlannerStatus::kTrapped);
+      EXPECT_EQ(out.diag.mode, PlannerMode::kEscaping);
+      EXPECT_EQ(out.diag.trap_events, 1U);
+      EXPECT_TRUE(state.escaping);
+      EXPECT_NE(state.escape_side, 0);
+    } else {
+      EXPECT_EQ(first_trapped, -1);
+      EXPECT_EQ(state.trap_events, 0U);
+    }
+  }
+}
+
+TEST(TrapEscape, ProgressPostponesDetection) {
+  const PlannerConfig config = shipped_config(PlannerKind::kApf);
+  const auto planner = make_planner(config);
+  const auto ring = empty_ring();
+  PlannerState state;
+  // The robot creeps towards the goal by more than progress_m every stall period.
+  for (int i = 0; i < 400; ++i) {
+    PlannerInput in = make_input(ring, 100.0, 0.0, config);
+    in.pose.x_m = 0.05 * i;  // 0.5 m/s at 10 Hz
+    EXPECT_NE(planner->step(in, state, i * kStepNs).status, PlannerStatus::kTrapped) << i;
+  }
+}
+
+TEST(TrapEscape, LeavesWhenGoalVisibleAndCloser) {
+  const PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+  Perception p;
+  p.goal_m = {5.0, 0.0};
+  p.goal_distance_m = 5.0;
+  PlannerInput in;
+  in.limits = config.limits;
+  PlannerState state;
+  state.escaping = true;
+  state.escape_side = 1;
+  state.escape_start_goal_distance_m = 6.0;
+  state.escape_start_ns = 0;
+  state.last_step_ns = 0;
+  state.best_goal_distance_m = 6.0;
+  // Closer and nothing in the way: leave.
+  EXPECT_FALSE(update_trap(p, in, state, config.trap, 0.1, kStepNs, 0.1));
+  EXPECT_FALSE(state.escaping);
+  // Closer but a point bars the way: keep following.
+  state.escaping = true;
+  p.points[0].position_m = {2.0, 0.1};
+  p.point_count = 1;
+  EXPECT_TRUE(update_trap(p, in, state, config.trap, 0.1, 2 * kStepNs, 0.1));
+  // Not closer than at the trap point: keep following.
+  p.point_count = 0;
+  p.goal_distance_m = 5.9;
+  EXPECT_TRUE(update_trap(p, in, state, config.trap, 0.1, 3 * kStepNs, 0.1));
+  // After the escape timeout the side flips.
+  const std::int64_t late = static_cast<std::int64_t>((config.trap.escape_timeout_s + 1) * 1e9);
+  EXPECT_TRUE(update_trap(p, in, state, config.trap, 0.1, late, 0.1));
+  EXPECT_EQ(state.escape_side, -1);
+}
+
+TEST(TrapEscape, BoundaryFollowingKeepsTheWallOnItsSide) {
+  const PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+  Perception p;
+  // A wall on the left at 0.6 m (clearance ~0.29 m), nothing ahead.
+  p.points[0].position_m = {0.0, 0.6};
+  p.points[0].distance_m = 0.6;
+  p.points[0].clearance_m = 0.6 - config.limits.radius_m;
+  p.points[0].angle_rad = testing::kPi / 2;
+  p.point_count = 1;
+  PlannerState state;
+  state.escape_side = 1;
+  const MotionRequest r = follow_boundary(p, state, config.trap, config.command);
+  EXPECT_GT(r.speed_fraction, 0.0);
+  EXPECT_LT(std::abs(r.steering), 0.3);  // roughly along the wall
+  // The same wall with a blocked front: turn away from the wall (right), do not drive on.
+  p.points[1].position_m = {0.5, 0.0};
+  p.points[1].distance_m = 0.5;
+  p.points[1].clearance_m = 0.5 - config.limits.radius_m;
+  p.points[1].angle_rad = 0.0;
+  p.point_count = 2;
+  const MotionRequest blocked = follow_boundary(p, state, config.trap, config.command);
+  EXPECT_LT(blocked.steering, -0.5);
+  EXPECT_EQ(blocked.speed_fraction, 0.0);
+}
+
+}  // namespace
+}  // namespace fuzzynav::core
