@@ -185,7 +185,7 @@ void Transport::stop_publisher_thread(std::int64_t drain_timeout_ns) noexcept {
   }
 }
 
-bool Transport::drain_once() {
+bool Transport::drain_outbox() {
   bool any = false;
   auto drain = [&](Topic topic, auto& queue, auto& sample) {
     const auto t = static_cast<std::size_t>(topic);
@@ -216,10 +216,10 @@ void Transport::publisher_loop() {
   while (true) {
     const std::uint32_t seen = pending_.load(std::memory_order_acquire);
     publisher_busy_.store(true, std::memory_order_release);
-    drain_once();
+    drain_outbox();
     publisher_busy_.store(false, std::memory_order_release);
     if (!publisher_running_.load(std::memory_order_acquire)) {
-      drain_once();
+      drain_outbox();
       return;
     }
     pending_.wait(seen, std::memory_order_acquire);

@@ -147,6 +147,9 @@ class Transport {
   virtual bool write(const StatusSample& s) = 0;
 
   void start_publisher_thread();
+  // Writes everything queued now, on the calling thread; true when something was written. The
+  // publisher thread calls it; a backend without that thread (a test double) may call it too.
+  bool drain_outbox();
   // Drains what is queued (up to `drain_timeout_ns`), then joins the publisher thread.
   void stop_publisher_thread(std::int64_t drain_timeout_ns) noexcept;
 
@@ -166,7 +169,6 @@ class Transport {
   template <class Sample, class Fill>
   void deliver(Topic topic, LatestTable<Sample>& table, std::string_view robot_id, Fill& fill);
   void publisher_loop();
-  bool drain_once();
   void wake_publisher() noexcept;
 
   struct AtomicCounters {
@@ -224,12 +226,9 @@ void Transport::deliver(Topic topic, LatestTable<Sample>& table, std::string_vie
   }
   const std::int64_t now_ns = monotonic_now_ns();
   const bool converted = table.write(*slot, [&](Sample& s) {
-    if (!fill(s)) {
-      return false;
-    }
     s.robot_id.assign(robot_id);
     s.receive_ns = now_ns;
-    return true;
+    return fill(s);  // may refine receive_ns (test doubles on a fake clock)
   });
   counters_.received[t].fetch_add(1, std::memory_order_relaxed);
   if (!converted) {

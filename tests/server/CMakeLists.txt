@@ -5,3 +5,15 @@ endif()
 fuzzynav_add_gtest(NAME test_server_mailbox LABEL unit
   SOURCES mailbox_test.cpp
   LIBS fuzzynav::transport fuzzynav::alloc_counter)
+fuzzynav_add_gtest(NAME test_server_control LABEL unit
+  SOURCES control_loop_test.cpp
+  LIBS fuzzynav::server_control)
+fuzzynav_add_gtest(NAME test_server_timing LABEL unit
+  SOURCES timing_histogram_test.cpp
+  LIBS fuzzynav::server_control fuzzynav::alloc_counter)
+fuzzynav_add_gtest(NAME test_server_config LABEL unit
+  SOURCES daemon_config_test.cpp
+  LIBS fuzzynav::server_config)
+fuzzynav_add_gtest(NAME test_server_control_alloc LABEL unit
+  SOURCES control_alloc_test.cpp
+  LIBS fuzzynav::server_control fuzzynav::sim_sensor fuzzynav::alloc_counter)

@@ -14,7 +14,9 @@
 namespace fuzzynav::server::transport {
 namespace {
 
-int value_or(const int* p, int fallback) { return p == nullptr ? fallback : *p; }
+int value_or(const int* p, int fallback) {
+  return p == nullptr ? fallback : *p;
+}
 
 struct Pair {
   std::uint64_t a = 0;

@@ -1,0 +1,137 @@
+#include "server/config/daemon_config.hpp"
+
+#include <cmath>
+
+#include "core/params/config_error.hpp"
+#include "core/params/yaml_loader.hpp"
+#include "core/planner/planner_factory.hpp"
+#include "server/transport/config_search.hpp"
+#include "server/transport/transport_config.hpp"
+
+namespace fuzzynav::server::config {
+
+namespace params = core::params;
+
+namespace {
+
+std::int64_t to_ns(double seconds) {
+  return static_cast<std::int64_t>(std::llround(seconds * 1e9));
+}
+
+params::Schema build_schema() {
+  using namespace params;  // NOLINT: the table below reads better unqualified
+  Schema s;
+  s.add(real("loop.period_s", "s", 0.001, 1.0, 0.05,
+             "control period; cycles start at absolute deadlines"));
+  s.add(real("loop.deadline_budget_s", "s", 0.0001, 1.0, 0.04,
+             "compute budget; a cycle finishing later than this after its slot is an overrun"));
+  s.add(integer("loop.max_consecutive_misses", "", 1, 1000, 3,
+                "K: this many overruns in a row command a safe stop to every robot"));
+  s.add(real("loop.status_rate_hz", "Hz", 0.1, 100.0, 2.0, "fuzzynav/status per robot"));
+  s.add(real("loop.test_stall_s", "s", 0.0, 60.0, 0.0,
+             "testing only: after 1 s the control loop stalls once for this long"));
+  s.add(real("inputs.sonar_stale_timeout_s", "s", 0.01, 60.0, 0.5,
+             "sonar older than this (service receive clock) => safe stop, status stale"));
+  s.add(real("inputs.pose_stale_timeout_s", "s", 0.01, 60.0, 0.5, "same for pose"));
+  s.add(real("inputs.max_range_m", "m", 0.1, 1000.0, 100.0,
+             "a reading whose range or max_range exceeds this is invalid"));
+  s.add(integer("robots.max_robots", "", 1, 1024, 16, "robots served at once (fixed tables)"));
+  s.add(real("robots.expire_timeout_s", "s", 0.1, 3600.0, 10.0,
+             "a robot with no input for this long is forgotten (its state reset)"));
+  s.add(real("robot.radius_m", "m", 0.01, 10.0, 0.3,
+             "overrides planner.yaml robot.radius_m when set"));
+  s.add(real("robot.max_linear_mps", "m/s", 0.01, 20.0, 0.5, "overrides planner.yaml when set"));
+  s.add(
+      real("robot.max_angular_radps", "rad/s", 0.01, 20.0, 1.5, "overrides planner.yaml when set"));
+  s.add(path("planner.config", "planner.yaml", "planner YAML (kind, mode, rule bases, gains)"));
+  s.add(choice("planner.kind", {"as_configured", "fuzzy", "apf", "vfh"}, "as_configured",
+               "overrides the planner YAML's kind"));
+  s.add(integer("realtime.sched_fifo_priority", "", 0, 99, 0,
+                "SCHED_FIFO priority of the control thread; 0 keeps SCHED_OTHER"));
+  s.add(integer("realtime.cpu", "", -1, 1023, -1,
+                "pin the control thread to this CPU; -1: no pinning"));
+  s.add(boolean("realtime.mlockall", false, "lock all memory (no page faults in the loop)"));
+  s.add(choice("logging.level", {"trace", "debug", "info", "warn", "error"}, "info", "log level"));
+  s.add(real("logging.rate_limit_s", "s", 0.0, 3600.0, 1.0,
+             "at most one message per event kind per interval"));
+  transport::add_transport_params(s);
+  return s;
+}
+
+core::PlannerKind kind_from(const std::string& name, core::PlannerKind fallback) {
+  if (name == "fuzzy") return core::PlannerKind::kFuzzy;
+  if (name == "apf") return core::PlannerKind::kApf;
+  if (name == "vfh") return core::PlannerKind::kVfh;
+  return fallback;
+}
+
+}  // namespace
+
+const params::Schema& daemon_schema() {
+  static const params::Schema schema = build_schema();
+  return schema;
+}
+
+DaemonConfig load_daemon_config(const std::string& path, const std::string& backend_override) {
+  const params::ParamValues v = params::load_params_file(daemon_schema(), path);
+  DaemonConfig c;
+  c.source_file = path;
+  c.loop.period_ns = to_ns(v.real("loop.period_s"));
+  c.loop.budget_ns = to_ns(v.real("loop.deadline_budget_s"));
+  if (c.loop.budget_ns > c.loop.period_ns) {
+    v.fail("loop.deadline_budget_s", "must not exceed loop.period_s");
+  }
+  c.loop.max_consecutive_misses =
+      static_cast<std::uint32_t>(v.integer("loop.max_consecutive_misses"));
+  c.loop.status_period_ns = to_ns(1.0 / v.real("loop.status_rate_hz"));
+  c.loop.watchdog_stall_ns = to_ns(v.real("loop.test_stall_s"));
+  c.inputs.sonar_stale_ns = to_ns(v.real("inputs.sonar_stale_timeout_s"));
+  c.inputs.pose_stale_ns = to_ns(v.real("inputs.pose_stale_timeout_s"));
+  c.inputs.max_range_m = v.real("inputs.max_range_m");
+  c.robots.max_robots = static_cast<std::size_t>(v.integer("robots.max_robots"));
+  c.robots.expire_ns = to_ns(v.real("robots.expire_timeout_s"));
+  const std::int64_t slowest_stale = std::max(c.inputs.sonar_stale_ns, c.inputs.pose_stale_ns);
+  if (c.robots.expire_ns <= slowest_stale) {
+    v.fail("robots.expire_timeout_s", "must exceed the stale timeouts");
+  }
+  c.realtime.sched_fifo_priority = static_cast<int>(v.integer("realtime.sched_fifo_priority"));
+  c.realtime.cpu = static_cast<int>(v.integer("realtime.cpu"));
+  c.realtime.lock_memory = v.boolean("realtime.mlockall");
+  c.logging.level = v.text("logging.level");
+  c.logging.rate_limit_ns = to_ns(v.real("logging.rate_limit_s"));
+
+  c.transport = transport::transport_options_from(v, transport::Role::kService, backend_override);
+  c.transport.max_robots = c.robots.max_robots;
+
+  c.planner_file = v.text("planner.config");
+  try {
+    c.planner = core::load_planner_config(c.planner_file);
+  } catch (const params::ConfigError& e) {
+    // A missing planner file is the daemon config's error; errors inside it stay its own.
+    if (e.line() == 0 && e.file() == c.planner_file) {
+      v.fail("planner.config", e.reason());
+    }
+    throw;
+  }
+  c.planner.kind = kind_from(v.text("planner.kind"), c.planner.kind);
+  if (v.is_set("robot.radius_m")) c.planner.limits.radius_m = v.real("robot.radius_m");
+  if (v.is_set("robot.max_linear_mps"))
+    c.planner.limits.max_linear_mps = v.real("robot.max_linear_mps");
+  if (v.is_set("robot.max_angular_radps")) {
+    c.planner.limits.max_angular_radps = v.real("robot.max_angular_radps");
+  }
+  return c;
+}
+
+LoadedConfig load_daemon(const std::string& path, const std::string& backend_override) {
+  LoadedConfig loaded;
+  loaded.config = load_daemon_config(path, backend_override);
+  loaded.planner = core::make_planner(loaded.config.planner);
+  return loaded;
+}
+
+std::string default_daemon_config_path() {
+  return transport::find_default_config_file("fuzzynavd.yaml");
+}
+
+}  // namespace fuzzynav::server::config

@@ -1,0 +1,75 @@
+#pragma once
+// fuzzynavd.yaml: the service's configuration, validated whole at load time (and by --check).
+// Every key has a unit, bounds, a default and a doc (daemon_schema(); README lists them).
+// Relative paths are relative to the file's folder. Errors: params::ConfigError or
+// fuzzy::LoadError, both reading "FILE:LINE: key: what".
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "core/params/schema.hpp"
+#include "core/planner/planner.hpp"
+#include "core/planner/planner_config.hpp"
+#include "server/transport/transport.hpp"
+
+namespace fuzzynav::server::config {
+
+struct LoopConfig {
+  std::int64_t period_ns = 50'000'000;          // control period (absolute deadlines)
+  std::int64_t budget_ns = 40'000'000;          // compute budget within the period
+  std::uint32_t max_consecutive_misses = 3;     // K: then every robot gets a safe stop
+  std::int64_t status_period_ns = 500'000'000;  // fuzzynav/status per robot
+  std::int64_t watchdog_stall_ns = 0;           // test hook: stall the loop once for this long
+};
+
+struct InputConfig {
+  std::int64_t sonar_stale_ns = 500'000'000;  // by the service's own receive clock
+  std::int64_t pose_stale_ns = 500'000'000;
+  double max_range_m = 100.0;  // readings beyond (or max_range_m beyond) are invalid
+};
+
+struct RobotsConfig {
+  std::size_t max_robots = 16;
+  std::int64_t expire_ns = 10'000'000'000;  // no input for this long: the robot is forgotten
+};
+
+struct RealtimeConfig {
+  int sched_fifo_priority = 0;  // 0: SCHED_OTHER
+  int cpu = -1;                 // -1: no affinity
+  bool lock_memory = false;     // mlockall(MCL_CURRENT | MCL_FUTURE)
+};
+
+struct LoggingConfig {
+  std::string level = "info";
+  std::int64_t rate_limit_ns = 1'000'000'000;  // one message per kind per this interval
+};
+
+struct DaemonConfig {
+  std::string source_file;
+  LoopConfig loop;
+  InputConfig inputs;
+  RobotsConfig robots;
+  RealtimeConfig realtime;
+  LoggingConfig logging;
+  transport::TransportOptions transport;
+  std::string planner_file;  // resolved path of the planner YAML
+  core::PlannerConfig planner;
+};
+
+const core::params::Schema& daemon_schema();
+
+// Loads and validates everything, the planner YAML included (not the rule bases: see
+// load_daemon()). `backend_override` replaces dds.backend when not empty.
+DaemonConfig load_daemon_config(const std::string& path, const std::string& backend_override = "");
+
+// A configuration with its planner built (rule bases loaded and checked): what a reload swaps.
+struct LoadedConfig {
+  DaemonConfig config;
+  std::unique_ptr<const core::Planner> planner;
+};
+LoadedConfig load_daemon(const std::string& path, const std::string& backend_override = "");
+
+// --config absent: /etc/fuzzynav/fuzzynavd.yaml, then the source tree's config/fuzzynavd.yaml.
+std::string default_daemon_config_path();
+
+}  // namespace fuzzynav::server::config

@@ -1,0 +1,454 @@
+#include "server/control/control_loop.hpp"
+
+#include <cerrno>
+#include <cmath>
+#include <ctime>
+
+namespace fuzzynav::server::control {
+
+using transport::RobotState;
+
+namespace {
+
+constexpr std::size_t kEventQueueDepth = 1024;
+constexpr std::int64_t kNsPerS = 1'000'000'000;
+// The test stall hook (loop.test_stall_s) fires this long after the loop starts.
+constexpr std::int64_t kStallAfterNs = kNsPerS;
+
+timespec to_timespec(std::int64_t ns) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(ns / kNsPerS);
+  ts.tv_nsec = static_cast<long>(ns % kNsPerS);
+  return ts;
+}
+
+bool finite_command(const core::Command& c) noexcept {
+  return std::isfinite(c.linear_mps) && std::isfinite(c.angular_radps) && std::isfinite(c.steering);
+}
+
+double us(std::int64_t ns) noexcept {
+  return static_cast<double>(ns) / 1e3;
+}
+
+transport::TimingSummary summary(const TimingHistogram& h) noexcept {
+  return {us(h.percentile_ns(0.5)), us(h.percentile_ns(0.99)), us(h.max_ns())};
+}
+
+}  // namespace
+
+std::string_view to_string(LoopEventKind k) noexcept {
+  switch (k) {
+    case LoopEventKind::kRobotAppeared:
+      return "robot appeared";
+    case LoopEventKind::kRobotExpired:
+      return "robot expired";
+    case LoopEventKind::kInputStale:
+      return "input stale";
+    case LoopEventKind::kInputFresh:
+      return "input fresh again";
+    case LoopEventKind::kInvalidSample:
+      return "invalid sample";
+    case LoopEventKind::kGoalSet:
+      return "goal set";
+    case LoopEventKind::kGoalReached:
+      return "goal reached";
+    case LoopEventKind::kOverrun:
+      return "cycle overrun";
+    case LoopEventKind::kSkippedSlots:
+      return "slots skipped";
+    case LoopEventKind::kOverrunStop:
+      return "consecutive overruns: safe stop";
+    case LoopEventKind::kOverrunRecovered:
+      return "overruns cleared";
+    case LoopEventKind::kOutboxFull:
+      return "outbox full";
+    case LoopEventKind::kConfigSwapped:
+      return "configuration swapped";
+    case LoopEventKind::kRobotTableFull:
+      return "robot table full";
+  }
+  return "unknown";
+}
+
+std::int64_t SystemClock::now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerS + ts.tv_nsec;
+}
+
+void SystemClock::sleep_until_ns(std::int64_t deadline_ns) noexcept {
+  const timespec ts = to_timespec(deadline_ns);
+  // EINTR: a signal (SIGTERM, SIGHUP) woke us; the caller re-checks its flags and re-sleeps.
+  (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
+}
+
+ControlLoop::ControlLoop(const config::LoadedConfig& initial, transport::Transport& transport)
+    : active_(&initial),
+      transport_(transport),
+      robots_(transport.robots().capacity()),
+      events_(kEventQueueDepth) {}
+
+bool ControlLoop::offer_config(const config::LoadedConfig* next) noexcept {
+  const config::LoadedConfig* expected = nullptr;
+  return offered_.compare_exchange_strong(expected, next, std::memory_order_acq_rel);
+}
+
+const config::LoadedConfig* ControlLoop::take_retired() noexcept {
+  return retired_.exchange(nullptr, std::memory_order_acq_rel);
+}
+
+bool ControlLoop::offer_pending() const noexcept {
+  return offered_.load(std::memory_order_acquire) != nullptr;
+}
+
+LoopStats ControlLoop::stats() const noexcept {
+  LoopStats s;
+  s.cycles = progress_.load(std::memory_order_relaxed);
+  s.overruns = overruns_.load(std::memory_order_relaxed);
+  s.skipped_slots = skipped_slots_.load(std::memory_order_relaxed);
+  s.overrun_stops = overrun_stops_.load(std::memory_order_relaxed);
+  s.active_robots = active_robots_.load(std::memory_order_relaxed);
+  s.invalid_samples = invalid_samples_.load(std::memory_order_relaxed);
+  s.events_dropped = events_dropped_.load(std::memory_order_relaxed);
+  s.config_swaps = config_swaps_.load(std::memory_order_relaxed);
+  return s;
+}
+
+void ControlLoop::emit(LoopEventKind kind, std::size_t slot, std::int64_t now_ns, std::int64_t a,
+                       std::int64_t b, std::uint8_t detail, InputFault fault) noexcept {
+  LoopEvent e;
+  e.kind = kind;
+  if (slot < transport_.robots().size()) {
+    e.robot_id = transport_.robots().id(slot);
+  }
+  e.stamp_ns = now_ns;
+  e.value_a = a;
+  e.value_b = b;
+  e.detail = detail;
+  e.fault = fault;
+  if (!events_.push(e)) {
+    events_dropped_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+void ControlLoop::adopt_offered_config() noexcept {
+  const config::LoadedConfig* next = offered_.load(std::memory_order_acquire);
+  if (next == nullptr || retired_.load(std::memory_order_acquire) != nullptr) {
+    return;  // nothing offered, or the previous retiree is not collected yet
+  }
+  retired_.store(active_, std::memory_order_release);
+  active_ = next;
+  offered_.store(nullptr, std::memory_order_release);
+  // Planner state belongs to a planner: a different planner starts from scratch.
+  for (RobotContext& r : robots_) {
+    r.planner_state = core::PlannerState{};
+  }
+  config_swaps_.fetch_add(1, std::memory_order_relaxed);
+  emit(LoopEventKind::kConfigSwapped, robots_.size(), 0);
+}
+
+void ControlLoop::reset_robot(RobotContext& r) noexcept {
+  // Keep the receive stamps: samples already seen must not bring the robot back.
+  const std::int64_t sonar_rx = r.sonar_rx_ns;
+  const std::int64_t pose_rx = r.pose_rx_ns;
+  const std::int64_t goal_rx = r.goal_rx_ns;
+  const std::uint64_t command_seq = r.command_seq;
+  const std::uint64_t status_seq = r.status_seq;
+  r = RobotContext{};
+  r.sonar_rx_ns = sonar_rx;
+  r.pose_rx_ns = pose_rx;
+  r.goal_rx_ns = goal_rx;
+  r.command_seq = command_seq;
+  r.status_seq = status_seq;
+}
+
+void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept {
+  const config::InputConfig& limits = active_->config.inputs;
+  bool fresh_input = false;
+  if (const transport::SonarSample* s = transport_.latest_sonar(slot);
+      s != nullptr && s->receive_ns != r.sonar_rx_ns) {
+    r.sonar_rx_ns = s->receive_ns;
+    fresh_input = true;
+    std::size_t count = 0;
+    const InputFault fault = validate_sonar(*s, limits.max_range_m, r.readings, count);
+    r.sonar_valid = fault == InputFault::kNone;
+    if (r.sonar_valid) {
+      r.reading_count = count;
+      r.sonar_seq = s->seq;
+      r.sonar_stamp_ns = s->stamp_ns;
+      r.have_sonar = true;
+    } else {
+      r.reading_count = 0;
+      ++r.invalid_samples;
+      invalid_samples_.fetch_add(1, std::memory_order_relaxed);
+      r.last_error.assign(to_string(fault));
+      emit(LoopEventKind::kInvalidSample, slot, now_ns, 0, 0, 0, fault);
+    }
+  }
+  if (const transport::PoseSample* p = transport_.latest_pose(slot);
+      p != nullptr && p->receive_ns != r.pose_rx_ns) {
+    r.pose_rx_ns = p->receive_ns;
+    fresh_input = true;
+    const InputFault fault = validate_pose(*p);
+    r.pose_valid = fault == InputFault::kNone;
+    if (r.pose_valid) {
+      r.pose = p->pose;
+      r.linear_mps = p->linear_mps;
+      r.angular_radps = p->angular_radps;
+      r.pose_seq = p->seq;
+      r.pose_stamp_ns = p->stamp_ns;
+      r.have_pose = true;
+    } else {
+      ++r.invalid_samples;
+      invalid_samples_.fetch_add(1, std::memory_order_relaxed);
+      r.last_error.assign(to_string(fault));
+      emit(LoopEventKind::kInvalidSample, slot, now_ns, 0, 0, 1, fault);
+    }
+  }
+  if (const transport::GoalSample* g = transport_.latest_goal(slot);
+      g != nullptr && g->receive_ns != r.goal_rx_ns) {
+    r.goal_rx_ns = g->receive_ns;
+    fresh_input = true;
+    const InputFault fault = validate_goal(*g);
+    if (fault == InputFault::kNone) {
+      r.goal = g->goal;
+      r.planner_state.best_goal_distance_m = 1e300;  // progress is measured per goal
+      r.planner_state.best_progress_ns = now_ns;
+      emit(LoopEventKind::kGoalSet, slot, now_ns, std::llround(g->goal.x_m * 1000),
+           std::llround(g->goal.y_m * 1000));
+    } else {
+      ++r.invalid_samples;
+      invalid_samples_.fetch_add(1, std::memory_order_relaxed);
+      r.last_error.assign(to_string(fault));
+      emit(LoopEventKind::kInvalidSample, slot, now_ns, 0, 0, 2, fault);
+    }
+  }
+  if (fresh_input) {
+    r.last_input_ns = now_ns;
+  }
+}
+
+void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept {
+  const config::DaemonConfig& cfg = active_->config;
+  take_in_inputs(slot, r, now_ns);
+  if (!r.active) {
+    // A robot appears with its first sample after being unknown or expired.
+    if (r.last_input_ns < 0 || now_ns - r.last_input_ns > cfg.robots.expire_ns) {
+      return;
+    }
+    r.active = true;
+    r.next_status_ns = now_ns;
+    emit(LoopEventKind::kRobotAppeared, slot, now_ns);
+  } else if (now_ns - r.last_input_ns > cfg.robots.expire_ns) {
+    emit(LoopEventKind::kRobotExpired, slot, now_ns, now_ns - r.last_input_ns);
+    publish_command(slot, r, {}, RobotState::kStale, true, now_ns);
+    reset_robot(r);
+    return;
+  }
+
+  // Staleness by our own receive clock; the rising edge is an event.
+  const bool sonar_stale = r.sonar_rx_ns < 0 || now_ns - r.sonar_rx_ns > cfg.inputs.sonar_stale_ns;
+  const bool pose_stale = r.pose_rx_ns < 0 || now_ns - r.pose_rx_ns > cfg.inputs.pose_stale_ns;
+  if ((sonar_stale && !r.sonar_stale && r.have_sonar) ||
+      (pose_stale && !r.pose_stale && r.have_pose)) {
+    ++r.stale_events;
+    emit(LoopEventKind::kInputStale, slot, now_ns,
+         now_ns - (sonar_stale ? r.sonar_rx_ns : r.pose_rx_ns), 0, sonar_stale ? 0 : 1);
+  } else if (!sonar_stale && !pose_stale && (r.sonar_stale || r.pose_stale) && r.have_sonar &&
+             r.have_pose) {
+    emit(LoopEventKind::kInputFresh, slot, now_ns);
+  }
+  r.sonar_stale = sonar_stale;
+  r.pose_stale = pose_stale;
+
+  RobotState state = RobotState::kActive;
+  if (overrun_stop_) {
+    state = RobotState::kOverrunStop;
+  } else if (!r.have_sonar || !r.have_pose) {
+    state = (r.sonar_rx_ns >= 0 && !r.sonar_valid) || (r.pose_rx_ns >= 0 && !r.pose_valid)
+                ? RobotState::kInvalidInput
+                : RobotState::kWaiting;
+  } else if (sonar_stale || pose_stale) {
+    state = RobotState::kStale;
+  } else if (!r.sonar_valid || !r.pose_valid) {
+    state = RobotState::kInvalidInput;
+  } else if (!r.goal.active) {
+    state = RobotState::kNoGoal;
+  }
+
+  if (state != RobotState::kActive) {
+    // A safe stop; the next planner step ramps up from rest.
+    r.planner_state.last_command = {};
+    r.last_output = core::PlannerOutput{};
+    r.last_output.status = state == RobotState::kStale ? core::PlannerStatus::kStaleInput
+                                                       : (state == RobotState::kInvalidInput
+                                                              ? core::PlannerStatus::kInvalidInput
+                                                              : core::PlannerStatus::kNoGoal);
+    publish_command(slot, r, {}, state, true, now_ns);
+    return;
+  }
+
+  core::PlannerInput input;
+  input.readings = std::span<const core::RangeReading>(r.readings.data(), r.reading_count);
+  input.pose = r.pose;
+  input.linear_mps = r.linear_mps;
+  input.angular_radps = r.angular_radps;
+  input.goal = r.goal;
+  input.limits = cfg.planner.limits;
+  const core::PlannerStatus previous = r.last_output.status;
+  r.last_output = active_->planner->step(input, r.planner_state, now_ns);
+  core::Command command = r.last_output.command;
+  bool safe_stop = false;
+  if (!finite_command(command)) {  // defence in depth: the planner promises finite output
+    command = {};
+    safe_stop = true;
+    r.last_error.assign("planner returned a non-finite command");
+  }
+  if (r.last_output.status == core::PlannerStatus::kGoalReached) {
+    state = RobotState::kGoalReached;
+    if (previous != core::PlannerStatus::kGoalReached) {
+      emit(LoopEventKind::kGoalReached, slot, now_ns);
+    }
+  }
+  publish_command(slot, r, command, state, safe_stop, now_ns);
+}
+
+void ControlLoop::publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
+                                  RobotState state, bool safe_stop, std::int64_t now_ns) noexcept {
+  transport::CommandSample c;
+  c.robot_id = transport_.robots().id(slot);
+  c.seq = ++r.command_seq;
+  c.stamp_ns = now_ns;
+  c.command = command;
+  c.sonar_seq = r.sonar_seq;
+  c.sonar_stamp_ns = r.sonar_stamp_ns;
+  c.pose_seq = r.pose_seq;
+  c.pose_stamp_ns = r.pose_stamp_ns;
+  c.planner_status = r.last_output.status;
+  c.state = state;
+  c.safe_stop = safe_stop;
+  r.state = state;
+  if (transport_.publish(c)) {
+    ++r.commands;
+    if (state == RobotState::kActive || state == RobotState::kGoalReached) {
+      r.latency.record(now_ns - r.sonar_rx_ns);
+    }
+  } else {
+    emit(LoopEventKind::kOutboxFull, slot, now_ns);
+  }
+}
+
+void ControlLoop::publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept {
+  const transport::EventCounters tc = transport_.counters();
+  transport::StatusSample s;
+  s.robot_id = transport_.robots().id(slot);
+  s.seq = ++r.status_seq;
+  s.stamp_ns = now_ns;
+  s.state.assign(transport::to_string(r.state));
+  s.planner_status.assign(core::to_string(r.last_output.status));
+  s.planner_mode.assign(core::to_string(r.last_output.diag.mode));
+  s.goal_active = r.goal.active;
+  s.goal_distance_m =
+      r.goal.active ? std::hypot(r.goal.x_m - r.pose.x_m, r.goal.y_m - r.pose.y_m) : 0.0;
+  s.sonar_stale = r.sonar_stale;
+  s.pose_stale = r.pose_stale;
+  s.cycles = progress_.load(std::memory_order_relaxed);
+  s.overruns = overruns_.load(std::memory_order_relaxed);
+  s.skipped_slots = skipped_slots_.load(std::memory_order_relaxed);
+  s.invalid_samples = r.invalid_samples;
+  s.stale_events = r.stale_events;
+  s.deadline_missed = tc.deadline_missed[static_cast<std::size_t>(transport::Topic::kSonar)] +
+                      tc.deadline_missed[static_cast<std::size_t>(transport::Topic::kPose)];
+  s.liveliness_lost = tc.liveliness_lost + tc.liveliness_changed;
+  s.commands = r.commands;
+  s.compute = summary(compute_);
+  s.lateness = summary(lateness_);
+  s.latency = summary(r.latency);
+  s.last_error = r.last_error;
+  (void)transport_.publish(s);
+}
+
+void ControlLoop::cycle(std::int64_t now_ns) noexcept {
+  adopt_offered_config();
+  const std::size_t n = transport_.robots().size();
+  std::uint64_t active = 0;
+  for (std::size_t slot = 0; slot < n && slot < robots_.size(); ++slot) {
+    RobotContext& r = robots_[slot];
+    step_robot(slot, r, now_ns);
+    if (r.active) {
+      ++active;
+      if (now_ns >= r.next_status_ns) {
+        publish_status(slot, r, now_ns);
+        r.next_status_ns = now_ns + active_->config.loop.status_period_ns;
+      }
+    }
+  }
+  active_robots_.store(active, std::memory_order_relaxed);
+}
+
+void ControlLoop::command_stop_all(std::int64_t now_ns, RobotState state) noexcept {
+  const std::size_t n = transport_.robots().size();
+  for (std::size_t slot = 0; slot < n && slot < robots_.size(); ++slot) {
+    RobotContext& r = robots_[slot];
+    if (r.last_input_ns >= 0) {
+      r.planner_state.last_command = {};
+      publish_command(slot, r, {}, state, true, now_ns);
+    }
+  }
+}
+
+CycleOutcome ControlLoop::complete_cycle(CycleClock& schedule, std::int64_t wake_ns,
+                                         std::int64_t end_ns) noexcept {
+  const CycleOutcome o = schedule.complete(wake_ns, end_ns);
+  lateness_.record(o.lateness_ns);
+  compute_.record(o.compute_ns);
+  if (o.slack_ns >= 0) {
+    slack_.record(o.slack_ns);
+  }
+  if (o.overrun) {
+    overruns_.fetch_add(1, std::memory_order_relaxed);
+    ++consecutive_misses_;
+    emit(LoopEventKind::kOverrun, robots_.size(), end_ns, o.compute_ns, o.lateness_ns);
+    if (consecutive_misses_ >= active_->config.loop.max_consecutive_misses && !overrun_stop_) {
+      overrun_stop_ = true;
+      overrun_stops_.fetch_add(1, std::memory_order_relaxed);
+      emit(LoopEventKind::kOverrunStop, robots_.size(), end_ns, consecutive_misses_);
+      command_stop_all(end_ns, RobotState::kOverrunStop);
+    }
+  } else {
+    if (overrun_stop_) {
+      emit(LoopEventKind::kOverrunRecovered, robots_.size(), end_ns);
+    }
+    consecutive_misses_ = 0;
+    overrun_stop_ = false;
+  }
+  if (o.skipped_slots > 0) {
+    skipped_slots_.fetch_add(o.skipped_slots, std::memory_order_relaxed);
+    emit(LoopEventKind::kSkippedSlots, robots_.size(), end_ns,
+         static_cast<std::int64_t>(o.skipped_slots));
+  }
+  progress_.fetch_add(1, std::memory_order_release);
+  return o;
+}
+
+void ControlLoop::run(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept {
+  const std::int64_t start_ns = clock.now_ns();
+  CycleClock schedule(start_ns, active_->config.loop.period_ns, active_->config.loop.budget_ns);
+  while (!stop.load(std::memory_order_acquire)) {
+    clock.sleep_until_ns(schedule.next_slot_ns());
+    const std::int64_t wake_ns = clock.now_ns();
+    if (wake_ns < schedule.next_slot_ns()) {
+      continue;  // woken early by a signal: check the stop flag and sleep again
+    }
+    cycle(wake_ns);
+    const std::int64_t stall_ns = active_->config.loop.watchdog_stall_ns;
+    if (stall_ns > 0 && !stalled_once_ && wake_ns - start_ns > kStallAfterNs) {
+      stalled_once_ = true;  // test hook: a stuck loop (the watchdog must notice)
+      clock.sleep_until_ns(wake_ns + stall_ns);
+    }
+    complete_cycle(schedule, wake_ns, clock.now_ns());
+  }
+  command_stop_all(clock.now_ns(), RobotState::kShutdown);
+}
+
+}  // namespace fuzzynav::server::control

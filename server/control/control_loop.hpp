@@ -1,0 +1,171 @@
+#pragma once
+// The control loop of fuzzynavd.
+//
+// Data flow, every period at an absolute deadline (control thread only):
+//   transport.latest_{sonar,pose,goal}(slot)  ──validate──▶  RobotContext (per robot)
+//     ──fresh? valid? goal?──▶  planner.step(input, state, now)  ──▶  transport.publish(cmd)
+//   timing (lateness, compute, slack) ──▶ histograms;  events ──▶ lock-free queue ──▶ logger
+// The cycle never allocates, locks, blocks or throws: state lives in fixed tables sized at
+// construction, the transport's reads and publishes are lock-free, and a new configuration
+// (SIGHUP) is handed over through an atomic pointer.
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "core/planner/planner.hpp"
+#include "server/config/daemon_config.hpp"
+#include "server/control/cycle_clock.hpp"
+#include "server/control/input_validation.hpp"
+#include "server/control/loop_events.hpp"
+#include "server/control/timing_histogram.hpp"
+#include "server/transport/spsc_queue.hpp"
+#include "server/transport/transport.hpp"
+
+namespace fuzzynav::server::control {
+
+// The monotonic clock of the loop; tests substitute a fake one.
+class MonotonicClock {
+ public:
+  virtual ~MonotonicClock() = default;
+  [[nodiscard]] virtual std::int64_t now_ns() noexcept = 0;
+  // Sleeps until the absolute time (CLOCK_MONOTONIC, TIMER_ABSTIME) or returns early on a
+  // signal; a fake clock simply jumps there.
+  virtual void sleep_until_ns(std::int64_t deadline_ns) noexcept = 0;
+};
+
+// CLOCK_MONOTONIC with clock_nanosleep(TIMER_ABSTIME).
+class SystemClock final : public MonotonicClock {
+ public:
+  [[nodiscard]] std::int64_t now_ns() noexcept override;
+  void sleep_until_ns(std::int64_t deadline_ns) noexcept override;
+};
+
+// Per-robot state, owned by the control thread.
+struct RobotContext {
+  bool active = false;
+  // Receive stamps (service clock) of the newest samples already taken in; -1: none yet.
+  std::int64_t sonar_rx_ns = -1;
+  std::int64_t pose_rx_ns = -1;
+  std::int64_t goal_rx_ns = -1;
+  std::int64_t last_input_ns = -1;
+  std::uint64_t sonar_seq = 0;
+  std::int64_t sonar_stamp_ns = 0;
+  std::uint64_t pose_seq = 0;
+  std::int64_t pose_stamp_ns = 0;
+  bool have_sonar = false;  // a valid scan was taken in since the robot appeared
+  bool have_pose = false;
+  bool sonar_valid = false;  // the newest sample passed validation
+  bool pose_valid = false;
+  bool sonar_stale = false;
+  bool pose_stale = false;
+  std::array<core::RangeReading, core::kMaxReadings> readings{};
+  std::size_t reading_count = 0;
+  core::Pose2D pose;
+  double linear_mps = 0.0;
+  double angular_radps = 0.0;
+  core::Goal goal;
+  core::PlannerState planner_state;
+  core::PlannerOutput last_output;
+  transport::RobotState state = transport::RobotState::kWaiting;
+  std::uint64_t command_seq = 0;
+  std::uint64_t status_seq = 0;
+  std::uint64_t commands = 0;
+  std::uint64_t invalid_samples = 0;
+  std::uint64_t stale_events = 0;
+  std::int64_t next_status_ns = 0;
+  transport::ErrorText last_error;
+  TimingHistogram latency;  // sonar receive -> command hand-off
+};
+
+// Loop-wide counters, readable from any thread (STATUS= lines, tests).
+struct LoopStats {
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t skipped_slots = 0;
+  std::uint64_t overrun_stops = 0;
+  std::uint64_t active_robots = 0;
+  std::uint64_t invalid_samples = 0;
+  std::uint64_t events_dropped = 0;
+  std::uint64_t config_swaps = 0;
+};
+
+class ControlLoop {
+ public:
+  // `initial` must outlive the loop (or be replaced through offer_config and retired).
+  ControlLoop(const config::LoadedConfig& initial, transport::Transport& transport);
+  ControlLoop(const ControlLoop&) = delete;
+  ControlLoop& operator=(const ControlLoop&) = delete;
+
+  // --- control thread ---
+  // Runs until `stop` is set: sleeps to each absolute slot, cycles, records timing. On exit
+  // every known robot is sent a stop command (state shutdown). Applies no RT settings itself.
+  void run(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept;
+  // One cycle over every robot at time now_ns (what run() calls per slot).
+  void cycle(std::int64_t now_ns) noexcept;
+  // Timing bookkeeping of a finished cycle; returns the outcome (what run() does after cycle()).
+  CycleOutcome complete_cycle(CycleClock& schedule, std::int64_t wake_ns,
+                              std::int64_t end_ns) noexcept;
+  // Stop command to every known robot with `state` (shutdown, overrun stop).
+  void command_stop_all(std::int64_t now_ns, transport::RobotState state) noexcept;
+
+  // --- any thread ---
+  // Hands a new configuration to the control thread (taken at the next cycle start). False if
+  // a previous offer is still pending. The caller keeps ownership until take_retired() returns it.
+  bool offer_config(const config::LoadedConfig* next) noexcept;
+  // The configuration the control thread let go of after a swap (nullptr if none); the caller
+  // deletes it (off the real-time thread).
+  const config::LoadedConfig* take_retired() noexcept;
+  [[nodiscard]] bool offer_pending() const noexcept;
+
+  [[nodiscard]] std::uint64_t progress() const noexcept {
+    return progress_.load(std::memory_order_acquire);
+  }
+  [[nodiscard]] LoopStats stats() const noexcept;
+  // Single consumer: the event logger thread.
+  [[nodiscard]] transport::SpscQueue<LoopEvent>& events() noexcept { return events_; }
+
+  // --- control thread or tests (not thread-safe against a running loop) ---
+  [[nodiscard]] const RobotContext& robot(std::size_t slot) const noexcept { return robots_[slot]; }
+  [[nodiscard]] const TimingHistogram& compute_histogram() const noexcept { return compute_; }
+  [[nodiscard]] const TimingHistogram& lateness_histogram() const noexcept { return lateness_; }
+  [[nodiscard]] const TimingHistogram& slack_histogram() const noexcept { return slack_; }
+  [[nodiscard]] std::uint32_t consecutive_misses() const noexcept { return consecutive_misses_; }
+
+ private:
+  void adopt_offered_config() noexcept;
+  void take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
+  void step_robot(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
+  void publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
+                       transport::RobotState state, bool safe_stop, std::int64_t now_ns) noexcept;
+  void publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
+  void reset_robot(RobotContext& r) noexcept;
+  void emit(LoopEventKind kind, std::size_t slot, std::int64_t now_ns, std::int64_t a = 0,
+            std::int64_t b = 0, std::uint8_t detail = 0,
+            InputFault fault = InputFault::kNone) noexcept;
+
+  const config::LoadedConfig* active_;
+  std::atomic<const config::LoadedConfig*> offered_{nullptr};
+  std::atomic<const config::LoadedConfig*> retired_{nullptr};
+  transport::Transport& transport_;
+  std::vector<RobotContext> robots_;  // sized once: max_robots
+  transport::SpscQueue<LoopEvent> events_;
+
+  TimingHistogram compute_;
+  TimingHistogram lateness_;
+  TimingHistogram slack_;  // only non-negative slack is recorded; overruns are counted
+  std::uint32_t consecutive_misses_ = 0;
+  bool overrun_stop_ = false;
+  bool stalled_once_ = false;
+
+  std::atomic<std::uint64_t> progress_{0};
+  std::atomic<std::uint64_t> overruns_{0};
+  std::atomic<std::uint64_t> skipped_slots_{0};
+  std::atomic<std::uint64_t> overrun_stops_{0};
+  std::atomic<std::uint64_t> active_robots_{0};
+  std::atomic<std::uint64_t> invalid_samples_{0};
+  std::atomic<std::uint64_t> events_dropped_{0};
+  std::atomic<std::uint64_t> config_swaps_{0};
+};
+
+}  // namespace fuzzynav::server::control

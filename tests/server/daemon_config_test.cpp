@@ -1,0 +1,115 @@
+// fuzzynavd.yaml: the shipped file loads; every error names file, line and key.
+#include "server/config/daemon_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/params/config_error.hpp"
+#include "server/transport/transport_config.hpp"
+#include "tests/server/control_test_support.hpp"
+
+namespace fuzzynav::server::config {
+namespace {
+
+using server::testing::source_path;
+
+class TempConfig {
+ public:
+  explicit TempConfig(const std::string& yaml) {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("fuzzynav_cfg_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::create_directories(dir_ / "qos");
+    std::filesystem::copy_file(source_path("config/qos/fastdds_profiles.xml"),
+                               dir_ / "qos/fastdds_profiles.xml",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::filesystem::copy_file(source_path("config/planner.yaml"), dir_ / "planner.yaml",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::ofstream(dir_ / "fuzzynavd.yaml") << yaml;
+  }
+  ~TempConfig() { std::filesystem::remove_all(dir_); }
+  std::string path() const { return (dir_ / "fuzzynavd.yaml").string(); }
+
+ private:
+  std::filesystem::path dir_;
+};
+
+void expect_error(const std::string& yaml, int line, const std::string& key,
+                  const std::string& fragment) {
+  const TempConfig cfg(yaml);
+  try {
+    (void)load_daemon_config(cfg.path());
+    FAIL() << "expected a ConfigError for:\n" << yaml;
+  } catch (const core::params::ConfigError& e) {
+    EXPECT_EQ(e.file(), cfg.path());
+    EXPECT_EQ(e.line(), line) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_EQ(
+        std::string(e.what()).rfind(cfg.path() + ":" + std::to_string(line) + ": " + key + ": ", 0),
+        0U)
+        << e.what();
+  }
+}
+
+TEST(DaemonConfig, ShippedFileLoadsWithItsPlannerAndQos) {
+  const DaemonConfig c = load_daemon_config(source_path("config/fuzzynavd.yaml"));
+  EXPECT_EQ(c.loop.period_ns, 50'000'000);
+  EXPECT_EQ(c.loop.budget_ns, 40'000'000);
+  EXPECT_EQ(c.loop.max_consecutive_misses, 3U);
+  EXPECT_EQ(c.transport.backend, "fastdds");
+  EXPECT_EQ(c.transport.role, transport::Role::kService);
+  EXPECT_EQ(c.transport.qos_file, source_path("config/qos/fastdds_profiles.xml"));
+  EXPECT_EQ(c.planner_file, source_path("config/planner.yaml"));
+  EXPECT_EQ(c.transport.max_robots, c.robots.max_robots);
+  EXPECT_DOUBLE_EQ(c.planner.limits.radius_m, 0.309);  // from planner.yaml: no override set
+}
+
+TEST(DaemonConfig, ErrorsNameFileLineAndKey) {
+  expect_error("loop:\n  period_s: 0.05\n  perod: 2\n", 3, "loop.perod", "");
+  expect_error("loop:\n  period_s: 5.0\n", 2, "loop.period_s", "");
+  expect_error("loop:\n  period_s: fast\n", 2, "loop.period_s", "");
+  expect_error("loop:\n  period_s: 0.01\n  deadline_budget_s: 0.02\n", 3, "loop.deadline_budget_s",
+               "must not exceed loop.period_s");
+  expect_error("dds:\n  domain_id: 3\n  fastdds_profiles: nowhere.xml\n", 3, "dds.fastdds_profiles",
+               "no such file");
+  expect_error("dds:\n  backend: zeromq\n", 2, "dds.backend", "");
+  expect_error("planner:\n  config: missing.yaml\n", 2, "planner.config", "");
+  expect_error("robots:\n  expire_timeout_s: 0.2\n", 2, "robots.expire_timeout_s", "must exceed");
+}
+
+TEST(DaemonConfig, RobotOverridesAndRelativePaths) {
+  const TempConfig cfg("robot:\n  radius_m: 0.5\nplanner:\n  kind: apf\ndds:\n  domain_id: 9\n");
+  const DaemonConfig c = load_daemon_config(cfg.path());
+  EXPECT_DOUBLE_EQ(c.planner.limits.radius_m, 0.5);
+  EXPECT_EQ(c.planner.kind, core::PlannerKind::kApf);
+  EXPECT_EQ(c.transport.domain_id, 9);
+  EXPECT_EQ(std::filesystem::path(c.transport.qos_file).parent_path().parent_path(),
+            std::filesystem::path(cfg.path()).parent_path());
+}
+
+TEST(TransportConfig, OtherToolsReadOnlyTheDdsSection) {
+  const TempConfig cfg("loop:\n  period_s: 0.02\ndds:\n  domain_id: 17\n  topic_prefix: fleet\n");
+  const transport::TransportOptions o =
+      transport::load_transport_options(cfg.path(), transport::Role::kRobot);
+  EXPECT_EQ(o.domain_id, 17);
+  EXPECT_EQ(o.topic_prefix, "fleet");
+  EXPECT_EQ(o.role, transport::Role::kRobot);
+  EXPECT_EQ(o.participant_name, "fuzzynav_robot");
+  // --backend picks the other backend's QoS file, which must exist.
+  EXPECT_THROW(
+      (void)transport::load_transport_options(cfg.path(), transport::Role::kOperator, "cyclonedds"),
+      core::params::ConfigError);
+  std::ofstream(std::filesystem::path(cfg.path()).parent_path() / "qos/cyclonedds.xml")
+      << "<CycloneDDS/>\n";
+  const transport::TransportOptions c =
+      transport::load_transport_options(cfg.path(), transport::Role::kOperator, "cyclonedds");
+  EXPECT_EQ(c.backend, "cyclonedds");
+  EXPECT_EQ(std::filesystem::path(c.qos_file).filename(), "cyclonedds.xml");
+}
+
+}  // namespace
+}  // namespace fuzzynav::server::config
