@@ -1,0 +1,256 @@
+// Randomised differential test: the same inputs, NaN and +-inf included, through
+// CompiledEngine and fl::Engine::process() in one process, on every Debian example and on
+// synthetic engines that exercise every term type, T-norm, S-norm, hedge, defuzzifier, rule
+// weights, lock-range, lock-previous, default values, several outputs and rule blocks.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <random>
+#include <sstream>
+
+#include "tests/fuzzy/reference.hpp"
+
+namespace fuzzynav::core::fuzzy::testing {
+namespace {
+
+constexpr double kTolerance = 1e-9;  // of the output range
+constexpr int kRowsPerEngine = 300;
+
+const std::array<const char*, 7> kTNorms = {
+    "Minimum",         "AlgebraicProduct", "BoundedDifference", "DrasticProduct",
+    "EinsteinProduct", "HamacherProduct",  "NilpotentMinimum"};
+const std::array<const char*, 9> kSNorms = {"Maximum",          "AlgebraicSum",  "BoundedSum",
+                                            "DrasticSum",       "EinsteinSum",   "HamacherSum",
+                                            "NilpotentMaximum", "NormalizedSum", "UnboundedSum"};
+const std::array<const char*, 5> kIntegral = {"Centroid", "Bisector", "MeanOfMaximum",
+                                              "SmallestOfMaximum", "LargestOfMaximum"};
+const std::array<const char*, 3> kWeightedTypes = {"Automatic", "TakagiSugeno", "Tsukamoto"};
+
+// One term of every type on [-1, 1]; a few with a height.
+const char* const kInputTerms =
+    "  term: tri Triangle -1.000 -0.500 0.000 0.800\n"
+    "  term: trap Trapezoid -0.800 -0.400 0.200 0.600\n"
+    "  term: ramp Ramp -0.500 0.500\n"
+    "  term: rect Rectangle -0.200 0.300\n"
+    "  term: disc Discrete -1.000 0.000 -0.500 1.000 0.000 0.500 0.500 1.000 1.000 0.000\n"
+    "  term: cons Constant 0.400\n"
+    "  term: lin Linear 0.500 -0.020 0.100\n"
+    "  term: sig Sigmoid 0.000 8.000\n"
+    "  term: sprod SigmoidProduct -0.500 10.000 -10.000 0.500\n"
+    "  term: sdiff SigmoidDifference -0.500 10.000 10.000 0.500\n"
+    "  term: conc Concave 0.200 0.600\n"
+    "  term: gauss Gaussian 0.000 0.300\n"
+    "  term: gprod GaussianProduct -0.200 0.200 0.200 0.300\n"
+    "  term: cosi Cosine 0.000 1.000\n"
+    "  term: ss SShape -0.500 0.500\n"
+    "  term: zs ZShape -0.500 0.500 0.900\n"
+    "  term: pis PiShape -0.800 -0.300 0.300 0.800\n"
+    "  term: bell Bell 0.000 0.400 2.000\n"
+    "  term: spike Spike 0.000 1.000\n"
+    "  term: bin Binary 0.000 1.000\n";
+const std::array<const char*, 20> kInputTermNames = {
+    "tri",  "trap",  "ramp",  "rect", "disc", "cons", "lin", "sig",  "sprod", "sdiff",
+    "conc", "gauss", "gprod", "cosi", "ss",   "zs",   "pis", "bell", "spike", "bin"};
+
+// Every type that depends on x only, on [0, 1], for integral defuzzifiers.
+const char* const kIntegralTerms =
+    "  term: t0 Triangle 0.000 0.100 0.300\n"
+    "  term: t1 Trapezoid 0.100 0.200 0.300 0.500 0.700\n"
+    "  term: t2 Ramp 0.300 0.600\n"
+    "  term: t3 Rectangle 0.400 0.600\n"
+    "  term: t4 Discrete 0.000 0.000 0.300 1.000 0.600 0.200 1.000 0.000\n"
+    "  term: t5 Constant 0.150\n"
+    "  term: t6 Sigmoid 0.700 20.000\n"
+    "  term: t7 SigmoidProduct 0.300 30.000 -30.000 0.500\n"
+    "  term: t8 SigmoidDifference 0.400 30.000 30.000 0.600\n"
+    "  term: t9 Concave 0.800 0.900\n"
+    "  term: t10 Gaussian 0.500 0.100\n"
+    "  term: t11 GaussianProduct 0.300 0.050 0.400 0.080\n"
+    "  term: t12 Cosine 0.600 0.300\n"
+    "  term: t13 SShape 0.600 0.900\n"
+    "  term: t14 ZShape 0.100 0.400\n"
+    "  term: t15 PiShape 0.200 0.300 0.400 0.600\n"
+    "  term: t16 Bell 0.800 0.100 3.000\n"
+    "  term: t17 Spike 0.500 0.400\n"
+    "  term: t18 Binary 0.900 1.000\n";
+constexpr int kIntegralTermCount = 19;
+
+const char* const kTsukamotoTerms =
+    "  term: w0 Ramp 0.000 1.000\n"
+    "  term: w1 Sigmoid 0.500 -10.000\n"
+    "  term: w2 SShape 0.200 0.800\n"
+    "  term: w3 ZShape 0.200 0.800\n"
+    "  term: w4 Concave 0.600 0.900\n";
+const char* const kTakagiSugenoTerms =
+    "  term: w0 Constant 0.100\n"
+    "  term: w1 Linear 0.300 0.050 0.200\n"
+    "  term: w2 Constant 0.900\n"
+    "  term: w3 Linear -0.200 0.010 0.500\n"
+    "  term: w4 Constant 0.500\n";
+
+const std::array<const char*, 8> kHedges = {"",           "very ", "somewhat ", "seldom ",
+                                            "extremely ", "not ",  "not very ", "very very "};
+
+std::string synthetic_fll(int i) {
+  const char* conj = kTNorms[static_cast<std::size_t>((i * 3) % 7)];
+  const char* impl = kTNorms[static_cast<std::size_t>(i % 7)];
+  const char* disj = kSNorms[static_cast<std::size_t>((i * 5) % 9)];
+  const char* agg = kSNorms[static_cast<std::size_t>((i / 7) % 9)];
+  const char* integral = kIntegral[static_cast<std::size_t>(i % 5)];
+  const int resolution = (i % 4 == 0) ? 37 : 100 + 50 * (i % 3);
+  const char* weighted = (i % 2 == 0) ? "WeightedAverage" : "WeightedSum";
+  const char* wtype = kWeightedTypes[static_cast<std::size_t>(i % 3)];
+  const bool tsukamoto_terms = (i % 3 != 1);
+  auto flag = [&](int bit) { return ((i >> bit) & 1) ? "true" : "false"; };
+
+  std::ostringstream f;
+  f << "Engine: synthetic" << i << "\n"
+    << "InputVariable: a\n  enabled: true\n  range: -1.000 1.000\n  lock-range: " << flag(0) << "\n"
+    << kInputTerms << "InputVariable: b\n  enabled: true\n  range: 0.000 10.000\n"
+    << "  lock-range: " << flag(1) << "\n"
+    << "  term: low Ramp 6.000 0.000\n  term: mid Triangle 2.000 5.000 8.000\n"
+    << "  term: high Ramp 4.000 10.000\n"
+    << "OutputVariable: y\n  enabled: true\n  range: 0.000 1.000\n  lock-range: " << flag(2)
+    << "\n  aggregation: " << agg << "\n  defuzzifier: " << integral << " " << resolution
+    << "\n  default: " << ((i % 5 == 2) ? "0.250" : "nan") << "\n  lock-previous: " << flag(3)
+    << "\n"
+    << kIntegralTerms << "OutputVariable: z\n  enabled: true\n  range: 0.000 1.000\n"
+    << "  lock-range: " << flag(4) << "\n  aggregation: " << ((i % 2) ? "none" : "Maximum")
+    << "\n  defuzzifier: " << weighted << " " << wtype
+    << "\n  default: " << ((i % 3 == 0) ? "0.500" : "nan") << "\n  lock-previous: " << flag(2)
+    << "\n"
+    << (tsukamoto_terms ? kTsukamotoTerms : kTakagiSugenoTerms);
+
+  f << "RuleBlock: first\n  enabled: true\n  conjunction: " << conj << "\n  disjunction: " << disj
+    << "\n  implication: " << impl << "\n  activation: General\n";
+  const std::array<const char*, 3> b_terms = {"low", "mid", "high"};
+  const std::array<const char*, 4> weights = {"", " with 0.5", " with 0.9", " with 1.3"};
+  for (std::size_t k = 0; k < kInputTermNames.size(); ++k) {
+    const char* op = (k % 3 == 1) ? "or" : "and";
+    f << "  rule: if a is " << kHedges[k % kHedges.size()] << kInputTermNames[k] << " " << op
+      << " b is " << kHedges[(k + 3) % kHedges.size()] << b_terms[k % 3] << " then y is "
+      << kHedges[(k * 5) % kHedges.size()] << "t" << (k % kIntegralTermCount) << " and z is "
+      << kHedges[(k * 3 + 1) % 4] << "w" << (k % 5) << weights[k % weights.size()] << "\n";
+  }
+  f << "  rule: if (a is ramp or b is high) and (a is not gauss or b is any) then y is t10\n"
+    << "  rule: if a is any and b is somewhat low then z is w2 and y is t3\n"
+    << "  rule: if a is not any or b is mid then y is t17\n";
+  // A second block reads the first block's output (fl::Aggregated::activationDegree).
+  f << "RuleBlock: second\n  enabled: " << ((i % 6 == 5) ? "false" : "true")
+    << "\n  conjunction: " << kTNorms[static_cast<std::size_t>((i + 2) % 7)]
+    << "\n  disjunction: " << kSNorms[static_cast<std::size_t>((i + 4) % 9)]
+    << "\n  implication: " << kTNorms[static_cast<std::size_t>((i + 1) % 7)]
+    << "\n  activation: General\n"
+    << "  rule: if y is t0 or y is very t10 then z is w1\n"
+    << "  rule: if a is tri and y is t2 then y is extremely t16 with 0.7\n";
+  return f.str();
+}
+
+double draw(std::mt19937_64& rng, double lo, double hi, const std::vector<double>& specials) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double r = u(rng);
+  if (r < 0.08) return fl::nan;
+  if (r < 0.12) return fl::inf;
+  if (r < 0.16) return -fl::inf;
+  if (r < 0.30) {
+    return specials[static_cast<std::size_t>(u(rng) * static_cast<double>(specials.size())) %
+                    specials.size()];
+  }
+  const double span = hi - lo;
+  return lo - 0.2 * span + 1.4 * span * u(rng);
+}
+
+// Inputs: uniform over the range and beyond, NaN, +-inf, and exact term parameters (to hit
+// every tolerance branch); rows in sequence, so lock-previous memory is compared too.
+void run_random(SideBySide& both, std::uint64_t seed, int rows,
+                const std::vector<std::vector<double>>& specials) {
+  std::mt19937_64 rng(seed);
+  const auto& e = both.compiled();
+  std::vector<double> in(e.input_count());
+  for (int r = 0; r < rows; ++r) {
+    for (std::size_t i = 0; i < in.size(); ++i) {
+      in[i] = draw(rng, e.input_min(i), e.input_max(i), specials[i]);
+    }
+    const double worst = both.step(in);
+    ASSERT_LE(worst, kTolerance) << "row " << r << " inputs " << fl::Op::join(in, " ")
+                                 << "\n fuzzylite " << fl::Op::join(both.fl_outputs(), " ")
+                                 << "\n fuzzynav  " << fl::Op::join(both.our_outputs(), " ");
+  }
+}
+
+std::vector<std::vector<double>> default_specials(const fl::Engine& engine) {
+  std::vector<std::vector<double>> result;
+  for (const fl::InputVariable* in : engine.inputVariables()) {
+    std::vector<double> s = {in->getMinimum(), in->getMaximum(),
+                             0.5 * (in->getMinimum() + in->getMaximum())};
+    for (const fl::Term* t : in->terms()) {
+      for (const std::string& v : fl::Op::split(t->parameters(), " ")) {
+        bool ok = true;
+        const double x = fl::Op::toScalar(v, fl::nan, &ok);
+        if (ok && std::isfinite(x)) {
+          s.push_back(x);
+          s.push_back(x + 5e-7);  // within fuzzylite's macheps of the parameter
+        }
+      }
+    }
+    result.push_back(s);
+  }
+  return result;
+}
+
+TEST(FuzzyDifferential, DebianExamplesRandomInputs) {
+  for (const auto& fll : reference_examples()) {
+    SCOPED_TRACE(fll.string());
+    SideBySide both(fl_engine_from_file(fll), CompiledEngine::load_file(fll.string()));
+    const auto specials = default_specials(both.reference());
+    run_random(both, std::hash<std::string>{}(fll.string()), kRowsPerEngine, specials);
+  }
+}
+
+TEST(FuzzyDifferential, SyntheticEnginesCoverEveryOperator) {
+  std::size_t exact = 0;
+  std::size_t compared = 0;
+  for (int i = 0; i < 63; ++i) {  // 63 = 7 implications x 9 aggregations
+    const std::string fll = synthetic_fll(i);
+    SCOPED_TRACE("synthetic engine " + std::to_string(i) + ":\n" + fll);
+    auto reference = fl_engine_from_fll(fll);
+    auto compiled_source = fl_engine_from_fll(fll);
+    for (const fl::RuleBlock* block : compiled_source->ruleBlocks()) {
+      for (const fl::Rule* rule : block->rules()) {
+        ASSERT_TRUE(rule->isLoaded()) << rule->getText();
+      }
+    }
+    SideBySide both(std::move(reference), CompiledEngine::compile(*compiled_source));
+    const auto specials = default_specials(both.reference());
+    run_random(both, 1000 + static_cast<std::uint64_t>(i), kRowsPerEngine, specials);
+    exact += both.exact();
+    compared += both.compared();
+  }
+  // Identical arithmetic in the same order: nearly every value is bit-identical.
+  EXPECT_GE(static_cast<double>(exact), 0.999 * static_cast<double>(compared));
+  RecordProperty("bit_identical", std::to_string(exact) + "/" + std::to_string(compared));
+}
+
+TEST(FuzzyDifferential, DisabledVariablesAndRules) {
+  const std::string fll =
+      "Engine: disabled\n"
+      "InputVariable: a\n  enabled: false\n  range: 0 1\n  term: lo Ramp 1 0\n  term: hi Ramp 0 1\n"
+      "InputVariable: b\n  enabled: true\n  range: 0 1\n  term: lo Ramp 1 0\n  term: hi Ramp 0 1\n"
+      "OutputVariable: y\n  enabled: true\n  range: 0 1\n  aggregation: Maximum\n"
+      "  defuzzifier: Centroid 100\n  default: 0.3\n  lock-previous: true\n"
+      "  term: lo Triangle 0 0.25 0.5\n  term: hi Triangle 0.5 0.75 1\n"
+      "OutputVariable: off\n  enabled: false\n  range: 0 1\n  aggregation: Maximum\n"
+      "  defuzzifier: Centroid 100\n  default: 0.7\n  term: lo Triangle 0 0.25 0.5\n"
+      "RuleBlock: r\n  conjunction: Minimum\n  disjunction: Maximum\n  implication: Minimum\n"
+      "  rule: if a is hi or b is hi then y is hi and off is lo\n"
+      "  rule: if b is lo then y is lo\n";
+  auto source = fl_engine_from_fll(fll);
+  source->getRuleBlock(0)->getRule(1)->setEnabled(false);
+  auto reference = fl_engine_from_fll(fll);
+  reference->getRuleBlock(0)->getRule(1)->setEnabled(false);
+  SideBySide both(std::move(reference), CompiledEngine::compile(*source));
+  run_random(both, 7, 200, default_specials(both.reference()));
+}
+
+}  // namespace
+}  // namespace fuzzynav::core::fuzzy::testing
