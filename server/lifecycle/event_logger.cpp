@@ -1,0 +1,95 @@
+#include "server/lifecycle/event_logger.hpp"
+
+#include <spdlog/async.h>
+#include <spdlog/sinks/stdout_sinks.h>
+#include <spdlog/spdlog.h>
+
+namespace fuzzynav::server::lifecycle {
+
+using control::LoopEventKind;
+
+std::shared_ptr<spdlog::logger> make_service_logger(const std::string& level) {
+  if (spdlog::thread_pool() == nullptr) {
+    spdlog::init_thread_pool(8192, 1);
+  }
+  auto logger = spdlog::get("fuzzynavd");
+  if (!logger) {
+    logger = spdlog::create_async_nb<spdlog::sinks::stderr_sink_mt>("fuzzynavd");
+  }
+  logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
+  logger->set_level(spdlog::level::from_str(level));
+  logger->flush_on(spdlog::level::info);
+  return logger;
+}
+
+EventLogger::EventLogger(control::ControlLoop& loop, std::shared_ptr<spdlog::logger> logger,
+                         std::int64_t rate_limit_ns)
+    : loop_(loop), logger_(std::move(logger)), rate_limit_ns_(rate_limit_ns) {}
+
+void EventLogger::poll(std::int64_t now_ns) {
+  control::LoopEvent e;
+  while (loop_.events().pop(e)) {
+    Limit& limit = limits_[static_cast<std::size_t>(e.kind)];
+    if (now_ns < limit.next_ns) {
+      ++limit.suppressed;
+      continue;
+    }
+    log(e, limit.suppressed);
+    limit.suppressed = 0;
+    limit.next_ns = now_ns + rate_limit_ns_;
+  }
+}
+
+void EventLogger::log(const control::LoopEvent& e, std::uint64_t suppressed) {
+  const std::string_view id = e.robot_id.view();
+  const std::string_view what = control::to_string(e.kind);
+  const auto more =
+      suppressed == 0 ? std::string() : fmt::format(" (+{} similar suppressed)", suppressed);
+  switch (e.kind) {
+    case LoopEventKind::kRobotAppeared:
+    case LoopEventKind::kGoalReached:
+    case LoopEventKind::kInputFresh:
+    case LoopEventKind::kOverrunRecovered:
+      logger_->info("robot {}: {}{}", id, what, more);
+      break;
+    case LoopEventKind::kConfigSwapped:
+      logger_->info("{}{}", what, more);
+      break;
+    case LoopEventKind::kGoalSet:
+      logger_->info("robot {}: {} ({:.3f}, {:.3f}) m{}", id, what,
+                    static_cast<double>(e.value_a) / 1000.0,
+                    static_cast<double>(e.value_b) / 1000.0, more);
+      break;
+    case LoopEventKind::kRobotExpired:
+      logger_->warn("robot {}: {} after {:.1f} s without input{}", id, what,
+                    static_cast<double>(e.value_a) / 1e9, more);
+      break;
+    case LoopEventKind::kInputStale:
+      logger_->warn("robot {}: {} ({}, {:.0f} ms old): safe stop{}", id, what,
+                    e.detail == 0 ? "sonar" : "pose", static_cast<double>(e.value_a) / 1e6, more);
+      break;
+    case LoopEventKind::kInvalidSample: {
+      static constexpr const char* kTopics[] = {"sonar", "pose", "goal"};
+      logger_->warn("robot {}: {} on {}: {}{}", id, what, kTopics[e.detail < 3 ? e.detail : 0],
+                    control::to_string(e.fault), more);
+      break;
+    }
+    case LoopEventKind::kOverrun:
+      logger_->warn("{}: compute {:.0f} us, wake-up late {:.0f} us{}", what,
+                    static_cast<double>(e.value_a) / 1e3, static_cast<double>(e.value_b) / 1e3,
+                    more);
+      break;
+    case LoopEventKind::kSkippedSlots:
+      logger_->warn("{}: {}{}", what, e.value_a, more);
+      break;
+    case LoopEventKind::kOverrunStop:
+      logger_->error("{} ({} in a row){}", what, e.value_a, more);
+      break;
+    case LoopEventKind::kOutboxFull:
+    case LoopEventKind::kRobotTableFull:
+      logger_->error("robot {}: {}{}", id, what, more);
+      break;
+  }
+}
+
+}  // namespace fuzzynav::server::lifecycle

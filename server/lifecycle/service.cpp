@@ -1,0 +1,248 @@
+#include "server/lifecycle/service.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "server/config/daemon_config.hpp"
+#include "server/control/control_loop.hpp"
+#include "server/lifecycle/event_logger.hpp"
+#include "server/lifecycle/realtime.hpp"
+#include "server/lifecycle/signal_watch.hpp"
+#include "server/lifecycle/systemd_notifier.hpp"
+#include "server/transport/transport.hpp"
+
+namespace fuzzynav::server::lifecycle {
+
+namespace {
+
+constexpr auto kSupervisorTick = std::chrono::milliseconds(20);
+constexpr std::int64_t kStatusPeriodNs = 1'000'000'000;
+constexpr auto kOfferTimeout = std::chrono::seconds(2);
+
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// Keys that only take effect at start; a reload that changes them says so.
+void warn_restart_only(const config::DaemonConfig& now, const config::DaemonConfig& next,
+                       spdlog::logger& log) {
+  auto warn = [&](const char* key) {
+    log.warn("reload: {} changed; it takes effect at the next restart", key);
+  };
+  if (now.loop.period_ns != next.loop.period_ns || now.loop.budget_ns != next.loop.budget_ns)
+    warn("loop period/budget");
+  if (now.robots.max_robots != next.robots.max_robots) warn("robots.max_robots");
+  if (now.transport.domain_id != next.transport.domain_id ||
+      now.transport.backend != next.transport.backend ||
+      now.transport.qos_file != next.transport.qos_file ||
+      now.transport.topic_prefix != next.transport.topic_prefix) {
+    warn("dds");
+  }
+  if (now.realtime.sched_fifo_priority != next.realtime.sched_fifo_priority ||
+      now.realtime.cpu != next.realtime.cpu ||
+      now.realtime.lock_memory != next.realtime.lock_memory) {
+    warn("realtime");
+  }
+}
+
+// Owns every configuration the control loop may hold; frees retired ones.
+class ConfigKeeper {
+ public:
+  explicit ConfigKeeper(std::unique_ptr<config::LoadedConfig> first) : current_(first.get()) {
+    owned_.push_back(std::move(first));
+  }
+  const config::LoadedConfig& current() const {
+    const std::lock_guard lock(mutex_);
+    return *current_;
+  }
+  const config::LoadedConfig* add(std::unique_ptr<config::LoadedConfig> next) {
+    const std::lock_guard lock(mutex_);
+    owned_.push_back(std::move(next));
+    return owned_.back().get();
+  }
+  void adopted(const config::LoadedConfig* next) {
+    const std::lock_guard lock(mutex_);
+    current_ = next;
+  }
+  void release(const config::LoadedConfig* retired) {
+    const std::lock_guard lock(mutex_);
+    std::erase_if(owned_, [&](const auto& p) { return p.get() == retired; });
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::vector<std::unique_ptr<config::LoadedConfig>> owned_;
+  const config::LoadedConfig* current_;
+};
+
+class Service {
+ public:
+  Service(const ServiceOptions& options, std::unique_ptr<config::LoadedConfig> loaded,
+          std::shared_ptr<spdlog::logger> log)
+      : options_(options), log_(std::move(log)), configs_(std::move(loaded)) {}
+
+  int run();
+
+ private:
+  void reload();
+  std::string status_line() const;
+
+  ServiceOptions options_;
+  std::shared_ptr<spdlog::logger> log_;
+  ConfigKeeper configs_;
+  SystemdNotifier notifier_;
+  std::unique_ptr<transport::Transport> transport_;
+  std::unique_ptr<control::ControlLoop> loop_;
+  std::atomic<bool> stop_{false};
+  std::atomic<bool> reloading_{false};
+  std::thread reload_thread_;
+};
+
+int Service::run() {
+  const config::DaemonConfig& cfg = configs_.current().config;
+  apply_memory_lock(cfg.realtime, *log_);
+  try {
+    transport_ = transport::make_transport(cfg.transport);
+    transport_->start();
+  } catch (const std::exception& e) {
+    log_->error("transport: {}", e.what());
+    return kExitUnavailable;
+  }
+  log_->info("fuzzynavd: {} on domain {}, topics {}/*, QoS {}, planner {} ({}), period {:.1f} ms",
+             cfg.transport.backend, cfg.transport.domain_id, cfg.transport.topic_prefix,
+             cfg.transport.qos_file, configs_.current().planner->name(), cfg.planner_file,
+             static_cast<double>(cfg.loop.period_ns) / 1e6);
+  loop_ = std::make_unique<control::ControlLoop>(configs_.current(), *transport_);
+  EventLogger events(*loop_, log_, cfg.logging.rate_limit_ns);
+
+  std::thread control([this, rt = cfg.realtime] {
+    apply_thread_settings(rt, *log_);
+    control::SystemClock clock;
+    loop_->run(stop_, clock);
+  });
+
+  WatchdogGate watchdog(notifier_.watchdog_interval_ns());
+  bool ready = false;
+  std::int64_t next_status_ns = 0;
+  while (true) {
+    const SignalEvent signal = wait_for_signal(kSupervisorTick);
+    if (signal == SignalEvent::kStop) {
+      log_->info("stop requested: commanding a stop to every robot");
+      break;
+    }
+    if (signal == SignalEvent::kReload && !reloading_.exchange(true)) {
+      if (reload_thread_.joinable()) {
+        reload_thread_.join();
+      }
+      notifier_.reloading();
+      reload_thread_ = std::thread([this] { reload(); });
+    }
+    const std::int64_t now = monotonic_ns();
+    events.poll(now);
+    const std::uint64_t progress = loop_->progress();
+    if (!ready && progress > 0) {
+      ready = true;
+      notifier_.ready();
+      log_->info("ready: first control cycle done");
+    }
+    if (watchdog.should_ping(progress, now)) {
+      notifier_.watchdog();
+    }
+    if (now >= next_status_ns) {
+      notifier_.status(status_line());
+      next_status_ns = now + kStatusPeriodNs;
+    }
+    if (const config::LoadedConfig* retired = loop_->take_retired()) {
+      configs_.release(retired);
+    }
+  }
+
+  notifier_.stopping();
+  stop_.store(true, std::memory_order_release);
+  control.join();  // the loop sends its final stop commands before returning
+  if (reload_thread_.joinable()) {
+    reload_thread_.join();
+  }
+  transport_->stop();  // flushes the outbox and waits for the reliable stops to be acknowledged
+  events.poll(monotonic_ns());
+  log_->info("stopped after {} cycles", loop_->stats().cycles);
+  log_->flush();
+  return kExitOk;
+}
+
+void Service::reload() {
+  const std::string path = options_.config_path;
+  try {
+    auto next = std::make_unique<config::LoadedConfig>(
+        config::load_daemon(path, options_.backend_override));
+    warn_restart_only(configs_.current().config, next->config, *log_);
+    const config::LoadedConfig* offered = configs_.add(std::move(next));
+    const auto deadline = std::chrono::steady_clock::now() + kOfferTimeout;
+    while (!loop_->offer_config(offered) && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    while (loop_->offer_pending() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (loop_->offer_pending()) {
+      log_->error("reload: the control loop did not take the new configuration in time");
+    } else {
+      configs_.adopted(offered);
+      log_->info("reload: {} applied (planner {})", path, offered->planner->name());
+    }
+  } catch (const std::exception& e) {
+    log_->error("reload failed, keeping the current configuration: {}", e.what());
+    notifier_.status(std::string("reload failed: ") + e.what());
+  }
+  notifier_.ready();
+  reloading_.store(false);
+}
+
+std::string Service::status_line() const {
+  const control::LoopStats s = loop_->stats();
+  return fmt::format("cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}", s.cycles,
+                     s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples);
+}
+
+}  // namespace
+
+int run_service(const ServiceOptions& options) {
+  // Before any thread exists (spdlog's pool, DDS), so every thread inherits the mask.
+  block_service_signals();
+  ServiceOptions resolved = options;
+  if (resolved.config_path.empty()) {
+    resolved.config_path = config::default_daemon_config_path();
+    if (resolved.config_path.empty()) {
+      std::cerr
+          << "fuzzynavd: no --config and no fuzzynavd.yaml in /etc/fuzzynav or the source tree\n";
+      return kExitConfig;
+    }
+  }
+  std::unique_ptr<config::LoadedConfig> loaded;
+  try {
+    loaded = std::make_unique<config::LoadedConfig>(
+        config::load_daemon(resolved.config_path, resolved.backend_override));
+  } catch (const std::exception& e) {
+    std::cerr << e.what() << "\n";
+    return kExitConfig;
+  }
+  auto log = make_service_logger(loaded->config.logging.level);
+  log->info("configuration: {}", resolved.config_path);
+  Service service(resolved, std::move(loaded), log);
+  const int rc = service.run();
+  spdlog::shutdown();
+  return rc;
+}
+
+}  // namespace fuzzynav::server::lifecycle
