@@ -4,3 +4,8 @@ foreach(part world sensor robot episode report link app)
     add_subdirectory(${part})
   endif()
 endforeach()
+
+# fuzzynav::sim — the whole simulation library (everything but the executable's main).
+add_library(fuzzynav_sim INTERFACE)
+add_library(fuzzynav::sim ALIAS fuzzynav_sim)
+target_link_libraries(fuzzynav_sim INTERFACE fuzzynav::sim_app)

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim_client/robot/kinematics.hpp"
+#include "core/geometry/angle.hpp"
 
 namespace fuzzynav::sim {
 
@@ -31,7 +31,7 @@ double mean_squared_angular_acceleration(std::span<const PathSample> path) noexc
 double heading_change_sq_sum(std::span<const PathSample> path) noexcept {
   double sum = 0.0;
   for (std::size_t i = 1; i < path.size(); ++i) {
-    const double d = wrap_angle(path[i].theta_rad - path[i - 1].theta_rad);
+    const double d = core::geometry::normalize_angle(path[i].theta_rad - path[i - 1].theta_rad);
     sum += d * d;
   }
   return sum;

@@ -5,6 +5,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/geometry/angle.hpp"
+
 namespace fuzzynav::sim {
 namespace {
 
@@ -13,14 +15,6 @@ double approach(double current, double target, double max_delta) {
 }
 
 }  // namespace
-
-double wrap_angle(double a) noexcept {
-  constexpr double kTwoPi = 2.0 * std::numbers::pi;
-  a = std::fmod(a, kTwoPi);
-  if (a <= -std::numbers::pi) a += kTwoPi;
-  if (a > std::numbers::pi) a -= kTwoPi;
-  return a;
-}
 
 Kinematics::Kinematics(const core::RobotLimits& limits) : limits_(limits) {
   const auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
@@ -68,7 +62,7 @@ bool Kinematics::step(RobotState& state, const core::Command& command, double dt
     state.pose.x_m += v * dt_s * std::cos(theta + 0.5 * dtheta);
     state.pose.y_m += v * dt_s * std::sin(theta + 0.5 * dtheta);
   }
-  state.pose.theta_rad = wrap_angle(theta + dtheta);
+  state.pose.theta_rad = core::geometry::normalize_angle(theta + dtheta);
   state.linear_mps = v;
   state.angular_radps = w;
   return usable;

@@ -27,7 +27,4 @@ class Kinematics {
   core::RobotLimits limits_;
 };
 
-// Angle wrapped to (-pi, pi].
-double wrap_angle(double a) noexcept;
-
 }  // namespace fuzzynav::sim

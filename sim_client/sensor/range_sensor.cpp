@@ -37,7 +37,7 @@ void validate(const SensorLayout& layout) {
 SensorLayout make_beam_ring(std::string name, std::size_t beams, double fov_rad) {
   SensorLayout layout;
   layout.name = std::move(name);
-  const bool full_circle = fov_rad >= 2.0 * std::numbers::pi - 1e-9;
+  const bool full_circle = fov_rad >= 2.0 * std::numbers::pi - 1e-3;  // 6.2832 in a file
   // A full circle has no end beams to share; a partial fan includes both edges.
   const double step = beams <= 1    ? 0.0
                       : full_circle ? fov_rad / static_cast<double>(beams)

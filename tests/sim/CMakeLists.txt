@@ -1,5 +1,9 @@
-# tests/sim: the simulator's world, geometry, sensor, kinematics, metrics and episode tests.
+# tests/sim: the simulator's world, geometry, sensor, kinematics, metrics, episode, report and
+# configuration tests (label unit, a few seconds in all).
 fuzzynav_add_gtest(NAME test_sim LABEL unit
   SOURCES world_test.cpp geometry_test.cpp sensor_test.cpp kinematics_test.cpp metrics_test.cpp
-          episode_test.cpp
-  LIBS fuzzynav::sim_episode fuzzynav::alloc_counter)
+          episode_test.cpp report_test.cpp
+  LIBS fuzzynav::sim_episode fuzzynav::sim_report fuzzynav::alloc_counter)
+fuzzynav_add_gtest(NAME test_sim_config LABEL unit
+  SOURCES sim_config_test.cpp
+  LIBS fuzzynav::sim_app)

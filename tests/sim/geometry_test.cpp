@@ -139,3 +139,33 @@ TEST(ObstacleMap, RayAndConeCastsMatchBruteForce) {
 
 }  // namespace
 }  // namespace fuzzynav::sim
+
+namespace fuzzynav::sim {
+namespace {
+
+TEST(ObstacleMap, BarnRayAndConeCastsMatchBruteForce) {
+  const World w = load_world(testing::barn_dir() + "/world_001.txt");
+  const ObstacleMap map(w, 0.5);
+  std::vector<ObstacleMap::Candidate> candidates;
+  for (const Eigen::Vector2d& origin :
+       {Eigen::Vector2d(-2.25, 3.0), Eigen::Vector2d(-2.0, 6.5), Eigen::Vector2d(-1.0, 9.0)}) {
+    map.gather(origin, 5.0, candidates);
+    for (int i = 0; i < 360; i += 5) {
+      const double a = i * kDeg;
+      const Vector2d dir(std::cos(a), std::sin(a));
+      double ray = 5.0;
+      double cone = 5.0;
+      for (const Circle& c : w.circles) {
+        ray = std::min(ray, geometry::ray_circle(origin, dir, c.center_m, c.radius_m));
+        cone = std::min(cone, geometry::cone_circle(geometry::Cone(origin, a, 12.5 * kDeg),
+                                                    c.center_m, c.radius_m));
+      }
+      ASSERT_NEAR(map.ray_cast(origin, dir, 5.0), ray, 1e-12) << origin.transpose() << " " << i;
+      ASSERT_NEAR(map.cone_cast(candidates, origin, a, 12.5 * kDeg, 5.0), cone, 1e-12)
+          << origin.transpose() << " " << i;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fuzzynav::sim

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry/angle.hpp"
 #include "core/planner/planner.hpp"
-#include "sim_client/robot/kinematics.hpp"
 
 namespace fuzzynav::sim::testing {
 
@@ -14,7 +14,7 @@ class GoalSteeringPlanner final : public core::Planner {
   core::PlannerOutput step(const core::PlannerInput& in, core::PlannerState& state,
                            std::int64_t now_ns) const noexcept override {
     core::PlannerOutput out;
-    const double bearing = wrap_angle(
+    const double bearing = core::geometry::normalize_angle(
         std::atan2(in.goal.y_m - in.pose.y_m, in.goal.x_m - in.pose.x_m) - in.pose.theta_rad);
     out.command.angular_radps =
         std::clamp(2.0 * bearing, -in.limits.max_angular_radps, in.limits.max_angular_radps);

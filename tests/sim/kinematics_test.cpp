@@ -80,12 +80,5 @@ TEST(Kinematics, RejectsBadLimits) {
   EXPECT_THROW(Kinematics{l}, std::invalid_argument);
 }
 
-TEST(Kinematics, WrapAngle) {
-  EXPECT_DOUBLE_EQ(wrap_angle(std::numbers::pi), std::numbers::pi);
-  EXPECT_DOUBLE_EQ(wrap_angle(-std::numbers::pi), std::numbers::pi);
-  EXPECT_NEAR(wrap_angle(3.0 * std::numbers::pi / 2.0), -std::numbers::pi / 2.0, 1e-12);
-  EXPECT_NEAR(wrap_angle(-7.0), -7.0 + 2.0 * std::numbers::pi, 1e-12);
-}
-
 }  // namespace
 }  // namespace fuzzynav::sim

@@ -1,0 +1,286 @@
+// fuzzynav-sim: run one episode, or bench many, against the planners of core/.
+//   fuzzynav-sim run --world FILE [--planner fuzzy|apf|vfh] [--mode paper|escape]
+//                    [--sensor ring16|lidarN] [--link inproc|dds] [--seed N] [--json OUT] [--svg
+//                    OUT]
+//   fuzzynav-sim bench --worlds DIR|FILE... [--planners fuzzy,apf,vfh] [--sensors ...]
+//                      [--jobs N] [--out DIR]
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <mutex>
+
+#include "core/params/config_error.hpp"
+#include "core/planner/planner_factory.hpp"
+#include "sim_client/app/bench.hpp"
+#include "sim_client/app/sim_config.hpp"
+#include "sim_client/link/link.hpp"
+#include "sim_client/report/episode_report.hpp"
+#include "sim_client/report/svg.hpp"
+
+namespace fs = std::filesystem;
+using namespace fuzzynav;
+using namespace fuzzynav::sim;
+
+namespace {
+
+// Exit codes: 0 ran (whatever the outcome), 64 usage, 65 bad input data, 78 bad configuration.
+constexpr int kExitData = 65;
+constexpr int kExitConfig = 78;
+
+struct Common {
+  std::string config_path;
+  std::string planner_config_path;
+};
+
+struct Loaded {
+  SimConfig sim;
+  core::PlannerConfig planner;
+};
+
+Loaded load_configs(const Common& common) {
+  Loaded l;
+  l.sim = load_sim_config(find_sim_config(common.config_path));
+  const std::string planner_path =
+      common.planner_config_path.empty() ? l.sim.planner_config_path : common.planner_config_path;
+  l.planner = core::load_planner_config(planner_path);
+  return l;
+}
+
+std::ofstream open_out(const std::string& path) {
+  if (const fs::path parent = fs::path(path).parent_path(); !parent.empty()) {
+    fs::create_directories(parent);
+  }
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  return out;
+}
+
+PathColour parse_colour(const std::string& s) {
+  return s == "danger" ? PathColour::kDanger : PathColour::kSpeed;
+}
+
+struct RunOptions {
+  std::string world;
+  std::string planner;
+  std::string mode;
+  std::string sensor;
+  std::string link = "inproc";
+  std::string backend = "fastdds";
+  std::string robot_id = "robot1";
+  bool no_goal = false;
+  std::uint64_t seed = 0;
+  bool seed_set = false;
+  std::string json;
+  std::string svg;
+  std::string colour = "speed";
+};
+
+int run_command(const Common& common, const RunOptions& o) {
+  const Loaded cfg = load_configs(common);
+  const World world = load_world(o.world);
+  const ObstacleMap map(world);
+  const std::string planner_name =
+      o.planner.empty() ? std::string(core::to_string(cfg.planner.kind)) : o.planner;
+  const PlannerChoice choice =
+      parse_planner_choice(planner_name + (o.mode.empty() ? "" : "/" + o.mode), cfg.planner.mode);
+  const SensorLayout layout =
+      sensor_layout(cfg.sim, o.sensor.empty() ? cfg.sim.default_sensor : o.sensor);
+
+  core::PlannerConfig pc = cfg.planner;
+  pc.kind = choice.kind;
+  pc.mode = choice.mode;
+  if (world.robot_radius_m) pc.limits.radius_m = *world.robot_radius_m;
+
+  std::unique_ptr<core::Planner> planner;
+  std::unique_ptr<PlannerLink> link;
+  if (o.link == "inproc") {
+    planner = core::make_planner(pc);
+    link = make_inproc_link(*planner);
+  } else {
+    DdsLinkOptions d;
+    d.backend = o.backend;
+    d.robot_id = o.robot_id;
+    d.publish_goal = !o.no_goal;
+    link = make_dds_link(d);
+  }
+  EpisodeSpec spec;
+  spec.world = &world;
+  spec.map = &map;
+  spec.sensor = &layout;
+  spec.limits = pc.limits;
+  spec.config = cfg.sim.episode;
+  spec.planner_label = o.link == "inproc" ? choice.label : "daemon";
+  spec.seed = o.seed_set ? o.seed : episode_seed(cfg.sim.seed, 0, 0);
+  const EpisodeResult r = run_episode(spec, *link);
+  std::cout << summary_line(r) << '\n';
+  if (!o.json.empty()) {
+    auto out = open_out(o.json);
+    write_episode_json(out, r, true);
+  }
+  if (!o.svg.empty()) {
+    auto out = open_out(o.svg);
+    write_episode_svg(out, world, r, parse_colour(o.colour), pc.limits.max_linear_mps);
+  }
+  return 0;
+}
+
+struct BenchOptions {
+  std::vector<std::string> worlds;
+  std::string planners;
+  std::string sensors;
+  int jobs = 2;
+  int runs = 1;
+  std::uint64_t seed = 0;
+  bool seed_set = false;
+  std::string out = "fuzzynav-sim-bench";
+  bool svg = true;
+  std::string colour = "speed";
+};
+
+int bench_command(const Common& common, const BenchOptions& o) {
+  const Loaded cfg = load_configs(common);
+  BenchPlan plan;
+  plan.worlds = load_worlds(o.worlds);
+  // A bare "fuzzy" in the list means both of its modes: the paper's method and the escape.
+  for (const std::string& label :
+       o.planners.empty() ? cfg.sim.bench_planners : split_list(o.planners)) {
+    if (label == "fuzzy") {
+      plan.planners.push_back(parse_planner_choice("fuzzy/paper"));
+      plan.planners.push_back(parse_planner_choice("fuzzy/escape"));
+    } else {
+      plan.planners.push_back(parse_planner_choice(label));
+    }
+  }
+  for (const std::string& s : o.sensors.empty() ? cfg.sim.bench_sensors : split_list(o.sensors)) {
+    plan.sensors.push_back(sensor_layout(cfg.sim, s));
+  }
+  plan.planner_base = cfg.planner;
+  plan.episode = cfg.sim.episode;
+  plan.seed = o.seed_set ? o.seed : cfg.sim.seed;
+  plan.runs = o.runs;
+  plan.jobs = o.jobs;
+
+  const fs::path out_dir(o.out);
+  fs::create_directories(out_dir);
+  if (o.svg) fs::create_directories(out_dir / "svg");
+  const PathColour colour = parse_colour(o.colour);
+  const double v_max = cfg.planner.limits.max_linear_mps;
+  EpisodeSink sink;
+  if (o.svg) {
+    sink = [&](const World& world, const EpisodeResult& r) {
+      std::string label = r.planner;
+      std::replace(label.begin(), label.end(), '/', '-');
+      std::ofstream svg(
+          out_dir / "svg" /
+          (r.world + "_" + label + "_" + r.sensor + "_" + std::to_string(r.seed) + ".svg"));
+      write_episode_svg(svg, world, r, colour, v_max);
+    };
+  }
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  const auto progress = [tty](std::size_t done, std::size_t total) {
+    if (!tty) return;
+    std::fprintf(
+        stderr, "\r%zu/%zu episodes (%.0f %%)", done, total,
+        total == 0 ? 100.0 : 100.0 * static_cast<double>(done) / static_cast<double>(total));
+    if (done == total) std::fputc('\n', stderr);
+  };
+  const BenchResult result = run_bench(plan, sink, progress);
+
+  const auto summaries = summarize(result.episodes);
+  std::cout << markdown_table(summaries);
+  {
+    std::ofstream csv(out_dir / "episodes.csv");
+    write_csv_header(csv);
+    for (const EpisodeResult& r : result.episodes) write_csv_row(csv, r);
+  }
+  {
+    std::ofstream json(out_dir / "summary.json");
+    write_summary_json(json, summaries, result.episodes);
+  }
+  {
+    std::ofstream svg(out_dir / "overview.svg");
+    write_overview_svg(svg, summaries);
+  }
+  std::printf(
+      "\n%zu episodes (%zu worlds x %zu planners x %zu sensors x %d runs) on %d jobs: "
+      "%.1f s simulated in %.2f s wall = %.0f simulated s per wall-clock s\n"
+      "wrote %s/episodes.csv, summary.json, overview.svg%s\n",
+      result.episodes.size(), plan.worlds.size(), plan.planners.size(), plan.sensors.size(),
+      plan.runs, plan.jobs, result.sim_time_s, result.wall_time_s,
+      result.wall_time_s > 0.0 ? result.sim_time_s / result.wall_time_s : 0.0,
+      out_dir.string().c_str(), o.svg ? ", svg/" : "");
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fuzzynav-sim: simulated robot, BARN worlds and planner benchmarks"};
+  app.require_subcommand(1);
+  Common common;
+  app.add_option("--config", common.config_path,
+                 "sim.yaml (default: /etc/fuzzynav/sim.yaml, else the source tree's config/)");
+  app.add_option("--planner-config", common.planner_config_path,
+                 "planner.yaml (default: sim.yaml's planner_config)");
+
+  RunOptions ro;
+  CLI::App* run = app.add_subcommand("run", "one episode; prints a one-line summary");
+  run->add_option("--world", ro.world, "world file")->required();
+  run->add_option("--planner", ro.planner, "fuzzy | apf | vfh (default: planner.yaml's kind)")
+      ->check(CLI::IsMember({"fuzzy", "apf", "vfh"}));
+  run->add_option("--mode", ro.mode,
+                  "paper | escape (default: planner.yaml's mode for fuzzy, "
+                  "paper for apf and vfh)")
+      ->check(CLI::IsMember({"paper", "escape"}));
+  run->add_option("--sensor", ro.sensor, "ring16 | lidarN (default: sim.yaml's sensor)");
+  run->add_option("--link", ro.link, "inproc | dds")->check(CLI::IsMember({"inproc", "dds"}));
+  run->add_option("--backend", ro.backend, "DDS backend: fastdds | cyclonedds")
+      ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+  run->add_option("--robot-id", ro.robot_id, "robot id on DDS");
+  run->add_flag("--no-goal", ro.no_goal, "DDS: do not publish the goal (fuzzynav-ctl goal does)");
+  run->add_option("--seed", ro.seed, "sensor noise seed")->each([&](const std::string&) {
+    ro.seed_set = true;
+  });
+  run->add_option("--json", ro.json, "write the episode (with its path) as JSON");
+  run->add_option("--svg", ro.svg, "draw the episode as SVG");
+  run->add_option("--svg-colour", ro.colour, "path colour: speed | danger")
+      ->check(CLI::IsMember({"speed", "danger"}));
+
+  BenchOptions bo;
+  CLI::App* bench =
+      app.add_subcommand("bench", "many episodes in parallel; Markdown table, CSV, JSON");
+  bench->add_option("--worlds", bo.worlds, "world folders (every *.txt) or files")->required();
+  bench->add_option("--planners", bo.planners,
+                    "comma list of fuzzy[/paper|/escape], apf, vfh; bare fuzzy = both modes "
+                    "(default: sim.yaml's bench.planners)");
+  bench->add_option("--sensors", bo.sensors, "comma list of ring16, lidarN (default: sim.yaml)");
+  bench->add_option("--jobs", bo.jobs, "parallel episodes")->check(CLI::Range(1, 256));
+  bench->add_option("--runs", bo.runs, "episodes per world and configuration (seeds differ)")
+      ->check(CLI::Range(1, 1000));
+  bench->add_option("--seed", bo.seed, "base seed")->each([&](const std::string&) {
+    bo.seed_set = true;
+  });
+  bench->add_option("--out", bo.out, "output folder");
+  bench->add_flag("!--no-svg", bo.svg, "skip the per-episode SVGs");
+  bench->add_option("--svg-colour", bo.colour, "path colour: speed | danger")
+      ->check(CLI::IsMember({"speed", "danger"}));
+
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (run->parsed()) return run_command(common, ro);
+    return bench_command(common, bo);
+  } catch (const core::params::ConfigError& e) {
+    std::cerr << "fuzzynav-sim: " << e.what() << '\n';
+    return kExitConfig;
+  } catch (const WorldError& e) {
+    std::cerr << "fuzzynav-sim: " << e.what() << '\n';
+    return kExitData;
+  } catch (const std::exception& e) {
+    std::cerr << "fuzzynav-sim: " << e.what() << '\n';
+    return 1;
+  }
+}
