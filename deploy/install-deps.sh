@@ -14,8 +14,9 @@ packages=(
   # core libraries
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev libsystemd-dev
   libfuzzylite-dev fuzzylite
-  # tests and benchmarks
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  # tests and benchmarks (tshark: the RTPS wire conformance test; DEBIAN_FRONTEND=noninteractive
+  # below answers wireshark-common/install-setuid with its default, no)
+  libgtest-dev libgmock-dev googletest libbenchmark-dev tshark
 )
 
 missing=()

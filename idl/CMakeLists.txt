@@ -2,3 +2,4 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/generate.cmake)
   include(${CMAKE_CURRENT_SOURCE_DIR}/generate.cmake)
 endif()
+include(${CMAKE_CURRENT_SOURCE_DIR}/cyclonedds.cmake)  # guarded by FUZZYNAV_WITH_CYCLONEDDS inside

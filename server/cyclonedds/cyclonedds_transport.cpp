@@ -1,0 +1,624 @@
+// The Cyclone DDS backend of the transport (C API, idlc types): the same topics, keys, QoS and
+// events as server/fastdds/, with QoS and network settings from config/qos/cyclonedds.xml.
+// Listener callbacks run on Cyclone's receive threads and deliver into the lock-free tables;
+// the publisher thread of the base class makes every dds_write.
+
+#include <dds/dds.h>
+
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <mutex>
+#include <string>
+#include <string_view>
+
+#include "fuzzynav_msgs.h"
+#include "server/cyclonedds/cyclone_config.hpp"
+#include "server/transport/backends.hpp"
+#include "server/transport/config_search.hpp"
+
+namespace fuzzynav::server::cyclonedds {
+
+using transport::Topic;
+using transport::TransportError;
+
+static_assert(fuzzynav_msg_kMaxReadings == core::kMaxReadings);
+static_assert(sizeof(fuzzynav_msg_SonarScan::robot_id) == transport::kMaxRobotIdLength + 1);
+static_assert(sizeof(fuzzynav_msg_PlannerStatus::state) == transport::kMaxLabelLength + 1);
+static_assert(sizeof(fuzzynav_msg_PlannerStatus::last_error) == transport::kMaxErrorLength + 1);
+
+namespace {
+
+constexpr auto kIndex = [](Topic t) { return static_cast<std::size_t>(t); };
+constexpr std::int64_t kDrainTimeoutNs = 500'000'000;
+constexpr dds_duration_t kAckTimeout = DDS_MSECS(500);
+// A flood cannot pin a listener thread in one callback forever.
+constexpr int kMaxTakesPerCallback = 1024;
+
+std::string error_text(dds_return_t rc) {
+  return dds_strretcode(rc < 0 ? rc : -rc);
+}
+
+dds_duration_t to_duration(double seconds) {
+  return std::isinf(seconds) ? DDS_INFINITY
+                             : static_cast<dds_duration_t>(std::llround(seconds * 1e9));
+}
+
+// The wire's char[N] is NUL-terminated by Cyclone; never read past it anyway.
+template <std::size_t N>
+std::string_view view(const char (&chars)[N]) {
+  return {chars, strnlen(chars, N)};
+}
+
+template <std::size_t N, class Fixed>
+void copy_to(char (&out)[N], const Fixed& in) {
+  static_assert(Fixed::kCapacity < N);
+  std::memcpy(out, in.c_str(), in.size() + 1);
+}
+
+// One Cyclone domain per domain id and process, created from the config text and shared by
+// every transport of the process (a test runs a service and a robot side by side).
+class DomainRegistry {
+ public:
+  static DomainRegistry& instance() {
+    static DomainRegistry registry;
+    return registry;
+  }
+
+  void acquire(int domain_id, const CycloneConfig& config) {
+    const std::lock_guard lock(mutex_);
+    auto it = domains_.find(domain_id);
+    if (it != domains_.end()) {
+      if (it->second.xml != config.domain_xml) {
+        throw TransportError(config.path + ": Cyclone DDS domain " + std::to_string(domain_id) +
+                             " already runs in this process with another configuration");
+      }
+      ++it->second.users;
+      return;
+    }
+    const dds_entity_t handle =
+        dds_create_domain(static_cast<dds_domainid_t>(domain_id), config.domain_xml.c_str());
+    if (handle < 0) {
+      throw TransportError(config.path + ": Cyclone DDS rejected the <CycloneDDS> configuration " +
+                           "for domain " + std::to_string(domain_id) + " (" + error_text(handle) +
+                           "; its log above says why)");
+    }
+    domains_.emplace(domain_id, Entry{handle, config.domain_xml, 1});
+  }
+
+  void release(int domain_id) noexcept {
+    const std::lock_guard lock(mutex_);
+    auto it = domains_.find(domain_id);
+    if (it != domains_.end() && --it->second.users == 0) {
+      (void)dds_delete(it->second.handle);
+      domains_.erase(it);
+    }
+  }
+
+ private:
+  struct Entry {
+    dds_entity_t handle;
+    std::string xml;
+    int users;
+  };
+  std::mutex mutex_;
+  std::map<int, Entry> domains_;
+};
+
+dds_qos_t* make_qos(const EndpointQos& q, bool writer) {
+  dds_qos_t* qos = dds_create_qos();
+  dds_qset_reliability(qos,
+                       q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
+                                                               : DDS_RELIABILITY_BEST_EFFORT,
+                       to_duration(writer ? q.max_blocking_s : 0.1));
+  dds_qset_durability(qos, q.durability == Durability::kTransientLocal
+                               ? DDS_DURABILITY_TRANSIENT_LOCAL
+                               : DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, q.history_depth);
+  dds_qset_deadline(qos, to_duration(q.deadline_s));
+  dds_liveliness_kind_t kind = DDS_LIVELINESS_AUTOMATIC;
+  if (q.liveliness == Liveliness::kManualByParticipant) {
+    kind = DDS_LIVELINESS_MANUAL_BY_PARTICIPANT;
+  } else if (q.liveliness == Liveliness::kManualByTopic) {
+    kind = DDS_LIVELINESS_MANUAL_BY_TOPIC;
+  }
+  dds_qset_liveliness(qos, kind, to_duration(q.lease_s));
+  // @final types: plain XCDR1, which Fast DDS 2.9 reads and writes.
+  const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(qos, 1, &xcdr1);
+  return qos;
+}
+
+}  // namespace
+
+class CycloneDdsTransport final : public transport::Transport {
+ public:
+  explicit CycloneDdsTransport(const transport::TransportOptions& options) : Transport(options) {
+    // Sonar sequences own fixed buffers of the IDL bound: receiving and sending reuse them.
+    for (auto* seq : {&sonar_in_.readings, &sonar_out_.readings}) {
+      seq->_buffer = sonar_buffers_[seq == &sonar_in_.readings ? 0 : 1].data();
+      seq->_maximum = fuzzynav_msg_kMaxReadings;
+      seq->_length = 0;
+      seq->_release = false;
+    }
+  }
+  ~CycloneDdsTransport() override { CycloneDdsTransport::stop(); }
+  CycloneDdsTransport(const CycloneDdsTransport&) = delete;
+  CycloneDdsTransport& operator=(const CycloneDdsTransport&) = delete;
+
+  void start() override;
+  void stop() noexcept override;
+  [[nodiscard]] std::string_view backend_name() const noexcept override { return "cyclonedds"; }
+  [[nodiscard]] std::size_t matched(Topic topic) const noexcept override {
+    return matched_[kIndex(topic)].load(std::memory_order_relaxed);
+  }
+
+ protected:
+  bool write(const transport::SonarSample& s) override;
+  bool write(const transport::PoseSample& s) override;
+  bool write(const transport::GoalSample& s) override;
+  bool write(const transport::CommandSample& s) override;
+  bool write(const transport::StatusSample& s) override;
+
+ private:
+  // The listener argument of one endpoint.
+  struct Endpoint {
+    CycloneDdsTransport* owner = nullptr;
+    Topic topic = Topic::kSonar;
+  };
+
+  void create_endpoints(Topic topic, const dds_topic_descriptor_t& descriptor);
+  dds_listener_t* make_listener(Topic topic, bool writer);
+  void tear_down() noexcept;
+  void take_all(Topic topic, dds_entity_t reader);
+  bool write_msg(Topic topic, const void* msg) const;
+
+  void on_sonar(dds_entity_t reader);
+  void on_pose(dds_entity_t reader);
+  void on_goal(dds_entity_t reader);
+  void on_command(dds_entity_t reader);
+  void on_status(dds_entity_t reader);
+
+  // --- C callbacks: arg is the Endpoint ---
+  static void on_data_available(dds_entity_t reader, void* arg);
+  static void on_subscription_matched(dds_entity_t, dds_subscription_matched_status_t s, void* arg);
+  static void on_publication_matched(dds_entity_t, dds_publication_matched_status_t s, void* arg);
+  static void on_requested_deadline_missed(dds_entity_t, dds_requested_deadline_missed_status_t s,
+                                           void* arg);
+  static void on_offered_deadline_missed(dds_entity_t, dds_offered_deadline_missed_status_t s,
+                                         void* arg);
+  static void on_liveliness_lost(dds_entity_t, dds_liveliness_lost_status_t s, void* arg);
+  static void on_liveliness_changed(dds_entity_t, dds_liveliness_changed_status_t s, void* arg);
+  static void on_sample_lost(dds_entity_t, dds_sample_lost_status_t s, void* arg);
+
+  CycloneConfig config_;
+  bool domain_acquired_ = false;
+  dds_entity_t participant_ = 0;
+  std::array<dds_entity_t, transport::kTopicCount> writers_{};
+  std::array<dds_entity_t, transport::kTopicCount> readers_{};
+  std::array<Endpoint, transport::kTopicCount> endpoints_{};
+  std::array<std::atomic<std::size_t>, transport::kTopicCount> matched_{};
+
+  // Receive scratch, one per topic: only that topic's listener thread touches it.
+  fuzzynav_msg_SonarScan sonar_in_{};
+  fuzzynav_msg_Pose2D pose_in_{};
+  fuzzynav_msg_Goal goal_in_{};
+  fuzzynav_msg_SteeringCommand command_in_{};
+  fuzzynav_msg_PlannerStatus status_in_{};
+  // Send scratch of the publisher thread (the only writer caller).
+  fuzzynav_msg_SonarScan sonar_out_{};
+  fuzzynav_msg_Pose2D pose_out_{};
+  fuzzynav_msg_Goal goal_out_{};
+  fuzzynav_msg_SteeringCommand command_out_{};
+  fuzzynav_msg_PlannerStatus status_out_{};
+  std::array<std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings>, 2> sonar_buffers_{};
+  bool started_ = false;
+};
+
+void CycloneDdsTransport::start() {
+  if (started_) {
+    return;
+  }
+  std::string path = options().qos_file;
+  if (path.empty()) {
+    path = transport::default_qos_file("cyclonedds");
+    if (path.empty()) {
+      throw TransportError(
+          "cyclonedds: no configuration given (dds.cyclonedds_config) and no installed "
+          "qos/cyclonedds.xml found");
+    }
+  }
+  config_ = load_cyclone_config(path);
+  DomainRegistry::instance().acquire(options().domain_id, config_);
+  domain_acquired_ = true;
+  try {
+    dds_qos_t* pqos = dds_create_qos();
+    dds_qset_entity_name(pqos, options().participant_name.c_str());
+    participant_ =
+        dds_create_participant(static_cast<dds_domainid_t>(options().domain_id), pqos, nullptr);
+    dds_delete_qos(pqos);
+    if (participant_ < 0) {
+      throw TransportError("cyclonedds: cannot create a participant on domain " +
+                           std::to_string(options().domain_id) + " (" + error_text(participant_) +
+                           ")");
+    }
+    create_endpoints(Topic::kSonar, fuzzynav_msg_SonarScan_desc);
+    create_endpoints(Topic::kPose, fuzzynav_msg_Pose2D_desc);
+    create_endpoints(Topic::kGoal, fuzzynav_msg_Goal_desc);
+    create_endpoints(Topic::kCommand, fuzzynav_msg_SteeringCommand_desc);
+    create_endpoints(Topic::kStatus, fuzzynav_msg_PlannerStatus_desc);
+  } catch (...) {
+    tear_down();
+    throw;
+  }
+  start_publisher_thread();
+  started_ = true;
+}
+
+dds_listener_t* CycloneDdsTransport::make_listener(Topic topic, bool writer) {
+  Endpoint& e = endpoints_[kIndex(topic)];
+  e = {this, topic};
+  dds_listener_t* l = dds_create_listener(&e);
+  if (writer) {
+    dds_lset_publication_matched(l, &on_publication_matched);
+    dds_lset_offered_deadline_missed(l, &on_offered_deadline_missed);
+    dds_lset_liveliness_lost(l, &on_liveliness_lost);
+  } else {
+    dds_lset_data_available(l, &on_data_available);
+    dds_lset_subscription_matched(l, &on_subscription_matched);
+    dds_lset_requested_deadline_missed(l, &on_requested_deadline_missed);
+    dds_lset_liveliness_changed(l, &on_liveliness_changed);
+    dds_lset_sample_lost(l, &on_sample_lost);
+  }
+  return l;
+}
+
+void CycloneDdsTransport::create_endpoints(Topic topic, const dds_topic_descriptor_t& descriptor) {
+  const transport::Role role = options().role;
+  const bool pub = transport::publishes(role, topic);
+  const bool sub = transport::subscribes(role, topic);
+  if (!pub && !sub) {
+    return;
+  }
+  const std::string name = topic_name(topic);
+  const dds_entity_t dds_topic =
+      dds_create_topic(participant_, &descriptor, name.c_str(), nullptr, nullptr);
+  if (dds_topic < 0) {
+    throw TransportError("cyclonedds: cannot create topic " + name + " (" + error_text(dds_topic) +
+                         ")");
+  }
+  const auto t = kIndex(topic);
+  auto create = [&](bool writer) {
+    const EndpointQos& q = writer ? config_.writer(topic) : config_.reader(topic);
+    dds_qos_t* qos = make_qos(q, writer);
+    dds_listener_t* listener = make_listener(topic, writer);
+    const dds_entity_t entity = writer ? dds_create_writer(participant_, dds_topic, qos, listener)
+                                       : dds_create_reader(participant_, dds_topic, qos, listener);
+    dds_delete_listener(listener);
+    dds_delete_qos(qos);
+    if (entity < 0) {
+      throw TransportError(config_.path + ":" + std::to_string(q.line) + ": cannot create the " +
+                           (writer ? "writer" : "reader") + " of " + name + " (" +
+                           error_text(entity) + ")");
+    }
+    return entity;
+  };
+  if (pub) {
+    writers_[t] = create(true);
+  }
+  if (sub) {
+    readers_[t] = create(false);
+  }
+}
+
+void CycloneDdsTransport::stop() noexcept {
+  if (!started_) {
+    return;
+  }
+  started_ = false;
+  stop_publisher_thread(kDrainTimeoutNs);
+  // Reliable commands (the final stop of a shutdown) reach their readers before we vanish.
+  for (const dds_entity_t w : writers_) {
+    if (w > 0) {
+      (void)dds_wait_for_acks(w, kAckTimeout);
+    }
+  }
+  tear_down();
+}
+
+void CycloneDdsTransport::tear_down() noexcept {
+  if (participant_ > 0) {
+    // Deletes the topics, readers and writers too, after their listeners have returned.
+    (void)dds_delete(participant_);
+  }
+  participant_ = 0;
+  writers_.fill(0);
+  readers_.fill(0);
+  for (auto& m : matched_) {
+    m.store(0, std::memory_order_relaxed);
+  }
+  if (domain_acquired_) {
+    DomainRegistry::instance().release(options().domain_id);
+    domain_acquired_ = false;
+  }
+}
+
+// --- listener callbacks (Cyclone's threads) ---
+
+// `reader` comes from Cyclone, not readers_[]: transient-local data of a writer in this process
+// is delivered inside dds_create_reader, before its handle is returned.
+void CycloneDdsTransport::on_data_available(dds_entity_t reader, void* arg) {
+  const auto& e = *static_cast<const Endpoint*>(arg);
+  switch (e.topic) {
+    case Topic::kSonar:
+      e.owner->on_sonar(reader);
+      break;
+    case Topic::kPose:
+      e.owner->on_pose(reader);
+      break;
+    case Topic::kGoal:
+      e.owner->on_goal(reader);
+      break;
+    case Topic::kCommand:
+      e.owner->on_command(reader);
+      break;
+    case Topic::kStatus:
+      e.owner->on_status(reader);
+      break;
+  }
+}
+
+void CycloneDdsTransport::on_subscription_matched(dds_entity_t /*reader*/,
+                                                  dds_subscription_matched_status_t s, void* arg) {
+  const auto& e = *static_cast<const Endpoint*>(arg);
+  e.owner->matched_[kIndex(e.topic)].store(s.current_count, std::memory_order_relaxed);
+}
+
+void CycloneDdsTransport::on_publication_matched(dds_entity_t /*writer*/,
+                                                 dds_publication_matched_status_t s, void* arg) {
+  const auto& e = *static_cast<const Endpoint*>(arg);
+  e.owner->matched_[kIndex(e.topic)].store(s.current_count, std::memory_order_relaxed);
+}
+
+void CycloneDdsTransport::on_requested_deadline_missed(dds_entity_t /*reader*/,
+                                                       dds_requested_deadline_missed_status_t s,
+                                                       void* arg) {
+  const auto& e = *static_cast<const Endpoint*>(arg);
+  e.owner->count_deadline_missed(e.topic, s.total_count_change);
+}
+
+void CycloneDdsTransport::on_offered_deadline_missed(dds_entity_t /*writer*/,
+                                                     dds_offered_deadline_missed_status_t s,
+                                                     void* arg) {
+  const auto& e = *static_cast<const Endpoint*>(arg);
+  e.owner->count_deadline_missed(e.topic, s.total_count_change);
+}
+
+void CycloneDdsTransport::on_liveliness_lost(dds_entity_t /*writer*/,
+                                             dds_liveliness_lost_status_t s, void* arg) {
+  static_cast<const Endpoint*>(arg)->owner->count_liveliness_lost(s.total_count_change);
+}
+
+void CycloneDdsTransport::on_liveliness_changed(dds_entity_t /*reader*/,
+                                                dds_liveliness_changed_status_t s, void* arg) {
+  if (s.not_alive_count_change > 0) {
+    static_cast<const Endpoint*>(arg)->owner->count_liveliness_changed(
+        static_cast<std::uint64_t>(s.not_alive_count_change));
+  }
+}
+
+void CycloneDdsTransport::on_sample_lost(dds_entity_t /*reader*/, dds_sample_lost_status_t s,
+                                         void* arg) {
+  static_cast<const Endpoint*>(arg)->owner->count_samples_lost(s.total_count_change);
+}
+
+// --- receiving: wire message -> plain sample, on the listener thread. Each take fills the
+// topic's scratch message in place (no loan, no allocation for bounded sizes). ---
+
+namespace {
+template <class Msg, class Deliver>
+void take_each(dds_entity_t reader, Msg& scratch, Deliver&& deliver) {
+  void* buffers[1] = {&scratch};
+  dds_sample_info_t info;
+  for (int i = 0; i < kMaxTakesPerCallback && dds_take(reader, buffers, &info, 1, 1) > 0; ++i) {
+    if (info.valid_data) {
+      deliver(static_cast<const Msg&>(scratch));
+    }
+  }
+}
+}  // namespace
+
+void CycloneDdsTransport::on_sonar(dds_entity_t reader) {
+  take_each(reader, sonar_in_, [&](const fuzzynav_msg_SonarScan& m) {
+    deliver_sonar(view(m.robot_id), [&](transport::SonarSample& s) {
+      s.seq = m.seq;
+      s.stamp_ns = m.stamp_ns;
+      s.received_count = m.readings._length;
+      s.reading_count = std::min<std::uint32_t>(m.readings._length, core::kMaxReadings);
+      for (std::size_t i = 0; i < s.reading_count; ++i) {
+        const fuzzynav_msg_RangeReading& in = m.readings._buffer[i];
+        s.readings[i] = {in.bearing_rad, in.mount_x_m,   in.mount_y_m,      in.range_m,
+                         in.min_range_m, in.max_range_m, in.cone_width_rad, in.valid};
+      }
+      return true;
+    });
+  });
+}
+
+void CycloneDdsTransport::on_pose(dds_entity_t reader) {
+  take_each(reader, pose_in_, [&](const fuzzynav_msg_Pose2D& m) {
+    deliver_pose(view(m.robot_id), [&](transport::PoseSample& s) {
+      s.seq = m.seq;
+      s.stamp_ns = m.stamp_ns;
+      s.pose = {m.x_m, m.y_m, m.theta_rad};
+      s.linear_mps = m.linear_mps;
+      s.angular_radps = m.angular_radps;
+      return true;
+    });
+  });
+}
+
+void CycloneDdsTransport::on_goal(dds_entity_t reader) {
+  take_each(reader, goal_in_, [&](const fuzzynav_msg_Goal& m) {
+    deliver_goal(view(m.robot_id), [&](transport::GoalSample& s) {
+      s.seq = m.seq;
+      s.stamp_ns = m.stamp_ns;
+      s.goal = {m.x_m, m.y_m, m.tolerance_m, m.active};
+      return true;
+    });
+  });
+}
+
+void CycloneDdsTransport::on_command(dds_entity_t reader) {
+  take_each(reader, command_in_, [&](const fuzzynav_msg_SteeringCommand& m) {
+    deliver_command(view(m.robot_id), [&](transport::CommandSample& s) {
+      s.seq = m.seq;
+      s.stamp_ns = m.stamp_ns;
+      s.command = {m.linear_mps, m.angular_radps, m.steering};
+      s.sonar_seq = m.sonar_seq;
+      s.sonar_stamp_ns = m.sonar_stamp_ns;
+      s.pose_seq = m.pose_seq;
+      s.pose_stamp_ns = m.pose_stamp_ns;
+      s.planner_status = static_cast<core::PlannerStatus>(m.planner_status);
+      s.state = static_cast<transport::RobotState>(m.robot_state);
+      s.safe_stop = m.safe_stop;
+      return true;
+    });
+  });
+}
+
+void CycloneDdsTransport::on_status(dds_entity_t reader) {
+  take_each(reader, status_in_, [&](const fuzzynav_msg_PlannerStatus& m) {
+    deliver_status(view(m.robot_id), [&](transport::StatusSample& s) {
+      s.seq = m.seq;
+      s.stamp_ns = m.stamp_ns;
+      s.state.assign(view(m.state));
+      s.planner_status.assign(view(m.planner_status));
+      s.planner_mode.assign(view(m.planner_mode));
+      s.goal_distance_m = m.goal_distance_m;
+      s.goal_active = m.goal_active;
+      s.sonar_stale = m.sonar_stale;
+      s.pose_stale = m.pose_stale;
+      s.cycles = m.cycles;
+      s.overruns = m.overruns;
+      s.skipped_slots = m.skipped_slots;
+      s.invalid_samples = m.invalid_samples;
+      s.stale_events = m.stale_events;
+      s.deadline_missed = m.deadline_missed;
+      s.liveliness_lost = m.liveliness_lost;
+      s.commands = m.commands;
+      s.compute = {m.compute_p50_us, m.compute_p99_us, m.compute_max_us};
+      s.lateness = {m.lateness_p50_us, m.lateness_p99_us, m.lateness_max_us};
+      s.latency = {m.latency_p50_us, m.latency_p99_us, m.latency_max_us};
+      s.last_error.assign(view(m.last_error));
+      return true;
+    });
+  });
+}
+
+// --- sending: plain sample -> wire message, on the publisher thread ---
+
+bool CycloneDdsTransport::write_msg(Topic topic, const void* msg) const {
+  const dds_entity_t w = writers_[kIndex(topic)];
+  return w > 0 && dds_write(w, msg) == DDS_RETCODE_OK;
+}
+
+bool CycloneDdsTransport::write(const transport::SonarSample& s) {
+  auto& m = sonar_out_;
+  copy_to(m.robot_id, s.robot_id);
+  m.seq = s.seq;
+  m.stamp_ns = s.stamp_ns;
+  m.readings._length = std::min<std::uint32_t>(s.reading_count, core::kMaxReadings);
+  for (std::size_t i = 0; i < m.readings._length; ++i) {
+    const core::RangeReading& r = s.readings[i];
+    m.readings._buffer[i] = {r.bearing_rad, r.mount_x_m,   r.mount_y_m,      r.range_m,
+                             r.min_range_m, r.max_range_m, r.cone_width_rad, r.valid};
+  }
+  return write_msg(Topic::kSonar, &m);
+}
+
+bool CycloneDdsTransport::write(const transport::PoseSample& s) {
+  auto& m = pose_out_;
+  copy_to(m.robot_id, s.robot_id);
+  m.seq = s.seq;
+  m.stamp_ns = s.stamp_ns;
+  m.x_m = s.pose.x_m;
+  m.y_m = s.pose.y_m;
+  m.theta_rad = s.pose.theta_rad;
+  m.linear_mps = s.linear_mps;
+  m.angular_radps = s.angular_radps;
+  return write_msg(Topic::kPose, &m);
+}
+
+bool CycloneDdsTransport::write(const transport::GoalSample& s) {
+  auto& m = goal_out_;
+  copy_to(m.robot_id, s.robot_id);
+  m.seq = s.seq;
+  m.stamp_ns = s.stamp_ns;
+  m.x_m = s.goal.x_m;
+  m.y_m = s.goal.y_m;
+  m.tolerance_m = s.goal.tolerance_m;
+  m.active = s.goal.active;
+  return write_msg(Topic::kGoal, &m);
+}
+
+bool CycloneDdsTransport::write(const transport::CommandSample& s) {
+  auto& m = command_out_;
+  copy_to(m.robot_id, s.robot_id);
+  m.seq = s.seq;
+  m.stamp_ns = s.stamp_ns;
+  m.linear_mps = s.command.linear_mps;
+  m.angular_radps = s.command.angular_radps;
+  m.steering = s.command.steering;
+  m.sonar_seq = s.sonar_seq;
+  m.sonar_stamp_ns = s.sonar_stamp_ns;
+  m.pose_seq = s.pose_seq;
+  m.pose_stamp_ns = s.pose_stamp_ns;
+  m.planner_status = static_cast<std::uint8_t>(s.planner_status);
+  m.robot_state = static_cast<std::uint8_t>(s.state);
+  m.safe_stop = s.safe_stop;
+  return write_msg(Topic::kCommand, &m);
+}
+
+bool CycloneDdsTransport::write(const transport::StatusSample& s) {
+  auto& m = status_out_;
+  copy_to(m.robot_id, s.robot_id);
+  m.seq = s.seq;
+  m.stamp_ns = s.stamp_ns;
+  copy_to(m.state, s.state);
+  copy_to(m.planner_status, s.planner_status);
+  copy_to(m.planner_mode, s.planner_mode);
+  m.goal_distance_m = s.goal_distance_m;
+  m.goal_active = s.goal_active;
+  m.sonar_stale = s.sonar_stale;
+  m.pose_stale = s.pose_stale;
+  m.cycles = s.cycles;
+  m.overruns = s.overruns;
+  m.skipped_slots = s.skipped_slots;
+  m.invalid_samples = s.invalid_samples;
+  m.stale_events = s.stale_events;
+  m.deadline_missed = s.deadline_missed;
+  m.liveliness_lost = s.liveliness_lost;
+  m.commands = s.commands;
+  m.compute_p50_us = s.compute.p50_us;
+  m.compute_p99_us = s.compute.p99_us;
+  m.compute_max_us = s.compute.max_us;
+  m.lateness_p50_us = s.lateness.p50_us;
+  m.lateness_p99_us = s.lateness.p99_us;
+  m.lateness_max_us = s.lateness.max_us;
+  m.latency_p50_us = s.latency.p50_us;
+  m.latency_p99_us = s.latency.p99_us;
+  m.latency_max_us = s.latency.max_us;
+  copy_to(m.last_error, s.last_error);
+  return write_msg(Topic::kStatus, &m);
+}
+
+std::unique_ptr<transport::Transport> make_cyclonedds_transport(
+    const transport::TransportOptions& options) {
+  return std::make_unique<CycloneDdsTransport>(options);
+}
+
+}  // namespace fuzzynav::server::cyclonedds

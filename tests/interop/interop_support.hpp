@@ -1,0 +1,51 @@
+#pragma once
+// Shared by the interop tests: bounded waits and transport options for either backend, with
+// the shipped QoS files of the source tree.
+#include <unistd.h>
+
+#include <chrono>
+#include <functional>
+#include <string>
+#include <thread>
+
+#include "server/transport/transport.hpp"
+
+namespace fuzzynav::interop {
+
+using server::transport::Role;
+using server::transport::TransportOptions;
+
+inline bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < end) {
+    if (done()) {
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return done();
+}
+
+inline std::string qos_file_of(const std::string& backend) {
+  return std::string(FUZZYNAV_SOURCE_DIR) + (backend == "cyclonedds"
+                                                 ? "/config/qos/cyclonedds.xml"
+                                                 : "/config/qos/fastdds_profiles.xml");
+}
+
+inline TransportOptions options_for(const std::string& backend, Role role, int domain) {
+  TransportOptions o;
+  o.backend = backend;
+  o.domain_id = domain;
+  o.role = role;
+  o.qos_file = qos_file_of(backend);
+  o.participant_name = "interop_" + backend + "_" + std::string(to_string(role));
+  o.max_robots = 4;
+  return o;
+}
+
+// Robot ids carry the pid: another process on the same domain cannot be mistaken for ours.
+inline std::string unique_robot_id(const std::string& base) {
+  return base + "-" + std::to_string(::getpid());
+}
+
+}  // namespace fuzzynav::interop
