@@ -16,3 +16,10 @@ if(FUZZYNAV_WITH_FASTDDS)
     SOURCES transport_interop_test.cpp fastdds_probe.cpp
     LIBS fuzzynav::transport fastrtps)
 endif()
+
+if(FUZZYNAV_WITH_FASTDDS)
+  # Captures on lo with tshark: needs root or capture rights, else it skips with the reason.
+  fuzzynav_add_gtest(NAME test_interop_wire LABEL integration TIMEOUT 180
+    SOURCES wire_conformance_test.cpp child_process.cpp fastdds_probe.cpp
+    LIBS fuzzynav::transport fastrtps)
+endif()
