@@ -215,7 +215,7 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
       r.planner_state.best_goal_distance_m = 1e300;  // progress is measured per goal
       r.planner_state.best_progress_ns = now_ns;
       emit(LoopEventKind::kGoalSet, slot, now_ns, std::llround(g->goal.x_m * 1000),
-           std::llround(g->goal.y_m * 1000));
+           std::llround(g->goal.y_m * 1000), g->goal.active ? 1 : 0);
     } else {
       ++r.invalid_samples;
       invalid_samples_.fetch_add(1, std::memory_order_relaxed);

@@ -15,7 +15,7 @@ enum class LoopEventKind : std::uint8_t {
   kInputStale,  // detail: 0 sonar, 1 pose; value_a: age ns
   kInputFresh,
   kInvalidSample,  // fault; detail: 0 sonar, 1 pose, 2 goal
-  kGoalSet,
+  kGoalSet,        // value_a, value_b: goal x, y in mm; detail: 1 set, 0 cleared
   kGoalReached,
   kOverrun,       // value_a: compute ns, value_b: lateness ns
   kSkippedSlots,  // value_a: slots skipped

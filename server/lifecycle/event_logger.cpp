@@ -56,9 +56,13 @@ void EventLogger::log(const control::LoopEvent& e, std::uint64_t suppressed) {
       logger_->info("{}{}", what, more);
       break;
     case LoopEventKind::kGoalSet:
-      logger_->info("robot {}: {} ({:.3f}, {:.3f}) m{}", id, what,
-                    static_cast<double>(e.value_a) / 1000.0,
-                    static_cast<double>(e.value_b) / 1000.0, more);
+      if (e.detail == 0) {
+        logger_->info("robot {}: goal cleared{}", id, more);
+      } else {
+        logger_->info("robot {}: {} ({:.3f}, {:.3f}) m{}", id, what,
+                      static_cast<double>(e.value_a) / 1000.0,
+                      static_cast<double>(e.value_b) / 1000.0, more);
+      }
       break;
     case LoopEventKind::kRobotExpired:
       logger_->warn("robot {}: {} after {:.1f} s without input{}", id, what,

@@ -1,0 +1,152 @@
+#include "sim_client/link/dds_link.hpp"
+
+#include <chrono>
+#include <cstdlib>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "server/transport/transport_config.hpp"
+
+namespace fuzzynav::sim {
+
+namespace transport = server::transport;
+using transport::Topic;
+
+namespace {
+
+// How long an exchange waits for the command that echoes its scan: a little more than one
+// period of the daemon's default 20 Hz loop. Past it, the newest command is used.
+constexpr auto kEchoWait = std::chrono::milliseconds(70);
+constexpr auto kPoll = std::chrono::microseconds(500);
+
+std::int64_t monotonic_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+DdsLink::DdsLink(const DdsLinkOptions& options) : options_(options) {
+  if (options_.robot_id.empty() || options_.robot_id.size() > transport::RobotId::kCapacity) {
+    throw std::runtime_error("dds link: robot id must have 1 to " +
+                             std::to_string(transport::RobotId::kCapacity) + " characters");
+  }
+}
+
+DdsLink::~DdsLink() {
+  if (transport_) {
+    transport_->stop();
+  }
+}
+
+void DdsLink::start(const EpisodeSetup& setup) {
+  if (!transport_) {
+    transport::TransportOptions o = transport::load_transport_options(
+        options_.config_path, transport::Role::kRobot, options_.backend);
+    o.participant_name = "fuzzynav_sim_" + options_.robot_id;
+    o.max_robots = 4;  // we only read our own commands
+    transport_ = transport::make_transport(o);
+    transport_->start();
+  }
+  // The clock starts only once the daemon is there: its sonar/pose readers and command writer,
+  // and its goal reader when we publish the goal.
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::duration<double>(options_.discovery_timeout_s);
+  auto discovered = [&] {
+    return transport_->matched(Topic::kSonar) > 0 && transport_->matched(Topic::kPose) > 0 &&
+           transport_->matched(Topic::kCommand) > 0 &&
+           (!options_.publish_goal || transport_->matched(Topic::kGoal) > 0);
+  };
+  while (!discovered() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (!discovered()) {
+    throw std::runtime_error("dds link: no fuzzynavd discovered within " +
+                             std::to_string(options_.discovery_timeout_s) + " s on domain " +
+                             std::to_string(transport_->options().domain_id) + " (topics " +
+                             transport_->options().topic_prefix + "/*)");
+  }
+  goal_ = setup.goal;
+  if (options_.publish_goal) {
+    publish_goal(setup.goal, true);
+  }
+}
+
+void DdsLink::publish_goal(const core::Goal& goal, bool active) {
+  transport::GoalSample g;
+  g.robot_id.assign(options_.robot_id);
+  g.seq = ++goal_seq_;
+  g.stamp_ns = monotonic_ns();
+  g.goal = goal;
+  g.goal.active = active;
+  goal_published_ = transport_->publish(g) && active;
+}
+
+LinkCommand DdsLink::exchange(const SensorFrame& frame, const RobotSnapshot& robot,
+                              const core::Goal& /*goal*/, std::int64_t /*sim_time_ns*/) {
+  const std::int64_t now = monotonic_ns();
+  ++seq_;
+  scan_.robot_id.assign(options_.robot_id);
+  scan_.seq = seq_;
+  scan_.stamp_ns = now;
+  const std::size_t n =
+      frame.readings.size() < core::kMaxReadings ? frame.readings.size() : core::kMaxReadings;
+  for (std::size_t i = 0; i < n; ++i) {
+    scan_.readings[i] = frame.readings[i];
+  }
+  scan_.reading_count = static_cast<std::uint32_t>(n);
+  scan_.received_count = static_cast<std::uint32_t>(n);
+  transport::PoseSample pose;
+  pose.robot_id.assign(options_.robot_id);
+  pose.seq = seq_;
+  pose.stamp_ns = now;
+  pose.pose = robot.pose;
+  pose.linear_mps = robot.linear_mps;
+  pose.angular_radps = robot.angular_radps;
+  (void)transport_->publish(pose);  // pose first: the daemon plans on a scan with a fresh pose
+  (void)transport_->publish(scan_);
+
+  const auto echo_deadline = std::chrono::steady_clock::now() + kEchoWait;
+  while (std::chrono::steady_clock::now() < echo_deadline) {
+    const auto slot = transport_->robots().find(options_.robot_id);
+    const transport::CommandSample* c = slot ? transport_->latest_command(*slot) : nullptr;
+    if (c != nullptr && c->sonar_seq >= seq_) {
+      break;
+    }
+    std::this_thread::sleep_for(kPoll);
+  }
+  return newest_command(monotonic_ns());
+}
+
+LinkCommand DdsLink::newest_command(std::int64_t now_ns) {
+  LinkCommand out;
+  const auto slot = transport_->robots().find(options_.robot_id);
+  const transport::CommandSample* c = slot ? transport_->latest_command(*slot) : nullptr;
+  const auto timeout_ns = static_cast<std::int64_t>(options_.command_timeout_s * 1e9);
+  if (c == nullptr || now_ns - c->receive_ns > timeout_ns) {
+    return out;  // nothing (recent) arrived: received = false, the loop applies a stop
+  }
+  out.command = c->command;
+  out.status = c->planner_status;
+  out.mode = c->safe_stop ? core::PlannerMode::kStopped : core::PlannerMode::kGoalSeeking;
+  out.received = true;
+  return out;
+}
+
+void DdsLink::finish() noexcept {
+  if (transport_ && goal_published_) {
+    publish_goal(goal_, false);
+    // Let the reliable cancel leave before a next episode (or exit) tears things down.
+    for (int i = 0; i < 100 && !transport_->outbox_empty(); ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+}
+
+std::unique_ptr<PlannerLink> make_dds_link(const DdsLinkOptions& options) {
+  return std::make_unique<DdsLink>(options);
+}
+
+}  // namespace fuzzynav::sim
