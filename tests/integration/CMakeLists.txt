@@ -6,3 +6,8 @@ endif()
 fuzzynav_add_gtest(NAME test_transport_loopback LABEL integration TIMEOUT 120
   SOURCES transport_loopback_test.cpp
   LIBS fuzzynav::transport)
+# The daemon as a process: these need the executables built first.
+fuzzynav_add_gtest(NAME test_integration_daemon LABEL integration TIMEOUT 120
+  SOURCES daemon_test.cpp
+  LIBS fuzzynav::transport)
+add_dependencies(test_integration_daemon fuzzynavd fuzzynav-ctl)

@@ -1,0 +1,462 @@
+// fuzzynavd as a process on loopback DDS, driven by test-owned robot and operator endpoints:
+// staleness, invalid samples, SIGTERM, SIGHUP reload, sd_notify and the watchdog, --check,
+// fuzzynav-ctl. Each test has its own DDS domain so ctest -j2 can run them side by side.
+#include <gtest/gtest.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <thread>
+
+#include "server/transport/transport.hpp"
+#include "tests/integration/daemon_fixture.hpp"
+#include "tests/integration/process.hpp"
+
+namespace fuzzynav::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using server::transport::CommandSample;
+using server::transport::GoalSample;
+using server::transport::PoseSample;
+using server::transport::RobotState;
+using server::transport::Role;
+using server::transport::SonarSample;
+using server::transport::StatusSample;
+using server::transport::Topic;
+using server::transport::Transport;
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+SonarSample ring(const std::string& id, std::uint64_t seq, double range_m) {
+  SonarSample s;
+  s.robot_id.assign(id);
+  s.seq = seq;
+  s.stamp_ns = now_ns();
+  s.reading_count = 16;
+  s.received_count = 16;
+  for (std::size_t i = 0; i < 16; ++i) {
+    auto& r = s.readings[i];
+    r.bearing_rad = -M_PI + M_PI / 8.0 * static_cast<double>(i);
+    r.range_m = range_m;
+    r.min_range_m = 0.1;
+    r.max_range_m = 5.0;
+    r.cone_width_rad = 0.26;
+    r.valid = true;
+  }
+  return s;
+}
+
+PoseSample pose(const std::string& id, std::uint64_t seq) {
+  PoseSample p;
+  p.robot_id.assign(id);
+  p.seq = seq;
+  p.stamp_ns = now_ns();
+  return p;
+}
+
+GoalSample goal(const std::string& id, double x_m, double y_m) {
+  GoalSample g;
+  g.robot_id.assign(id);
+  g.seq = 1;
+  g.goal = {x_m, y_m, 0.3, true};
+  return g;
+}
+
+// A test-owned robot: publishes at 10 Hz from its own thread until told otherwise.
+class FakeRobot {
+ public:
+  FakeRobot(int domain, std::string id) : id_(std::move(id)) {
+    transport_ =
+        server::transport::make_transport(client_options(Role::kRobot, domain, "it_robot_" + id_));
+    transport_->start();
+  }
+  ~FakeRobot() { transport_->stop(); }
+  bool wait_for_daemon() {
+    return eventually(
+        [&] {
+          return transport_->matched(Topic::kSonar) > 0 &&
+                 transport_->matched(Topic::kCommand) > 0 && transport_->matched(Topic::kGoal) > 0;
+        },
+        15s);
+  }
+  void send(const SonarSample* scan, bool with_pose = true) {
+    ++seq_;
+    if (with_pose) {
+      (void)transport_->publish(pose(id_, seq_));
+    }
+    if (scan != nullptr) {
+      (void)transport_->publish(*scan);
+    }
+  }
+  void send_ring(double range_m = 3.0) {
+    const SonarSample s = ring(id_, seq_ + 1, range_m);
+    send(&s);
+  }
+  void send_goal(double x_m, double y_m) { (void)transport_->publish(goal(id_, x_m, y_m)); }
+  const CommandSample* command() {
+    const auto slot = transport_->robots().find(id_);
+    return slot ? transport_->latest_command(*slot) : nullptr;
+  }
+  // Publishes valid inputs every 100 ms until a command in `state` arrives (bounded).
+  bool drive_until(RobotState state, std::chrono::milliseconds timeout) {
+    return eventually(
+        [&] {
+          send_ring();
+          std::this_thread::sleep_for(90ms);
+          const CommandSample* c = command();
+          return c != nullptr && c->state == state;
+        },
+        timeout);
+  }
+  Transport& transport() { return *transport_; }
+
+ private:
+  std::string id_;
+  std::unique_ptr<Transport> transport_;
+  std::uint64_t seq_ = 0;
+};
+
+// A test-owned operator: reads fuzzynav/status.
+class Operator {
+ public:
+  explicit Operator(int domain) {
+    transport_ =
+        server::transport::make_transport(client_options(Role::kOperator, domain, "it_operator"));
+    transport_->start();
+  }
+  ~Operator() { transport_->stop(); }
+  // The newest status of `id` (copied), waiting up to `timeout` for one newer than `after_seq`.
+  std::optional<StatusSample> status(const std::string& id, std::uint64_t after_seq = 0,
+                                     std::chrono::milliseconds timeout = 3s) {
+    std::optional<StatusSample> out;
+    eventually(
+        [&] {
+          const auto slot = transport_->robots().find(id);
+          const StatusSample* s = slot ? transport_->latest_status(*slot) : nullptr;
+          if (s != nullptr && s->seq > after_seq) {
+            out = *s;
+          }
+          return out.has_value();
+        },
+        timeout);
+    return out;
+  }
+
+ private:
+  std::unique_ptr<Transport> transport_;
+};
+
+TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysStale) {
+  constexpr int kDomain = 161;
+  TempDir dir("stale");
+  auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
+  FakeRobot robot(kDomain, "stale_bot");
+  Operator op(kDomain);
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  robot.send_goal(5.0, 0.0);
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+
+  const std::int64_t stale_ns = 500'000'000;  // config defaults: stale 0.5 s, period 50 ms
+  const std::int64_t period_ns = 50'000'000;
+  const std::int64_t last_sonar_ns = now_ns();
+  robot.send_ring();
+  std::int64_t stopped_ns = -1;
+  eventually(
+      [&] {
+        robot.send(nullptr);  // pose only: the sonar has stopped
+        const CommandSample* c = robot.command();
+        if (c != nullptr && c->state == RobotState::kStale) {
+          stopped_ns = now_ns();
+          EXPECT_EQ(c->command.linear_mps, 0.0);
+          EXPECT_EQ(c->command.angular_radps, 0.0);
+          EXPECT_TRUE(c->safe_stop);
+          return true;
+        }
+        std::this_thread::sleep_for(5ms);
+        return false;
+      },
+      5s);
+  ASSERT_GE(stopped_ns, 0) << "no stale stop; daemon log:\n" << daemon->err();
+  EXPECT_LE(stopped_ns - last_sonar_ns, stale_ns + 2 * period_ns);
+  const auto status = op.status("stale_bot", 0, 3s);
+  ASSERT_TRUE(status.has_value());
+  const auto later = op.status("stale_bot", status->seq, 3s);
+  ASSERT_TRUE(later.has_value());
+  EXPECT_EQ(later->state.view(), "stale");
+  EXPECT_TRUE(later->sonar_stale);
+  EXPECT_FALSE(later->pose_stale);
+  EXPECT_GE(later->stale_events, 1U);
+}
+
+TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStaysUp) {
+  constexpr int kDomain = 162;
+  TempDir dir("invalid");
+  auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
+  FakeRobot robot(kDomain, "bad_bot");
+  Operator op(kDomain);
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  robot.send_goal(5.0, 0.0);
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+
+  const double kNan = std::numeric_limits<double>::quiet_NaN();
+  const double kInf = std::numeric_limits<double>::infinity();
+  std::uint64_t previous_invalid = 0;
+  for (const double bad : {kNan, kInf, -1.0, 1e9}) {
+    SonarSample s = ring("bad_bot", 0, 3.0);
+    s.readings[5].range_m = bad;
+    bool safe = eventually(
+        [&] {
+          robot.send(&s);
+          std::this_thread::sleep_for(60ms);
+          const CommandSample* c = robot.command();
+          return c != nullptr && c->state == RobotState::kInvalidInput && c->safe_stop &&
+                 c->command.linear_mps == 0.0;
+        },
+        5s);
+    EXPECT_TRUE(safe) << "range " << bad;
+    const auto st = op.status("bad_bot", 0, 3s);
+    ASSERT_TRUE(st.has_value());
+    const auto newer = op.status("bad_bot", st->seq, 3s);
+    ASSERT_TRUE(newer.has_value());
+    EXPECT_GT(newer->invalid_samples, previous_invalid) << "range " << bad;
+    previous_invalid = newer->invalid_samples;
+  }
+  // An empty scan is a wrong length too.
+  SonarSample empty = ring("bad_bot", 0, 3.0);
+  empty.reading_count = 0;
+  empty.received_count = 0;
+  EXPECT_TRUE(eventually(
+      [&] {
+        robot.send(&empty);
+        std::this_thread::sleep_for(60ms);
+        const CommandSample* c = robot.command();
+        return c != nullptr && c->state == RobotState::kInvalidInput;
+      },
+      5s));
+  EXPECT_TRUE(daemon->running());
+  // Valid input again: planning resumes.
+  EXPECT_TRUE(robot.drive_until(RobotState::kActive, 5s));
+  EXPECT_TRUE(daemon->running());
+}
+
+TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZero) {
+  constexpr int kDomain = 163;
+  TempDir dir("sigterm");
+  auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
+  FakeRobot robot(kDomain, "term_bot");
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  robot.send_goal(5.0, 0.0);
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  const CommandSample* before = robot.command();
+  ASSERT_NE(before, nullptr);
+  EXPECT_GT(before->command.linear_mps, 0.0);
+
+  daemon->signal(SIGTERM);
+  const auto rc = daemon->wait_exit(10s);
+  ASSERT_TRUE(rc.has_value()) << "daemon did not exit";
+  EXPECT_EQ(*rc, 0) << daemon->err();
+  // The stop was acknowledged before exit (reliable, waited for): it is already here.
+  const CommandSample* last = robot.command();
+  ASSERT_NE(last, nullptr);
+  EXPECT_EQ(last->state, RobotState::kShutdown);
+  EXPECT_EQ(last->command.linear_mps, 0.0);
+  EXPECT_EQ(last->command.angular_radps, 0.0);
+  EXPECT_NE(daemon->err().find("stop requested"), std::string::npos);
+}
+
+TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {
+  constexpr int kDomain = 164;
+  TempDir dir("sighup");
+  const std::string config = write_daemon_config(dir, kDomain, "", /*copy_planner=*/true);
+  auto daemon = start_daemon(dir, config);
+  FakeRobot robot(kDomain, "hup_bot");
+  Operator op(kDomain);
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  robot.send_goal(5.0, 0.0);
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  const auto before = op.status("hup_bot", 0, 3s);
+  ASSERT_TRUE(before.has_value());
+
+  // Break every rule base the planner uses.
+  for (const auto& entry : std::filesystem::directory_iterator(dir.path() / "rules")) {
+    std::ofstream(entry.path())
+        << "Engine: broken\nInputVariable: x\n  range: 1 0\nRuleBlock:\n  rule: if nonsense\n";
+  }
+  daemon->signal(SIGHUP);
+  ASSERT_TRUE(
+      eventually([&] { return daemon->err().find("reload failed") != std::string::npos; }, 10s))
+      << daemon->err();
+  // Still planning with the old rules, on every cycle.
+  EXPECT_TRUE(robot.drive_until(RobotState::kActive, 3s));
+  const auto after = op.status("hup_bot", before->seq, 3s);
+  ASSERT_TRUE(after.has_value());
+  EXPECT_EQ(after->state.view(), "active");
+  EXPECT_EQ(after->skipped_slots, before->skipped_slots) << "a cycle was missed during the reload";
+  EXPECT_GT(after->cycles, before->cycles);
+  EXPECT_TRUE(daemon->running());
+  EXPECT_EQ(daemon->err().find("configuration swapped"), std::string::npos);
+}
+
+TEST(Daemon, SighupWithAValidConfigSwapsIt) {
+  constexpr int kDomain = 165;
+  TempDir dir("reload");
+  const std::string config = write_daemon_config(dir, kDomain);
+  auto daemon = start_daemon(dir, config);
+  FakeRobot robot(kDomain, "swap_bot");
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  std::ofstream(config, std::ios::app) << "inputs:\n  sonar_stale_timeout_s: 0.8\n";
+  daemon->signal(SIGHUP);
+  EXPECT_TRUE(eventually(
+      [&] { return daemon->err().find("configuration swapped") != std::string::npos; }, 10s))
+      << daemon->err();
+  EXPECT_TRUE(daemon->running());
+}
+
+// sd_notify over a test-owned NOTIFY_SOCKET.
+class NotifySocket {
+ public:
+  explicit NotifySocket(const std::string& path) : path_(path) {
+    fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+    sockaddr_un addr{};
+    addr.sun_family = AF_UNIX;
+    std::snprintf(addr.sun_path, sizeof(addr.sun_path), "%s", path.c_str());
+    ::unlink(path.c_str());
+    if (bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
+      throw std::runtime_error("bind " + path);
+    }
+    timeval tv{0, 100'000};
+    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
+  }
+  ~NotifySocket() {
+    ::close(fd_);
+    ::unlink(path_.c_str());
+  }
+  struct Message {
+    std::int64_t at_ns;
+    std::string text;
+  };
+  // Collects messages for `duration`.
+  std::vector<Message> collect(std::chrono::milliseconds duration) {
+    std::vector<Message> out;
+    const auto end = std::chrono::steady_clock::now() + duration;
+    char buf[4096];
+    while (std::chrono::steady_clock::now() < end) {
+      const ssize_t n = recv(fd_, buf, sizeof(buf), 0);
+      if (n > 0) {
+        out.push_back({now_ns(), std::string(buf, static_cast<std::size_t>(n))});
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::string path_;
+  int fd_ = -1;
+};
+
+TEST(Daemon, NotifySocketGetsReadyAndWatchdogsAndAStalledLoopStopsTheWatchdog) {
+  constexpr int kDomain = 166;
+  TempDir dir("notify");
+  NotifySocket sock(dir.file("notify.sock"));
+  // The loop stalls once, 1 s after it starts, for 2 s (loop.test_stall_s).
+  const std::string config = write_daemon_config(dir, kDomain, "loop:\n  test_stall_s: 2.0\n");
+  const std::int64_t start = now_ns();
+  auto daemon = start_daemon(dir, config,
+                             {"NOTIFY_SOCKET=" + dir.file("notify.sock"), "WATCHDOG_USEC=300000"});
+  const auto messages = sock.collect(5s);
+  ASSERT_FALSE(messages.empty()) << daemon->err();
+  std::vector<std::int64_t> pings;
+  bool ready = false;
+  bool status = false;
+  for (const auto& m : messages) {
+    ready = ready || m.text.find("READY=1") != std::string::npos;
+    status = status || m.text.find("STATUS=") != std::string::npos;
+    if (m.text.find("WATCHDOG=1") != std::string::npos) {
+      EXPECT_TRUE(ready) << "WATCHDOG before READY";
+      pings.push_back(m.at_ns - start);
+    }
+  }
+  EXPECT_TRUE(ready);
+  EXPECT_TRUE(status);
+  ASSERT_GE(pings.size(), 6U);
+  // Periodic while the loop runs (every ~150 ms), silent while it is stalled.
+  std::int64_t longest_gap = 0;
+  std::size_t before_stall = 0;
+  for (std::size_t i = 1; i < pings.size(); ++i) {
+    const std::int64_t gap = pings[i] - pings[i - 1];
+    if (gap > longest_gap) {
+      longest_gap = gap;
+      before_stall = i;
+    }
+  }
+  EXPECT_GE(longest_gap, 1'700'000'000) << "the watchdog kept pinging through a 2 s stall";
+  EXPECT_GE(before_stall, 2U) << "too few pings before the stall";
+  EXPECT_GE(pings.size() - before_stall, 2U) << "pings did not resume after the stall";
+  for (std::size_t i = 1; i < before_stall; ++i) {
+    EXPECT_LE(pings[i] - pings[i - 1], 400'000'000) << "pings not periodic before the stall";
+  }
+  daemon->signal(SIGTERM);
+  const auto tail = sock.collect(2s);
+  bool stopping = false;
+  for (const auto& m : tail) {
+    stopping = stopping || m.text.find("STOPPING=1") != std::string::npos;
+  }
+  EXPECT_TRUE(stopping);
+  EXPECT_EQ(daemon->wait_exit(10s), 0);
+}
+
+TEST(DaemonCli, CheckExitsZeroOrSeventyEightNamingFileLineAndKey) {
+  TempDir dir("check");
+  const std::string good = write_daemon_config(dir, 167);
+  ChildProcess ok({bin("fuzzynavd"), "--config", good, "--check"}, dir.file("check_ok"));
+  EXPECT_EQ(ok.wait_exit(30s), 0) << ok.err();
+  const std::string bad = dir.file("bad.yaml");
+  std::ofstream(bad) << "loop:\n  period_s: 0.05\n  deadline_budget_s: 7\n";
+  ChildProcess ko({bin("fuzzynavd"), "--config", bad, "--check"}, dir.file("check_bad"));
+  EXPECT_EQ(ko.wait_exit(30s), 78);
+  EXPECT_NE(ko.err().find(bad + ":3: loop.deadline_budget_s: "), std::string::npos) << ko.err();
+}
+
+TEST(DaemonCli, CtlSendsAGoalAndShowsStatus) {
+  constexpr int kDomain = 168;
+  TempDir dir("ctl");
+  const std::string config = write_daemon_config(dir, kDomain);
+  auto daemon = start_daemon(dir, config);
+  FakeRobot robot(kDomain, "ctl_bot");
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  ASSERT_TRUE(robot.drive_until(RobotState::kNoGoal, 10s));
+  ChildProcess goal_cmd(
+      {bin("fuzzynav-ctl"), "--config", config, "goal", "ctl_bot", "4", "1", "--tolerance", "0.4"},
+      dir.file("ctl_goal"));
+  ASSERT_EQ(goal_cmd.wait_exit(30s), 0) << goal_cmd.err();
+  EXPECT_TRUE(robot.drive_until(RobotState::kActive, 5s)) << daemon->err();
+  ChildProcess status_cmd({bin("fuzzynav-ctl"), "--config", config, "status", "ctl_bot", "--json"},
+                          dir.file("ctl_status"));
+  // The robot keeps streaming while the operator looks (else it would turn stale).
+  eventually(
+      [&] {
+        robot.send_ring();
+        std::this_thread::sleep_for(50ms);
+        return !status_cmd.running();
+      },
+      30s);
+  ASSERT_EQ(status_cmd.wait_exit(1s), 0) << status_cmd.err();
+  const std::string out = status_cmd.out();
+  EXPECT_NE(out.find("\"robot_id\":\"ctl_bot\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"goal_active\":true"), std::string::npos) << out;
+  EXPECT_NE(out.find("\"state\":\"active\""), std::string::npos) << out;
+  ChildProcess table({bin("fuzzynav-ctl"), "--config", config, "status"}, dir.file("ctl_table"));
+  ASSERT_EQ(table.wait_exit(30s), 0) << table.err();
+  EXPECT_NE(table.out().find("ctl_bot"), std::string::npos) << table.out();
+}
+
+}  // namespace
+}  // namespace fuzzynav::testing
