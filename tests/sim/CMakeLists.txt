@@ -4,6 +4,6 @@ fuzzynav_add_gtest(NAME test_sim LABEL unit
   SOURCES world_test.cpp geometry_test.cpp sensor_test.cpp kinematics_test.cpp metrics_test.cpp
           episode_test.cpp report_test.cpp
   LIBS fuzzynav::sim_episode fuzzynav::sim_report fuzzynav::alloc_counter)
-fuzzynav_add_gtest(NAME test_sim_config LABEL unit
-  SOURCES sim_config_test.cpp
+fuzzynav_add_gtest(NAME test_sim_app LABEL unit
+  SOURCES sim_config_test.cpp bench_test.cpp
   LIBS fuzzynav::sim_app)
