@@ -1,5 +1,7 @@
 #include "core/fuzzy/compiled_engine.hpp"
 
+#include <emmintrin.h>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -22,6 +24,130 @@ LoadError::LoadError(std::string file, std::size_t line, std::string message, st
       message_(std::move(message)),
       token_(std::move(token)),
       context_(std::move(context)) {}
+
+namespace {
+
+struct CentroidSums {
+  alignas(16) double xc[4];
+  alignas(16) double ar[4];
+};
+
+// The fused Max-Min (kMinimum) or Max-Product centroid pass over `count` grouped terms; K > 0
+// fixes the count at compile time so the degrees stay in registers. Partial sum l collects
+// the samples i with (i - lo) % 4 == l, whichever K.
+template <int K, bool kMinimum>
+CentroidSums centroid_kernel(const double* const* row, const double* degree, int count,
+                             const double* xs, std::uint32_t lo, std::uint32_t hi) noexcept {
+  const int n = K > 0 ? K : count;
+  __m128d d[K > 0 ? K : 1];
+  if constexpr (K > 0) {
+    for (int k = 0; k < K; ++k) d[k] = _mm_set1_pd(degree[k]);
+  }
+  auto implication = [](__m128d m, __m128d dk) {
+    if constexpr (kMinimum) {
+      return _mm_min_pd(m, dk);
+    } else {
+      return _mm_mul_pd(m, dk);
+    }
+  };
+  __m128d xc_a = _mm_setzero_pd();
+  __m128d xc_b = _mm_setzero_pd();
+  __m128d ar_a = _mm_setzero_pd();
+  __m128d ar_b = _mm_setzero_pd();
+  std::uint32_t i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    __m128d ya = _mm_setzero_pd();
+    __m128d yb = _mm_setzero_pd();
+    for (int k = 0; k < n; ++k) {
+      const __m128d dk = K > 0 ? d[K > 0 ? k : 0] : _mm_set1_pd(degree[k]);
+      ya = _mm_max_pd(ya, implication(_mm_loadu_pd(row[k] + i), dk));
+      yb = _mm_max_pd(yb, implication(_mm_loadu_pd(row[k] + i + 2), dk));
+    }
+    xc_a = _mm_add_pd(xc_a, _mm_mul_pd(ya, _mm_loadu_pd(xs + i)));
+    xc_b = _mm_add_pd(xc_b, _mm_mul_pd(yb, _mm_loadu_pd(xs + i + 2)));
+    ar_a = _mm_add_pd(ar_a, ya);
+    ar_b = _mm_add_pd(ar_b, yb);
+  }
+  CentroidSums s;
+  _mm_store_pd(s.xc, xc_a);
+  _mm_store_pd(s.xc + 2, xc_b);
+  _mm_store_pd(s.ar, ar_a);
+  _mm_store_pd(s.ar + 2, ar_b);
+  for (std::uint32_t l = 0; i < hi; ++i, ++l) {
+    double y = 0.0;
+    for (int k = 0; k < n; ++k) {
+      const double m = row[k][i];
+      const double v = kMinimum ? (m < degree[k] ? m : degree[k]) : m * degree[k];
+      y = y > v ? y : v;
+    }
+    s.xc[l] += y * xs[i];
+    s.ar[l] += y;
+  }
+  return s;
+}
+
+// v[i] = T(row[i], d) and y[i] = S(y[i], v[i]) over [lo, hi), one loop per norm so each
+// vectorises; built for AVX2 too (element-wise IEEE arithmetic, no contraction: the values
+// are the same on either path).
+template <TNorm N>
+void t_pass(const double* row, double d, double* v, std::uint32_t lo, std::uint32_t hi,
+            double eps) noexcept {
+  for (std::uint32_t i = lo; i < hi; ++i) v[i] = apply(N, row[i], d, eps);
+}
+template <SNorm N>
+void s_pass(double* y, const double* v, std::uint32_t lo, std::uint32_t hi, double eps) noexcept {
+  for (std::uint32_t i = lo; i < hi; ++i) y[i] = apply(N, y[i], v[i], eps);
+}
+
+[[gnu::target_clones("avx2", "default")]] void implication_pass(TNorm norm, const double* row,
+                                                                double d, double* v,
+                                                                std::uint32_t lo, std::uint32_t hi,
+                                                                double eps) noexcept {
+  switch (norm) {
+    case TNorm::kMinimum:
+      return t_pass<TNorm::kMinimum>(row, d, v, lo, hi, eps);
+    case TNorm::kAlgebraicProduct:
+      return t_pass<TNorm::kAlgebraicProduct>(row, d, v, lo, hi, eps);
+    case TNorm::kBoundedDifference:
+      return t_pass<TNorm::kBoundedDifference>(row, d, v, lo, hi, eps);
+    case TNorm::kDrasticProduct:
+      return t_pass<TNorm::kDrasticProduct>(row, d, v, lo, hi, eps);
+    case TNorm::kEinsteinProduct:
+      return t_pass<TNorm::kEinsteinProduct>(row, d, v, lo, hi, eps);
+    case TNorm::kHamacherProduct:
+      return t_pass<TNorm::kHamacherProduct>(row, d, v, lo, hi, eps);
+    case TNorm::kNilpotentMinimum:
+      return t_pass<TNorm::kNilpotentMinimum>(row, d, v, lo, hi, eps);
+  }
+}
+
+[[gnu::target_clones("avx2", "default")]] void aggregation_pass(SNorm norm, double* y,
+                                                                const double* v, std::uint32_t lo,
+                                                                std::uint32_t hi,
+                                                                double eps) noexcept {
+  switch (norm) {
+    case SNorm::kMaximum:
+      return s_pass<SNorm::kMaximum>(y, v, lo, hi, eps);
+    case SNorm::kAlgebraicSum:
+      return s_pass<SNorm::kAlgebraicSum>(y, v, lo, hi, eps);
+    case SNorm::kBoundedSum:
+      return s_pass<SNorm::kBoundedSum>(y, v, lo, hi, eps);
+    case SNorm::kDrasticSum:
+      return s_pass<SNorm::kDrasticSum>(y, v, lo, hi, eps);
+    case SNorm::kEinsteinSum:
+      return s_pass<SNorm::kEinsteinSum>(y, v, lo, hi, eps);
+    case SNorm::kHamacherSum:
+      return s_pass<SNorm::kHamacherSum>(y, v, lo, hi, eps);
+    case SNorm::kNilpotentMaximum:
+      return s_pass<SNorm::kNilpotentMaximum>(y, v, lo, hi, eps);
+    case SNorm::kNormalizedSum:
+      return s_pass<SNorm::kNormalizedSum>(y, v, lo, hi, eps);
+    case SNorm::kUnboundedSum:
+      return s_pass<SNorm::kUnboundedSum>(y, v, lo, hi, eps);
+  }
+}
+
+}  // namespace
 
 void Workspace::reset() noexcept {
   std::fill(output_values_.begin(), output_values_.end(), kNaN);
@@ -58,8 +184,11 @@ Workspace CompiledEngine::make_workspace() const {
   ws.stack_.assign(std::max<std::size_t>(1, max_stack_), 0.0);
   ws.samples_.assign(max_resolution_, 0.0);
   ws.samples_right_.assign(max_resolution_, 0.0);
+  ws.samples_scratch_.assign(max_resolution_, 0.0);
   ws.term_degree_.assign(terms_.size(), kNaN);
   ws.touched_.assign(terms_.size(), 0U);
+  ws.row_pointers_.assign(terms_.size(), nullptr);
+  ws.row_degrees_.assign(terms_.size(), 0.0);
   return ws;
 }
 
@@ -80,25 +209,57 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
     ws.input_values_[i] = in.lock_range ? fl_bound(inputs[i], in.minimum, in.maximum) : inputs[i];
   }
   const TermContext ctx = term_context(ws);
+  bool any_nan = false;
   for (const auto& used : input_terms_used_) {
-    ws.term_memberships_[used.term] =
-        membership(terms_[used.term], ws.input_values_[used.input], ctx);
+    const double m = membership(terms_[used.term], ws.input_values_[used.input], ctx);
+    ws.term_memberships_[used.term] = m;
+    any_nan = any_nan || std::isnan(m);
   }
+  ws.nan_memberships_ = any_nan;
   std::fill(ws.activated_count_.begin(), ws.activated_count_.end(), 0U);
 
   for (const auto& block : blocks_) {
-    if (!block.enabled) continue;
-    for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r) {
-      const Rule& rule = rules_[r];
-      // fuzzylite computes the degree of a disabled rule too, but never fires it.
-      if (!rule.enabled) continue;
-      const double degree = rule.weight * antecedent(rule, block, ws);
-      if (is_gt(degree, 0.0, eps_)) fire(rule, block, degree, ws);
-    }
+    if (block.enabled) run_block(block, ws);
   }
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     defuzzify(o, ws);
     outputs[o] = ws.output_values_[o];
+  }
+}
+
+void CompiledEngine::run_block(const RuleBlock& block, Workspace& ws) const noexcept {
+  const double* m = ws.term_memberships_.data();
+  const std::uint32_t* loads = loads_.data();
+  for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r) {
+    const Rule& rule = rules_[r];
+    // fuzzylite computes the degree of a disabled rule too, but never fires it.
+    if (!rule.enabled) continue;
+    const std::uint32_t* load = loads + rule.load_begin;
+    const std::uint32_t n = rule.load_count;
+    double v;
+    if (rule.shape == Shape::kConjunction) {
+      v = m[load[0]];
+      if (block.conjunction == TNorm::kMinimum && !ws.nan_memberships_) {
+        // Without NaN, fl::Op::min is exactly this selection (and compiles to minsd).
+        for (std::uint32_t k = 1; k < n; ++k) v = m[load[k]] < v ? m[load[k]] : v;
+      } else if (block.conjunction == TNorm::kMinimum) {
+        for (std::uint32_t k = 1; k < n; ++k) v = fl_min(v, m[load[k]]);
+      } else {
+        for (std::uint32_t k = 1; k < n; ++k) v = apply(block.conjunction, v, m[load[k]], eps_);
+      }
+    } else if (rule.shape == Shape::kDisjunction) {
+      v = m[load[0]];
+      if (block.disjunction == SNorm::kMaximum) {
+        for (std::uint32_t k = 1; k < n; ++k) v = fl_max(v, m[load[k]]);
+      } else {
+        for (std::uint32_t k = 1; k < n; ++k) v = apply(block.disjunction, v, m[load[k]], eps_);
+      }
+    } else {
+      v = antecedent(rule, block, ws);
+    }
+    const double degree = rule.weight * v;
+    // fl::Op::isGt(degree, 0.0) reduces to this: greater than zero by at least macheps.
+    if (degree >= eps_) fire(rule, block, degree, ws);
   }
 }
 
@@ -209,6 +370,36 @@ double CompiledEngine::weighted(const Output& out, std::span<const ActivatedTerm
   return out.defuzzifier == DefuzzifierKind::kWeightedAverage ? sum / weights : sum;
 }
 
+int CompiledEngine::group(const Output& out, std::span<const ActivatedTerm> fired, bool right,
+                          Workspace& ws) const noexcept {
+  // Maximum of Minimum (or of AlgebraicProduct over non-negative rows) distributes over the
+  // fired terms: max_k min(m, d_k) == min(m, max_k d_k) exactly in floating point. Group the
+  // degrees per term and sweep each term's support once; the result is bit-identical to
+  // fuzzylite's per-sample fold. NaN degrees or memberships break the identity (fl::Op::max
+  // skips NaN), so they take the general path.
+  if (right || !out.has_aggregation || out.aggregation != SNorm::kMaximum) return -1;
+  const TNorm implication = fired.front().implication;
+  if (implication != TNorm::kMinimum && implication != TNorm::kAlgebraicProduct) return -1;
+  for (const ActivatedTerm& a : fired) {
+    const RowInfo& info = row_info_[a.term];
+    if (a.implication != implication || std::isnan(a.degree) || info.has_nan ||
+        (implication == TNorm::kAlgebraicProduct && !info.non_negative)) {
+      return -1;
+    }
+  }
+  int touched = 0;
+  for (const ActivatedTerm& a : fired) {
+    double& d = ws.term_degree_[a.term];
+    if (std::isnan(d)) {
+      ws.touched_[static_cast<std::size_t>(touched++)] = a.term;
+      d = a.degree;
+    } else {
+      d = d > a.degree ? d : a.degree;
+    }
+  }
+  return touched;
+}
+
 void CompiledEngine::aggregate(const Output& out, std::span<const ActivatedTerm> fired, bool right,
                                std::uint32_t lo, std::uint32_t hi, double* y,
                                Workspace& ws) const noexcept {
@@ -216,36 +407,11 @@ void CompiledEngine::aggregate(const Output& out, std::span<const ActivatedTerm>
   const double* rows = grid_.data() + (right ? out.right_begin : out.grid_begin);
   auto row_of = [&](std::uint32_t term) { return rows + (term - out.term_begin) * resolution; };
 
-  // Maximum of Minimum (or of AlgebraicProduct over non-negative rows) distributes over the
-  // fired terms: max_k min(m, d_k) == min(m, max_k d_k) exactly in floating point. Group the
-  // degrees per term and sweep each term's support once; the result is bit-identical to
-  // fuzzylite's per-sample fold. NaN degrees or memberships break the identity (fl::Op::max
-  // skips NaN), so they take the general path.
-  bool grouped = !right && out.has_aggregation && out.aggregation == SNorm::kMaximum;
-  const TNorm implication = fired.front().implication;
-  if (implication != TNorm::kMinimum && implication != TNorm::kAlgebraicProduct) grouped = false;
-  for (std::size_t k = 0; grouped && k < fired.size(); ++k) {
-    const ActivatedTerm& a = fired[k];
-    const RowInfo& info = row_info_[a.term];
-    if (a.implication != implication || std::isnan(a.degree) || info.has_nan ||
-        (implication == TNorm::kAlgebraicProduct && !info.non_negative)) {
-      grouped = false;
-    }
-  }
-
-  if (grouped) {
-    std::uint32_t touched = 0;
-    for (const ActivatedTerm& a : fired) {
-      double& d = ws.term_degree_[a.term];
-      if (std::isnan(d)) {
-        ws.touched_[touched++] = a.term;
-        d = a.degree;
-      } else {
-        d = d > a.degree ? d : a.degree;
-      }
-    }
+  const int touched = group(out, fired, right, ws);
+  if (touched >= 0) {
+    const TNorm implication = fired.front().implication;
     std::fill(y + lo, y + hi, 0.0);
-    for (std::uint32_t k = 0; k < touched; ++k) {
+    for (int k = 0; k < touched; ++k) {
       const std::uint32_t t = ws.touched_[k];
       const double d = ws.term_degree_[t];
       ws.term_degree_[t] = kNaN;
@@ -268,14 +434,62 @@ void CompiledEngine::aggregate(const Output& out, std::span<const ActivatedTerm>
     return;
   }
 
-  for (std::uint32_t i = lo; i < hi; ++i) {
-    double mu = 0.0;
-    for (const ActivatedTerm& a : fired) {
-      const double v = apply(a.implication, row_of(a.term)[i], a.degree, eps_);
-      mu = apply(out.aggregation, mu, v, eps_);
-    }
-    y[i] = mu;
+  // fuzzylite folds each sample over the fired terms in order: mu = S(mu, T(m, d)). Running
+  // the fold term by term over all samples performs the same operations on every sample in
+  // the same order, with the norm switches hoisted out of the sample loop.
+  std::fill(y + lo, y + hi, 0.0);
+  double* v = ws.samples_scratch_.data();
+  for (const ActivatedTerm& a : fired) {
+    implication_pass(a.implication, row_of(a.term), a.degree, v, lo, hi, eps_);
+    aggregation_pass(out.aggregation, y, v, lo, hi, eps_);
   }
+}
+
+double CompiledEngine::centroid_grouped(const Output& out, TNorm implication, int touched,
+                                        std::uint32_t lo, std::uint32_t hi,
+                                        Workspace& ws) const noexcept {
+  // One pass, two samples per SSE2 register, four partial sums per quantity: aggregation
+  // (the grouped Max-Min / Max-Product of group()) and the centroid sums are fused, so the
+  // aggregated membership is never stored. _mm_min_pd(a, b) is (a < b ? a : b) and
+  // _mm_max_pd(a, b) is (a > b ? a : b): the same selections as the scalar path.
+  const auto resolution = static_cast<std::size_t>(out.resolution);
+  const double* rows = grid_.data() + out.grid_begin;
+  const double* xs = grid_x_.data() + out.x_begin;
+  const double** row = ws.row_pointers_.data();
+  double* degree = ws.row_degrees_.data();
+  for (int k = 0; k < touched; ++k) {
+    const std::uint32_t t = ws.touched_[static_cast<std::size_t>(k)];
+    row[k] = rows + (t - out.term_begin) * resolution;
+    degree[k] = ws.term_degree_[t];
+    ws.term_degree_[t] = kNaN;
+  }
+  const bool minimum = implication == TNorm::kMinimum;
+  CentroidSums sums;
+  switch (touched) {
+    case 1:
+      sums = minimum ? centroid_kernel<1, true>(row, degree, touched, xs, lo, hi)
+                     : centroid_kernel<1, false>(row, degree, touched, xs, lo, hi);
+      break;
+    case 2:
+      sums = minimum ? centroid_kernel<2, true>(row, degree, touched, xs, lo, hi)
+                     : centroid_kernel<2, false>(row, degree, touched, xs, lo, hi);
+      break;
+    case 3:
+      sums = minimum ? centroid_kernel<3, true>(row, degree, touched, xs, lo, hi)
+                     : centroid_kernel<3, false>(row, degree, touched, xs, lo, hi);
+      break;
+    case 4:
+      sums = minimum ? centroid_kernel<4, true>(row, degree, touched, xs, lo, hi)
+                     : centroid_kernel<4, false>(row, degree, touched, xs, lo, hi);
+      break;
+    default:
+      sums = minimum ? centroid_kernel<0, true>(row, degree, touched, xs, lo, hi)
+                     : centroid_kernel<0, false>(row, degree, touched, xs, lo, hi);
+      break;
+  }
+  const double* xc = sums.xc;
+  const double* ar = sums.ar;
+  return ((xc[0] + xc[1]) + (xc[2] + xc[3])) / ((ar[0] + ar[1]) + (ar[2] + ar[3]));
 }
 
 double CompiledEngine::integral(const Output& out, std::span<const ActivatedTerm> fired,
@@ -306,14 +520,36 @@ double CompiledEngine::integral(const Output& out, std::span<const ActivatedTerm
         }
         if (lo >= hi) return kNaN;  // fuzzylite: 0 / 0
       }
-      aggregate(out, fired, false, lo, hi, y, ws);
-      double xcentroid = 0.0;
-      double area = 0.0;
-      for (std::uint32_t i = lo; i < hi; ++i) {
-        xcentroid += y[i] * xs[i];
-        area += y[i];
+      if (!bit_exact_) {
+        const int touched = group(out, fired, false, ws);
+        if (touched >= 0)
+          return centroid_grouped(out, fired.front().implication, touched, lo, hi, ws);
       }
-      return xcentroid / area;
+      aggregate(out, fired, false, lo, hi, y, ws);
+      if (bit_exact_) {
+        double xcentroid = 0.0;
+        double area = 0.0;
+        for (std::uint32_t i = lo; i < hi; ++i) {
+          xcentroid += y[i] * xs[i];
+          area += y[i];
+        }
+        return xcentroid / area;
+      }
+      // Four independent partial sums (see CompileOptions::bit_exact).
+      double xc[4] = {0.0, 0.0, 0.0, 0.0};
+      double ar[4] = {0.0, 0.0, 0.0, 0.0};
+      std::uint32_t i = lo;
+      for (; i + 4 <= hi; i += 4) {
+        for (std::uint32_t l = 0; l < 4; ++l) {
+          xc[l] += y[i + l] * xs[i + l];
+          ar[l] += y[i + l];
+        }
+      }
+      for (std::uint32_t l = 0; i < hi; ++i, ++l) {
+        xc[l] += y[i] * xs[i];
+        ar[l] += y[i];
+      }
+      return ((xc[0] + xc[1]) + (xc[2] + xc[3])) / ((ar[0] + ar[1]) + (ar[2] + ar[3]));
     }
     case DefuzzifierKind::kBisector: {
       double* yr = ws.samples_right_.data();

@@ -30,6 +30,15 @@ namespace fuzzynav::core::fuzzy {
 
 class CompiledEngine;
 
+struct CompileOptions {
+  // true: every floating-point operation in fuzzylite's order; outputs are bit-identical to
+  // fl::Engine::process(). false (the default): Centroid adds its samples into four
+  // interleaved partial sums instead of one running sum, which removes the defuzzifier's
+  // serial dependency chain (3-4x faster); same samples, same formula, results differ from
+  // fuzzylite's only in the last bits (tested to 1e-9 of the output range, typically 1e-16).
+  bool bit_exact = false;
+};
+
 // One fired consequent: the term of an output, its degree and its implication.
 struct ActivatedTerm {
   std::uint32_t term = 0;  // global term index
@@ -49,23 +58,28 @@ class Workspace {
   friend class CompiledEngine;
   std::vector<double> input_values_;      // after lock-range
   std::vector<double> term_memberships_;  // per global term, input terms only
+  bool nan_memberships_ = false;          // any of them NaN this call
   std::vector<double> output_values_;     // current value of each output (persists)
   std::vector<double> previous_values_;   // fl::OutputVariable::_previousValue
   std::vector<ActivatedTerm> activated_;  // per output, fixed slices
   std::vector<std::uint32_t> activated_count_;
-  std::vector<double> stack_;           // antecedent evaluation
-  std::vector<double> samples_;         // aggregated membership on the left grid
-  std::vector<double> samples_right_;   // Bisector's right grid
-  std::vector<double> term_degree_;     // per global term, for grouped aggregation
-  std::vector<std::uint32_t> touched_;  // terms with a degree this call
+  std::vector<double> stack_;                // antecedent evaluation
+  std::vector<double> samples_;              // aggregated membership on the left grid
+  std::vector<double> samples_right_;        // Bisector's right grid
+  std::vector<double> samples_scratch_;      // one implication pass
+  std::vector<double> term_degree_;          // per global term, for grouped aggregation
+  std::vector<std::uint32_t> touched_;       // terms with a degree this call
+  std::vector<const double*> row_pointers_;  // their precomputed rows
+  std::vector<double> row_degrees_;          // and their grouped degrees
 };
 
 class CompiledEngine {
  public:
   // Import (by extension: .fll, .fis, .fcl) and compile; throws LoadError "FILE:LINE: msg".
-  static CompiledEngine load_file(const std::string& path);
+  static CompiledEngine load_file(const std::string& path, CompileOptions options = {});
   // Compile an engine already in memory; throws LoadError naming what is unsupported.
-  static CompiledEngine compile(const fl::Engine& engine);
+  static CompiledEngine compile(const fl::Engine& engine, CompileOptions options = {});
+  bool bit_exact() const noexcept { return bit_exact_; }
 
   std::string_view name() const noexcept { return name_; }
   std::size_t input_count() const noexcept { return inputs_.size(); }
@@ -144,7 +158,14 @@ class CompiledEngine {
     std::uint32_t hedge_begin = 0;
     std::uint32_t hedge_count = 0;
   };
+  // Most antecedents are a left-deep chain of one operator over plain input propositions
+  // ("a is x and b is y and c is z"); those fold straight over the term memberships in the
+  // order fuzzylite's tree combines them. Everything else runs the postfix code.
+  enum class Shape : std::uint8_t { kGeneric, kConjunction, kDisjunction };
   struct Rule {
+    Shape shape = Shape::kGeneric;
+    std::uint32_t load_begin = 0;  // term indices in loads_, for kConjunction / kDisjunction
+    std::uint32_t load_count = 0;
     std::uint32_t code_begin = 0;  // postfix antecedent
     std::uint32_t code_count = 0;
     std::uint32_t conclusion_begin = 0;
@@ -165,6 +186,8 @@ class CompiledEngine {
   CompiledEngine() = default;
 
   TermContext term_context(const Workspace& ws) const noexcept;
+  void run_block(const RuleBlock& block, Workspace& ws) const noexcept;
+  // The postfix interpreter, for rules of Shape::kGeneric.
   double antecedent(const Rule& rule, const RuleBlock& block, Workspace& ws) const noexcept;
   double proposition_degree(const Proposition& p, const Workspace& ws) const noexcept;
   double apply_hedges(std::uint32_t begin, std::uint32_t count, double x) const noexcept;
@@ -174,12 +197,20 @@ class CompiledEngine {
                   Workspace& ws) const noexcept;
   double weighted(const Output& out, std::span<const ActivatedTerm> fired,
                   const Workspace& ws) const noexcept;
+  // Groups fired terms by term for Max-Min / Max-Product; the number of distinct terms, or -1
+  // when the grouping would not be exact.
+  int group(const Output& out, std::span<const ActivatedTerm> fired, bool right,
+            Workspace& ws) const noexcept;
+  // Centroid over grouped terms in one fused SIMD pass (CompileOptions::bit_exact false).
+  double centroid_grouped(const Output& out, TNorm implication, int touched, std::uint32_t lo,
+                          std::uint32_t hi, Workspace& ws) const noexcept;
   // Aggregated membership at samples [lo, hi) of the left (or right) grid into `y`.
   void aggregate(const Output& out, std::span<const ActivatedTerm> fired, bool right,
                  std::uint32_t lo, std::uint32_t hi, double* y, Workspace& ws) const noexcept;
 
   std::string name_;
   double eps_ = 1e-6;
+  bool bit_exact_ = false;
   std::vector<Variable> inputs_;
   std::vector<Output> outputs_;
   std::vector<Term> terms_;
@@ -194,6 +225,7 @@ class CompiledEngine {
   std::vector<Proposition> propositions_;
   std::vector<Hedge> hedges_;
   std::vector<Instruction> code_;
+  std::vector<std::uint32_t> loads_;
   std::vector<Conclusion> conclusions_;
   std::vector<Rule> rules_;
   std::vector<RuleBlock> blocks_;

@@ -56,11 +56,13 @@ std::string_view name_of(DefuzzifierKind kind) noexcept {
 
 class EngineCompiler {
  public:
-  explicit EngineCompiler(const fl::Engine& engine) : engine_(engine) {}
+  EngineCompiler(const fl::Engine& engine, CompileOptions options)
+      : engine_(engine), options_(options) {}
 
   CompiledEngine run() {
     e_.name_ = engine_.getName();
     e_.eps_ = fl::fuzzylite::macheps();
+    e_.bit_exact_ = options_.bit_exact;
     if (engine_.numberOfOutputVariables() == 0) refuse("engine has no output variables");
     for (const fl::InputVariable* in : engine_.inputVariables()) {
       CompiledEngine::Variable v;
@@ -420,6 +422,7 @@ class EngineCompiler {
     e_.max_stack_ =
         std::max(e_.max_stack_, emit(rule.getAntecedent()->getExpression(), block, text, 0));
     r.code_count = static_cast<std::uint32_t>(e_.code_.size()) - r.code_begin;
+    classify(r);
     r.conclusion_begin = static_cast<std::uint32_t>(e_.conclusions_.size());
     for (const fl::Proposition* prop : rule.getConsequent()->conclusions()) {
       CompiledEngine::Conclusion c;
@@ -442,6 +445,33 @@ class EngineCompiler {
     }
     r.conclusion_count = static_cast<std::uint32_t>(e_.conclusions_.size()) - r.conclusion_begin;
     e_.rules_.push_back(r);
+  }
+
+  // A rule whose postfix code is "p p op p op ..." with one operator and plain propositions
+  // (enabled input, no hedge) is a left fold over their memberships.
+  void classify(CompiledEngine::Rule& r) {
+    const auto* code = e_.code_.data() + r.code_begin;
+    const std::uint32_t n = r.code_count;
+    auto plain = [&](const CompiledEngine::Instruction& ins) {
+      if (ins.op != CompiledEngine::OpCode::kProposition) return false;
+      const auto& p = e_.propositions_[ins.proposition];
+      return !p.is_output && !p.ends_with_any && p.hedge_count == 0 &&
+             e_.inputs_[p.variable].enabled;
+    };
+    if (n == 0 || n % 2 == 0 || !plain(code[0])) return;
+    const CompiledEngine::OpCode op = n > 1 ? code[2].op : CompiledEngine::OpCode::kAnd;
+    if (op == CompiledEngine::OpCode::kProposition) return;
+    for (std::uint32_t k = 1; k < n; k += 2) {
+      if (!plain(code[k]) || code[k + 1].op != op) return;
+    }
+    r.shape = op == CompiledEngine::OpCode::kAnd ? CompiledEngine::Shape::kConjunction
+                                                 : CompiledEngine::Shape::kDisjunction;
+    r.load_begin = static_cast<std::uint32_t>(e_.loads_.size());
+    e_.loads_.push_back(e_.propositions_[code[0].proposition].term);
+    for (std::uint32_t k = 1; k < n; k += 2) {
+      e_.loads_.push_back(e_.propositions_[code[k].proposition].term);
+    }
+    r.load_count = static_cast<std::uint32_t>(e_.loads_.size()) - r.load_begin;
   }
 
   // Every output term of an integral output, sampled where fuzzylite's defuzzifier samples.
@@ -488,11 +518,12 @@ class EngineCompiler {
   }
 
   const fl::Engine& engine_;
+  CompileOptions options_;
   CompiledEngine e_;
 };
 
-CompiledEngine CompiledEngine::compile(const fl::Engine& engine) {
-  return EngineCompiler(engine).run();
+CompiledEngine CompiledEngine::compile(const fl::Engine& engine, CompileOptions options) {
+  return EngineCompiler(engine, options).run();
 }
 
 }  // namespace fuzzynav::core::fuzzy

@@ -121,10 +121,10 @@ ImportedEngine import_file(const std::string& path) {
   return result;
 }
 
-CompiledEngine CompiledEngine::load_file(const std::string& path) {
+CompiledEngine CompiledEngine::load_file(const std::string& path, CompileOptions options) {
   ImportedEngine imported = import_file(path);
   try {
-    return compile(*imported.engine);
+    return compile(*imported.engine, options);
   } catch (const LoadError& e) {
     throw LoadError(path, find_line(imported.text, e.token(), e.context()), e.message(), e.token(),
                     e.context());

@@ -82,12 +82,20 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
       break;
   }
   if (std::isnan(x)) return kNaN;
+  // From here x is a number, so fl::Op's "NaN equals NaN" clause can never hold for a
+  // comparison with x: x_* are fuzzylite's comparisons without that dead clause. Comparisons
+  // between two parameters keep the full is_* (both may be NaN).
+  const auto x_eq = [eps](double a, double b) { return a == b || std::abs(a - b) < eps; };
+  const auto x_lt = [&](double a, double b) { return !x_eq(a, b) && a < b; };
+  const auto x_gt = [&](double a, double b) { return !x_eq(a, b) && a > b; };
+  const auto x_le = [&](double a, double b) { return x_eq(a, b) || a < b; };
+  const auto x_ge = [&](double a, double b) { return x_eq(a, b) || a > b; };
   switch (t.kind) {
     case TermKind::kTriangle: {
       const double a = p[0], b = p[1], c = p[2];
-      if (is_lt(x, a, eps) || is_gt(x, c, eps)) return h * 0.0;
-      if (is_eq(x, b, eps)) return h * 1.0;
-      if (is_lt(x, b, eps)) {
+      if (x_lt(x, a) || x_gt(x, c)) return h * 0.0;
+      if (x_eq(x, b)) return h * 1.0;
+      if (x_lt(x, b)) {
         if (a == -kInf) return h * 1.0;
         return h * (x - a) / (b - a);
       }
@@ -96,13 +104,13 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
     }
     case TermKind::kTrapezoid: {
       const double a = p[0], b = p[1], c = p[2], d = p[3];
-      if (is_lt(x, a, eps) || is_gt(x, d, eps)) return h * 0.0;
-      if (is_lt(x, b, eps)) {
+      if (x_lt(x, a) || x_gt(x, d)) return h * 0.0;
+      if (x_lt(x, b)) {
         if (a == -kInf) return h * 1.0;
         return h * fl_min(1.0, (x - a) / (b - a));
       }
-      if (is_le(x, c, eps)) return h * 1.0;
-      if (is_lt(x, d, eps)) {
+      if (x_le(x, c)) return h * 1.0;
+      if (x_lt(x, d)) {
         if (d == kInf) return h * 1.0;
         return h * (d - x) / (d - c);
       }
@@ -113,16 +121,16 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
       const double start = p[0], end = p[1];
       if (is_eq(start, end, eps)) return h * 0.0;
       if (is_lt(start, end, eps)) {
-        if (is_le(x, start, eps)) return h * 0.0;
-        if (is_ge(x, end, eps)) return h * 1.0;
+        if (x_le(x, start)) return h * 0.0;
+        if (x_ge(x, end)) return h * 1.0;
         return h * (x - start) / (end - start);
       }
-      if (is_ge(x, start, eps)) return h * 0.0;
-      if (is_le(x, end, eps)) return h * 1.0;
+      if (x_ge(x, start)) return h * 0.0;
+      if (x_le(x, end)) return h * 1.0;
       return h * (start - x) / (start - end);
     }
     case TermKind::kRectangle:
-      return (is_ge(x, p[0], eps) && is_le(x, p[1], eps)) ? h * 1.0 : h * 0.0;
+      return (x_ge(x, p[0]) && x_le(x, p[1])) ? h * 1.0 : h * 0.0;
     case TermKind::kDiscrete:
       return discrete(t, x, ctx);
     case TermKind::kSigmoid:
@@ -140,9 +148,9 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
     case TermKind::kConcave: {
       const double i = p[0], e = p[1];
       if (is_le(i, e, eps)) {
-        if (is_lt(x, e, eps)) return h * (e - i) / (2.0 * e - i - x);
+        if (x_lt(x, e)) return h * (e - i) / (2.0 * e - i - x);
       } else {
-        if (is_gt(x, e, eps)) return h * (i - e) / (i - 2.0 * e + x);
+        if (x_gt(x, e)) return h * (i - e) / (i - 2.0 * e + x);
       }
       return h * 1.0;
     }
@@ -150,13 +158,13 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
       return h * std::exp((-(x - p[0]) * (x - p[0])) / (2.0 * p[1] * p[1]));
     case TermKind::kGaussianProduct: {
       double a = 1.0, b = 1.0;
-      if (is_lt(x, p[0], eps)) a = std::exp((-(x - p[0]) * (x - p[0])) / (2.0 * p[1] * p[1]));
-      if (is_gt(x, p[2], eps)) b = std::exp((-(x - p[2]) * (x - p[2])) / (2.0 * p[3] * p[3]));
+      if (x_lt(x, p[0])) a = std::exp((-(x - p[0]) * (x - p[0])) / (2.0 * p[1] * p[1]));
+      if (x_gt(x, p[2])) b = std::exp((-(x - p[2]) * (x - p[2])) / (2.0 * p[3] * p[3]));
       return h * a * b;
     }
     case TermKind::kCosine: {
       const double center = p[0], width = p[1];
-      if (is_lt(x, center - 0.5 * width, eps) || is_gt(x, center + 0.5 * width, eps)) {
+      if (x_lt(x, center - 0.5 * width) || x_gt(x, center + 0.5 * width)) {
         return h * 0.0;
       }
       const double pi = 4.0 * std::atan(1.0);
@@ -164,36 +172,36 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
     }
     case TermKind::kSShape: {
       const double s = p[0], e = p[1];
-      if (is_le(x, s, eps)) return h * 0.0;
-      if (is_le(x, 0.5 * (s + e), eps)) return h * (2.0 * std::pow((x - s) / (e - s), 2));
-      if (is_lt(x, e, eps)) return h * (1.0 - 2.0 * std::pow((x - e) / (e - s), 2));
+      if (x_le(x, s)) return h * 0.0;
+      if (x_le(x, 0.5 * (s + e))) return h * (2.0 * std::pow((x - s) / (e - s), 2));
+      if (x_lt(x, e)) return h * (1.0 - 2.0 * std::pow((x - e) / (e - s), 2));
       return h * 1.0;
     }
     case TermKind::kZShape: {
       const double s = p[0], e = p[1];
-      if (is_le(x, s, eps)) return h * 1.0;
-      if (is_le(x, 0.5 * (s + e), eps)) return h * (1.0 - 2.0 * std::pow((x - s) / (e - s), 2));
-      if (is_lt(x, e, eps)) return h * (2.0 * std::pow((x - e) / (e - s), 2));
+      if (x_le(x, s)) return h * 1.0;
+      if (x_le(x, 0.5 * (s + e))) return h * (1.0 - 2.0 * std::pow((x - s) / (e - s), 2));
+      if (x_lt(x, e)) return h * (2.0 * std::pow((x - e) / (e - s), 2));
       return h * 0.0;
     }
     case TermKind::kPiShape: {
       const double bl = p[0], tl = p[1], tr = p[2], br = p[3];
       double sshape;
-      if (is_le(x, bl, eps)) {
+      if (x_le(x, bl)) {
         sshape = 0.0;
-      } else if (is_le(x, 0.5 * (bl + tl), eps)) {
+      } else if (x_le(x, 0.5 * (bl + tl))) {
         sshape = 2.0 * std::pow((x - bl) / (tl - bl), 2);
-      } else if (is_lt(x, tl, eps)) {
+      } else if (x_lt(x, tl)) {
         sshape = 1.0 - 2.0 * std::pow((x - tl) / (tl - bl), 2);
       } else {
         sshape = 1.0;
       }
       double zshape;
-      if (is_le(x, tr, eps)) {
+      if (x_le(x, tr)) {
         zshape = 1.0;
-      } else if (is_le(x, 0.5 * (tr + br), eps)) {
+      } else if (x_le(x, 0.5 * (tr + br))) {
         zshape = 1.0 - 2.0 * std::pow((x - tr) / (br - tr), 2);
-      } else if (is_lt(x, br, eps)) {
+      } else if (x_lt(x, br)) {
         zshape = 2.0 * std::pow((x - br) / (br - tr), 2);
       } else {
         zshape = 0.0;
@@ -206,8 +214,8 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
       return h * std::exp(-std::abs(10.0 / p[1] * (x - p[0])));
     case TermKind::kBinary: {
       const double start = p[0], direction = p[1];
-      if (direction > start && is_ge(x, start, eps)) return h * 1.0;
-      if (direction < start && is_le(x, start, eps)) return h * 1.0;
+      if (direction > start && x_ge(x, start)) return h * 1.0;
+      if (direction < start && x_le(x, start)) return h * 1.0;
       return h * 0.0;
     }
     case TermKind::kConstant:

@@ -198,16 +198,24 @@ std::vector<std::vector<double>> default_specials(const fl::Engine& engine) {
   return result;
 }
 
-TEST(FuzzyDifferential, DebianExamplesRandomInputs) {
+// Param: CompileOptions::bit_exact.
+class FuzzyDifferential : public ::testing::TestWithParam<bool> {};
+
+TEST_P(FuzzyDifferential, DebianExamplesRandomInputs) {
+  const CompileOptions options{GetParam()};
   for (const auto& fll : reference_examples()) {
     SCOPED_TRACE(fll.string());
-    SideBySide both(fl_engine_from_file(fll), CompiledEngine::load_file(fll.string()));
+    SideBySide both(fl_engine_from_file(fll), CompiledEngine::load_file(fll.string(), options));
     const auto specials = default_specials(both.reference());
     run_random(both, std::hash<std::string>{}(fll.string()), kRowsPerEngine, specials);
+    if (options.bit_exact) {
+      EXPECT_EQ(both.exact(), both.compared());
+    }
   }
 }
 
-TEST(FuzzyDifferential, SyntheticEnginesCoverEveryOperator) {
+TEST_P(FuzzyDifferential, SyntheticEnginesCoverEveryOperator) {
+  const CompileOptions options{GetParam()};
   std::size_t exact = 0;
   std::size_t compared = 0;
   for (int i = 0; i < 63; ++i) {  // 63 = 7 implications x 9 aggregations
@@ -220,18 +228,20 @@ TEST(FuzzyDifferential, SyntheticEnginesCoverEveryOperator) {
         ASSERT_TRUE(rule->isLoaded()) << rule->getText();
       }
     }
-    SideBySide both(std::move(reference), CompiledEngine::compile(*compiled_source));
+    SideBySide both(std::move(reference), CompiledEngine::compile(*compiled_source, options));
     const auto specials = default_specials(both.reference());
     run_random(both, 1000 + static_cast<std::uint64_t>(i), kRowsPerEngine, specials);
     exact += both.exact();
     compared += both.compared();
   }
-  // Identical arithmetic in the same order: nearly every value is bit-identical.
-  EXPECT_GE(static_cast<double>(exact), 0.999 * static_cast<double>(compared));
+  // Bit-exact engines: identical arithmetic in the same order, every value bit-identical.
+  if (options.bit_exact) {
+    EXPECT_EQ(exact, compared);
+  }
   RecordProperty("bit_identical", std::to_string(exact) + "/" + std::to_string(compared));
 }
 
-TEST(FuzzyDifferential, DisabledVariablesAndRules) {
+TEST_P(FuzzyDifferential, DisabledVariablesAndRules) {
   const std::string fll =
       "Engine: disabled\n"
       "InputVariable: a\n  enabled: false\n  range: 0 1\n  term: lo Ramp 1 0\n  term: hi Ramp 0 1\n"
@@ -248,9 +258,14 @@ TEST(FuzzyDifferential, DisabledVariablesAndRules) {
   source->getRuleBlock(0)->getRule(1)->setEnabled(false);
   auto reference = fl_engine_from_fll(fll);
   reference->getRuleBlock(0)->getRule(1)->setEnabled(false);
-  SideBySide both(std::move(reference), CompiledEngine::compile(*source));
+  SideBySide both(std::move(reference), CompiledEngine::compile(*source, {GetParam()}));
   run_random(both, 7, 200, default_specials(both.reference()));
 }
+
+INSTANTIATE_TEST_SUITE_P(Modes, FuzzyDifferential, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& mode) {
+                           return mode.param ? "BitExact" : "Fast";
+                         });
 
 }  // namespace
 }  // namespace fuzzynav::core::fuzzy::testing

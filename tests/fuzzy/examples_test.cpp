@@ -34,7 +34,12 @@ double input_rounding_spread(fl::Engine& reference, const std::vector<double>& r
   return spread;
 }
 
-TEST(FuzzyExamples, MatchFldReferenceAndFuzzylite) {
+class FuzzyExamples : public ::testing::TestWithParam<bool> {};
+
+// Param: CompileOptions::bit_exact. Bit-exact engines must reproduce fl::Engine::process()
+// to the last bit; the default (fast) ones to 1e-9 of the output range.
+TEST_P(FuzzyExamples, MatchFldReferenceAndFuzzylite) {
+  const CompileOptions options{GetParam()};
   const auto examples = reference_examples();
   ASSERT_GE(examples.size(), 15U);
   for (const auto& fll : examples) {
@@ -42,7 +47,7 @@ TEST(FuzzyExamples, MatchFldReferenceAndFuzzylite) {
     auto fld = fll;
     fld.replace_extension(".fld");
     const FldTable table = read_fld(fld);
-    SideBySide both(fl_engine_from_file(fll), CompiledEngine::load_file(fll.string()));
+    SideBySide both(fl_engine_from_file(fll), CompiledEngine::load_file(fll.string(), options));
     const auto& e = both.compiled();
     ASSERT_EQ(table.header.size(), e.input_count() + e.output_count());
     ASSERT_FALSE(table.rows.empty());
@@ -64,10 +69,16 @@ TEST(FuzzyExamples, MatchFldReferenceAndFuzzylite) {
             << e.output_name(o) << " at " << fl::Op::join(row, " ");
       }
     }
-    RecordProperty(fll.stem().string() + "_exact",
-                   std::to_string(both.exact()) + "/" + std::to_string(both.compared()));
+    if (options.bit_exact) {
+      EXPECT_EQ(both.exact(), both.compared());
+    }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Modes, FuzzyExamples, ::testing::Values(true, false),
+                         [](const ::testing::TestParamInfo<bool>& mode) {
+                           return mode.param ? "BitExact" : "Fast";
+                         });
 
 }  // namespace
 }  // namespace fuzzynav::core::fuzzy::testing
