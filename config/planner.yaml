@@ -35,14 +35,14 @@ apf:
 
 vfh:
   sector_count: 72
-  safety_distance_m: 0.1
-  window_m: 2.5
-  threshold_low: 0.5
-  threshold_high: 0.65
+  safety_distance_m: 0.02
+  window_m: 2.0
+  threshold_low: 0.64
+  threshold_high: 0.75
   wide_valley_sectors: 16
 
 trap:
   stall_time_s: 8.0
   progress_m: 0.3
   follow_clearance_m: 0.35
-  escape_timeout_s: 30.0
+  escape_timeout_s: 15.0

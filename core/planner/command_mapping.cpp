@@ -29,6 +29,25 @@ double heading_to_steering(double heading_error_rad, const CommandParams& params
   return std::clamp(finite_or(heading_error_rad, 0.0) / params.heading_full_turn_rad, -1.0, 1.0);
 }
 
+double braking_speed_fraction(const Perception& perception, const RobotLimits& limits,
+                              const CommandParams& params) noexcept {
+  const double band_m = limits.radius_m + params.side_margin_m;
+  double free_m = 1e300;  // travel before the disc (plus side margin) touches a point
+  for (const ObstaclePoint& o : perception.obstacles()) {
+    // The return may come from the cone's axis or either edge: assume the worst of the three.
+    for (const double side : {-1.0, 0.0, 1.0}) {
+      const geometry::Vec2 q =
+          geometry::reading_point(o.mount_m, o.bearing_rad + side * o.half_cone_rad, o.range_m);
+      if (q.x() <= 0.0 || std::abs(q.y()) >= band_m) continue;
+      free_m = std::min(free_m, q.x() - std::sqrt(band_m * band_m - q.y() * q.y()));
+    }
+  }
+  if (free_m > 1e299) return 1.0;
+  const double room_m = std::max(0.0, free_m - params.stop_margin_m);
+  return std::min(1.0,
+                  std::sqrt(2.0 * limits.max_linear_accel_mps2 * room_m) / limits.max_linear_mps);
+}
+
 Command map_command(const MotionRequest& request, const PlannerInput& input,
                     const PlannerState& state, const CommandParams& params, double goal_distance_m,
                     double dt_s) noexcept {

@@ -5,6 +5,7 @@
 // [1 ms, 0.5 s] so a late or repeated step cannot produce a jump.
 #include <cstdint>
 
+#include "core/planner/perception.hpp"
 #include "core/planner/planner.hpp"
 #include "core/planner/planner_config.hpp"
 
@@ -24,6 +25,11 @@ double step_dt_s(const PlannerState& state, std::int64_t now_ns,
 
 // Heading error (robot frame, rad) -> tau; |error| >= heading_full_turn_rad gives |tau| = 1.
 double heading_to_steering(double heading_error_rad, const CommandParams& params) noexcept;
+
+// Braking governor: the largest speed fraction from which the robot stops, at its linear
+// acceleration limit, before its disc touches an obstacle point straight ahead.
+double braking_speed_fraction(const Perception& perception, const RobotLimits& limits,
+                              const CommandParams& params) noexcept;
 
 // The request is clamped (NaN -> 0); the result is always finite.
 Command map_command(const MotionRequest& request, const PlannerInput& input,

@@ -1,5 +1,6 @@
 #include "core/planner/local_planner.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "core/planner/trap_escape.hpp"
@@ -113,6 +114,9 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
     plan_result.mode = PlannerMode::kEscaping;
     out.status = PlannerStatus::kTrapped;
   }
+  plan_result.request.speed_fraction =
+      std::min(plan_result.request.speed_fraction,
+               braking_speed_fraction(perception, input.limits, config_.command));
   out.command = map_command(plan_result.request, input, state, config_.command,
                             perception.goal_distance_m, dt_s);
   out.diag.mode = plan_result.mode;

@@ -29,6 +29,11 @@ void perceive(const PlannerInput& input, Perception& out) noexcept {
     p.clearance_m = p.distance_m - radius;
     p.angle_rad = geometry::bearing_of(p.position_m);
     p.reading = static_cast<std::uint16_t>(i);
+    p.mount_m = {r.mount_x_m, r.mount_y_m};
+    p.bearing_rad = r.bearing_rad;
+    p.range_m = r.range_m;
+    p.half_cone_rad =
+        std::isfinite(r.cone_width_rad) ? std::clamp(0.5 * r.cone_width_rad, 0.0, 1.5) : 0.0;
     out.min_clearance_m = std::min(out.min_clearance_m, p.clearance_m);
   }
   const geometry::Pose pose{{input.pose.x_m, input.pose.y_m}, input.pose.theta_rad};

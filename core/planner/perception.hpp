@@ -18,6 +18,11 @@ struct ObstaclePoint {
   double clearance_m = 0.0;   // distance - radius; <= 0 means contact
   double angle_rad = 0.0;     // bearing from the robot centre, (-pi, pi]
   std::uint16_t reading = 0;  // index of the reading it came from
+  // The reading itself: a sonar return may come from anywhere across its cone.
+  geometry::Vec2 mount_m;
+  double bearing_rad = 0.0;
+  double range_m = 0.0;
+  double half_cone_rad = 0.0;
 };
 
 struct Perception {

@@ -61,6 +61,10 @@ params::Schema build_schema() {
              "heading error mapped to full steering (APF, VFH+, escape)"));
   s.add(real("command.first_step_dt_s", "s", 0.001, 0.5, d.command.first_step_dt_s,
              "time step assumed on the first step"));
+  s.add(real("command.side_margin_m", "m", 0.0, 2.0, d.command.side_margin_m,
+             "braking governor: half-width of the swept band beyond the radius"));
+  s.add(real("command.stop_margin_m", "m", 0.0, 2.0, d.command.stop_margin_m,
+             "braking governor: stop this short of a point in the band"));
   // Fuzzy planner
   s.add(path("fuzzy.level1_rules", "rules/obstacle_level1.fll",
              "rule base: distance, angle -> danger (per point)"));
@@ -153,6 +157,8 @@ PlannerConfig parse_planner_config(const YAML::Node& node, const std::string& fi
   m.min_goal_speed_fraction = v.real("command.min_goal_speed_fraction");
   m.heading_full_turn_rad = v.real("command.heading_full_turn_rad");
   m.first_step_dt_s = v.real("command.first_step_dt_s");
+  m.side_margin_m = v.real("command.side_margin_m");
+  m.stop_margin_m = v.real("command.stop_margin_m");
 
   FuzzyParams& f = c.fuzzy;
   f.level1_rules = v.text("fuzzy.level1_rules");

@@ -22,6 +22,10 @@ struct CommandParams {
   double min_goal_speed_fraction = 0.2;  // floor of that ramp, so the goal is still reached
   double heading_full_turn_rad = 1.2;    // heading error that maps to |tau| = 1 (APF, VFH+, escape)
   double first_step_dt_s = 0.1;          // dt assumed on the first step (no previous stamp)
+  // Braking governor: speed is capped so the robot can stop (at its linear acceleration
+  // limit) before touching any point in the band its disc sweeps straight ahead.
+  double side_margin_m = 0.05;  // the swept band is radius + this wide on each side
+  double stop_margin_m = 0.03;  // stop this short of the point
 };
 
 struct FuzzyParams {
@@ -44,13 +48,13 @@ struct ApfParams {
 };
 
 struct VfhParams {
-  int sector_count = 72;           // histogram sectors over 360 deg (at most 128)
-  double safety_distance_m = 0.1;  // d_s added to the robot radius for enlargement
-  double window_m = 2.5;           // d_max: points beyond do not enter the histogram
-  double threshold_low = 0.6;      // binary histogram hysteresis: below -> free
-  double threshold_high = 1.2;     //                              above -> blocked
-  int wide_valley_sectors = 16;    // s_max: a valley at least this wide is "wide"
-  double mu_target = 5.0;          // cost weights; mu_target > mu_heading + mu_previous
+  int sector_count = 72;            // histogram sectors over 360 deg (at most 128)
+  double safety_distance_m = 0.02;  // d_s added to the robot radius for enlargement
+  double window_m = 2.0;            // d_max: points beyond do not enter the histogram
+  double threshold_low = 0.64;      // binary histogram hysteresis: below -> free
+  double threshold_high = 0.75;     //                              above -> blocked
+  int wide_valley_sectors = 16;     // s_max: a valley at least this wide is "wide"
+  double mu_target = 5.0;           // cost weights; mu_target > mu_heading + mu_previous
   double mu_heading = 2.0;
   double mu_previous = 2.0;
   double speed_density = 2.0;  // h_m: speed factor 1 - min(H(chosen), h_m) / h_m
@@ -61,7 +65,7 @@ struct TrapParams {
   double progress_m = 0.3;           // progress means the goal distance drops by this
   double spin_limit_rad = 12.6;      // net rotation without progress => trapped (loop/oscillation)
   double follow_clearance_m = 0.35;  // boundary following keeps this clearance
-  double escape_timeout_s = 30.0;    // give up one side after this long, try the other
+  double escape_timeout_s = 15.0;    // give up one side after this long, try the other
   double leave_margin_m = 0.2;       // leave when closer to the goal than at the trap by this
 };
 

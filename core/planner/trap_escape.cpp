@@ -11,17 +11,20 @@ namespace {
 
 constexpr double kNsPerS = 1e9;
 
-// Which side to keep the boundary on: go round the obstacle through the more open half, so
-// the boundary is on the other side. Free space per half = summed clearance, capped.
+// Which side to keep the boundary on: the one whose direction of travel along the nearest
+// obstacle (its tangent) points closer to the goal, as a Bug algorithm turns towards it.
 std::int8_t choose_side(const Perception& p) noexcept {
-  double left = 0.0;
-  double right = 0.0;
+  const ObstaclePoint* nearest = nullptr;
   for (const ObstaclePoint& o : p.obstacles()) {
-    const double c = std::clamp(o.clearance_m, 0.0, 2.0);
-    (o.angle_rad >= 0.0 ? left : right) += 2.0 - c;  // blocked-ness of each half
+    if (nearest == nullptr || o.clearance_m < nearest->clearance_m) nearest = &o;
   }
-  // More blocked on the left => the boundary is on the left.
-  return left >= right ? std::int8_t{1} : std::int8_t{-1};
+  if (nearest == nullptr) return p.goal_angle_rad >= 0.0 ? std::int8_t{-1} : std::int8_t{1};
+  // Boundary on the left (+1): travel along nearest - pi/2; on the right: nearest + pi/2.
+  const double left =
+      std::abs(geometry::angle_diff(p.goal_angle_rad, nearest->angle_rad - geometry::kPi / 2.0));
+  const double right =
+      std::abs(geometry::angle_diff(p.goal_angle_rad, nearest->angle_rad + geometry::kPi / 2.0));
+  return left <= right ? std::int8_t{1} : std::int8_t{-1};
 }
 
 }  // namespace

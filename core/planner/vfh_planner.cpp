@@ -43,6 +43,9 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
   sec.n = std::clamp(p.sector_count, 8, static_cast<int>(kMaxSectors));
   sec.width_rad = geometry::kTwoPi / sec.n;
   const double enlarge_m = input.limits.radius_m + p.safety_distance_m;
+  // Sectors are fixed in the world frame, so the hysteresis memory (binary histogram)
+  // stays attached to directions in the world while the robot turns.
+  const double heading_rad = input.pose.theta_rad;
   const double d_max2 = p.window_m * p.window_m;
 
   // Primary polar histogram; magnitude 1 at the robot, 0 at the window edge (a = 1, b = 1/d^2).
@@ -62,9 +65,14 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
     diag.max_danger = std::max(diag.max_danger, m);
     const double gamma =
         o.distance_m > enlarge_m ? std::asin(enlarge_m / o.distance_m) : geometry::kPi / 2.0;
-    const int k_lo = sec.index(o.angle_rad - gamma);
+    const int k_lo = sec.index(heading_rad + o.angle_rad - gamma);
     const int span = static_cast<int>(std::ceil(2.0 * gamma / sec.width_rad)) + 1;
-    for (int j = 0; j < std::min(span, sec.n); ++j) h[sec.wrap(k_lo + j)] += m;
+    // Max, not sum: raw points instead of certainty-grid cells, so the histogram does not
+    // depend on how densely a sensor samples one obstacle (16 sonars or 180 beams).
+    for (int j = 0; j < std::min(span, sec.n); ++j) {
+      double& hk = h[sec.wrap(k_lo + j)];
+      hk = std::max(hk, m);
+    }
 
     if (o.angle_rad > 0.0 && (o.position_m - left_centre).norm() < turn_radius_m + enlarge_m) {
       limit_left = std::min(limit_left, o.angle_rad);
@@ -82,21 +90,21 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
     std::uint8_t& b = state.vfh_binary[static_cast<std::size_t>(k)];
     if (h[k] > p.threshold_high) b = 1;
     if (h[k] < p.threshold_low) b = 0;
-    const double c = sec.centre(k);
+    const double c = geometry::angle_diff(sec.centre(k), heading_rad);  // robot frame
     blocked[k] = (b != 0 || c > limit_left || c < limit_right) ? 1 : 0;
     any_free = any_free || blocked[k] == 0;
     any_blocked = any_blocked || blocked[k] != 0;
   }
 
-  const double target_rad = perception.goal_angle_rad;
+  const double target_rad = geometry::normalize_angle(heading_rad + perception.goal_angle_rad);
   const int k_target = sec.index(target_rad);
-  const int k_heading = sec.index(0.0);
-  const int k_previous =
-      sec.index(geometry::angle_diff(state.vfh_previous_direction_rad, input.pose.theta_rad));
+  const int k_heading = sec.index(heading_rad);
+  if (state.last_step_ns < 0) state.vfh_previous_direction_rad = heading_rad;
+  const int k_previous = sec.index(state.vfh_previous_direction_rad);
   PlanResult r;
   if (!any_free) {
     // Surrounded: stop and turn towards the goal until a valley opens.
-    r.request.steering = target_rad >= 0.0 ? 1.0 : -1.0;
+    r.request.steering = perception.goal_angle_rad >= 0.0 ? 1.0 : -1.0;
     r.request.speed_fraction = 0.0;
     r.mode = PlannerMode::kAvoiding;
     return r;
@@ -144,12 +152,11 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
     }
   }
 
-  state.vfh_previous_direction_rad =
-      geometry::normalize_angle(input.pose.theta_rad + best.direction_rad);
-  r.request.steering = heading_to_steering(best.direction_rad, config().command);
+  state.vfh_previous_direction_rad = best.direction_rad;  // world frame
+  const double turn_rad = geometry::angle_diff(best.direction_rad, heading_rad);
+  r.request.steering = heading_to_steering(turn_rad, config().command);
   const double density = std::min(h[best.sector], p.speed_density);
-  r.request.speed_fraction =
-      (1.0 - density / p.speed_density) * std::max(0.0, std::cos(best.direction_rad));
+  r.request.speed_fraction = (1.0 - density / p.speed_density) * std::max(0.0, std::cos(turn_rad));
   r.mode = any_blocked ? PlannerMode::kAvoiding : PlannerMode::kGoalSeeking;
   diag.goal_danger = blocked[k_target] != 0 ? 1.0 : 0.0;
   diag.goal_attention = 1.0;

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "core/planner/fuzzy_planner.hpp"
 #include "core/planner/planner_factory.hpp"
 
 namespace {
@@ -65,6 +66,34 @@ void bm_vfh(benchmark::State& s) {
   bm_step(s, PlannerKind::kVfh);
 }
 
+// One evaluation of each rule base of the fuzzy planner (a step runs levels 1 and 2 once per
+// obstacle point, goal layer 1 for the points near the way, goal layer 2 once).
+void bm_rule_base(benchmark::State& bench, int which) {
+  PlannerConfig config = load_planner_config(kConfig);
+  const FuzzyPlanner planner(config);
+  const fuzzy::CompiledEngine* engines[] = {&planner.level1(), &planner.level2(),
+                                            &planner.goal_level1(), &planner.goal_level2()};
+  const fuzzy::CompiledEngine& e = *engines[which];
+  fuzzy::Workspace ws = e.make_workspace();
+  std::vector<double> out(e.output_count());
+  double in[2] = {0.0, 0.0};
+  std::uint64_t k = 0;
+  for (auto _ : bench) {
+    // Sweep the input space so every rule fires now and then.
+    ++k;
+    for (std::size_t i = 0; i < 2; ++i) {
+      const double t = static_cast<double>((k * (i == 0 ? 7919U : 104729U)) % 1000U) / 1000.0;
+      in[i] = e.input_min(i) + t * (e.input_max(i) - e.input_min(i));
+    }
+    e.process(in, out, ws);
+    benchmark::DoNotOptimize(out.data());
+  }
+}
+BENCHMARK_CAPTURE(bm_rule_base, level1, 0)->Name("rulebase/obstacle_level1");
+BENCHMARK_CAPTURE(bm_rule_base, level2, 1)->Name("rulebase/obstacle_level2");
+BENCHMARK_CAPTURE(bm_rule_base, goal1, 2)->Name("rulebase/goal_level1");
+BENCHMARK_CAPTURE(bm_rule_base, goal2, 3)->Name("rulebase/goal_level2");
+
 BENCHMARK(bm_fuzzy)->Name("fuzzy")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_apf)->Name("apf")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_vfh)->Name("vfh")->Arg(16)->Arg(64)->Arg(180);
@@ -78,6 +107,7 @@ class TableReporter : public benchmark::ConsoleReporter {
       const std::string name = r.benchmark_name();  // e.g. "fuzzy/16"
       const auto slash = name.find('/');
       if (slash == std::string::npos || r.run_type != Run::RT_Iteration) continue;
+      if (name.starts_with("rulebase/")) continue;
       const int readings = std::stoi(name.substr(slash + 1));
       // CPU time: the machine is shared, wall time would include other processes' slices.
       times_us_[readings][name.substr(0, slash)] =
