@@ -2,7 +2,8 @@
 # optional and defaults as listed there). Units are SI; angles in radians.
 # Relative paths are relative to this file's folder.
 kind: fuzzy          # fuzzy | apf | vfh
-mode: escape         # paper (as published) | escape (trap detection + boundary following)
+mode: paper          # paper (as published) | escape (trap detection + boundary following);
+                     # paper is the default: on BARN the escape does not pay (see README)
 
 robot:               # BARN's Clearpath Jackal (circumscribed radius of its collision model)
   radius_m: 0.309
@@ -23,7 +24,7 @@ fuzzy:
   level2_rules: rules/obstacle_level2.fll
   goal_level1_rules: rules/goal_level1.fll
   goal_level2_rules: rules/goal_level2.fll
-  danger_weight_exponent: 2.0
+  danger_weight_exponent: 4.0
   danger_speed_gain: 0.8
   barrier_margin_m: 0.1
 
@@ -42,7 +43,7 @@ vfh:
   wide_valley_sectors: 16
 
 trap:
-  stall_time_s: 8.0
+  stall_time_s: 15.0
   progress_m: 0.3
   follow_clearance_m: 0.35
   escape_timeout_s: 15.0

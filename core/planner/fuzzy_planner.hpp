@@ -5,13 +5,17 @@
 // then (goal dangerousness, goal bearing) into goal steering and attention. All four rule
 // bases are FLL files run by the compiled fuzzy engine.
 //
-// Combination (the paper leaves it open; our choice, see README):
-//   tau_avoid = sum_i w_i tau_i / sum_i w_i,   w_i = danger_i ^ danger_weight_exponent
-//     dangerous points dominate; opposite walls of a corridor cancel and centre the robot.
+// Combination (the paper leaves it open; our choice, measured with fuzzynav-sim on BARN):
+//   tau_avoid = sum_i w_i tau_i / sum_i w_i,   w_i = danger_i ^ danger_weight_exponent (4)
+//     the most dangerous points decide the way round; a plain mean (exponent 1 or 2) lets
+//     points on both sides cancel and leaves the robot undecided in front of a gap
+//     (BARN subsets, 2 x 20 worlds, paper mode: exponent 1: 55 %, 2: 55 %, 4: 78 %, 8: 65 %).
+//     Opposite walls of a corridor still cancel and centre the robot.
 //   D = max_i danger_i,  A = attention
 //   tau = (A tau_goal + D tau_avoid) / (A + D)
 //     a visible goal (A high) pulls; near a dangerous point (D high) avoidance wins.
-//   speed fraction = 1 - danger_speed_gain * D   (then the shared turn and goal slow-downs)
+//   speed fraction = 1 - danger_speed_gain * D, then the shared braking governor and the
+//     turn and goal slow-downs of the command mapping.
 #include <atomic>
 #include <memory>
 

@@ -59,6 +59,31 @@ bool pose_valid(const Pose2D& p) noexcept {
   return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad);
 }
 
+// Below this braking speed fraction the way ahead counts as blocked.
+constexpr double kBlockedSpeedFraction = 0.05;
+constexpr double kBlockedMinSteering = 0.6;
+
+// Blocked ahead, a balanced steering would leave the robot standing still (a deadlock the
+// planners' own rules cannot see): turn decisively, keeping the current turn direction,
+// else the requested one, else towards the side with more room.
+double blocked_turn(double steering, const Perception& perception,
+                    const PlannerState& state) noexcept {
+  double sign = 0.0;
+  if (std::abs(state.last_command.angular_radps) > 1e-3) {
+    sign = state.last_command.angular_radps > 0.0 ? 1.0 : -1.0;
+  } else if (std::abs(steering) > 0.1) {
+    sign = steering > 0.0 ? 1.0 : -1.0;
+  } else {
+    double left = 0.0;
+    double right = 0.0;
+    for (const ObstaclePoint& o : perception.obstacles()) {
+      (o.angle_rad >= 0.0 ? left : right) += 1.0 / std::max(o.clearance_m, 0.05);
+    }
+    sign = left <= right ? 1.0 : -1.0;  // fewer / farther points on the left: turn left
+  }
+  return sign * std::max(std::abs(steering), kBlockedMinSteering);
+}
+
 // A stop is immediate (the robot's own controller ramps it): no acceleration limit applies.
 PlannerOutput stop(PlannerOutput out, PlannerStatus status, PlannerState& state,
                    std::int64_t now_ns) noexcept {
@@ -114,9 +139,11 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
     plan_result.mode = PlannerMode::kEscaping;
     out.status = PlannerStatus::kTrapped;
   }
-  plan_result.request.speed_fraction =
-      std::min(plan_result.request.speed_fraction,
-               braking_speed_fraction(perception, input.limits, config_.command));
+  const double braking = braking_speed_fraction(perception, input.limits, config_.command);
+  plan_result.request.speed_fraction = std::min(plan_result.request.speed_fraction, braking);
+  if (braking < kBlockedSpeedFraction) {
+    plan_result.request.steering = blocked_turn(plan_result.request.steering, perception, state);
+  }
   out.command = map_command(plan_result.request, input, state, config_.command,
                             perception.goal_distance_m, dt_s);
   out.diag.mode = plan_result.mode;

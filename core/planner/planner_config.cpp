@@ -37,7 +37,7 @@ params::Schema build_schema() {
   Schema s;
   s.add(choice("kind", {"fuzzy", "apf", "vfh"}, "fuzzy",
                "planner: the paper's fuzzy planner, Khatib's APF or VFH+"));
-  s.add(choice("mode", {"paper", "escape"}, "escape",
+  s.add(choice("mode", {"paper", "escape"}, "paper",
                "paper: as published; escape: trap detection and boundary-following escape"));
   // Robot
   s.add(real("robot.radius_m", "m", 0.01, 5.0, 0.309, "disc radius; clearance = range - radius"));

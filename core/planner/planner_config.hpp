@@ -33,7 +33,7 @@ struct FuzzyParams {
   std::string level2_rules;             // danger, angle -> steering (per point)
   std::string goal_level1_rules;        // offset, position -> goal_danger (per barrier point)
   std::string goal_level2_rules;        // goal_danger, goal_angle -> goal_steering, attention
-  double danger_weight_exponent = 2.0;  // per-point steering weight = danger^exponent
+  double danger_weight_exponent = 4.0;  // per-point steering weight = danger^exponent
   double danger_speed_gain = 0.8;       // speed factor 1 - gain * max danger
   double barrier_margin_m = 0.1;        // extra lateral clearance for the goal's straight way
 };
@@ -61,7 +61,7 @@ struct VfhParams {
 };
 
 struct TrapParams {
-  double stall_time_s = 8.0;         // no progress for this long => trapped
+  double stall_time_s = 15.0;        // no progress for this long => trapped
   double progress_m = 0.3;           // progress means the goal distance drops by this
   double spin_limit_rad = 12.6;      // net rotation without progress => trapped (loop/oscillation)
   double follow_clearance_m = 0.35;  // boundary following keeps this clearance
@@ -71,7 +71,7 @@ struct TrapParams {
 
 struct PlannerConfig {
   PlannerKind kind = PlannerKind::kFuzzy;
-  TrapMode mode = TrapMode::kEscape;
+  TrapMode mode = TrapMode::kPaper;
   RobotLimits limits;
   CommandParams command;
   FuzzyParams fuzzy;
