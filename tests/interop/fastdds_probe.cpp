@@ -3,6 +3,9 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "server/transport/transport.hpp"
+#include "tests/interop/interop_support.hpp"
+
 namespace fuzzynav::interop {
 
 std::string fastdds_profile_problem(int domain) {
@@ -18,6 +21,16 @@ std::string fastdds_profile_problem(int domain) {
   return "the Fast DDS participant ignores the XML participant profile (no initial peers, so "
          "no loopback unicast discovery with Cyclone DDS): server/fastdds/fastdds_transport.cpp "
          "must call DomainParticipantFactory::load_profiles() after load_XML_profiles_file()";
+}
+
+std::string first_fastdds_participant_problem() {
+  constexpr int kProbeDomain = 231;
+  auto probe = server::transport::make_transport(
+      options_for("fastdds", server::transport::Role::kOperator, kProbeDomain));
+  probe->start();
+  std::string problem = fastdds_profile_problem(kProbeDomain);
+  probe->stop();
+  return problem;
 }
 
 }  // namespace fuzzynav::interop

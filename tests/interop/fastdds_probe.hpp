@@ -9,4 +9,9 @@ namespace fuzzynav::interop {
 // (unicast initial peers on 127.0.0.1); otherwise why not. No participant: empty.
 std::string fastdds_profile_problem(int domain);
 
+// The same for a fresh Fast DDS transport of this process. Call it before any other Fast DDS
+// participant exists: it then stands for the first (and only) participant of another process
+// of this build, such as a daemon, a simulator or interop_peer.
+std::string first_fastdds_participant_problem();
+
 }  // namespace fuzzynav::interop

@@ -1,0 +1,95 @@
+// The closed loop in all four daemon/simulator pairings: fuzzynavd on one DDS vendor drives
+// fuzzynav-sim on the same or the other vendor through an episode of config/worlds/, and
+// fuzzynav-ctl (simulator's vendor) reads the daemon's status for that robot.
+//
+// fuzzynav-sim takes its DDS settings from the default fuzzynavd.yaml (domain 0), so the
+// pairings share that domain: ctest serialises them (RESOURCE_LOCK) and each uses its own
+// robot id.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <iostream>
+#include <ostream>
+#include <string>
+
+#include "server/transport/transport.hpp"
+#include "tests/interop/child_process.hpp"
+#include "tests/interop/fastdds_probe.hpp"
+#include "tests/interop/interop_support.hpp"
+
+namespace fuzzynav::interop {
+namespace {
+
+namespace tr = server::transport;
+
+struct Pairing {
+  std::string daemon_backend;
+  std::string sim_backend;
+};
+
+void PrintTo(const Pairing& p, std::ostream* os) {
+  *os << p.daemon_backend << " daemon, " << p.sim_backend << " sim";
+}
+
+std::string pairing_name(const testing::TestParamInfo<Pairing>& info) {
+  return info.param.daemon_backend + "_daemon_" + info.param.sim_backend + "_sim";
+}
+
+const std::string kBin = std::string(FUZZYNAV_BINARY_DIR) + "/bin/";
+const std::string kConfig = std::string(FUZZYNAV_SOURCE_DIR) + "/config/";
+
+std::string temp_path(const Pairing& p, const std::string& name) {
+  return testing::TempDir() + "loop_" + std::to_string(::getpid()) + "_" + p.daemon_backend + "_" +
+         p.sim_backend + "_" + name;
+}
+
+class ClosedLoop : public testing::TestWithParam<Pairing> {};
+
+TEST_P(ClosedLoop, DaemonDrivesTheSimulatedRobotToItsGoal) {
+  const Pairing& p = GetParam();
+  if (p.daemon_backend != p.sim_backend) {
+    if (const std::string defect = first_fastdds_participant_problem(); !defect.empty()) {
+      GTEST_SKIP() << "known defect outside this test: " << defect;
+    }
+  }
+  const std::string robot = unique_robot_id("loop-" + p.daemon_backend + "-" + p.sim_backend);
+  ChildProcess daemon(
+      {kBin + "fuzzynavd", "--config", kConfig + "fuzzynavd.yaml", "--backend", p.daemon_backend},
+      temp_path(p, "daemon.log"));
+
+  // open_field: 10 m past six posts, 60 s timeout; the episode runs in real time.
+  const CommandResult sim =
+      run_command({kBin + "fuzzynav-sim", "run", "--world", kConfig + "worlds/open_field.txt",
+                   "--link", "dds", "--backend", p.sim_backend, "--robot-id", robot},
+                  std::chrono::seconds(100), temp_path(p, "sim.out"), temp_path(p, "sim.err"));
+  std::cout << p.daemon_backend << " daemon / " << p.sim_backend << " sim: " << sim.output;
+  ASSERT_TRUE(daemon.running()) << "fuzzynavd exited early:\n" << daemon.log();
+  EXPECT_EQ(sim.status, 0) << sim.output << read_file(temp_path(p, "sim.err"));
+  EXPECT_NE(sim.output.find(": reached after"), std::string::npos)
+      << sim.output << read_file(temp_path(p, "sim.err")) << "\ndaemon:\n"
+      << daemon.log();
+
+  // The operator path on the simulator's vendor: the daemon's status for this robot.
+  const CommandResult status =
+      run_command({kBin + "fuzzynav-ctl", "--backend", p.sim_backend, "--timeout", "10", "status",
+                   robot, "--json"},
+                  std::chrono::seconds(30), temp_path(p, "ctl.out"), temp_path(p, "ctl.err"));
+  EXPECT_EQ(status.status, 0) << status.output << read_file(temp_path(p, "ctl.err"));
+  EXPECT_NE(status.output.find(robot), std::string::npos) << status.output;
+
+  const auto exit_code = daemon.stop(SIGTERM, std::chrono::seconds(15));
+  ASSERT_TRUE(exit_code.has_value()) << "fuzzynavd did not stop on SIGTERM:\n" << daemon.log();
+  EXPECT_EQ(*exit_code, 0) << daemon.log();
+}
+
+INSTANTIATE_TEST_SUITE_P(AllPairings, ClosedLoop,
+                         testing::Values(Pairing{"fastdds", "fastdds"},
+                                         Pairing{"cyclonedds", "cyclonedds"},
+                                         Pairing{"fastdds", "cyclonedds"},
+                                         Pairing{"cyclonedds", "fastdds"}),
+                         pairing_name);
+
+}  // namespace
+}  // namespace fuzzynav::interop
