@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <thread>
 
@@ -46,6 +47,24 @@ inline TransportOptions options_for(const std::string& backend, Role role, int d
 // Robot ids carry the pid: another process on the same domain cannot be mistaken for ours.
 inline std::string unique_robot_id(const std::string& base) {
   return base + "-" + std::to_string(::getpid());
+}
+
+// Robot side (robot and operator roles) on one backend, service on another; `domain` is the
+// first of the DDS domain ids the test may use.
+struct Pairing {
+  std::string robot_backend;
+  std::string service_backend;
+  int domain = 0;
+};
+
+inline void PrintTo(const Pairing& p, std::ostream* os) {
+  *os << p.robot_backend << " robot, " << p.service_backend << " service, domain " << p.domain;
+}
+
+// gtest parameter names: <robot>_robot_to_<service>_service.
+template <class Info>
+std::string pairing_name(const Info& info) {
+  return info.param.robot_backend + "_robot_to_" + info.param.service_backend + "_service";
 }
 
 }  // namespace fuzzynav::interop

@@ -21,21 +21,6 @@ namespace {
 namespace tr = server::transport;
 using tr::Topic;
 
-struct Pairing {
-  std::string robot_backend;
-  std::string service_backend;
-  int domain;
-};
-
-void PrintTo(const Pairing& p, std::ostream* os) {
-  *os << p.robot_backend << " robot process, " << p.service_backend << " service, domain "
-      << p.domain;
-}
-
-std::string pairing_name(const testing::TestParamInfo<Pairing>& info) {
-  return info.param.robot_backend + "_robot_to_" + info.param.service_backend + "_service";
-}
-
 class TwoProcesses : public testing::TestWithParam<Pairing> {};
 
 TEST_P(TwoProcesses, KilledRobotLosesLivelinessAtTheService) {
@@ -83,7 +68,7 @@ INSTANTIATE_TEST_SUITE_P(AllPairings, TwoProcesses,
                                          Pairing{"fastdds", "cyclonedds", 211},
                                          Pairing{"cyclonedds", "fastdds", 212},
                                          Pairing{"fastdds", "fastdds", 213}),
-                         pairing_name);
+                         pairing_name<testing::TestParamInfo<Pairing>>);
 
 }  // namespace
 }  // namespace fuzzynav::interop

@@ -19,24 +19,9 @@ namespace {
 namespace tr = server::transport;
 using tr::Topic;
 
-struct Pairing {
-  std::string robot_backend;
-  std::string service_backend;
-  int domain;
-};
-
-void PrintTo(const Pairing& p, std::ostream* os) {
-  *os << p.robot_backend << " robot/operator, " << p.service_backend << " service, domain "
-      << p.domain;
-}
-
 // A mixed pairing cannot discover over loopback when the Fast DDS side lost its profile.
 std::string fastdds_defect(const Pairing& p, int domain) {
   return p.robot_backend == p.service_backend ? std::string() : fastdds_profile_problem(domain);
-}
-
-std::string pairing_name(const testing::TestParamInfo<Pairing>& info) {
-  return info.param.robot_backend + "_robot_to_" + info.param.service_backend + "_service";
 }
 
 constexpr auto kDiscovery = std::chrono::seconds(15);
@@ -282,7 +267,7 @@ INSTANTIATE_TEST_SUITE_P(AllPairings, TransportInterop,
                                          Pairing{"fastdds", "cyclonedds", 202},
                                          Pairing{"cyclonedds", "fastdds", 204},
                                          Pairing{"fastdds", "fastdds", 206}),
-                         pairing_name);
+                         pairing_name<testing::TestParamInfo<Pairing>>);
 
 }  // namespace
 }  // namespace fuzzynav::interop
