@@ -131,8 +131,9 @@ TEST(Params, SchemaRefusesBadDefaultsAndClashes) {
 }
 
 TEST(Params, MarkdownListsEveryKey) {
-  const std::string md = test_schema().markdown();
-  for (const ParamSpec& spec : test_schema().specs()) {
+  const auto schema = test_schema();  // range-for over a temporary's member would dangle
+  const std::string md = schema.markdown();
+  for (const ParamSpec& spec : schema.specs()) {
     EXPECT_NE(md.find("`" + spec.key + "`"), std::string::npos) << spec.key;
   }
   EXPECT_NE(md.find("[0.01, 5]"), std::string::npos);
