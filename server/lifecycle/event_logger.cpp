@@ -29,7 +29,7 @@ EventLogger::EventLogger(control::ControlLoop& loop, std::shared_ptr<spdlog::log
 void EventLogger::poll(std::int64_t now_ns) {
   control::LoopEvent e;
   while (loop_.events().pop(e)) {
-    Limit& limit = limits_[static_cast<std::size_t>(e.kind)];
+    Limit& limit = limits_[{e.kind, std::string(e.robot_id.view())}];
     if (now_ns < limit.next_ns) {
       ++limit.suppressed;
       continue;

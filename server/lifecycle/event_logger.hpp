@@ -1,10 +1,12 @@
 #pragma once
 // The non-real-time side of the control loop's events: pops the lock-free queue, rate-limits
-// per event kind (suppressed repeats are counted and reported), and logs through spdlog's
+// per event kind and robot (suppressed repeats are counted and reported), and logs through spdlog's
 // asynchronous logger (overrun-oldest: logging never blocks anyone).
-#include <array>
 #include <cstdint>
+#include <map>
 #include <memory>
+#include <string>
+#include <utility>
 
 #include "server/control/control_loop.hpp"
 
@@ -34,7 +36,8 @@ class EventLogger {
   control::ControlLoop& loop_;
   std::shared_ptr<spdlog::logger> logger_;
   std::int64_t rate_limit_ns_;
-  std::array<Limit, control::kLoopEventKindCount> limits_{};
+  // Per event kind and robot: one robot's flood does not hide another robot's news.
+  std::map<std::pair<control::LoopEventKind, std::string>, Limit> limits_;
 };
 
 }  // namespace fuzzynav::server::lifecycle

@@ -43,8 +43,13 @@ DdsLink::~DdsLink() {
 
 void DdsLink::start(const EpisodeSetup& setup) {
   if (!transport_) {
-    transport::TransportOptions o = transport::load_transport_options(
-        options_.config_path, transport::Role::kRobot, options_.backend);
+    // FUZZYNAV_DAEMON_CONFIG names the daemon's config when the caller gives none (tests run
+    // each daemon on its own domain this way).
+    const char* env = std::getenv("FUZZYNAV_DAEMON_CONFIG");
+    const std::string config =
+        !options_.config_path.empty() ? options_.config_path : (env != nullptr ? env : "");
+    transport::TransportOptions o =
+        transport::load_transport_options(config, transport::Role::kRobot, options_.backend);
     o.participant_name = "fuzzynav_sim_" + options_.robot_id;
     o.max_robots = 4;  // we only read our own commands
     transport_ = transport::make_transport(o);

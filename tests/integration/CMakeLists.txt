@@ -11,3 +11,7 @@ fuzzynav_add_gtest(NAME test_integration_daemon LABEL integration TIMEOUT 120
   SOURCES daemon_test.cpp
   LIBS fuzzynav::transport)
 add_dependencies(test_integration_daemon fuzzynavd fuzzynav-ctl)
+fuzzynav_add_gtest(NAME test_integration_closed_loop LABEL integration TIMEOUT 240
+  SOURCES closed_loop_test.cpp
+  LIBS fuzzynav::transport)
+add_dependencies(test_integration_closed_loop fuzzynavd fuzzynav-sim)

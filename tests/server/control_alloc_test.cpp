@@ -71,8 +71,16 @@ void expect_allocation_free_cycles(core::PlannerKind kind) {
   EXPECT_NE(transport.last_command[0].state, transport::RobotState::kStale);
 }
 
+TEST(ControlLoopAllocation, TenThousandCyclesWithTheFuzzyPlannerAllocateNothing) {
+  expect_allocation_free_cycles(core::PlannerKind::kFuzzy);
+}
+
 TEST(ControlLoopAllocation, TenThousandCyclesWithApfAllocateNothing) {
   expect_allocation_free_cycles(core::PlannerKind::kApf);
+}
+
+TEST(ControlLoopAllocation, TenThousandCyclesWithVfhAllocateNothing) {
+  expect_allocation_free_cycles(core::PlannerKind::kVfh);
 }
 
 }  // namespace

@@ -95,6 +95,8 @@ TEST(SpscQueue, ConcurrentProducerConsumerKeepsOrder) {
     for (std::uint64_t i = 0; i < kItems;) {
       if (q.push(i)) {
         ++i;
+      } else {
+        std::this_thread::yield();  // 2 shared cores: let the consumer run
       }
     }
   });
@@ -104,6 +106,8 @@ TEST(SpscQueue, ConcurrentProducerConsumerKeepsOrder) {
     if (q.pop(value)) {
       ASSERT_EQ(value, next);
       ++next;
+    } else {
+      std::this_thread::yield();
     }
   }
   producer.join();
