@@ -242,5 +242,43 @@ TEST(CycloneConfig, CycloneRejectsABadDomainSectionAtStart) {
   }
 }
 
+// One Cyclone domain per process and domain id: a second configuration for it is refused by
+// name instead of being silently ignored; the same one is shared.
+TEST(CycloneConfig, OneConfigurationPerDomainAndProcess) {
+  constexpr int kDomain = 229;
+  auto first = server::cyclonedds::make_cyclonedds_transport(
+      options_for("cyclonedds", Role::kService, kDomain));
+  first->start();
+  auto same = server::cyclonedds::make_cyclonedds_transport(
+      options_for("cyclonedds", Role::kRobot, kDomain));
+  EXPECT_NO_THROW(same->start());
+
+  std::ostringstream buffer;
+  buffer << std::ifstream(qos_file_of("cyclonedds")).rdbuf();
+  std::string text = buffer.str();
+  const std::string index = "<MaxAutoParticipantIndex>31</MaxAutoParticipantIndex>";
+  ASSERT_NE(text.find(index), std::string::npos);
+  text.replace(text.find(index), index.size(),
+               "<MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>");
+  const TempFile other(text);
+  TransportOptions o = options_for("cyclonedds", Role::kOperator, kDomain);
+  o.qos_file = other.path();
+  auto third = server::cyclonedds::make_cyclonedds_transport(o);
+  try {
+    third->start();
+    FAIL() << "a second configuration for domain " << kDomain << " was accepted";
+  } catch (const tr::TransportError& err) {
+    EXPECT_EQ(std::string(err.what()),
+              other.path() +
+                  ": Cyclone DDS domain 229 already runs in this process with another "
+                  "configuration");
+  }
+  same->stop();
+  first->stop();
+  // Once the last user is gone the domain can be configured afresh.
+  EXPECT_NO_THROW(third->start());
+  third->stop();
+}
+
 }  // namespace
 }  // namespace fuzzynav::interop
