@@ -8,8 +8,8 @@ fuzzynav_add_gtest(NAME test_transport_loopback LABEL integration TIMEOUT 120
   LIBS fuzzynav::transport)
 # The daemon as a process: these need the executables built first.
 fuzzynav_add_gtest(NAME test_integration_daemon LABEL integration TIMEOUT 120
-  SOURCES daemon_test.cpp
-  LIBS fuzzynav::transport)
+  SOURCES daemon_test.cpp raw_sonar_writer.cpp
+  LIBS fuzzynav::transport fuzzynav::idl_fastdds)
 add_dependencies(test_integration_daemon fuzzynavd fuzzynav-ctl)
 fuzzynav_add_gtest(NAME test_integration_closed_loop LABEL integration TIMEOUT 240
   SOURCES closed_loop_test.cpp

@@ -60,7 +60,7 @@ inline std::string write_daemon_config(const TempDir& dir, int domain,
 }
 
 inline server::transport::TransportOptions client_options(server::transport::Role role, int domain,
-                                                  const std::string& name) {
+                                                          const std::string& name) {
   server::transport::TransportOptions o;
   o.backend = "fastdds";
   o.domain_id = domain;

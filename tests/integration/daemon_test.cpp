@@ -14,6 +14,7 @@
 #include "server/transport/transport.hpp"
 #include "tests/integration/daemon_fixture.hpp"
 #include "tests/integration/process.hpp"
+#include "tests/integration/raw_sonar_writer.hpp"
 
 namespace fuzzynav::testing {
 namespace {
@@ -239,6 +240,22 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
         std::this_thread::sleep_for(60ms);
         const CommandSample* c = robot.command();
         return c != nullptr && c->state == RobotState::kInvalidInput;
+      },
+      5s));
+  // More readings than the wire bound: the Transport cannot even express it; a raw DDS writer
+  // can try. Fast DDS refuses to serialise past the IDL bound, so it never reaches the wire
+  // (the daemon's own check of received_count is covered by the unit tests). At the bound,
+  // the same raw writer is planned on: the refusal is about the size, not the writer.
+  RawSonarWriter raw(kDomain, src("config/qos/fastdds_profiles.xml"));
+  ASSERT_TRUE(eventually([&] { return raw.matched(); }, 10s));
+  EXPECT_FALSE(raw.write_ring("bad_bot", 300));
+  EXPECT_TRUE(eventually(
+      [&] {
+        robot.send(nullptr);  // a fresh pose
+        EXPECT_TRUE(raw.write_ring("bad_bot", 256));
+        std::this_thread::sleep_for(60ms);
+        const CommandSample* c = robot.command();
+        return c != nullptr && c->state == RobotState::kActive;
       },
       5s));
   EXPECT_TRUE(daemon->running());
