@@ -33,7 +33,14 @@ double braking_speed_fraction(const Perception& perception, const RobotLimits& l
                               const CommandParams& params) noexcept {
   const double band_m = limits.radius_m + params.side_margin_m;
   double free_m = 1e300;  // travel before the disc (plus side margin) touches a point
+  // Free travel beyond this does not limit the speed; points that cannot be closer are skipped
+  // (a point of the band is at least sqrt(|q|^2 - band^2) ahead, |q| >= range - |mount|).
+  const double enough_m =
+      limits.max_linear_mps * limits.max_linear_mps / (2.0 * limits.max_linear_accel_mps2) +
+      params.stop_margin_m;
   for (const ObstaclePoint& o : perception.obstacles()) {
+    const double reach_m = std::max(0.0, o.range_m - o.mount_m.norm());
+    if (reach_m * reach_m - band_m * band_m >= (enough_m + band_m) * (enough_m + band_m)) continue;
     // The return may come from the cone's axis or either edge: assume the worst of the three.
     for (const double side : {-1.0, 0.0, 1.0}) {
       const geometry::Vec2 q =

@@ -142,3 +142,60 @@ TEST_F(CommandMapping, DifferentialTurnsInPlace) {
 
 }  // namespace
 }  // namespace fuzzynav::core
+
+namespace fuzzynav::core {
+namespace {
+
+// One obstacle point from a reading at the robot centre.
+Perception one_point(double bearing_rad, double range_m, double cone_rad, double radius_m) {
+  Perception p;
+  ObstaclePoint& o = p.points[0];
+  o.mount_m = {0.0, 0.0};
+  o.bearing_rad = bearing_rad;
+  o.range_m = range_m;
+  o.half_cone_rad = 0.5 * cone_rad;
+  o.position_m = geometry::reading_point(o.mount_m, bearing_rad, range_m);
+  o.distance_m = range_m;
+  o.clearance_m = range_m - radius_m;
+  o.angle_rad = bearing_rad;
+  p.point_count = 1;
+  return p;
+}
+
+TEST(BrakingGovernor, CapsSpeedToStoppingDistance) {
+  const PlannerConfig config = testing::shipped_config(PlannerKind::kFuzzy);
+  const RobotLimits& lim = config.limits;
+  const CommandParams& cp = config.command;
+  const double band = lim.radius_m + cp.side_margin_m;
+  struct Row {
+    double bearing_rad, range_m, cone_rad, expected_free_m;  // < 0: no cap expected
+  };
+  const Row rows[] = {
+      {0.0, band + 0.10, 0.0, 0.10},  // dead ahead: free = range - band
+      {0.0, band + 0.02, 0.0, 0.02},  // within the stop margin: stop
+      {0.0, band + 5.0, 0.0, -1},     // far: no cap
+      {1.2, 0.5, 0.0, -1},            // beside, outside the band
+      {kPi, 0.4, 0.0, -1},            // behind
+  };
+  for (const Row& r : rows) {
+    const double f = braking_speed_fraction(
+        one_point(r.bearing_rad, r.range_m, r.cone_rad, lim.radius_m), lim, cp);
+    if (r.expected_free_m < 0) {
+      EXPECT_DOUBLE_EQ(f, 1.0) << r.bearing_rad << " " << r.range_m;
+    } else {
+      const double room = std::max(0.0, r.expected_free_m - cp.stop_margin_m);
+      EXPECT_NEAR(
+          f, std::min(1.0, std::sqrt(2 * lim.max_linear_accel_mps2 * room) / lim.max_linear_mps),
+          1e-9)
+          << r.range_m;
+    }
+  }
+  // A sonar cone whose axis misses the band but whose edge reaches into it caps the speed.
+  const double bearing = 1.0;
+  EXPECT_DOUBLE_EQ(braking_speed_fraction(one_point(bearing, 0.45, 0.0, lim.radius_m), lim, cp),
+                   1.0);
+  EXPECT_LT(braking_speed_fraction(one_point(bearing, 0.45, 1.6, lim.radius_m), lim, cp), 1.0);
+}
+
+}  // namespace
+}  // namespace fuzzynav::core
