@@ -1,6 +1,6 @@
 #include "core/fuzzy/compiled_engine.hpp"
 
-#include <emmintrin.h>
+#include <immintrin.h>
 
 #include <algorithm>
 #include <cmath>
@@ -28,62 +28,83 @@ LoadError::LoadError(std::string file, std::size_t line, std::string message, st
 namespace {
 
 struct CentroidSums {
-  alignas(16) double xc[4];
-  alignas(16) double ar[4];
+  alignas(32) double xc[4];
+  alignas(32) double ar[4];
 };
 
-// The fused Max-Min (kMinimum) or Max-Product centroid pass over `count` grouped terms; K > 0
-// fixes the count at compile time so the degrees stay in registers. Partial sum l collects
-// the samples i with (i - lo) % 4 == l, whichever K.
+// The fused centroid kernel, compiled twice from one source: for SSE2 (every x86-64) and for
+// AVX2 (chosen at run time). Lane l of the four partial sums holds the samples with
+// (i - lo) % 4 == l in both, so both give the same values.
+namespace sse2 {
+using V = __m128d;
+constexpr int kWidth = 2;
+inline V vzero() {
+  return _mm_setzero_pd();
+}
+inline V vset1(double x) {
+  return _mm_set1_pd(x);
+}
+inline V vload(const double* p) {
+  return _mm_loadu_pd(p);
+}
+inline void vstore(double* p, V v) {
+  _mm_store_pd(p, v);
+}
+inline V vmin(V a, V b) {
+  return _mm_min_pd(a, b);
+}
+inline V vmax(V a, V b) {
+  return _mm_max_pd(a, b);
+}
+inline V vmul(V a, V b) {
+  return _mm_mul_pd(a, b);
+}
+inline V vadd(V a, V b) {
+  return _mm_add_pd(a, b);
+}
+#include "core/fuzzy/centroid_kernel.inc"
+}  // namespace sse2
+
+#pragma GCC push_options
+#pragma GCC target("avx2")
+namespace avx2 {
+using V = __m256d;
+constexpr int kWidth = 4;
+inline V vzero() {
+  return _mm256_setzero_pd();
+}
+inline V vset1(double x) {
+  return _mm256_set1_pd(x);
+}
+inline V vload(const double* p) {
+  return _mm256_loadu_pd(p);
+}
+inline void vstore(double* p, V v) {
+  _mm256_store_pd(p, v);
+}
+inline V vmin(V a, V b) {
+  return _mm256_min_pd(a, b);
+}
+inline V vmax(V a, V b) {
+  return _mm256_max_pd(a, b);
+}
+inline V vmul(V a, V b) {
+  return _mm256_mul_pd(a, b);
+}
+inline V vadd(V a, V b) {
+  return _mm256_add_pd(a, b);
+}
+#include "core/fuzzy/centroid_kernel.inc"
+}  // namespace avx2
+#pragma GCC pop_options
+
+const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+
 template <int K, bool kMinimum>
 CentroidSums centroid_kernel(const double* const* row, const double* degree, int count,
                              const double* xs, std::uint32_t lo, std::uint32_t hi) noexcept {
-  const int n = K > 0 ? K : count;
-  __m128d d[K > 0 ? K : 1];
-  if constexpr (K > 0) {
-    for (int k = 0; k < K; ++k) d[k] = _mm_set1_pd(degree[k]);
-  }
-  auto implication = [](__m128d m, __m128d dk) {
-    if constexpr (kMinimum) {
-      return _mm_min_pd(m, dk);
-    } else {
-      return _mm_mul_pd(m, dk);
-    }
-  };
-  __m128d xc_a = _mm_setzero_pd();
-  __m128d xc_b = _mm_setzero_pd();
-  __m128d ar_a = _mm_setzero_pd();
-  __m128d ar_b = _mm_setzero_pd();
-  std::uint32_t i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    __m128d ya = _mm_setzero_pd();
-    __m128d yb = _mm_setzero_pd();
-    for (int k = 0; k < n; ++k) {
-      const __m128d dk = K > 0 ? d[K > 0 ? k : 0] : _mm_set1_pd(degree[k]);
-      ya = _mm_max_pd(ya, implication(_mm_loadu_pd(row[k] + i), dk));
-      yb = _mm_max_pd(yb, implication(_mm_loadu_pd(row[k] + i + 2), dk));
-    }
-    xc_a = _mm_add_pd(xc_a, _mm_mul_pd(ya, _mm_loadu_pd(xs + i)));
-    xc_b = _mm_add_pd(xc_b, _mm_mul_pd(yb, _mm_loadu_pd(xs + i + 2)));
-    ar_a = _mm_add_pd(ar_a, ya);
-    ar_b = _mm_add_pd(ar_b, yb);
-  }
-  CentroidSums s;
-  _mm_store_pd(s.xc, xc_a);
-  _mm_store_pd(s.xc + 2, xc_b);
-  _mm_store_pd(s.ar, ar_a);
-  _mm_store_pd(s.ar + 2, ar_b);
-  for (std::uint32_t l = 0; i < hi; ++i, ++l) {
-    double y = 0.0;
-    for (int k = 0; k < n; ++k) {
-      const double m = row[k][i];
-      const double v = kMinimum ? (m < degree[k] ? m : degree[k]) : m * degree[k];
-      y = y > v ? y : v;
-    }
-    s.xc[l] += y * xs[i];
-    s.ar[l] += y;
-  }
-  return s;
+  return kHasAvx2 ? avx2::centroid_kernel<K, kMinimum>(row, degree, count, xs, lo, hi)
+                  : sse2::centroid_kernel<K, kMinimum>(row, degree, count, xs, lo, hi);
 }
 
 // v[i] = T(row[i], d) and y[i] = S(y[i], v[i]) over [lo, hi), one loop per norm so each
@@ -185,6 +206,8 @@ Workspace CompiledEngine::make_workspace() const {
   ws.samples_.assign(max_resolution_, 0.0);
   ws.samples_right_.assign(max_resolution_, 0.0);
   ws.samples_scratch_.assign(max_resolution_, 0.0);
+  ws.firing_.assign(rules_.size() + 1, 0U);
+  ws.rule_degrees_.assign(rules_.size(), 0.0);
   ws.term_degree_.assign(terms_.size(), kNaN);
   ws.touched_.assign(terms_.size(), 0U);
   ws.row_pointers_.assign(terms_.size(), nullptr);
@@ -211,7 +234,16 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
   const TermContext ctx = term_context(ws);
   bool any_nan = false;
   for (const auto& used : input_terms_used_) {
-    const double m = membership(terms_[used.term], ws.input_values_[used.input], ctx);
+    const Term& term = terms_[used.term];
+    const double x = ws.input_values_[used.input];
+    double m;
+    if (term.kind == TermKind::kTriangle && !std::isnan(x)) {
+      m = triangle_membership(term, x, eps_);
+    } else if (term.kind == TermKind::kTrapezoid && !std::isnan(x)) {
+      m = trapezoid_membership(term, x, eps_);
+    } else {
+      m = membership(term, x, ctx);
+    }
     ws.term_memberships_[used.term] = m;
     any_nan = any_nan || std::isnan(m);
   }
@@ -227,39 +259,76 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
   }
 }
 
-void CompiledEngine::run_block(const RuleBlock& block, Workspace& ws) const noexcept {
+double CompiledEngine::rule_activation(const Rule& rule, const RuleBlock& block,
+                                       Workspace& ws) const noexcept {
   const double* m = ws.term_memberships_.data();
-  const std::uint32_t* loads = loads_.data();
-  for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r) {
-    const Rule& rule = rules_[r];
-    // fuzzylite computes the degree of a disabled rule too, but never fires it.
-    if (!rule.enabled) continue;
-    const std::uint32_t* load = loads + rule.load_begin;
-    const std::uint32_t n = rule.load_count;
-    double v;
-    if (rule.shape == Shape::kConjunction) {
-      v = m[load[0]];
-      if (block.conjunction == TNorm::kMinimum && !ws.nan_memberships_) {
-        // Without NaN, fl::Op::min is exactly this selection (and compiles to minsd).
-        for (std::uint32_t k = 1; k < n; ++k) v = m[load[k]] < v ? m[load[k]] : v;
-      } else if (block.conjunction == TNorm::kMinimum) {
-        for (std::uint32_t k = 1; k < n; ++k) v = fl_min(v, m[load[k]]);
-      } else {
-        for (std::uint32_t k = 1; k < n; ++k) v = apply(block.conjunction, v, m[load[k]], eps_);
-      }
-    } else if (rule.shape == Shape::kDisjunction) {
-      v = m[load[0]];
-      if (block.disjunction == SNorm::kMaximum) {
-        for (std::uint32_t k = 1; k < n; ++k) v = fl_max(v, m[load[k]]);
-      } else {
-        for (std::uint32_t k = 1; k < n; ++k) v = apply(block.disjunction, v, m[load[k]], eps_);
-      }
+  const std::uint32_t* load = loads_.data() + rule.load_begin;
+  const std::uint32_t n = rule.load_count;
+  double v;
+  if (rule.shape == Shape::kConjunction) {
+    v = m[load[0]];
+    if (block.conjunction == TNorm::kMinimum && !ws.nan_memberships_) {
+      // Without NaN, fl::Op::min is exactly this selection (and compiles to minsd).
+      for (std::uint32_t k = 1; k < n; ++k) v = m[load[k]] < v ? m[load[k]] : v;
+    } else if (block.conjunction == TNorm::kMinimum) {
+      for (std::uint32_t k = 1; k < n; ++k) v = fl_min(v, m[load[k]]);
     } else {
-      v = antecedent(rule, block, ws);
+      for (std::uint32_t k = 1; k < n; ++k) v = apply(block.conjunction, v, m[load[k]], eps_);
     }
-    const double degree = rule.weight * v;
-    // fl::Op::isGt(degree, 0.0) reduces to this: greater than zero by at least macheps.
-    if (degree >= eps_) fire(rule, block, degree, ws);
+  } else if (rule.shape == Shape::kDisjunction) {
+    v = m[load[0]];
+    if (block.disjunction == SNorm::kMaximum) {
+      for (std::uint32_t k = 1; k < n; ++k) v = fl_max(v, m[load[k]]);
+    } else {
+      for (std::uint32_t k = 1; k < n; ++k) v = apply(block.disjunction, v, m[load[k]], eps_);
+    }
+  } else {
+    v = antecedent(rule, block, ws);
+  }
+  return rule.weight * v;
+}
+
+void CompiledEngine::run_block(const RuleBlock& block, Workspace& ws) const noexcept {
+  // fl::Op::isGt(degree, 0.0) reduces to degree >= macheps. fuzzylite computes the degree of
+  // a disabled rule too, but never fires it.
+  if (block.reads_outputs) {
+    // A later antecedent may read what an earlier rule fired: strictly rule by rule.
+    for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r) {
+      const Rule& rule = rules_[r];
+      if (!rule.enabled) continue;
+      const double degree = rule_activation(rule, block, ws);
+      if (degree >= eps_) fire(rule, block, degree, ws);
+    }
+    return;
+  }
+  // Otherwise all degrees first, collecting the firing rules without a branch (which rules
+  // fire is what a branch predictor cannot learn), then fire them in rule order.
+  std::uint32_t* firing = ws.firing_.data();
+  double* degrees = ws.rule_degrees_.data();
+  std::uint32_t count = 0;
+  if (block.min_pairs && !ws.nan_memberships_ && block.rule_begin < block.rule_end) {
+    // The common case: every rule "a is x and b is y" under Minimum, no NaN membership.
+    const double* m = ws.term_memberships_.data();
+    const std::uint32_t* load = loads_.data() + rules_[block.rule_begin].load_begin;
+    for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r, load += 2) {
+      const double a = m[load[0]];
+      const double b = m[load[1]];
+      const double degree = rules_[r].weight * (a < b ? a : b);
+      degrees[r] = degree;
+      firing[count] = r;
+      count += static_cast<std::uint32_t>(rules_[r].enabled & (degree >= eps_));
+    }
+  } else {
+    for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r) {
+      const Rule& rule = rules_[r];
+      const double degree = rule_activation(rule, block, ws);
+      degrees[r] = degree;
+      firing[count] = r;
+      count += static_cast<std::uint32_t>(rule.enabled & (degree >= eps_));
+    }
+  }
+  for (std::uint32_t k = 0; k < count; ++k) {
+    fire(rules_[firing[k]], block, degrees[firing[k]], ws);
   }
 }
 

@@ -67,6 +67,8 @@ class Workspace {
   std::vector<double> samples_;              // aggregated membership on the left grid
   std::vector<double> samples_right_;        // Bisector's right grid
   std::vector<double> samples_scratch_;      // one implication pass
+  std::vector<std::uint32_t> firing_;        // rules of a block that fire, in order
+  std::vector<double> rule_degrees_;         // their activation degrees
   std::vector<double> term_degree_;          // per global term, for grouped aggregation
   std::vector<std::uint32_t> touched_;       // terms with a degree this call
   std::vector<const double*> row_pointers_;  // their precomputed rows
@@ -181,12 +183,17 @@ class CompiledEngine {
     TNorm implication = TNorm::kMinimum;
     bool has_implication = false;
     bool enabled = true;
+    bool reads_outputs = false;  // some antecedent reads an output variable
+    // Every rule is "p and q" over plain propositions, conjunction Minimum, loads contiguous.
+    bool min_pairs = false;
   };
 
   CompiledEngine() = default;
 
   TermContext term_context(const Workspace& ws) const noexcept;
   void run_block(const RuleBlock& block, Workspace& ws) const noexcept;
+  // weight x antecedent degree.
+  double rule_activation(const Rule& rule, const RuleBlock& block, Workspace& ws) const noexcept;
   // The postfix interpreter, for rules of Shape::kGeneric.
   double antecedent(const Rule& rule, const RuleBlock& block, Workspace& ws) const noexcept;
   double proposition_degree(const Proposition& p, const Workspace& ws) const noexcept;

@@ -397,6 +397,21 @@ class EngineCompiler {
     b.rule_begin = static_cast<std::uint32_t>(e_.rules_.size());
     for (const fl::Rule* rule : block.rules()) add_rule(*rule, block, b);
     b.rule_end = static_cast<std::uint32_t>(e_.rules_.size());
+    b.min_pairs = b.conjunction == TNorm::kMinimum && block.getConjunction() != nullptr;
+    for (std::uint32_t r = b.rule_begin; r < b.rule_end; ++r) {
+      const auto& rule = e_.rules_[r];
+      const auto& first = e_.rules_[b.rule_begin];
+      b.min_pairs = b.min_pairs && rule.shape == CompiledEngine::Shape::kConjunction &&
+                    rule.load_count == 2 &&
+                    rule.load_begin == first.load_begin + 2 * (r - b.rule_begin);
+      for (std::uint32_t k = rule.code_begin; k < rule.code_begin + rule.code_count; ++k) {
+        const auto& ins = e_.code_[k];
+        if (ins.op == CompiledEngine::OpCode::kProposition &&
+            e_.propositions_[ins.proposition].is_output) {
+          b.reads_outputs = true;
+        }
+      }
+    }
     e_.blocks_.push_back(b);
   }
 

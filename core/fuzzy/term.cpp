@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 #include "core/fuzzy/names.hpp"
 #include "core/fuzzy/operation.hpp"
@@ -33,7 +34,6 @@ constexpr std::array<std::string_view, 20> kTermNames = {"Triangle",
 bool pair_less(const DiscretePoint& a, const DiscretePoint& b) {
   return a.first < b.first;
 }
-
 double discrete(const Term& t, double x, const TermContext& ctx) noexcept {
   const auto pts = ctx.points.subspan(t.pool_begin, t.pool_count);
   if (pts.empty()) return kNaN;  // refused at load; fuzzylite throws here
@@ -85,38 +85,16 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
   // From here x is a number, so fl::Op's "NaN equals NaN" clause can never hold for a
   // comparison with x: x_* are fuzzylite's comparisons without that dead clause. Comparisons
   // between two parameters keep the full is_* (both may be NaN).
-  const auto x_eq = [eps](double a, double b) { return a == b || std::abs(a - b) < eps; };
-  const auto x_lt = [&](double a, double b) { return !x_eq(a, b) && a < b; };
-  const auto x_gt = [&](double a, double b) { return !x_eq(a, b) && a > b; };
-  const auto x_le = [&](double a, double b) { return x_eq(a, b) || a < b; };
-  const auto x_ge = [&](double a, double b) { return x_eq(a, b) || a > b; };
+  const auto x_eq = [eps](double a, double b) { return (a == b) | (std::abs(a - b) < eps); };
+  const auto x_lt = [&](double a, double b) { return !x_eq(a, b) & (a < b); };
+  const auto x_gt = [&](double a, double b) { return !x_eq(a, b) & (a > b); };
+  const auto x_le = [&](double a, double b) { return x_eq(a, b) | (a < b); };
+  const auto x_ge = [&](double a, double b) { return x_eq(a, b) | (a > b); };
   switch (t.kind) {
-    case TermKind::kTriangle: {
-      const double a = p[0], b = p[1], c = p[2];
-      if (x_lt(x, a) || x_gt(x, c)) return h * 0.0;
-      if (x_eq(x, b)) return h * 1.0;
-      if (x_lt(x, b)) {
-        if (a == -kInf) return h * 1.0;
-        return h * (x - a) / (b - a);
-      }
-      if (c == kInf) return h * 1.0;
-      return h * (c - x) / (c - b);
-    }
-    case TermKind::kTrapezoid: {
-      const double a = p[0], b = p[1], c = p[2], d = p[3];
-      if (x_lt(x, a) || x_gt(x, d)) return h * 0.0;
-      if (x_lt(x, b)) {
-        if (a == -kInf) return h * 1.0;
-        return h * fl_min(1.0, (x - a) / (b - a));
-      }
-      if (x_le(x, c)) return h * 1.0;
-      if (x_lt(x, d)) {
-        if (d == kInf) return h * 1.0;
-        return h * (d - x) / (d - c);
-      }
-      if (d == kInf) return h * 1.0;
-      return h * 0.0;
-    }
+    case TermKind::kTriangle:
+      return triangle_membership(t, x, eps);
+    case TermKind::kTrapezoid:
+      return trapezoid_membership(t, x, eps);
     case TermKind::kRamp: {
       const double start = p[0], end = p[1];
       if (is_eq(start, end, eps)) return h * 0.0;

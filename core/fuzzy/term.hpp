@@ -3,7 +3,9 @@
 // per term, variable-length data (Discrete points, Linear coefficients) in pools owned by the
 // compiled engine. Each formula and each tolerance test is the one of fuzzylite's src/term/.
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string_view>
@@ -56,6 +58,58 @@ struct TermContext {
 };
 
 double membership(const Term& term, double x, const TermContext& ctx) noexcept;
+
+// The two shapes most rule bases are made of, inline so that the engine's per-call input
+// loop avoids the general dispatch. x must not be NaN (membership() handles that first), so
+// fuzzylite's "NaN equals NaN" clause is dropped from comparisons with x.
+namespace detail {
+inline bool x_eq(double x, double p, double eps) noexcept {
+  return x == p || std::abs(x - p) < eps;
+}
+inline bool x_lt(double x, double p, double eps) noexcept {
+  return !x_eq(x, p, eps) && x < p;
+}
+inline bool x_gt(double x, double p, double eps) noexcept {
+  return !x_eq(x, p, eps) && x > p;
+}
+inline bool x_le(double x, double p, double eps) noexcept {
+  return x_eq(x, p, eps) || x < p;
+}
+}  // namespace detail
+
+inline double triangle_membership(const Term& t, double x, double eps) noexcept {
+  using namespace detail;
+  const double h = t.height;
+  const double a = t.p[0], b = t.p[1], c = t.p[2];
+  if (x_lt(x, a, eps) || x_gt(x, c, eps)) return h * 0.0;
+  if (x_eq(x, b, eps)) return h * 1.0;
+  if (x_lt(x, b, eps)) {
+    if (a == -std::numeric_limits<double>::infinity()) return h * 1.0;
+    return h * (x - a) / (b - a);
+  }
+  if (c == std::numeric_limits<double>::infinity()) return h * 1.0;
+  return h * (c - x) / (c - b);
+}
+
+inline double trapezoid_membership(const Term& t, double x, double eps) noexcept {
+  using namespace detail;
+  const double h = t.height;
+  const double a = t.p[0], b = t.p[1], c = t.p[2], d = t.p[3];
+  constexpr double kInfinity = std::numeric_limits<double>::infinity();
+  if (x_lt(x, a, eps) || x_gt(x, d, eps)) return h * 0.0;
+  if (x_lt(x, b, eps)) {
+    if (a == -kInfinity) return h * 1.0;
+    const double up = (x - a) / (b - a);
+    return h * (std::isnan(up) ? 1.0 : (1.0 < up ? 1.0 : up));  // fl::Op::min(1.0, up)
+  }
+  if (x_le(x, c, eps)) return h * 1.0;
+  if (x_lt(x, d, eps)) {
+    if (d == kInfinity) return h * 1.0;
+    return h * (d - x) / (d - c);
+  }
+  if (d == kInfinity) return h * 1.0;
+  return h * 0.0;
+}
 
 // fl::Term::tsukamoto: the inverse of a monotonic term at activation degree w; for the other
 // terms fuzzylite falls back to membership(w), and so do we.

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <filesystem>
 #include <limits>
 #include <map>
@@ -22,7 +23,8 @@ namespace {
 
 namespace fz = fuzzynav::core::fuzzy;
 
-constexpr std::size_t kRows = 256;  // a ring of inputs, so branches are not learnt by heart
+constexpr std::size_t kRows = 256;
+constexpr double kInfinityNs = 1e300;  // a ring of inputs, so branches are not learnt by heart
 
 struct Case {
   std::string name;
@@ -152,6 +154,48 @@ void bench_fuzzynav_exact(benchmark::State& state, Case* c) {
   bench_compiled(state, *c->compiled_exact, c);
 }
 
+double thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return 1e9 * static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec);
+}
+
+// Shared machines make separate timings drift apart. This alternates batches of kRows
+// evaluations under fuzzylite and fuzzynav for `budget_s` of CPU time and keeps each one's
+// fastest batch: both see the same conditions, and the fastest batch is the least disturbed.
+struct Interleaved {
+  double fuzzylite_ns = 0.0;
+  double fuzzynav_ns = 0.0;
+};
+Interleaved interleaved(Case& c, double budget_s) {
+  fl::Engine& ref = *c.reference;
+  const fz::CompiledEngine& e = *c.compiled;
+  auto ws = e.make_workspace();
+  std::vector<double> out(e.output_count());
+  double best_fl = kInfinityNs;
+  double best_fz = kInfinityNs;
+  const double start = thread_cpu_ns();
+  double sink = 0.0;
+  while (thread_cpu_ns() - start < budget_s * 1e9) {
+    const double t0 = thread_cpu_ns();
+    for (const auto& row : c.rows) {
+      for (std::size_t i = 0; i < row.size(); ++i) ref.getInputVariable(i)->setValue(row[i]);
+      ref.process();
+      sink += ref.getOutputVariable(0)->getValue();
+    }
+    const double t1 = thread_cpu_ns();
+    for (const auto& row : c.rows) {
+      e.process(row, out, ws);
+      sink += out[0];
+    }
+    const double t2 = thread_cpu_ns();
+    best_fl = std::min(best_fl, t1 - t0);
+    best_fz = std::min(best_fz, t2 - t1);
+  }
+  benchmark::DoNotOptimize(sink);
+  return {best_fl / kRows, best_fz / kRows};
+}
+
 // Console output as usual, plus the per-run times for the closing table.
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
@@ -179,6 +223,17 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --interleave_s=S: CPU seconds of alternating batches per engine for the table (default 0.3).
+  double interleave_s = 0.3;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    if (arg.rfind("--interleave_s=", 0) == 0) {
+      interleave_s = std::stod(arg.substr(15));
+      for (int j = i; j + 1 < argc; ++j) argv[j] = argv[j + 1];
+      --argc;
+      --i;
+    }
+  }
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   const auto cases = load_cases();
@@ -194,20 +249,23 @@ int main(int argc, char** argv) {
   std::printf(
       "\nCPU ns per evaluation; ratio = fuzzylite / fuzzynav. fuzzynav: default engine "
       "(Centroid in 4 partial sums); exact: CompileOptions::bit_exact. identical: outputs "
-      "bit-identical to fuzzylite on the %zu benchmark inputs; max diff: of the output range.\n",
-      kRows);
-  std::printf("%-40s %10s %9s %7s %9s %7s %9s %9s %9s %s\n", "engine", "fuzzylite", "fuzzynav",
-              "ratio", "exact", "ratio", "identical", "id.exact", "max diff",
+      "bit-identical to fuzzylite on the %zu benchmark inputs; max diff: of the output range; "
+      "interleaved: fastest of alternating %zu-evaluation batches (robust on a loaded machine), "
+      "the column the target is judged on.\n",
+      kRows, kRows);
+  std::printf("%-40s %10s %9s %7s %9s %7s %9s %9s %9s %11s %s\n", "engine", "fuzzylite", "fuzzynav",
+              "ratio", "exact", "ratio", "identical", "id.exact", "max diff", "interleaved",
               "Mamdani+Centroid>=20x");
   for (const auto& c : cases) {
     const double a = reporter.ns("fuzzylite/" + c->name);
     const double b = reporter.ns("fuzzynav/" + c->name);
     const double x = reporter.ns("fuzzynav_exact/" + c->name);
     if (std::isnan(a) || std::isnan(b)) continue;  // filtered out
-    const double ratio = a / b;
-    std::printf("%-40s %10.1f %9.1f %6.1fx %9.1f %6.1fx %4zu/%-4zu %4zu/%-4zu %9.1e %s\n",
-                c->name.c_str(), a, b, ratio, x, a / x, c->identical, c->compared,
-                c->identical_exact, c->compared, c->worst,
+    const Interleaved il = interleaved(*c, interleave_s);
+    const double ratio = il.fuzzylite_ns / il.fuzzynav_ns;
+    std::printf("%-40s %10.1f %9.1f %6.1fx %9.1f %6.1fx %4zu/%-4zu %4zu/%-4zu %9.1e %10.1fx %s\n",
+                c->name.c_str(), a, b, a / b, x, a / x, c->identical, c->compared,
+                c->identical_exact, c->compared, c->worst, ratio,
                 c->mamdani_centroid ? (ratio >= 20.0 ? "yes" : "NO") : "-");
   }
   benchmark::Shutdown();
