@@ -72,6 +72,7 @@ struct RunOptions {
   std::string backend = "fastdds";
   std::string robot_id = "robot1";
   bool no_goal = false;
+  std::string daemon_config;
   std::uint64_t seed = 0;
   bool seed_set = false;
   std::string json;
@@ -105,6 +106,7 @@ int run_command(const Common& common, const RunOptions& o) {
     d.backend = o.backend;
     d.robot_id = o.robot_id;
     d.publish_goal = !o.no_goal;
+    d.config_path = o.daemon_config;
     link = make_dds_link(d);
   }
   EpisodeSpec spec;
@@ -242,6 +244,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   run->add_option("--robot-id", ro.robot_id, "robot id on DDS");
   run->add_flag("--no-goal", ro.no_goal, "DDS: do not publish the goal (fuzzynav-ctl goal does)");
+  run->add_option("--daemon-config", ro.daemon_config,
+                  "DDS: the daemon's fuzzynavd.yaml, for topic names and QoS (default: "
+                  "$FUZZYNAV_DAEMON_CONFIG, else the installed or source-tree config)");
   run->add_option("--seed", ro.seed, "sensor noise seed")->each([&](const std::string&) {
     ro.seed_set = true;
   });

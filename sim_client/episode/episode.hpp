@@ -29,7 +29,7 @@ struct EpisodeConfig {
   // Progress: the best distance to the goal so far must shrink by trap_progress_m ...
   double trap_progress_m = 0.3;
   double trap_window_s = 8.0;           // ... within this, else one trap event is counted
-  double stuck_time_s = 30.0;           // ... within this, else the episode ends as stuck
+  double stuck_time_s = 60.0;           // ... within this, else the episode ends as stuck
   double clock_start_distance_m = 0.1;  // BARN: the clock starts once the robot moved this far
   double clearance_cap_m = 2.0;         // clearance beyond this is reported as this
   bool record_path = true;

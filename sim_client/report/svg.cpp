@@ -199,7 +199,7 @@ void write_overview_svg(std::ostream& out, std::span<const ConfigSummary> summar
   constexpr double kRowH = 30.0;
   constexpr double kTop = 40.0;
   const double height = kTop + kRowH * static_cast<double>(summaries.size()) + 40.0;
-  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"900\" height=\"" << num(height)
+  out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"1040\" height=\"" << num(height)
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
          "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
          "<text x=\"10\" y=\"22\" font-size=\"15\">Outcomes per configuration (green reached, "
