@@ -25,7 +25,7 @@ fuzzy:
   goal_level1_rules: rules/goal_level1.fll
   goal_level2_rules: rules/goal_level2.fll
   danger_weight_exponent: 4.0
-  danger_speed_gain: 0.8
+  danger_speed_gain: 0.5
   barrier_margin_m: 0.1
 
 apf:

@@ -34,7 +34,7 @@ struct FuzzyParams {
   std::string goal_level1_rules;        // offset, position -> goal_danger (per barrier point)
   std::string goal_level2_rules;        // goal_danger, goal_angle -> goal_steering, attention
   double danger_weight_exponent = 4.0;  // per-point steering weight = danger^exponent
-  double danger_speed_gain = 0.8;       // speed factor 1 - gain * max danger
+  double danger_speed_gain = 0.5;       // speed factor 1 - gain * max danger
   double barrier_margin_m = 0.1;        // extra lateral clearance for the goal's straight way
 };
 
