@@ -6,5 +6,5 @@ target_link_libraries(fuzzynav-bench-engine PRIVATE fuzzynav::fuzzy benchmark::b
 target_compile_definitions(fuzzynav-bench-engine PRIVATE
   FUZZYNAV_BENCH_ENGINE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 add_test(NAME bench_smoke_engine
-  COMMAND fuzzynav-bench-engine --benchmark_min_time=0.002)
+  COMMAND fuzzynav-bench-engine --benchmark_min_time=0.002 --interleave_s=0.01)
 set_tests_properties(bench_smoke_engine PROPERTIES LABELS bench-smoke TIMEOUT 120)
