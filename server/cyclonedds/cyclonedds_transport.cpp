@@ -132,18 +132,23 @@ dds_qos_t* make_qos(const EndpointQos& q, bool writer) {
   return qos;
 }
 
+void attach(dds_sequence_fuzzynav_msg_RangeReading& seq,
+            std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings>& buffer) {
+  seq._buffer = buffer.data();
+  seq._maximum = fuzzynav_msg_kMaxReadings;
+  seq._length = 0;
+  seq._release = false;
+}
+
 }  // namespace
 
 class CycloneDdsTransport final : public transport::Transport {
  public:
   explicit CycloneDdsTransport(const transport::TransportOptions& options) : Transport(options) {
-    // Sonar sequences own fixed buffers of the IDL bound: receiving and sending reuse them.
-    for (auto* seq : {&sonar_in_.readings, &sonar_out_.readings}) {
-      seq->_buffer = sonar_buffers_[seq == &sonar_in_.readings ? 0 : 1].data();
-      seq->_maximum = fuzzynav_msg_kMaxReadings;
-      seq->_length = 0;
-      seq->_release = false;
-    }
+    // Sonar sequences lend fixed buffers of the IDL bound: Cyclone deserialises into them in
+    // place and would reallocate only beyond _maximum, which the bound already rejects.
+    attach(sonar_in_.readings, sonar_in_buffer_);
+    attach(sonar_out_.readings, sonar_out_buffer_);
   }
   ~CycloneDdsTransport() override { CycloneDdsTransport::stop(); }
   CycloneDdsTransport(const CycloneDdsTransport&) = delete;
@@ -214,7 +219,9 @@ class CycloneDdsTransport final : public transport::Transport {
   fuzzynav_msg_Goal goal_out_{};
   fuzzynav_msg_SteeringCommand command_out_{};
   fuzzynav_msg_PlannerStatus status_out_{};
-  std::array<std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings>, 2> sonar_buffers_{};
+  using ReadingBuffer = std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings>;
+  ReadingBuffer sonar_in_buffer_{};
+  ReadingBuffer sonar_out_buffer_{};
   bool started_ = false;
 };
 
