@@ -1,5 +1,6 @@
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "core/params/yaml_loader.hpp"
 #include "core/planner/planner_factory.hpp"
@@ -30,97 +31,173 @@ std::string_view to_string(TrapMode m) noexcept {
 
 namespace {
 
+using params::ParamValues;
+
+// One configuration key: its schema row and where its value goes. The default is the
+// struct's own initial value, so the two cannot drift apart.
+struct Field {
+  params::ParamSpec spec;
+  void (*apply)(PlannerConfig&, const ParamValues&, const std::string& key) = nullptr;
+};
+
+template <auto Group, auto Member>
+void apply_real(PlannerConfig& c, const ParamValues& v, const std::string& key) {
+  (c.*Group).*Member = v.real(key);
+}
+template <auto Group, auto Member>
+void apply_integer(PlannerConfig& c, const ParamValues& v, const std::string& key) {
+  (c.*Group).*Member = static_cast<int>(v.integer(key));
+}
+template <auto Group, auto Member>
+void apply_text(PlannerConfig& c, const ParamValues& v, const std::string& key) {
+  (c.*Group).*Member = v.text(key);
+}
+
+template <auto Group, auto Member>
+Field real(const char* key, const char* unit, double min, double max, const char* doc) {
+  const PlannerConfig d;
+  return {params::real(key, unit, min, max, (d.*Group).*Member, doc), &apply_real<Group, Member>};
+}
+template <auto Group, auto Member>
+Field integer(const char* key, int min, int max, const char* doc) {
+  const PlannerConfig d;
+  return {params::integer(key, "", min, max, (d.*Group).*Member, doc),
+          &apply_integer<Group, Member>};
+}
+template <auto Group, auto Member>
+Field path(const char* key, const char* doc) {
+  const PlannerConfig d;
+  return {params::path(key, (d.*Group).*Member, doc), &apply_text<Group, Member>};
+}
+
+using C = PlannerConfig;
+constexpr double kPi = std::numbers::pi;
+
+// Every key of planner.yaml except the three choices (kind, mode, robot.drive).
+std::vector<Field> fields() {
+  return {
+      // Robot
+      real<&C::limits, &RobotLimits::radius_m>("robot.radius_m", "m", 0.01, 5.0,
+                                               "disc radius; clearance = range - radius"),
+      real<&C::limits, &RobotLimits::max_linear_mps>("robot.max_linear_mps", "m/s", 0.01, 5.0,
+                                                     "forward speed limit"),
+      real<&C::limits, &RobotLimits::max_angular_radps>("robot.max_angular_radps", "rad/s", 0.05,
+                                                        10.0, "turn rate limit"),
+      real<&C::limits, &RobotLimits::max_linear_accel_mps2>(
+          "robot.max_linear_accel_mps2", "m/s^2", 0.05, 20.0, "linear acceleration limit"),
+      real<&C::limits, &RobotLimits::max_angular_accel_radps2>(
+          "robot.max_angular_accel_radps2", "rad/s^2", 0.1, 50.0, "angular acceleration limit"),
+      real<&C::limits, &RobotLimits::wheelbase_m>("robot.wheelbase_m", "m", 0.05, 5.0,
+                                                  "Ackermann wheelbase"),
+      real<&C::limits, &RobotLimits::max_steer_rad>("robot.max_steer_rad", "rad", 0.05, 1.5,
+                                                    "Ackermann steering-angle limit"),
+      // Command mapping (all planners)
+      real<&C::command, &CommandParams::turn_slowdown>(
+          "command.turn_slowdown", "", 0.0, 1.0, "speed factor 1 - turn_slowdown * |steering|"),
+      real<&C::command, &CommandParams::goal_slowdown_m>(
+          "command.goal_slowdown_m", "m", 0.0, 20.0,
+          "speed ramps down within this distance of the goal"),
+      real<&C::command, &CommandParams::min_goal_speed_fraction>(
+          "command.min_goal_speed_fraction", "", 0.0, 1.0,
+          "floor of the goal slow-down ramp (fraction of max speed)"),
+      real<&C::command, &CommandParams::heading_full_turn_rad>(
+          "command.heading_full_turn_rad", "rad", 0.1, kPi,
+          "heading error mapped to full steering (APF, VFH+, escape)"),
+      real<&C::command, &CommandParams::first_step_dt_s>("command.first_step_dt_s", "s", 0.001, 0.5,
+                                                         "time step assumed on the first step"),
+      real<&C::command, &CommandParams::side_margin_m>(
+          "command.side_margin_m", "m", 0.0, 2.0,
+          "braking governor: half-width of the swept band beyond the radius"),
+      real<&C::command, &CommandParams::stop_margin_m>(
+          "command.stop_margin_m", "m", 0.0, 2.0,
+          "braking governor: stop this short of a point in the band"),
+      // Fuzzy planner
+      path<&C::fuzzy, &FuzzyParams::level1_rules>(
+          "fuzzy.level1_rules", "rule base: distance, angle -> danger (per point)"),
+      path<&C::fuzzy, &FuzzyParams::level2_rules>(
+          "fuzzy.level2_rules", "rule base: danger, angle -> steering (per point)"),
+      path<&C::fuzzy, &FuzzyParams::goal_level1_rules>(
+          "fuzzy.goal_level1_rules", "rule base: barrier offset, position -> goal_danger"),
+      path<&C::fuzzy, &FuzzyParams::goal_level2_rules>(
+          "fuzzy.goal_level2_rules",
+          "rule base: goal_danger, goal_angle -> goal_steering, attention"),
+      real<&C::fuzzy, &FuzzyParams::danger_weight_exponent>(
+          "fuzzy.danger_weight_exponent", "", 0.0, 16.0,
+          "per-point steering is averaged with weight danger^exponent"),
+      real<&C::fuzzy, &FuzzyParams::danger_speed_gain>(
+          "fuzzy.danger_speed_gain", "", 0.0, 1.0, "speed factor 1 - gain * highest point danger"),
+      real<&C::fuzzy, &FuzzyParams::barrier_margin_m>(
+          "fuzzy.barrier_margin_m", "m", 0.0, 2.0,
+          "lateral margin of the straight way to the goal"),
+      // APF
+      real<&C::apf, &ApfParams::attractive_gain>("apf.attractive_gain", "1/s", 0.0, 100.0, "k_att"),
+      real<&C::apf, &ApfParams::attractive_saturation_m>(
+          "apf.attractive_saturation_m", "m", 0.01, 100.0,
+          "attraction is conic (constant magnitude) beyond this distance"),
+      real<&C::apf, &ApfParams::repulsive_gain>("apf.repulsive_gain", "m^3/s", 0.0, 100.0, "eta"),
+      real<&C::apf, &ApfParams::influence_distance_m>(
+          "apf.influence_distance_m", "m", 0.01, 20.0,
+          "rho0: clearance beyond which obstacles do not repel"),
+      real<&C::apf, &ApfParams::min_clearance_m>("apf.min_clearance_m", "m", 1e-4, 1.0,
+                                                 "clearance clamp that keeps the repulsion finite"),
+      real<&C::apf, &ApfParams::slow_clearance_m>("apf.slow_clearance_m", "m", 0.01, 20.0,
+                                                  "speed factor min(1, clearance ahead / this)"),
+      // VFH+
+      integer<&C::vfh, &VfhParams::sector_count>("vfh.sector_count", 8, 128,
+                                                 "polar histogram sectors"),
+      real<&C::vfh, &VfhParams::safety_distance_m>(
+          "vfh.safety_distance_m", "m", 0.0, 2.0,
+          "d_s added to the radius when enlarging obstacles"),
+      real<&C::vfh, &VfhParams::window_m>("vfh.window_m", "m", 0.1, 50.0,
+                                          "d_max of the active window"),
+      real<&C::vfh, &VfhParams::threshold_low>("vfh.threshold_low", "", 0.0, 1e6,
+                                               "binary histogram: below -> free"),
+      real<&C::vfh, &VfhParams::threshold_high>("vfh.threshold_high", "", 0.0, 1e6,
+                                                "binary histogram: above -> blocked"),
+      integer<&C::vfh, &VfhParams::wide_valley_sectors>(
+          "vfh.wide_valley_sectors", 1, 128,
+          "s_max: valleys at least this wide offer two border candidates"),
+      real<&C::vfh, &VfhParams::mu_target>("vfh.mu_target", "", 0.0, 1e3,
+                                           "cost weight: target direction"),
+      real<&C::vfh, &VfhParams::mu_heading>("vfh.mu_heading", "", 0.0, 1e3,
+                                            "cost weight: current heading"),
+      real<&C::vfh, &VfhParams::mu_previous>("vfh.mu_previous", "", 0.0, 1e3,
+                                             "cost weight: previous direction"),
+      real<&C::vfh, &VfhParams::speed_density>("vfh.speed_density", "", 1e-3, 1e6,
+                                               "h_m: speed factor 1 - min(H, h_m) / h_m"),
+      // Trap detection and escape (mode: escape)
+      real<&C::trap, &TrapParams::stall_time_s>("trap.stall_time_s", "s", 0.5, 600.0,
+                                                "no progress for this long => trapped"),
+      real<&C::trap, &TrapParams::progress_m>("trap.progress_m", "m", 0.01, 10.0,
+                                              "progress = goal distance drops by this much"),
+      real<&C::trap, &TrapParams::spin_limit_rad>("trap.spin_limit_rad", "rad", 1.0, 1000.0,
+                                                  "net rotation without progress => trapped"),
+      real<&C::trap, &TrapParams::follow_clearance_m>("trap.follow_clearance_m", "m", 0.05, 5.0,
+                                                      "clearance kept while following a boundary"),
+      real<&C::trap, &TrapParams::escape_timeout_s>(
+          "trap.escape_timeout_s", "s", 1.0, 3600.0,
+          "after this long on one side, follow the other"),
+      real<&C::trap, &TrapParams::leave_margin_m>(
+          "trap.leave_margin_m", "m", 0.0, 10.0,
+          "leave the boundary once closer to the goal than at the trap by this"),
+  };
+}
+
+const std::vector<Field>& field_table() {
+  static const std::vector<Field> table = fields();
+  return table;
+}
+
 params::Schema build_schema() {
-  using namespace params;
-  constexpr double kPi = std::numbers::pi;
-  const PlannerConfig d;  // the defaults live in the structs; the schema repeats them once
-  Schema s;
-  s.add(choice("kind", {"fuzzy", "apf", "vfh"}, "fuzzy",
-               "planner: the paper's fuzzy planner, Khatib's APF or VFH+"));
-  s.add(choice("mode", {"paper", "escape"}, "paper",
-               "paper: as published; escape: trap detection and boundary-following escape"));
-  // Robot
-  s.add(real("robot.radius_m", "m", 0.01, 5.0, 0.309, "disc radius; clearance = range - radius"));
-  s.add(real("robot.max_linear_mps", "m/s", 0.01, 5.0, 0.8, "forward speed limit"));
-  s.add(real("robot.max_angular_radps", "rad/s", 0.05, 10.0, 2.0, "turn rate limit"));
-  s.add(real("robot.max_linear_accel_mps2", "m/s^2", 0.05, 20.0, 1.5, "linear acceleration limit"));
-  s.add(real("robot.max_angular_accel_radps2", "rad/s^2", 0.1, 50.0, 4.0,
-             "angular acceleration limit"));
-  s.add(choice("robot.drive", {"differential", "ackermann"}, "differential", "drive model"));
-  s.add(real("robot.wheelbase_m", "m", 0.05, 5.0, d.limits.wheelbase_m, "Ackermann wheelbase"));
-  s.add(real("robot.max_steer_rad", "rad", 0.05, 1.5, d.limits.max_steer_rad,
-             "Ackermann steering-angle limit"));
-  // Command mapping
-  s.add(real("command.turn_slowdown", "", 0.0, 1.0, d.command.turn_slowdown,
-             "speed factor 1 - turn_slowdown * |steering|"));
-  s.add(real("command.goal_slowdown_m", "m", 0.0, 20.0, d.command.goal_slowdown_m,
-             "speed ramps down within this distance of the goal"));
-  s.add(real("command.min_goal_speed_fraction", "", 0.0, 1.0, d.command.min_goal_speed_fraction,
-             "floor of the goal slow-down ramp (fraction of max speed)"));
-  s.add(real("command.heading_full_turn_rad", "rad", 0.1, kPi, d.command.heading_full_turn_rad,
-             "heading error mapped to full steering (APF, VFH+, escape)"));
-  s.add(real("command.first_step_dt_s", "s", 0.001, 0.5, d.command.first_step_dt_s,
-             "time step assumed on the first step"));
-  s.add(real("command.side_margin_m", "m", 0.0, 2.0, d.command.side_margin_m,
-             "braking governor: half-width of the swept band beyond the radius"));
-  s.add(real("command.stop_margin_m", "m", 0.0, 2.0, d.command.stop_margin_m,
-             "braking governor: stop this short of a point in the band"));
-  // Fuzzy planner
-  s.add(path("fuzzy.level1_rules", "rules/obstacle_level1.fll",
-             "rule base: distance, angle -> danger (per point)"));
-  s.add(path("fuzzy.level2_rules", "rules/obstacle_level2.fll",
-             "rule base: danger, angle -> steering (per point)"));
-  s.add(path("fuzzy.goal_level1_rules", "rules/goal_level1.fll",
-             "rule base: barrier offset, position -> goal_danger"));
-  s.add(path("fuzzy.goal_level2_rules", "rules/goal_level2.fll",
-             "rule base: goal_danger, goal_angle -> goal_steering, attention"));
-  s.add(real("fuzzy.danger_weight_exponent", "", 0.0, 8.0, d.fuzzy.danger_weight_exponent,
-             "per-point steering is averaged with weight danger^exponent"));
-  s.add(real("fuzzy.danger_speed_gain", "", 0.0, 1.0, d.fuzzy.danger_speed_gain,
-             "speed factor 1 - gain * highest point danger"));
-  s.add(real("fuzzy.barrier_margin_m", "m", 0.0, 2.0, d.fuzzy.barrier_margin_m,
-             "lateral margin of the straight way to the goal"));
-  // APF
-  s.add(real("apf.attractive_gain", "1/s", 0.0, 100.0, d.apf.attractive_gain, "k_att"));
-  s.add(real("apf.attractive_saturation_m", "m", 0.01, 100.0, d.apf.attractive_saturation_m,
-             "attraction is conic (constant magnitude) beyond this distance"));
-  s.add(real("apf.repulsive_gain", "m^3/s", 0.0, 100.0, d.apf.repulsive_gain, "eta"));
-  s.add(real("apf.influence_distance_m", "m", 0.01, 20.0, d.apf.influence_distance_m,
-             "rho0: clearance beyond which obstacles do not repel"));
-  s.add(real("apf.min_clearance_m", "m", 1e-4, 1.0, d.apf.min_clearance_m,
-             "clearance clamp that keeps the repulsion finite"));
-  s.add(real("apf.slow_clearance_m", "m", 0.01, 20.0, d.apf.slow_clearance_m,
-             "speed factor min(1, clearance ahead / this)"));
-  // VFH+
-  s.add(integer("vfh.sector_count", "", 8, 128, d.vfh.sector_count, "polar histogram sectors"));
-  s.add(real("vfh.safety_distance_m", "m", 0.0, 2.0, d.vfh.safety_distance_m,
-             "d_s added to the radius when enlarging obstacles"));
-  s.add(real("vfh.window_m", "m", 0.1, 50.0, d.vfh.window_m, "d_max of the active window"));
-  s.add(real("vfh.threshold_low", "", 0.0, 1e6, d.vfh.threshold_low,
-             "binary histogram: below -> free"));
-  s.add(real("vfh.threshold_high", "", 0.0, 1e6, d.vfh.threshold_high,
-             "binary histogram: above -> blocked"));
-  s.add(integer("vfh.wide_valley_sectors", "", 1, 128, d.vfh.wide_valley_sectors,
-                "s_max: valleys at least this wide offer two border candidates"));
-  s.add(real("vfh.mu_target", "", 0.0, 1e3, d.vfh.mu_target, "cost weight: target direction"));
-  s.add(real("vfh.mu_heading", "", 0.0, 1e3, d.vfh.mu_heading, "cost weight: current heading"));
+  params::Schema s;
+  s.add(params::choice("kind", {"fuzzy", "apf", "vfh"}, "fuzzy",
+                       "planner: the paper's fuzzy planner, Khatib's APF or VFH+"));
   s.add(
-      real("vfh.mu_previous", "", 0.0, 1e3, d.vfh.mu_previous, "cost weight: previous direction"));
-  s.add(real("vfh.speed_density", "", 1e-3, 1e6, d.vfh.speed_density,
-             "h_m: speed factor 1 - min(H, h_m) / h_m"));
-  // Trap detection and escape (mode: escape)
-  s.add(real("trap.stall_time_s", "s", 0.5, 600.0, d.trap.stall_time_s,
-             "no progress for this long => trapped"));
-  s.add(real("trap.progress_m", "m", 0.01, 10.0, d.trap.progress_m,
-             "progress = goal distance drops by this much"));
-  s.add(real("trap.spin_limit_rad", "rad", 1.0, 1000.0, d.trap.spin_limit_rad,
-             "net rotation without progress => trapped"));
-  s.add(real("trap.follow_clearance_m", "m", 0.05, 5.0, d.trap.follow_clearance_m,
-             "clearance kept while following a boundary"));
-  s.add(real("trap.escape_timeout_s", "s", 1.0, 3600.0, d.trap.escape_timeout_s,
-             "after this long on one side, follow the other"));
-  s.add(real("trap.leave_margin_m", "m", 0.0, 10.0, d.trap.leave_margin_m,
-             "leave the boundary once closer to the goal than at the trap by this"));
+      params::choice("mode", {"paper", "escape"}, "paper",
+                     "paper: as published; escape: trap detection and boundary-following escape"));
+  s.add(
+      params::choice("robot.drive", {"differential", "ackermann"}, "differential", "drive model"));
+  for (const Field& f : field_table()) s.add(f.spec);
   return s;
 }
 
@@ -140,68 +217,17 @@ PlannerConfig parse_planner_config(const YAML::Node& node, const std::string& fi
   c.kind =
       kind == "apf" ? PlannerKind::kApf : (kind == "vfh" ? PlannerKind::kVfh : PlannerKind::kFuzzy);
   c.mode = v.text("mode") == "paper" ? TrapMode::kPaper : TrapMode::kEscape;
+  c.limits.drive =
+      v.text("robot.drive") == "ackermann" ? DriveType::kAckermann : DriveType::kDifferential;
+  for (const Field& f : field_table()) f.apply(c, v, f.spec.key);
 
-  RobotLimits& r = c.limits;
-  r.radius_m = v.real("robot.radius_m");
-  r.max_linear_mps = v.real("robot.max_linear_mps");
-  r.max_angular_radps = v.real("robot.max_angular_radps");
-  r.max_linear_accel_mps2 = v.real("robot.max_linear_accel_mps2");
-  r.max_angular_accel_radps2 = v.real("robot.max_angular_accel_radps2");
-  r.drive = v.text("robot.drive") == "ackermann" ? DriveType::kAckermann : DriveType::kDifferential;
-  r.wheelbase_m = v.real("robot.wheelbase_m");
-  r.max_steer_rad = v.real("robot.max_steer_rad");
-
-  CommandParams& m = c.command;
-  m.turn_slowdown = v.real("command.turn_slowdown");
-  m.goal_slowdown_m = v.real("command.goal_slowdown_m");
-  m.min_goal_speed_fraction = v.real("command.min_goal_speed_fraction");
-  m.heading_full_turn_rad = v.real("command.heading_full_turn_rad");
-  m.first_step_dt_s = v.real("command.first_step_dt_s");
-  m.side_margin_m = v.real("command.side_margin_m");
-  m.stop_margin_m = v.real("command.stop_margin_m");
-
-  FuzzyParams& f = c.fuzzy;
-  f.level1_rules = v.text("fuzzy.level1_rules");
-  f.level2_rules = v.text("fuzzy.level2_rules");
-  f.goal_level1_rules = v.text("fuzzy.goal_level1_rules");
-  f.goal_level2_rules = v.text("fuzzy.goal_level2_rules");
-  f.danger_weight_exponent = v.real("fuzzy.danger_weight_exponent");
-  f.danger_speed_gain = v.real("fuzzy.danger_speed_gain");
-  f.barrier_margin_m = v.real("fuzzy.barrier_margin_m");
-
-  ApfParams& a = c.apf;
-  a.attractive_gain = v.real("apf.attractive_gain");
-  a.attractive_saturation_m = v.real("apf.attractive_saturation_m");
-  a.repulsive_gain = v.real("apf.repulsive_gain");
-  a.influence_distance_m = v.real("apf.influence_distance_m");
-  a.min_clearance_m = v.real("apf.min_clearance_m");
-  a.slow_clearance_m = v.real("apf.slow_clearance_m");
-
-  VfhParams& h = c.vfh;
-  h.sector_count = static_cast<int>(v.integer("vfh.sector_count"));
-  h.safety_distance_m = v.real("vfh.safety_distance_m");
-  h.window_m = v.real("vfh.window_m");
-  h.threshold_low = v.real("vfh.threshold_low");
-  h.threshold_high = v.real("vfh.threshold_high");
-  h.wide_valley_sectors = static_cast<int>(v.integer("vfh.wide_valley_sectors"));
-  h.mu_target = v.real("vfh.mu_target");
-  h.mu_heading = v.real("vfh.mu_heading");
-  h.mu_previous = v.real("vfh.mu_previous");
-  h.speed_density = v.real("vfh.speed_density");
+  const VfhParams& h = c.vfh;
   if (h.threshold_low > h.threshold_high) {
     v.fail("vfh.threshold_low", "must not exceed vfh.threshold_high");
   }
   if (h.wide_valley_sectors > h.sector_count) {
     v.fail("vfh.wide_valley_sectors", "must not exceed vfh.sector_count");
   }
-
-  TrapParams& t = c.trap;
-  t.stall_time_s = v.real("trap.stall_time_s");
-  t.progress_m = v.real("trap.progress_m");
-  t.spin_limit_rad = v.real("trap.spin_limit_rad");
-  t.follow_clearance_m = v.real("trap.follow_clearance_m");
-  t.escape_timeout_s = v.real("trap.escape_timeout_s");
-  t.leave_margin_m = v.real("trap.leave_margin_m");
   return c;
 }
 

@@ -29,10 +29,11 @@ struct CommandParams {
 };
 
 struct FuzzyParams {
-  std::string level1_rules;             // distance, angle -> danger (per point)
-  std::string level2_rules;             // danger, angle -> steering (per point)
-  std::string goal_level1_rules;        // offset, position -> goal_danger (per barrier point)
-  std::string goal_level2_rules;        // goal_danger, goal_angle -> goal_steering, attention
+  // Rule bases (FLL); relative paths are resolved against the YAML file's folder.
+  std::string level1_rules = "rules/obstacle_level1.fll";   // distance, angle -> danger
+  std::string level2_rules = "rules/obstacle_level2.fll";   // danger, angle -> steering
+  std::string goal_level1_rules = "rules/goal_level1.fll";  // offset, position -> goal_danger
+  std::string goal_level2_rules = "rules/goal_level2.fll";  // -> goal_steering, attention
   double danger_weight_exponent = 4.0;  // per-point steering weight = danger^exponent
   double danger_speed_gain = 0.5;       // speed factor 1 - gain * max danger
   double barrier_margin_m = 0.1;        // extra lateral clearance for the goal's straight way
@@ -69,10 +70,21 @@ struct TrapParams {
   double leave_margin_m = 0.2;       // leave when closer to the goal than at the trap by this
 };
 
+// BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.
+inline RobotLimits jackal_limits() noexcept {
+  RobotLimits r;
+  r.radius_m = 0.309;
+  r.max_linear_mps = 0.8;
+  r.max_angular_radps = 2.0;
+  r.max_linear_accel_mps2 = 1.5;
+  r.max_angular_accel_radps2 = 4.0;
+  return r;
+}
+
 struct PlannerConfig {
   PlannerKind kind = PlannerKind::kFuzzy;
   TrapMode mode = TrapMode::kPaper;
-  RobotLimits limits;
+  RobotLimits limits = jackal_limits();
   CommandParams command;
   FuzzyParams fuzzy;
   ApfParams apf;

@@ -1,5 +1,7 @@
 #include "core/planner/planner_factory.hpp"
 
+#include <stdexcept>
+
 #include "core/planner/apf_planner.hpp"
 #include "core/planner/fuzzy_planner.hpp"
 #include "core/planner/vfh_planner.hpp"

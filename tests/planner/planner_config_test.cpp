@@ -50,6 +50,23 @@ TEST(PlannerConfig, RefusesWithFileLineKey) {
   }
 }
 
+TEST(PlannerConfig, EmptyFileGivesTheStructDefaults) {
+  const PlannerConfig d;
+  const PlannerConfig c = parse_planner_config(YAML::Node(), "empty.yaml", "/cfg");
+  EXPECT_EQ(c.kind, d.kind);
+  EXPECT_EQ(c.mode, d.mode);
+  EXPECT_EQ(c.limits.radius_m, d.limits.radius_m);
+  EXPECT_EQ(c.limits.max_linear_mps, d.limits.max_linear_mps);
+  EXPECT_EQ(c.fuzzy.danger_weight_exponent, d.fuzzy.danger_weight_exponent);
+  EXPECT_EQ(c.vfh.sector_count, d.vfh.sector_count);
+  EXPECT_EQ(c.trap.stall_time_s, d.trap.stall_time_s);
+  EXPECT_EQ(c.fuzzy.level1_rules, "/cfg/" + d.fuzzy.level1_rules);
+  // Every key of the schema is documented with a unit column and a one-line doc.
+  for (const params::ParamSpec& spec : planner_schema().specs()) {
+    EXPECT_FALSE(spec.doc.empty()) << spec.key;
+  }
+}
+
 TEST(PlannerConfig, StringsAreStable) {
   EXPECT_EQ(to_string(PlannerStatus::kNoRuleFired), "no_rule_fired");
   EXPECT_EQ(to_string(PlannerStatus::kGoalReached), "goal_reached");
