@@ -172,6 +172,7 @@ int run_status(Transport& t, const std::string& robot, bool json, bool watch, do
 int main(int argc, char** argv) {
   CLI::App app{"fuzzynav-ctl: goals and status of fuzzynavd robots"};
   app.require_subcommand(1);
+  app.fallthrough();  // global options may follow the subcommand: status --backend cyclonedds
   std::string config_path;
   std::string backend;
   double timeout_s = 5.0;

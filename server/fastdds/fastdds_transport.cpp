@@ -189,7 +189,13 @@ void FastDdsTransport::start() {
       throw transport::TransportError(options().qos_file +
                                       ": Fast DDS could not load the XML profiles");
     }
-    // After loading, the file's default participant profile is the factory default.
+    // Fast DDS 2.9 applies a loaded file's default participant profile to the factory default
+    // only in load_profiles(); without it the first participant of a process would run on the
+    // built-in QoS (no initial peers: no unicast discovery with Cyclone DDS on loopback).
+    if (factory->load_profiles() != ReturnCode_t::RETCODE_OK) {
+      throw transport::TransportError(options().qos_file +
+                                      ": Fast DDS could not apply the XML profiles");
+    }
     pqos = factory->get_default_participant_qos();
   }
   pqos.name(options().participant_name);

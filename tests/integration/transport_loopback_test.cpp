@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <functional>
 #include <thread>
 
@@ -118,6 +120,21 @@ TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
   EXPECT_EQ(service->counters().outbox_dropped[static_cast<std::size_t>(Topic::kSonar)], 1U);
   robot->stop();
   service->stop();
+}
+
+TEST(TransportLoopback, TheFirstParticipantOfAProcessRunsOnTheXmlProfile) {
+  constexpr int kDomain = 153;
+  auto t = make_transport(options_for(Role::kOperator, kDomain));
+  t->start();
+  namespace dds = eprosima::fastdds::dds;
+  const dds::DomainParticipant* p =
+      dds::DomainParticipantFactory::get_instance()->lookup_participant(kDomain);
+  ASSERT_NE(p, nullptr);
+  // The profile's unicast discovery (initial peers on 127.0.0.1) and its own transports.
+  EXPECT_FALSE(p->get_qos().wire_protocol().builtin.initialPeersList.empty());
+  EXPECT_FALSE(p->get_qos().transport().use_builtin_transports);
+  EXPECT_EQ(p->get_qos().name().to_string(), "test_operator");
+  t->stop();
 }
 
 TEST(TransportLoopback, MissingProfileFileIsAClearError) {
