@@ -19,6 +19,15 @@ constexpr double kBarrierPositionMin = -0.05;
 constexpr double kBarrierPositionMax = 1.1;
 constexpr double kBarrierOffsetMax_m = 0.4;
 
+// danger^exponent; whole exponents (the usual case) by multiplication, cheaper than pow().
+double weight_power(double x, double exponent) noexcept {
+  const double whole = std::round(exponent);
+  if (whole != exponent || whole < 0.0 || whole > 16.0) return std::pow(x, exponent);
+  double r = 1.0;
+  for (int i = 0; i < static_cast<int>(whole); ++i) r *= x;
+  return r;
+}
+
 }  // namespace
 
 struct FuzzyPlanner::Slot {
@@ -128,7 +137,7 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
     }
     diag.point_danger[o.reading] = static_cast<float>(danger);
     max_danger = std::max(max_danger, danger);
-    const double w = std::pow(danger, p.danger_weight_exponent);
+    const double w = weight_power(danger, p.danger_weight_exponent);
     sum_w += w;
     sum_w_tau += w * tau;
 
