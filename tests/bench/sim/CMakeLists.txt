@@ -1,6 +1,18 @@
-# tests/bench/sim: smoke run of `fuzzynav-sim bench` on two BARN worlds, every default
-# configuration and both sensor layouts; the full bench command is in the README.
+# tests/bench/sim: the simulator's speed.
+#  - fuzzynav-bench-sim (Google Benchmark): sonar and beam sweeps and the clearance query on a
+#    BARN world;
+#  - sim_bench_smoke: `fuzzynav-sim bench` on two BARN worlds, every default configuration and
+#    both sensor layouts (it prints simulated seconds per wall-clock second). The full bench
+#    command is in the README.
 set(FUZZYNAV_BARN_DIR "/work/shared/data/barn" CACHE PATH "folder of the BARN world files")
+
+add_executable(fuzzynav-bench-sim sim_bench.cpp)
+target_link_libraries(fuzzynav-bench-sim PRIVATE fuzzynav::sim_sensor benchmark::benchmark
+  fuzzynav::options)
+add_test(NAME bench_sim_queries_smoke COMMAND fuzzynav-bench-sim --benchmark_min_time=0.01)
+set_tests_properties(bench_sim_queries_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
+  ENVIRONMENT "FUZZYNAV_BARN_DIR=${FUZZYNAV_BARN_DIR}")
+
 add_test(NAME sim_bench_smoke
   COMMAND fuzzynav-sim bench
           --worlds ${FUZZYNAV_BARN_DIR}/world_001.txt ${FUZZYNAV_BARN_DIR}/world_002.txt
