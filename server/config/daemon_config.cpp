@@ -59,9 +59,15 @@ params::Schema build_schema() {
 }
 
 core::PlannerKind kind_from(const std::string& name, core::PlannerKind fallback) {
-  if (name == "fuzzy") return core::PlannerKind::kFuzzy;
-  if (name == "apf") return core::PlannerKind::kApf;
-  if (name == "vfh") return core::PlannerKind::kVfh;
+  if (name == "fuzzy") {
+    return core::PlannerKind::kFuzzy;
+  }
+  if (name == "apf") {
+    return core::PlannerKind::kApf;
+  }
+  if (name == "vfh") {
+    return core::PlannerKind::kVfh;
+  }
   return fallback;
 }
 
@@ -114,9 +120,12 @@ DaemonConfig load_daemon_config(const std::string& path, const std::string& back
     throw;
   }
   c.planner.kind = kind_from(v.text("planner.kind"), c.planner.kind);
-  if (v.is_set("robot.radius_m")) c.planner.limits.radius_m = v.real("robot.radius_m");
-  if (v.is_set("robot.max_linear_mps"))
+  if (v.is_set("robot.radius_m")) {
+    c.planner.limits.radius_m = v.real("robot.radius_m");
+  }
+  if (v.is_set("robot.max_linear_mps")) {
     c.planner.limits.max_linear_mps = v.real("robot.max_linear_mps");
+  }
   if (v.is_set("robot.max_angular_radps")) {
     c.planner.limits.max_angular_radps = v.real("robot.max_angular_radps");
   }

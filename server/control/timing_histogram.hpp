@@ -5,6 +5,7 @@
 // edge, capped by the exact maximum.
 #include <array>
 #include <bit>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 
@@ -34,7 +35,8 @@ class TimingHistogram {
       return 0;
     }
     const double clamped = q < 0.0 ? 0.0 : (q > 1.0 ? 1.0 : q);
-    auto rank = static_cast<std::uint64_t>(clamped * static_cast<double>(count_) + 0.5);
+    // Nearest rank: the smallest rank r with r >= q * count.
+    auto rank = static_cast<std::uint64_t>(std::ceil(clamped * static_cast<double>(count_)));
     rank = rank < 1 ? 1 : rank;
     std::uint64_t seen = 0;
     for (std::size_t b = 0; b < kBucketCount; ++b) {

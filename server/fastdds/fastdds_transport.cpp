@@ -37,7 +37,6 @@ namespace {
 
 constexpr auto kIndex = [](Topic t) { return static_cast<std::size_t>(t); };
 constexpr std::int64_t kDrainTimeoutNs = 500'000'000;
-const eprosima::fastrtps::Duration_t kAckTimeout{0, 500'000'000};
 
 std::string_view view(const eprosima::fastrtps::fixed_string<63>& s) {
   return {s.c_str(), s.size()};
@@ -272,7 +271,7 @@ void FastDdsTransport::stop() noexcept {
   // Reliable commands (the final stop of a shutdown) reach their readers before we vanish.
   for (dds::DataWriter* w : writers_) {
     if (w != nullptr) {
-      (void)w->wait_for_acknowledgments(kAckTimeout);
+      (void)w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t{0, 500'000'000});
     }
   }
   tear_down();

@@ -6,7 +6,7 @@
 #include <sys/mman.h>
 
 #include <cerrno>
-#include <cstring>
+#include <system_error>
 
 namespace fuzzynav::server::lifecycle {
 
@@ -16,7 +16,7 @@ void apply_memory_lock(const config::RealtimeConfig& rt, spdlog::logger& log) {
   }
   if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0) {
     log.warn("realtime.mlockall: not permitted ({}); continuing with pageable memory",
-             std::strerror(errno));
+             std::error_code(errno, std::generic_category()).message());
   } else {
     log.info("realtime.mlockall: memory locked");
   }
@@ -30,7 +30,7 @@ void apply_thread_settings(const config::RealtimeConfig& rt, spdlog::logger& log
       log.warn(
           "realtime.sched_fifo_priority {}: not permitted ({}); the control thread stays "
           "SCHED_OTHER",
-          rt.sched_fifo_priority, std::strerror(rc));
+          rt.sched_fifo_priority, std::error_code(rc, std::generic_category()).message());
     } else {
       log.info("control thread: SCHED_FIFO priority {}", rt.sched_fifo_priority);
     }
@@ -41,7 +41,7 @@ void apply_thread_settings(const config::RealtimeConfig& rt, spdlog::logger& log
     CPU_SET(static_cast<unsigned>(rt.cpu), &set);
     if (const int rc = pthread_setaffinity_np(pthread_self(), sizeof(set), &set); rc != 0) {
       log.warn("realtime.cpu {}: cannot pin the control thread ({}); it may run on any CPU", rt.cpu,
-               std::strerror(rc));
+               std::error_code(rc, std::generic_category()).message());
     } else {
       log.info("control thread: pinned to CPU {}", rt.cpu);
     }

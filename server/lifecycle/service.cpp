@@ -40,9 +40,12 @@ void warn_restart_only(const config::DaemonConfig& now, const config::DaemonConf
   auto warn = [&](const char* key) {
     log.warn("reload: {} changed; it takes effect at the next restart", key);
   };
-  if (now.loop.period_ns != next.loop.period_ns || now.loop.budget_ns != next.loop.budget_ns)
+  if (now.loop.period_ns != next.loop.period_ns || now.loop.budget_ns != next.loop.budget_ns) {
     warn("loop period/budget");
-  if (now.robots.max_robots != next.robots.max_robots) warn("robots.max_robots");
+  }
+  if (now.robots.max_robots != next.robots.max_robots) {
+    warn("robots.max_robots");
+  }
   if (now.transport.domain_id != next.transport.domain_id ||
       now.transport.backend != next.transport.backend ||
       now.transport.qos_file != next.transport.qos_file ||
@@ -88,9 +91,9 @@ class ConfigKeeper {
 
 class Service {
  public:
-  Service(const ServiceOptions& options, std::unique_ptr<config::LoadedConfig> loaded,
+  Service(ServiceOptions options, std::unique_ptr<config::LoadedConfig> loaded,
           std::shared_ptr<spdlog::logger> log)
-      : options_(options), log_(std::move(log)), configs_(std::move(loaded)) {}
+      : options_(std::move(options)), log_(std::move(log)), configs_(std::move(loaded)) {}
 
   int run();
 

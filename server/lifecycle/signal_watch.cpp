@@ -1,9 +1,9 @@
 #include "server/lifecycle/signal_watch.hpp"
 
 #include <pthread.h>
-#include <signal.h>
 
 #include <cerrno>
+#include <csignal>
 #include <ctime>
 #include <system_error>
 

@@ -7,7 +7,8 @@
 namespace fuzzynav::server::lifecycle {
 
 SystemdNotifier::SystemdNotifier() {
-  const char* socket = std::getenv("NOTIFY_SOCKET");
+  // Read once at start-up, before any thread that could modify the environment.
+  const char* socket = std::getenv("NOTIFY_SOCKET");  // NOLINT(concurrency-mt-unsafe)
   enabled_ = socket != nullptr && socket[0] != '\0';
   std::uint64_t usec = 0;
   if (enabled_ && sd_watchdog_enabled(0, &usec) > 0) {

@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include "server/transport/transport_config.hpp"
 
@@ -28,7 +29,7 @@ std::int64_t monotonic_ns() {
 
 }  // namespace
 
-DdsLink::DdsLink(const DdsLinkOptions& options) : options_(options) {
+DdsLink::DdsLink(DdsLinkOptions options) : options_(std::move(options)) {
   if (options_.robot_id.empty() || options_.robot_id.size() > transport::RobotId::kCapacity) {
     throw std::runtime_error("dds link: robot id must have 1 to " +
                              std::to_string(transport::RobotId::kCapacity) + " characters");
@@ -45,7 +46,7 @@ void DdsLink::start(const EpisodeSetup& setup) {
   if (!transport_) {
     // FUZZYNAV_DAEMON_CONFIG names the daemon's config when the caller gives none (tests run
     // each daemon on its own domain this way).
-    const char* env = std::getenv("FUZZYNAV_DAEMON_CONFIG");
+    const char* env = std::getenv("FUZZYNAV_DAEMON_CONFIG");  // NOLINT(concurrency-mt-unsafe)
     const std::string config =
         !options_.config_path.empty() ? options_.config_path : (env != nullptr ? env : "");
     transport::TransportOptions o =

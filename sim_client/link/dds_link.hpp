@@ -14,7 +14,7 @@ namespace fuzzynav::sim {
 
 class DdsLink final : public PlannerLink {
  public:
-  explicit DdsLink(const DdsLinkOptions& options);
+  explicit DdsLink(DdsLinkOptions options);
   ~DdsLink() override;
   DdsLink(const DdsLink&) = delete;
   DdsLink& operator=(const DdsLink&) = delete;

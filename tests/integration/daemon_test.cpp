@@ -361,7 +361,7 @@ class NotifySocket {
     std::string text;
   };
   // Collects messages for `duration`.
-  std::vector<Message> collect(std::chrono::milliseconds duration) {
+  std::vector<Message> collect(std::chrono::milliseconds duration) const {
     std::vector<Message> out;
     const auto end = std::chrono::steady_clock::now() + duration;
     char buf[4096];

@@ -3,12 +3,12 @@
 // stderr in files; the destructor kills the whole group (SIGTERM, then SIGKILL), so nothing a
 // test starts outlives it. Every wait is bounded.
 #include <fcntl.h>
-#include <signal.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <optional>
