@@ -13,24 +13,24 @@ fuzzynav_add_gtest(NAME test_interop_cyclone_config LABEL unit TIMEOUT 60
 
 if(FUZZYNAV_WITH_FASTDDS)
   fuzzynav_add_gtest(NAME test_interop_transport LABEL unit TIMEOUT 120
-    SOURCES transport_interop_test.cpp fastdds_probe.cpp
-    LIBS fuzzynav::transport fastrtps)
+    SOURCES transport_interop_test.cpp
+    LIBS fuzzynav::transport)
   # Two processes: interop_peer is the robot that the test kills.
   add_executable(interop_peer interop_peer.cpp)
   target_link_libraries(interop_peer PRIVATE fuzzynav::transport fuzzynav::options)
   target_include_directories(interop_peer PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
   target_compile_definitions(interop_peer PRIVATE FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   fuzzynav_add_gtest(NAME test_interop_liveliness LABEL unit TIMEOUT 120
-    SOURCES liveliness_test.cpp child_process.cpp fastdds_probe.cpp
-    LIBS fuzzynav::transport fastrtps)
+    SOURCES liveliness_test.cpp child_process.cpp
+    LIBS fuzzynav::transport)
   add_dependencies(test_interop_liveliness interop_peer)
 endif()
 
 if(FUZZYNAV_WITH_FASTDDS)
   # Captures on lo with tshark: needs root or capture rights, else it skips with the reason.
   fuzzynav_add_gtest(NAME test_interop_wire LABEL integration TIMEOUT 180
-    SOURCES wire_conformance_test.cpp child_process.cpp fastdds_probe.cpp
-    LIBS fuzzynav::transport fastrtps)
+    SOURCES wire_conformance_test.cpp child_process.cpp
+    LIBS fuzzynav::transport)
 endif()
 
 # The four daemon/simulator pairings need the three programs of this build. fuzzynav-sim talks
@@ -38,9 +38,9 @@ endif()
 # gtest_discover_tests here rather than fuzzynav_add_gtest, which sets no properties).
 if(FUZZYNAV_WITH_FASTDDS AND TARGET fuzzynavd AND TARGET fuzzynav-sim AND TARGET fuzzynav-ctl)
   add_executable(test_interop_closed_loop
-    closed_loop_pairings_test.cpp child_process.cpp fastdds_probe.cpp)
+    closed_loop_pairings_test.cpp child_process.cpp)
   target_link_libraries(test_interop_closed_loop PRIVATE
-    fuzzynav::transport fastrtps fuzzynav::options GTest::gtest GTest::gtest_main)
+    fuzzynav::transport fuzzynav::options GTest::gtest GTest::gtest_main)
   target_include_directories(test_interop_closed_loop PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
   target_compile_definitions(test_interop_closed_loop PRIVATE
     FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FUZZYNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")

@@ -16,7 +16,6 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/interop/child_process.hpp"
-#include "tests/interop/fastdds_probe.hpp"
 #include "tests/interop/interop_support.hpp"
 
 namespace fuzzynav::interop {
@@ -49,11 +48,6 @@ class ClosedLoop : public testing::TestWithParam<Pairing> {};
 
 TEST_P(ClosedLoop, DaemonDrivesTheSimulatedRobotToItsGoal) {
   const Pairing& p = GetParam();
-  if (p.daemon_backend != p.sim_backend) {
-    if (const std::string defect = first_fastdds_participant_problem(); !defect.empty()) {
-      GTEST_SKIP() << "known defect outside this test: " << defect;
-    }
-  }
   const std::string robot = unique_robot_id("loop-" + p.daemon_backend + "-" + p.sim_backend);
   ChildProcess daemon(
       {kBin + "fuzzynavd", "--config", kConfig + "fuzzynavd.yaml", "--backend", p.daemon_backend},

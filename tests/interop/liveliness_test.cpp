@@ -12,7 +12,6 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/interop/child_process.hpp"
-#include "tests/interop/fastdds_probe.hpp"
 #include "tests/interop/interop_support.hpp"
 
 namespace fuzzynav::interop {
@@ -25,11 +24,6 @@ class TwoProcesses : public testing::TestWithParam<Pairing> {};
 
 TEST_P(TwoProcesses, KilledRobotLosesLivelinessAtTheService) {
   const Pairing& p = GetParam();
-  if (p.robot_backend != p.service_backend) {
-    if (const std::string defect = first_fastdds_participant_problem(); !defect.empty()) {
-      GTEST_SKIP() << "known defect outside this test: " << defect;
-    }
-  }
   auto service = tr::make_transport(options_for(p.service_backend, Role::kService, p.domain));
   service->start();
   const std::string id = unique_robot_id("peer-" + p.robot_backend);

@@ -10,7 +10,6 @@
 #include <string>
 
 #include "server/transport/transport.hpp"
-#include "tests/interop/fastdds_probe.hpp"
 #include "tests/interop/interop_support.hpp"
 
 namespace fuzzynav::interop {
@@ -18,11 +17,6 @@ namespace {
 
 namespace tr = server::transport;
 using tr::Topic;
-
-// A mixed pairing cannot discover over loopback when the Fast DDS side lost its profile.
-std::string fastdds_defect(const Pairing& p, int domain) {
-  return p.robot_backend == p.service_backend ? std::string() : fastdds_profile_problem(domain);
-}
 
 constexpr auto kDiscovery = std::chrono::seconds(15);
 constexpr auto kDelivery = std::chrono::seconds(10);
@@ -68,9 +62,6 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
 
   auto service = tr::make_transport(options_for(p.service_backend, Role::kService, p.domain));
   service->start();
-  if (const std::string defect = fastdds_defect(p, p.domain); !defect.empty()) {
-    GTEST_SKIP() << "known defect outside this test: " << defect;
-  }
   EXPECT_EQ(service->backend_name(), p.service_backend);
   ASSERT_TRUE(wait_until(
       [&] {
@@ -234,9 +225,6 @@ TEST_P(TransportInterop, MissedSonarDeadlineIsCountedOnBothSides) {
   auto robot = tr::make_transport(options_for(p.robot_backend, Role::kRobot, p.domain + 1));
   service->start();
   robot->start();
-  if (const std::string defect = fastdds_defect(p, p.domain + 1); !defect.empty()) {
-    GTEST_SKIP() << "known defect outside this test: " << defect;
-  }
   ASSERT_TRUE(wait_until([&] { return robot->matched(Topic::kSonar) > 0; }, kDiscovery));
   tr::SonarSample scan;
   scan.robot_id.assign(id);

@@ -18,7 +18,6 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/interop/child_process.hpp"
-#include "tests/interop/fastdds_probe.hpp"
 #include "tests/interop/interop_support.hpp"
 
 namespace fuzzynav::interop {
@@ -108,9 +107,6 @@ TEST(WireConformance, DiscoveryAndUserDataFromBothVendors) {
   auto op = tr::make_transport(options_for("cyclonedds", Role::kOperator, kDomain));
   auto service = tr::make_transport(options_for("fastdds", Role::kService, kDomain));
   service->start();
-  if (const std::string defect = fastdds_profile_problem(kDomain); !defect.empty()) {
-    GTEST_SKIP() << "known defect outside this test: " << defect;
-  }
   robot->start();
   op->start();
   ASSERT_TRUE(wait_until(
@@ -154,6 +150,7 @@ TEST(WireConformance, DiscoveryAndUserDataFromBothVendors) {
   op->stop();
   robot->stop();
   service->stop();
+  ASSERT_TRUE(tshark.running()) << "tshark stopped before the exchange ended:\n" << tshark.log();
   ASSERT_TRUE(tshark.stop(SIGINT, std::chrono::seconds(20)).has_value()) << tshark.log();
 
   // Discovery: SEDP DATA(w)/DATA(r) carry PID_TOPIC_NAME and PID_TYPE_NAME; the first vendor id
@@ -207,7 +204,11 @@ TEST(WireConformance, DiscoveryAndUserDataFromBothVendors) {
             << announced[kCycloneVendor].size() << '\n';
   EXPECT_GT(user_samples[kFastDdsVendor], 0) << "no user data from Fast DDS (cmd, status)";
   EXPECT_GT(user_samples[kCycloneVendor], 0) << "no user data from Cyclone DDS (sonar, pose, goal)";
-  std::remove(pcap.c_str());
+  if (HasFailure()) {
+    std::cout << "capture kept for inspection: " << pcap << '\n';
+  } else {
+    std::remove(pcap.c_str());
+  }
 }
 
 }  // namespace
