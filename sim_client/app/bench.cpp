@@ -26,8 +26,12 @@ std::vector<World> load_worlds(const std::vector<std::string>& paths) {
         }
       }
       std::sort(files.begin(), files.end());
-      if (files.empty()) throw WorldError(p + ":0: no *.txt world files in this folder");
-      for (const std::string& f : files) worlds.push_back(load_world(f));
+      if (files.empty()) {
+        throw WorldError(p + ":0: no *.txt world files in this folder");
+      }
+      for (const std::string& f : files) {
+        worlds.push_back(load_world(f));
+      }
     } else {
       worlds.push_back(load_world(p));
     }
@@ -78,13 +82,17 @@ BenchResult run_bench(const BenchPlan& plan, const EpisodeSink& sink,
                       const std::function<void(std::size_t, std::size_t)>& progress) {
   std::vector<ObstacleMap> maps;
   maps.reserve(plan.worlds.size());
-  for (const World& w : plan.worlds) maps.emplace_back(w);
+  for (const World& w : plan.worlds) {
+    maps.emplace_back(w);
+  }
 
   std::vector<Job> jobs;
   for (std::size_t w = 0; w < plan.worlds.size(); ++w) {
     for (std::size_t p = 0; p < plan.planners.size(); ++p) {
       for (std::size_t s = 0; s < plan.sensors.size(); ++s) {
-        for (int run = 0; run < plan.runs; ++run) jobs.push_back({w, p, s, run});
+        for (int run = 0; run < plan.runs; ++run) {
+          jobs.push_back({w, p, s, run});
+        }
       }
     }
   }
@@ -113,7 +121,9 @@ BenchResult run_bench(const BenchPlan& plan, const EpisodeSink& sink,
         const double radius = world.robot_radius_m.value_or(spec.limits.radius_m);
         const auto link = make_inproc_link(cache.get(job.planner, radius));
         EpisodeResult r = run_episode(spec, *link);
-        if (sink) sink(world, r);
+        if (sink) {
+          sink(world, r);
+        }
         r.path.clear();
         r.path.shrink_to_fit();
         result.episodes[i] = std::move(r);
@@ -121,7 +131,9 @@ BenchResult run_bench(const BenchPlan& plan, const EpisodeSink& sink,
       }
     } catch (...) {
       const std::lock_guard lock(error_mutex);
-      if (!error) error = std::current_exception();
+      if (!error) {
+        error = std::current_exception();
+      }
       failed = true;
     }
   };
@@ -130,17 +142,28 @@ BenchResult run_bench(const BenchPlan& plan, const EpisodeSink& sink,
   {
     std::vector<std::jthread> threads;
     const int n = std::clamp(plan.jobs, 1, 256);
-    for (int t = 0; t < n; ++t) threads.emplace_back(worker);
+    threads.reserve(static_cast<std::size_t>(n));
+    for (int t = 0; t < n; ++t) {
+      threads.emplace_back(worker);
+    }
     while (done < jobs.size() && !failed) {
-      if (progress) progress(done, jobs.size());
+      if (progress) {
+        progress(done, jobs.size());
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
     }
   }
-  if (error) std::rethrow_exception(error);
-  if (progress) progress(done, jobs.size());
+  if (error) {
+    std::rethrow_exception(error);
+  }
+  if (progress) {
+    progress(done, jobs.size());
+  }
   result.wall_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  for (const EpisodeResult& r : result.episodes) result.sim_time_s += r.sim_time_s;
+  for (const EpisodeResult& r : result.episodes) {
+    result.sim_time_s += r.sim_time_s;
+  }
   return result;
 }
 

@@ -55,7 +55,9 @@ std::ofstream open_out(const std::string& path) {
     fs::create_directories(parent);
   }
   std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  if (!out) {
+    throw std::runtime_error(path + ": cannot write");
+  }
   return out;
 }
 
@@ -94,7 +96,9 @@ int run_command(const Common& common, const RunOptions& o) {
   core::PlannerConfig pc = cfg.planner;
   pc.kind = choice.kind;
   pc.mode = choice.mode;
-  if (world.robot_radius_m) pc.limits.radius_m = *world.robot_radius_m;
+  if (world.robot_radius_m) {
+    pc.limits.radius_m = *world.robot_radius_m;
+  }
 
   std::unique_ptr<core::Planner> planner;
   std::unique_ptr<PlannerLink> link;
@@ -168,7 +172,9 @@ int bench_command(const Common& common, const BenchOptions& o) {
 
   const fs::path out_dir(o.out);
   fs::create_directories(out_dir);
-  if (o.svg) fs::create_directories(out_dir / "svg");
+  if (o.svg) {
+    fs::create_directories(out_dir / "svg");
+  }
   const PathColour colour = parse_colour(o.colour);
   const double v_max = cfg.planner.limits.max_linear_mps;
   EpisodeSink sink;
@@ -184,11 +190,15 @@ int bench_command(const Common& common, const BenchOptions& o) {
   }
   const bool tty = isatty(STDERR_FILENO) != 0;
   const auto progress = [tty](std::size_t done, std::size_t total) {
-    if (!tty) return;
+    if (!tty) {
+      return;
+    }
     std::fprintf(
         stderr, "\r%zu/%zu episodes (%.0f %%)", done, total,
         total == 0 ? 100.0 : 100.0 * static_cast<double>(done) / static_cast<double>(total));
-    if (done == total) std::fputc('\n', stderr);
+    if (done == total) {
+      std::fputc('\n', stderr);
+    }
   };
   const BenchResult result = run_bench(plan, sink, progress);
 
@@ -197,7 +207,9 @@ int bench_command(const Common& common, const BenchOptions& o) {
   {
     std::ofstream csv(out_dir / "episodes.csv");
     write_csv_header(csv);
-    for (const EpisodeResult& r : result.episodes) write_csv_row(csv, r);
+    for (const EpisodeResult& r : result.episodes) {
+      write_csv_row(csv, r);
+    }
   }
   {
     std::ofstream json(out_dir / "summary.json");
@@ -276,7 +288,9 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (run->parsed()) return run_command(common, ro);
+    if (run->parsed()) {
+      return run_command(common, ro);
+    }
     return bench_command(common, bo);
   } catch (const core::params::ConfigError& e) {
     std::cerr << "fuzzynav-sim: " << e.what() << '\n';

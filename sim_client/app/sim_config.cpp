@@ -83,13 +83,17 @@ std::vector<SensorSpec> pioneer_ring() {
       {-0.157, -0.136, -90}, {-0.203, -0.119, -130}, {-0.237, -0.078, -150}, {-0.255, -0.027, -170},
       {-0.255, 0.027, 170},  {-0.237, 0.078, 150},   {-0.203, 0.119, 130},   {-0.157, 0.136, 90}};
   std::vector<SensorSpec> out;
-  for (const auto& row : table) out.push_back({row[2] * kDeg, row[0], row[1]});
+  for (const auto& row : table) {
+    out.push_back({row[2] * kDeg, row[0], row[1]});
+  }
   return out;
 }
 
 std::vector<SensorSpec> parse_sonars(const ParamValues& v) {
   const YAML::Node node = v.section("sonar.sonars");
-  if (!node || node.IsNull()) return pioneer_ring();
+  if (!node || node.IsNull()) {
+    return pioneer_ring();
+  }
   if (!node.IsSequence() || node.size() == 0) {
     v.fail("sonar.sonars", "must be a non-empty list of [bearing_rad, mount_x_m, mount_y_m]");
   }
@@ -98,8 +102,9 @@ std::vector<SensorSpec> parse_sonars(const ParamValues& v) {
     const auto bad = [&](const std::string& why) {
       throw core::params::ConfigError(v.file(), core::params::line_of(item), "sonar.sonars", why);
     };
-    if (!item.IsSequence() || item.size() != 3)
+    if (!item.IsSequence() || item.size() != 3) {
       bad("each sonar is [bearing_rad, mount_x_m, mount_y_m]");
+    }
     SensorSpec s;
     try {
       s = {item[0].as<double>(), item[1].as<double>(), item[2].as<double>()};
@@ -112,7 +117,9 @@ std::vector<SensorSpec> parse_sonars(const ParamValues& v) {
     }
     out.push_back(s);
   }
-  if (out.size() > core::kMaxReadings) v.fail("sonar.sonars", "more than 256 sonars");
+  if (out.size() > core::kMaxReadings) {
+    v.fail("sonar.sonars", "more than 256 sonars");
+  }
   return out;
 }
 
@@ -123,7 +130,9 @@ std::vector<std::string> split_list(const std::string& text) {
   std::string item;
   for (const char c : text + ",") {
     if (c == ',') {
-      if (!item.empty()) out.push_back(item);
+      if (!item.empty()) {
+        out.push_back(item);
+      }
       item.clear();
     } else if (c != ' ') {
       item += c;
@@ -173,19 +182,27 @@ SimConfig load_sim_config(const std::string& path) {
   };
   check("sensor", [&] { (void)sensor_layout(c, c.default_sensor); });
   check("bench.sensors", [&] {
-    for (const auto& s : c.bench_sensors) (void)sensor_layout(c, s);
+    for (const auto& s : c.bench_sensors) {
+      (void)sensor_layout(c, s);
+    }
   });
   check("bench.planners", [&] {
-    for (const auto& p : c.bench_planners) (void)parse_planner_choice(p);
+    for (const auto& p : c.bench_planners) {
+      (void)parse_planner_choice(p);
+    }
   });
   return c;
 }
 
 std::string find_sim_config(const std::string& explicit_path) {
-  if (!explicit_path.empty()) return explicit_path;
+  if (!explicit_path.empty()) {
+    return explicit_path;
+  }
   for (const std::string& candidate : {std::string("/etc/fuzzynav/sim.yaml"),
                                        std::string(FUZZYNAV_SOURCE_DIR) + "/config/sim.yaml"}) {
-    if (std::filesystem::exists(candidate)) return candidate;
+    if (std::filesystem::exists(candidate)) {
+      return candidate;
+    }
   }
   throw std::runtime_error(
       "no sim.yaml found (tried /etc/fuzzynav/sim.yaml and " FUZZYNAV_SOURCE_DIR
@@ -193,7 +210,9 @@ std::string find_sim_config(const std::string& explicit_path) {
 }
 
 SensorLayout sensor_layout(const SimConfig& config, const std::string& name) {
-  if (name == config.sonar_ring.name) return config.sonar_ring;
+  if (name == config.sonar_ring.name) {
+    return config.sonar_ring;
+  }
   if (name.rfind("lidar", 0) == 0 && name.size() > 5 &&
       name.find_first_not_of("0123456789", 5) == std::string::npos && name.size() <= 8) {
     const std::size_t n = std::stoul(name.substr(5));

@@ -52,7 +52,9 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
   const ObstacleMap& map = *spec.map;
   const EpisodeConfig& cfg = spec.config;
   core::RobotLimits limits = spec.limits;
-  if (world.robot_radius_m) limits.radius_m = *world.robot_radius_m;
+  if (world.robot_radius_m) {
+    limits.radius_m = *world.robot_radius_m;
+  }
   const Kinematics kinematics(limits);
   RangeSensor sensor(*spec.sensor, spec.seed);
   const double radius = limits.radius_m;
@@ -110,7 +112,9 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
     const LinkCommand cmd =
         link.exchange(frame, {state.pose, state.linear_mps, state.angular_radps}, goal, t_ns);
     ++r.planner_steps;
-    if (!cmd.received) ++r.commands_missing;
+    if (!cmd.received) {
+      ++r.commands_missing;
+    }
     r.planner_trap_events = std::max(r.planner_trap_events, cmd.trap_events);
     if (cfg.record_path) {
       r.path.push_back({t, state.pose.x_m, state.pose.y_m, state.pose.theta_rad, state.linear_mps,
@@ -135,9 +139,13 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
         outcome = Outcome::kReached;
       }
     }
-    if (!command_ok) ++r.commands_invalid;
+    if (!command_ok) {
+      ++r.commands_invalid;
+    }
     t_ns += period_ns;
-    if (outcome) break;
+    if (outcome) {
+      break;
+    }
 
     // Progress bookkeeping, identical for every planner: a trap event is a stall of goal
     // progress for trap_window_s; a stall of stuck_time_s ends the episode.

@@ -20,7 +20,9 @@ double mean_squared_angular_acceleration(std::span<const PathSample> path) noexc
   std::size_t n = 0;
   for (std::size_t i = 1; i < path.size(); ++i) {
     const double dt = path[i].t_s - path[i - 1].t_s;
-    if (dt <= 0.0) continue;
+    if (dt <= 0.0) {
+      continue;
+    }
     const double accel = (path[i].angular_radps - path[i - 1].angular_radps) / dt;
     sum += accel * accel;
     ++n;
@@ -38,7 +40,9 @@ double heading_change_sq_sum(std::span<const PathSample> path) noexcept {
 }
 
 double barn_metric(bool success, double optimal_time_s, double time_s) noexcept {
-  if (!success || !(optimal_time_s > 0.0) || !std::isfinite(time_s)) return 0.0;
+  if (!success || !(optimal_time_s > 0.0) || !std::isfinite(time_s)) {
+    return 0.0;
+  }
   return optimal_time_s / std::clamp(time_s, 2.0 * optimal_time_s, 8.0 * optimal_time_s);
 }
 

@@ -44,8 +44,9 @@ void write_episode_fields(JsonWriter& j, const EpisodeResult& r) {
     j.value(std::numeric_limits<double>::quiet_NaN());  // null
   }
   j.key("trap_points_m").begin_array();
-  for (const Eigen::Vector2d& p : r.trap_points_m)
+  for (const Eigen::Vector2d& p : r.trap_points_m) {
     j.begin_array().value(p.x()).value(p.y()).end_array();
+  }
   j.end_array();
 }
 

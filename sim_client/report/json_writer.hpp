@@ -78,7 +78,9 @@ class JsonWriter {
       return;
     }
     if (!first_.empty()) {
-      if (!first_.back()) out_ << ',';
+      if (!first_.back()) {
+        out_ << ',';
+      }
       first_.back() = false;
     }
   }

@@ -75,15 +75,22 @@ View make_view(const World& world, const EpisodeResult& r) {
     grow(world.bounds->min_m, 0.0);
     grow(world.bounds->max_m, 0.0);
   } else {
-    for (const Circle& c : world.circles) grow(c.center_m, c.radius_m);
+    for (const Circle& c : world.circles) {
+      grow(c.center_m, c.radius_m);
+    }
     for (const Segment& s : world.segments) {
       grow(s.a_m, 0.0);
       grow(s.b_m, 0.0);
     }
-    for (const Polygon& p : world.polygons)
-      for (const auto& v : p.vertices_m) grow(v, 0.0);
+    for (const Polygon& p : world.polygons) {
+      for (const auto& v : p.vertices_m) {
+        grow(v, 0.0);
+      }
+    }
   }
-  for (const PathSample& p : r.path) grow({p.x_m, p.y_m}, r.robot_radius_m);
+  for (const PathSample& p : r.path) {
+    grow({p.x_m, p.y_m}, r.robot_radius_m);
+  }
   View v;
   v.x0 = lo.x();
   v.y1 = hi.y();
@@ -131,7 +138,9 @@ void write_episode_svg(std::ostream& out, const World& world, const EpisodeResul
   }
   for (const Polygon& p : world.polygons) {
     out << "<polygon points=\"";
-    for (const auto& q : p.vertices_m) out << v.pt(q) << ' ';
+    for (const auto& q : p.vertices_m) {
+      out << v.pt(q) << ' ';
+    }
     out << "\"/>\n";
   }
   out << "</g>\n";
@@ -139,7 +148,9 @@ void write_episode_svg(std::ostream& out, const World& world, const EpisodeResul
   if (!world.waypoints_m.empty()) {
     out << "<polyline fill=\"none\" stroke=\"#8ab\" stroke-width=\"1.5\" stroke-dasharray=\"5 4\" "
            "points=\"";
-    for (const auto& w : world.waypoints_m) out << v.pt(w) << ' ';
+    for (const auto& w : world.waypoints_m) {
+      out << v.pt(w) << ' ';
+    }
     out << "\"/>\n";
   }
   // The robot's path, one segment per sample so each can take its own colour.

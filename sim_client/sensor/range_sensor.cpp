@@ -9,7 +9,9 @@ namespace fuzzynav::sim {
 
 void validate(const SensorLayout& layout) {
   const std::string where = "sensor layout '" + layout.name + "': ";
-  if (layout.sensors.empty()) throw std::invalid_argument(where + "no sensors");
+  if (layout.sensors.empty()) {
+    throw std::invalid_argument(where + "no sensors");
+  }
   if (layout.sensors.size() > core::kMaxReadings) {
     throw std::invalid_argument(where + std::to_string(layout.sensors.size()) +
                                 " sensors, at most " + std::to_string(core::kMaxReadings));

@@ -35,11 +35,17 @@ inline double ray_circle(const Eigen::Vector2d& o, const Eigen::Vector2d& d,
                          const Eigen::Vector2d& c, double r) {
   const Eigen::Vector2d oc = c - o;
   const double c2 = oc.squaredNorm() - r * r;
-  if (c2 <= 0.0) return 0.0;
+  if (c2 <= 0.0) {
+    return 0.0;
+  }
   const double b = d.dot(oc);
-  if (b <= 0.0) return kNoHit;
+  if (b <= 0.0) {
+    return kNoHit;
+  }
   const double disc = b * b - c2;
-  if (disc < 0.0) return kNoHit;
+  if (disc < 0.0) {
+    return kNoHit;
+  }
   return b - std::sqrt(disc);
 }
 
@@ -56,16 +62,24 @@ inline double ray_segment(const Eigen::Vector2d& o, const Eigen::Vector2d& d,
   const double scale = ab.norm();
   if (std::abs(denom) <= 1e-12 * scale) {
     // Parallel: a hit only when collinear; then the nearer endpoint ahead (or o itself).
-    if (std::abs(cross2(ao, d)) > 1e-12 * (1.0 + ao.norm())) return kNoHit;
+    if (std::abs(cross2(ao, d)) > 1e-12 * (1.0 + ao.norm())) {
+      return kNoHit;
+    }
     const double ta = ao.dot(d);
     const double tb = (b - o).dot(d);
-    if (ta < 0.0 && tb < 0.0) return kNoHit;
-    if (ta <= 0.0 || tb <= 0.0) return 0.0;  // o lies on the segment
+    if (ta < 0.0 && tb < 0.0) {
+      return kNoHit;
+    }
+    if (ta <= 0.0 || tb <= 0.0) {
+      return 0.0;  // o lies on the segment
+    }
     return std::min(ta, tb);
   }
   const double t = cross2(ao, ab) / denom;
   const double s = cross2(ao, d) / denom;
-  if (t < 0.0 || s < 0.0 || s > 1.0) return kNoHit;
+  if (t < 0.0 || s < 0.0 || s > 1.0) {
+    return kNoHit;
+  }
   return t;
 }
 
@@ -77,7 +91,9 @@ struct Cone {
   Eigen::Vector2d edge_left;   // axis rotated by +half_width
   Eigen::Vector2d edge_right;  // axis rotated by -half_width
 
-  Cone(const Eigen::Vector2d& apex, double axis_rad, double half_width_rad)
+  // Eigen fixed-size vectors are taken by reference (their alignment forbids by-value copies).
+  Cone(const Eigen::Vector2d& apex,  // NOLINT(modernize-pass-by-value)
+       double axis_rad, double half_width_rad)
       : o(apex),
         axis(std::cos(axis_rad), std::sin(axis_rad)),
         cos_half(std::cos(half_width_rad)),
@@ -95,8 +111,12 @@ struct Cone {
 inline double cone_circle(const Cone& k, const Eigen::Vector2d& c, double r) {
   const Eigen::Vector2d v = c - k.o;
   const double d = v.norm();
-  if (d <= r) return 0.0;
-  if (k.contains_rel(v)) return d - r;
+  if (d <= r) {
+    return 0.0;
+  }
+  if (k.contains_rel(v)) {
+    return d - r;
+  }
   return std::min(ray_circle(k.o, k.edge_left, c, r), ray_circle(k.o, k.edge_right, c, r));
 }
 
@@ -107,7 +127,9 @@ inline double cone_segment(const Cone& k, const Eigen::Vector2d& a, const Eigen:
   double best = kNoHit;
   const auto consider = [&](const Eigen::Vector2d& p) {
     const Eigen::Vector2d v = p - k.o;
-    if (k.contains_rel(v)) best = std::min(best, v.norm());
+    if (k.contains_rel(v)) {
+      best = std::min(best, v.norm());
+    }
   };
   consider(a);
   consider(b);
@@ -127,7 +149,9 @@ bool inside_polygon(const Eigen::Vector2d& p, const Points& vertices) {
     const Eigen::Vector2d& vj = vertices[j];
     if ((vi.y() > p.y()) != (vj.y() > p.y())) {
       const double x_cross = vj.x() + (p.y() - vj.y()) * (vi.x() - vj.x()) / (vi.y() - vj.y());
-      if (p.x() < x_cross) inside = !inside;
+      if (p.x() < x_cross) {
+        inside = !inside;
+      }
     }
   }
   return inside;

@@ -26,13 +26,17 @@ ObstacleMap::ObstacleMap(const World& world, double cell_size_m)
     for (std::size_t i = 0; i < poly.vertices_m.size(); ++i) {
       const Eigen::Vector2d& a = poly.vertices_m[i];
       const Eigen::Vector2d& b = poly.vertices_m[(i + 1) % poly.vertices_m.size()];
-      if (a != b) segments_.push_back({a, b});
+      if (a != b) {
+        segments_.push_back({a, b});
+      }
       box.min_m = box.min_m.cwiseMin(a);
       box.max_m = box.max_m.cwiseMax(a);
     }
     polygon_boxes_.push_back(box);
   }
-  for (const Circle& c : circles_) circle_bounds_.push_back({c.center_m, c.radius_m});
+  for (const Circle& c : circles_) {
+    circle_bounds_.push_back({c.center_m, c.radius_m});
+  }
   for (const Segment& s : segments_) {
     segment_bounds_.push_back({0.5 * (s.a_m + s.b_m), 0.5 * (s.b_m - s.a_m).norm()});
   }
@@ -42,8 +46,9 @@ ObstacleMap::ObstacleMap(const World& world, double cell_size_m)
   for (std::uint32_t i = 0; i < circles_.size(); ++i) {
     boxes.push_back({{i, 0}, box_of(circles_[i].center_m, circles_[i].radius_m)});
   }
-  for (std::uint32_t i = 0; i < segments_.size(); ++i)
+  for (std::uint32_t i = 0; i < segments_.size(); ++i) {
     boxes.push_back({{i, 1}, box_of(segments_[i])});
+  }
   Bounds all{{0.0, 0.0}, {cell_size_m_, cell_size_m_}};
   if (!boxes.empty()) {
     all = boxes.front().second;
@@ -67,14 +72,20 @@ ObstacleMap::ObstacleMap(const World& world, double cell_size_m)
       }
     }
   };
-  for (const auto& [item, box] : boxes) for_cells(box, [&](std::size_t c) { ++counts[c + 1]; });
-  for (std::size_t c = 0; c < cells_.size(); ++c) counts[c + 1] += counts[c];
+  for (const auto& [item, box] : boxes) {
+    for_cells(box, [&](std::size_t c) { ++counts[c + 1]; });
+  }
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    counts[c + 1] += counts[c];
+  }
   items_.resize(counts.back());
   std::vector<std::uint32_t> fill(counts.begin(), counts.end() - 1);
   for (const auto& [item, box] : boxes) {
     for_cells(box, [&, it = item](std::size_t c) { items_[fill[c]++] = it; });
   }
-  for (std::size_t c = 0; c < cells_.size(); ++c) cells_[c] = {counts[c], counts[c + 1]};
+  for (std::size_t c = 0; c < cells_.size(); ++c) {
+    cells_[c] = {counts[c], counts[c + 1]};
+  }
 }
 
 int ObstacleMap::cell_x(double x) const {
@@ -91,7 +102,9 @@ bool ObstacleMap::inside_any_polygon(const Eigen::Vector2d& p) const {
     if (p.x() < b.min_m.x() || p.y() < b.min_m.y() || p.x() > b.max_m.x() || p.y() > b.max_m.y()) {
       continue;
     }
-    if (geometry::inside_polygon(p, polygons_[i].vertices_m)) return true;
+    if (geometry::inside_polygon(p, polygons_[i].vertices_m)) {
+      return true;
+    }
   }
   return false;
 }
@@ -106,7 +119,9 @@ double ObstacleMap::primitive_distance(const Candidate& c, const Eigen::Vector2d
 }
 
 double ObstacleMap::distance(const Eigen::Vector2d& p, double max_m) const {
-  if (items_.empty()) return max_m;
+  if (items_.empty()) {
+    return max_m;
+  }
   // Exact rings of cells around p's cell: ring k is at least (k - 1) cells away, so the
   // search stops as soon as the best distance is below that bound.
   const double fx = std::floor((p.x() - origin_.x()) / cell_size_m_);
@@ -121,7 +136,9 @@ double ObstacleMap::distance(const Eigen::Vector2d& p, double max_m) const {
   const int k_max = static_cast<int>(max_cells);
   double best = max_m;
   const auto visit = [&](int cx, int cy) {
-    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) return;
+    if (cx < 0 || cy < 0 || cx >= nx_ || cy >= ny_) {
+      return;
+    }
     const Cell& c = cell(cx, cy);
     for (std::uint32_t i = c.begin; i < c.end; ++i) {
       best = std::min(best, primitive_distance(items_[i], p));
@@ -140,15 +157,21 @@ double ObstacleMap::distance(const Eigen::Vector2d& p, double max_m) const {
         visit(ix + k, y);
       }
     }
-    if (best <= static_cast<double>(k) * cell_size_m_) break;
+    if (best <= static_cast<double>(k) * cell_size_m_) {
+      break;
+    }
   }
-  if (!polygons_.empty() && inside_any_polygon(p)) return -std::max(best, 0.0);
+  if (!polygons_.empty() && inside_any_polygon(p)) {
+    return -std::max(best, 0.0);
+  }
   return best;
 }
 
 double ObstacleMap::ray_cast(const Eigen::Vector2d& origin, const Eigen::Vector2d& dir,
                              double max_range_m) const {
-  if (items_.empty()) return max_range_m;
+  if (items_.empty()) {
+    return max_range_m;
+  }
   // Clip the ray to the grid box (slab method), then walk the cells it crosses (Amanatides &
   // Woo); a hit closer than the current cell's exit is final.
   const Eigen::Vector2d lo = origin_;
@@ -158,16 +181,22 @@ double ObstacleMap::ray_cast(const Eigen::Vector2d& origin, const Eigen::Vector2
   double t1 = max_range_m;
   for (int a = 0; a < 2; ++a) {
     if (std::abs(dir[a]) < 1e-15) {
-      if (origin[a] < lo[a] || origin[a] > hi[a]) return max_range_m;
+      if (origin[a] < lo[a] || origin[a] > hi[a]) {
+        return max_range_m;
+      }
       continue;
     }
     double ta = (lo[a] - origin[a]) / dir[a];
     double tb = (hi[a] - origin[a]) / dir[a];
-    if (ta > tb) std::swap(ta, tb);
+    if (ta > tb) {
+      std::swap(ta, tb);
+    }
     t0 = std::max(t0, ta);
     t1 = std::min(t1, tb);
   }
-  if (t0 > t1) return max_range_m;
+  if (t0 > t1) {
+    return max_range_m;
+  }
 
   const Eigen::Vector2d entry = origin + t0 * dir;
   int ix = cell_x(entry.x());
@@ -175,7 +204,9 @@ double ObstacleMap::ray_cast(const Eigen::Vector2d& origin, const Eigen::Vector2
   const int step_x = dir.x() > 0.0 ? 1 : -1;
   const int step_y = dir.y() > 0.0 ? 1 : -1;
   const auto boundary_t = [&](int a, int index, int step) {
-    if (std::abs(dir[a]) < 1e-15) return geometry::kNoHit;
+    if (std::abs(dir[a]) < 1e-15) {
+      return geometry::kNoHit;
+    }
     const double edge = origin_[a] + cell_size_m_ * static_cast<double>(index + (step > 0 ? 1 : 0));
     return (edge - origin[a]) / dir[a];
   };
@@ -199,15 +230,21 @@ double ObstacleMap::ray_cast(const Eigen::Vector2d& origin, const Eigen::Vector2
       best = std::min(best, t);
     }
     const double t_exit = std::min(t_next_x, t_next_y);
-    if (best <= t_exit || t_exit > t1) break;
+    if (best <= t_exit || t_exit > t1) {
+      break;
+    }
     if (t_next_x < t_next_y) {
       ix += step_x;
       t_next_x += dt_x;
-      if (ix < 0 || ix >= nx_) break;
+      if (ix < 0 || ix >= nx_) {
+        break;
+      }
     } else {
       iy += step_y;
       t_next_y += dt_y;
-      if (iy < 0 || iy >= ny_) break;
+      if (iy < 0 || iy >= ny_) {
+        break;
+      }
     }
   }
   return std::min(best, max_range_m);
@@ -230,7 +267,9 @@ void ObstacleMap::gather(const Eigen::Vector2d& center, double radius_m,
         const Candidate& item = items_[i];
         const BoundSphere& b =
             item.kind == 0 ? circle_bounds_[item.index] : segment_bounds_[item.index];
-        if ((b.center - center).norm() - b.radius <= radius_m) out.push_back(item);
+        if ((b.center - center).norm() - b.radius <= radius_m) {
+          out.push_back(item);
+        }
       }
     }
   }
@@ -253,7 +292,9 @@ double ObstacleMap::cone_cast(const std::vector<Candidate>& candidates,
   for (const Candidate& item : candidates) {
     const BoundSphere& b =
         item.kind == 0 ? circle_bounds_[item.index] : segment_bounds_[item.index];
-    if ((b.center - origin).norm() - b.radius >= best) continue;  // cannot beat the best
+    if ((b.center - origin).norm() - b.radius >= best) {
+      continue;  // cannot beat the best
+    }
     const double r = item.kind == 0 ? geometry::cone_circle(cone, circles_[item.index].center_m,
                                                             circles_[item.index].radius_m)
                                     : geometry::cone_segment(cone, segments_[item.index].a_m,

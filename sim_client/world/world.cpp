@@ -16,10 +16,16 @@ std::vector<std::string_view> tokenize(std::string_view line) {
   std::vector<std::string_view> out;
   std::size_t i = 0;
   while (i < line.size()) {
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])) != 0) ++i;
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])) != 0) {
+      ++i;
+    }
     const std::size_t start = i;
-    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])) == 0) ++i;
-    if (i > start) out.push_back(line.substr(start, i - start));
+    while (i < line.size() && std::isspace(static_cast<unsigned char>(line[i])) == 0) {
+      ++i;
+    }
+    if (i > start) {
+      out.push_back(line.substr(start, i - start));
+    }
   }
   return out;
 }
@@ -55,13 +61,17 @@ class LineParser {
 
   double positive(std::size_t i) const {
     const double v = number(i);
-    if (v <= 0.0) fail(std::string(keyword()) + " must be > 0");
+    if (v <= 0.0) {
+      fail(std::string(keyword()) + " must be > 0");
+    }
     return v;
   }
 
   std::size_t count(std::size_t i) const {
     const double v = number(i);
-    if (v < 0.0 || v != std::floor(v)) fail(std::string(keyword()) + " must be a whole number");
+    if (v < 0.0 || v != std::floor(v)) {
+      fail(std::string(keyword()) + " must be a whole number");
+    }
     return static_cast<std::size_t>(v);
   }
 
@@ -97,7 +107,9 @@ World parse_world(const std::string& text, const std::string& origin) {
   while (std::getline(in, line)) {
     ++line_no;
     auto tokens = tokenize(line);
-    if (tokens.empty() || tokens.front().front() == '#') continue;
+    if (tokens.empty() || tokens.front().front() == '#') {
+      continue;
+    }
     const LineParser p(origin, line_no, std::move(tokens));
     const std::string_view kw = p.keyword();
     if (kw == "circle") {
@@ -106,7 +118,9 @@ World parse_world(const std::string& text, const std::string& origin) {
     } else if (kw == "segment") {
       p.expect_args(4);
       const Segment s{p.point(0), p.point(2)};
-      if (s.a_m == s.b_m) p.fail("segment has zero length");
+      if (s.a_m == s.b_m) {
+        p.fail("segment has zero length");
+      }
       world.segments.push_back(s);
     } else if (kw == "polygon") {
       if (p.arg_count() < 6 || p.arg_count() % 2 != 0) {
@@ -114,7 +128,9 @@ World parse_world(const std::string& text, const std::string& origin) {
                std::to_string(p.arg_count()) + " numbers");
       }
       Polygon poly;
-      for (std::size_t i = 0; i < p.arg_count(); i += 2) poly.vertices_m.push_back(p.point(i));
+      for (std::size_t i = 0; i < p.arg_count(); i += 2) {
+        poly.vertices_m.push_back(p.point(i));
+      }
       world.polygons.push_back(std::move(poly));
     } else if (kw == "start") {
       p.expect_args(3);
@@ -164,8 +180,12 @@ World parse_world(const std::string& text, const std::string& origin) {
   const auto fail_at = [&](std::size_t at, const std::string& what) {
     throw WorldError(origin + ":" + std::to_string(at) + ": " + what);
   };
-  if (!have_start) fail_at(line_no, "missing 'start x y theta'");
-  if (!have_goal) fail_at(line_no, "missing 'goal x y'");
+  if (!have_start) {
+    fail_at(line_no, "missing 'start x y theta'");
+  }
+  if (!have_goal) {
+    fail_at(line_no, "missing 'goal x y'");
+  }
   const std::size_t obstacle_total =
       world.circles.size() + world.segments.size() + world.polygons.size();
   if (obstacles.line != 0 && obstacles.value != obstacle_total) {
@@ -182,13 +202,17 @@ World parse_world(const std::string& text, const std::string& origin) {
     world.path_length_m = (world.goal_m - Eigen::Vector2d(world.start.x_m, world.start.y_m)).norm();
   }
   // BARN's run.py: OT = path_length / 2 (a nominal 2 m/s).
-  if (!have_optimal_time) world.optimal_time_s = world.path_length_m / 2.0;
+  if (!have_optimal_time) {
+    world.optimal_time_s = world.path_length_m / 2.0;
+  }
   return world;
 }
 
 World load_world(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw WorldError(path + ":0: cannot open world file");
+  if (!in) {
+    throw WorldError(path + ":0: cannot open world file");
+  }
   std::ostringstream text;
   text << in.rdbuf();
   return parse_world(text.str(), path);

@@ -93,8 +93,10 @@ TEST(ObstacleMap, DistanceAndCollisionAgainstEveryPrimitive) {
 TEST(ObstacleMap, DistanceMatchesBruteForceOnBarn) {
   const World w = load_world(testing::barn_dir() + "/world_001.txt");
   const ObstacleMap map(w, 0.5);
-  for (double x = -4.8; x <= 0.3; x += 0.37) {
-    for (double y = -0.5; y <= 12.0; y += 0.41) {
+  for (int i = 0; i <= 13; ++i) {
+    const double x = -4.8 + 0.37 * i;
+    for (int j = 0; j <= 30; ++j) {
+      const double y = -0.5 + 0.41 * j;
       double brute = 3.0;
       for (const Circle& c : w.circles) {
         brute = std::min(brute, (Vector2d(x, y) - c.center_m).norm() - c.radius_m);
@@ -123,7 +125,9 @@ TEST(ObstacleMap, RayAndConeCastsMatchBruteForce) {
     }
     std::vector<Segment> segs = w.segments;
     const auto& v = w.polygons[0].vertices_m;
-    for (std::size_t k = 0; k < v.size(); ++k) segs.push_back({v[k], v[(k + 1) % v.size()]});
+    for (std::size_t k = 0; k < v.size(); ++k) {
+      segs.push_back({v[k], v[(k + 1) % v.size()]});
+    }
     for (const Segment& s : segs) {
       ray = std::min(ray, geometry::ray_segment({0, 0}, dir, s.a_m, s.b_m));
       cone = std::min(cone,

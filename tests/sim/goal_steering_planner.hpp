@@ -22,7 +22,9 @@ class GoalSteeringPlanner final : public core::Planner {
     out.status = core::PlannerStatus::kOk;
     // Reflect the readings in the diagnostics, so noise changes what the episode records.
     for (const core::RangeReading& r : in.readings) {
-      if (r.valid) out.diag.max_danger = std::max(out.diag.max_danger, 1.0 / (1.0 + r.range_m));
+      if (r.valid) {
+        out.diag.max_danger = std::max(out.diag.max_danger, 1.0 / (1.0 + r.range_m));
+      }
     }
     state.last_command = out.command;
     state.last_step_ns = now_ns;

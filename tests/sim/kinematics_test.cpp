@@ -23,7 +23,9 @@ TEST(Kinematics, AccelerationThenVelocityLimit) {
   RobotState s;
   k.step(s, {5.0, 0.0, 0.0}, 0.1);
   EXPECT_NEAR(s.linear_mps, 0.05, 1e-12);  // 0.5 m/s^2 * 0.1 s
-  for (int i = 0; i < 100; ++i) k.step(s, {5.0, 0.0, 0.0}, 0.1);
+  for (int i = 0; i < 100; ++i) {
+    k.step(s, {5.0, 0.0, 0.0}, 0.1);
+  }
   EXPECT_DOUBLE_EQ(s.linear_mps, 1.0);  // clamped to max_linear
   EXPECT_NEAR(s.pose.y_m, 0.0, 1e-12);
   k.step(s, {0.0, -9.0, 0.0}, 0.1);
@@ -41,7 +43,9 @@ TEST(Kinematics, ConstantTurnIsAnExactArc) {
   s.angular_radps = 0.5;  // radius 1 m
   // Half a circle takes pi / 0.5 s: ends at (0, 2) facing backwards.
   const int n = 100;
-  for (int i = 0; i < n; ++i) k.step(s, {0.5, 0.5, 0.0}, std::numbers::pi / 0.5 / n);
+  for (int i = 0; i < n; ++i) {
+    k.step(s, {0.5, 0.5, 0.0}, std::numbers::pi / 0.5 / n);
+  }
   EXPECT_NEAR(s.pose.x_m, 0.0, 1e-9);
   EXPECT_NEAR(s.pose.y_m, 2.0, 1e-9);
   EXPECT_NEAR(std::abs(s.pose.theta_rad), std::numbers::pi, 1e-9);

@@ -54,7 +54,9 @@ TEST(RangeSensor, SameSeedSameNoiseDifferentSeedDifferentNoise) {
     std::array<core::RangeReading, 2> out{};
     for (int i = 0; i < 50; ++i) {
       sensor.sense(map, {0, 0, 0.01 * i}, out);
-      for (const auto& r : out) ranges.push_back(r.valid ? r.range_m : -1.0);
+      for (const auto& r : out) {
+        ranges.push_back(r.valid ? r.range_m : -1.0);
+      }
     }
     return ranges;
   };

@@ -24,7 +24,9 @@ TEST(SimConfig, ShippedConfigIsThePioneerRing) {
   ASSERT_EQ(c.sonar_ring.sensors.size(), 16U);
   // 8 in front at +-10, 30, 50, 90 deg and 8 behind.
   int front = 0;
-  for (const SensorSpec& s : c.sonar_ring.sensors) front += s.mount_x_m > 0.0 ? 1 : 0;
+  for (const SensorSpec& s : c.sonar_ring.sensors) {
+    front += s.mount_x_m > 0.0 ? 1 : 0;
+  }
   EXPECT_EQ(front, 8);
   EXPECT_NEAR(c.sonar_ring.sensors[3].bearing_rad, 10.0 * std::numbers::pi / 180.0, 1e-4);
   EXPECT_TRUE(std::filesystem::exists(c.planner_config_path)) << c.planner_config_path;

@@ -7,7 +7,7 @@
 namespace fuzzynav::sim::testing {
 
 inline std::string barn_dir() {
-  const char* env = std::getenv("FUZZYNAV_BARN_DIR");
+  const char* env = std::getenv("FUZZYNAV_BARN_DIR");  // NOLINT(concurrency-mt-unsafe)
   return env != nullptr ? env : "/work/shared/data/barn";
 }
 

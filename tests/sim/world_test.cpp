@@ -26,7 +26,9 @@ TEST(WorldFile, BarnWorldLoadsWithDeclaredCounts) {
   EXPECT_DOUBLE_EQ(w.path_length_m, 12.4312);
   EXPECT_DOUBLE_EQ(w.optimal_time_s, 6.2156);
   EXPECT_FALSE(w.waypoints_m.empty());
-  for (const Circle& c : w.circles) EXPECT_DOUBLE_EQ(c.radius_m, 0.075);
+  for (const Circle& c : w.circles) {
+    EXPECT_DOUBLE_EQ(c.radius_m, 0.075);
+  }
 }
 
 TEST(WorldFile, SegmentsPolygonsAndUnknownKeywords) {

@@ -16,7 +16,7 @@ namespace {
 using namespace fuzzynav;
 
 std::string barn_world() {
-  const char* env = std::getenv("FUZZYNAV_BARN_DIR");
+  const char* env = std::getenv("FUZZYNAV_BARN_DIR");  // NOLINT(concurrency-mt-unsafe): main thread
   return std::string(env != nullptr ? env : "/work/shared/data/barn") + "/world_010.txt";
 }
 
@@ -39,21 +39,21 @@ void sweep(benchmark::State& state, const sim::SensorLayout& layout) {
   state.counters["readings"] = static_cast<double>(layout.sensors.size());
 }
 
-void BM_SonarRingSweep(benchmark::State& state) {
+void bm_sonar_ring_sweep(benchmark::State& state) {
   sim::SensorLayout ring = sim::make_beam_ring("ring16", 16, 2.0 * std::numbers::pi);
   ring.cone_width_rad = 0.4363;
   ring.noise = {0.02, 0.01, 0.01};
   sweep(state, ring);
 }
-BENCHMARK(BM_SonarRingSweep);
+BENCHMARK(bm_sonar_ring_sweep);
 
-void BM_BeamSweep(benchmark::State& state) {
+void bm_beam_sweep(benchmark::State& state) {
   sweep(state, sim::make_beam_ring("lidar", static_cast<std::size_t>(state.range(0)),
                                    2.0 * std::numbers::pi));
 }
-BENCHMARK(BM_BeamSweep)->Arg(72)->Arg(256);
+BENCHMARK(bm_beam_sweep)->Arg(72)->Arg(256);
 
-void BM_ClearanceQuery(benchmark::State& state) {
+void bm_clearance_query(benchmark::State& state) {
   const sim::World world = sim::load_world(barn_world());
   const sim::ObstacleMap map(world);
   int i = 0;
@@ -62,7 +62,7 @@ void BM_ClearanceQuery(benchmark::State& state) {
     benchmark::DoNotOptimize(map.distance({p.x_m, p.y_m}, 2.309));
   }
 }
-BENCHMARK(BM_ClearanceQuery);
+BENCHMARK(bm_clearance_query);
 
 }  // namespace
 
