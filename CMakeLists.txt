@@ -49,6 +49,13 @@ if(FUZZYNAV_SANITIZE)
   add_link_options(${_san})
 endif()
 
+# The BARN worlds: ../shared/data/barn beside the repository (as in CI), else the workplace copy.
+get_filename_component(_barn "${PROJECT_SOURCE_DIR}/../shared/data/barn" ABSOLUTE)
+if(NOT EXISTS ${_barn}/world_001.txt)
+  set(_barn /work/shared/data/barn)
+endif()
+set(FUZZYNAV_BARN_DIR ${_barn} CACHE PATH "Folder of the BARN world files (tests and benchmarks)")
+
 # The include root is the repository: #include "core/fuzzy/engine.hpp" names the folder.
 set(FUZZYNAV_INCLUDE_ROOT ${PROJECT_SOURCE_DIR})
 

@@ -16,7 +16,8 @@ function(fuzzynav_add_gtest)
   target_include_directories(${T_NAME} PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
   target_compile_definitions(${T_NAME} PRIVATE
     FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    FUZZYNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    FUZZYNAV_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FUZZYNAV_BARN_DIR="${FUZZYNAV_BARN_DIR}")
   gtest_discover_tests(${T_NAME}
     PROPERTIES LABELS ${T_LABEL} TIMEOUT ${T_TIMEOUT}
     DISCOVERY_TIMEOUT 60)

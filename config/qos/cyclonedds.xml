@@ -38,7 +38,9 @@
         <HeartbeatInterval>50ms</HeartbeatInterval>
       </Internal>
       <Tracing>
+        <!-- stderr, i.e. the journal under systemd: never a cyclonedds.log in the cwd -->
         <Verbosity>warning</Verbosity>
+        <OutputFile>stderr</OutputFile>
       </Tracing>
     </Domain>
   </CycloneDDS>

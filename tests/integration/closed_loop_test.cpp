@@ -45,7 +45,7 @@ void run_world(int domain, const std::string& tag, const std::string& world) {
 }
 
 TEST(ClosedLoop, BarnWorldReachedWithoutCollision) {
-  run_world(171, "barn005", "/work/shared/data/barn/world_005.txt");
+  run_world(171, "barn005", FUZZYNAV_BARN_DIR "/world_005.txt");
 }
 
 TEST(ClosedLoop, OpenFieldReachedWithoutCollision) {
@@ -64,7 +64,7 @@ TEST(ClosedLoop, ThreeRobotsAtOnceEachReachItsOwnGoal) {
   const std::vector<std::pair<std::string, std::string>> fleet = {
       {"alpha", src("config/worlds/open_field.txt")},
       {"bravo", src("config/worlds/corridor_bend.txt")},
-      {"charlie", "/work/shared/data/barn/world_005.txt"},
+      {"charlie", FUZZYNAV_BARN_DIR "/world_005.txt"},
   };
   std::vector<std::unique_ptr<ChildProcess>> sims;
   for (const auto& [id, world] : fleet) {

@@ -19,7 +19,7 @@ constexpr int kCycles = 10'000;
 constexpr std::size_t kSweeps = 200;
 
 void expect_allocation_free_cycles(core::PlannerKind kind) {
-  const sim::World world = sim::load_world("/work/shared/data/barn/world_001.txt");
+  const sim::World world = sim::load_world(FUZZYNAV_BARN_DIR "/world_001.txt");
   const sim::ObstacleMap map(world);
   sim::RangeSensor sensor(sim::make_beam_ring("ring32", 32, 2.0 * M_PI), 3);
   // Sweeps along the straight line from start to goal, prepared before counting.

@@ -8,7 +8,7 @@ namespace fuzzynav::sim::testing {
 
 inline std::string barn_dir() {
   const char* env = std::getenv("FUZZYNAV_BARN_DIR");  // NOLINT(concurrency-mt-unsafe)
-  return env != nullptr ? env : "/work/shared/data/barn";
+  return env != nullptr ? env : FUZZYNAV_BARN_DIR;
 }
 
 inline std::string config_dir() {

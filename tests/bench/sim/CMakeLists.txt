@@ -4,7 +4,7 @@
 #  - sim_bench_smoke: `fuzzynav-sim bench` on two BARN worlds, every default configuration and
 #    both sensor layouts (it prints simulated seconds per wall-clock second). The full bench
 #    command is in the README.
-set(FUZZYNAV_BARN_DIR "/work/shared/data/barn" CACHE PATH "folder of the BARN world files")
+# FUZZYNAV_BARN_DIR: set at the top level (../shared/data/barn beside the repository).
 
 add_executable(fuzzynav-bench-sim sim_bench.cpp)
 target_link_libraries(fuzzynav-bench-sim PRIVATE fuzzynav::sim_sensor benchmark::benchmark
