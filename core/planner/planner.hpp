@@ -20,8 +20,8 @@ inline constexpr std::size_t kMaxReadings = 256;
 // One range sensor reading (a sonar cone or a narrow lidar-like beam), robot frame:
 // x forward, y left, angles counter-clockwise in (-pi, pi].
 struct RangeReading {
-  double bearing_rad = 0.0;     // sensor axis relative to the robot's heading
-  double mount_x_m = 0.0;       // sensor origin in the robot frame
+  double bearing_rad = 0.0;  // sensor axis relative to the robot's heading
+  double mount_x_m = 0.0;    // sensor origin in the robot frame
   double mount_y_m = 0.0;
   double range_m = 0.0;         // measured range from the sensor origin
   double min_range_m = 0.0;     // below: invalid (blind zone)
@@ -46,14 +46,14 @@ struct Goal {
 enum class DriveType : std::uint8_t { kDifferential, kAckermann };
 
 struct RobotLimits {
-  double radius_m = 0.3;                  // disc radius: clearance = range - radius
+  double radius_m = 0.3;  // disc radius: clearance = range - radius
   double max_linear_mps = 0.5;
   double max_angular_radps = 1.5;
   double max_linear_accel_mps2 = 1.0;
   double max_angular_accel_radps2 = 3.0;
   DriveType drive = DriveType::kDifferential;
-  double wheelbase_m = 0.4;               // Ackermann only
-  double max_steer_rad = 0.6;             // Ackermann only
+  double wheelbase_m = 0.4;    // Ackermann only
+  double max_steer_rad = 0.6;  // Ackermann only
 };
 
 struct PlannerInput {
@@ -63,7 +63,7 @@ struct PlannerInput {
   double angular_radps = 0.0;  // acceleration limits of the command mapping
   Goal goal;
   RobotLimits limits;
-  bool inputs_stale = false;   // set by the caller (daemon) when sonar or pose is too old
+  bool inputs_stale = false;  // set by the caller (daemon) when sonar or pose is too old
 };
 
 enum class PlannerStatus : std::uint8_t {
@@ -72,8 +72,8 @@ enum class PlannerStatus : std::uint8_t {
   kNoGoal,
   kInvalidInput,  // pose or limits not finite, or no usable reading at all
   kStaleInput,
-  kNoRuleFired,   // the fuzzy engine produced no output: the default (stop) was used
-  kTrapped,       // trap detected; with escape enabled the command is the escape behaviour
+  kNoRuleFired,  // the fuzzy engine produced no output: the default (stop) was used
+  kTrapped,      // trap detected; with escape enabled the command is the escape behaviour
 };
 
 std::string_view to_string(PlannerStatus s) noexcept;
@@ -109,15 +109,15 @@ struct PlannerOutput {
 // All memory a planner keeps between steps, owned by the caller (one per robot).
 // Planners may only read and write the fields documented for them.
 struct PlannerState {
-  Command last_command;             // for acceleration limits
-  std::int64_t last_step_ns = -1;   // -1: first step
+  Command last_command;            // for acceleration limits
+  std::int64_t last_step_ns = -1;  // -1: first step
   // Trap detection (progress to the goal stalls, or oscillation) and escape.
   double best_goal_distance_m = 1e300;
   std::int64_t best_progress_ns = 0;
   double heading_integral_rad = 0.0;
   std::uint32_t trap_events = 0;
   bool escaping = false;
-  std::int8_t escape_side = 0;      // +1 follow the boundary on the left, -1 on the right
+  std::int8_t escape_side = 0;  // +1 follow the boundary on the left, -1 on the right
   double escape_start_goal_distance_m = 0.0;
   std::int64_t escape_start_ns = 0;
   // VFH+ binary histogram with hysteresis (one bit per sector).
