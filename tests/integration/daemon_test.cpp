@@ -311,9 +311,17 @@ TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {
   ASSERT_TRUE(
       eventually([&] { return daemon->err().find("reload failed") != std::string::npos; }, 10s))
       << daemon->err();
-  // Still planning with the old rules, on every cycle.
+  // Still planning with the old rules, on every cycle. The robot keeps publishing while the
+  // status is awaited: a status read after it fell silent would rightly say "stale".
   EXPECT_TRUE(robot.drive_until(RobotState::kActive, 3s));
-  const auto after = op.status("hup_bot", before->seq, 3s);
+  std::optional<StatusSample> after;
+  EXPECT_TRUE(eventually(
+      [&] {
+        robot.send_ring();
+        after = op.status("hup_bot", before->seq, 100ms);
+        return after.has_value() && after->state.view() == "active";
+      },
+      5s));
   ASSERT_TRUE(after.has_value());
   EXPECT_EQ(after->state.view(), "active");
   EXPECT_EQ(after->skipped_slots, before->skipped_slots) << "a cycle was missed during the reload";
