@@ -20,6 +20,7 @@
 
 #include "server/transport/robot_table.hpp"
 #include "server/transport/samples.hpp"
+#include "server/transport/security_options.hpp"
 #include "server/transport/spsc_queue.hpp"
 
 namespace fuzzynav::server::transport {
@@ -44,6 +45,7 @@ struct TransportOptions {
   std::string participant_name = "fuzzynav";
   Role role = Role::kService;
   std::size_t max_robots = 64;
+  SecurityOptions security;  // off by default
 };
 
 class TransportError : public std::runtime_error {
