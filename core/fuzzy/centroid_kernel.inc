@@ -49,3 +49,161 @@ CentroidSums centroid_kernel(const double* const* row, const double* degree, int
   }
   return s;
 }
+
+// The general fused centroid pass: each sample folds the fired terms in firing order,
+// y = S(y, T(m_k, d_k)), exactly as fuzzylite does, and adds into the four partial sums.
+// Preconditions (checked by the caller): every degree and every row sample lies in [0, 1],
+// so no norm can produce NaN and the selections below equal fl::Op::min / max.
+//
+// When the fold would divide per term (EinsteinSum aggregation, EinsteinProduct
+// implication), y is carried as a fraction Y / Z and divided once per sample: the same
+// rational function of the same values, rounded differently (a few ulps), and the loop is
+// no longer bound by the divider (two divisions per sample and term before).
+template <TNorm T>
+inline V t_vec(V m, V d, V eps) {
+  if constexpr (T == TNorm::kMinimum) {
+    return vmin(m, d);
+  } else if constexpr (T == TNorm::kAlgebraicProduct) {
+    return vmul(m, d);
+  } else if constexpr (T == TNorm::kBoundedDifference) {
+    return vmax(vzero(), vsub(vadd(m, d), vset1(1.0)));
+  } else if constexpr (T == TNorm::kEinsteinProduct) {
+    const V p = vmul(m, d);
+    return vdiv(p, vsub(vset1(2.0), vsub(vadd(m, d), p)));
+  } else {
+    static_assert(T == TNorm::kHamacherProduct);
+    const V s = vadd(m, d);
+    const V p = vmul(m, d);
+    // is_eq(a + b, 0, eps) without NaN: a + b == 0 or |a + b| < eps.
+    const V zero = vor(veq(s, vzero()), vlt(vabs(s), eps));
+    return vselect(zero, vzero(), vdiv(p, vsub(s, p)));
+  }
+}
+
+template <SNorm S>
+inline V s_vec(V y, V v, V eps) {
+  if constexpr (S == SNorm::kMaximum) {
+    return vmax(y, v);
+  } else if constexpr (S == SNorm::kAlgebraicSum) {
+    return vsub(vadd(y, v), vmul(y, v));
+  } else if constexpr (S == SNorm::kBoundedSum) {
+    return vmin(vset1(1.0), vadd(y, v));
+  } else if constexpr (S == SNorm::kEinsteinSum) {
+    return vdiv(vadd(y, v), vadd(vset1(1.0), vmul(y, v)));
+  } else if constexpr (S == SNorm::kHamacherSum) {
+    const V p = vmul(y, v);
+    const V one = vset1(1.0);
+    const V q = vsub(p, one);
+    const V unit = vor(veq(p, one), vlt(vabs(q), eps));
+    const V r = vdiv(vsub(vadd(y, v), vmul(vmul(vset1(2.0), y), v)), vsub(one, p));
+    return vselect(unit, one, r);
+  } else if constexpr (S == SNorm::kNormalizedSum) {
+    const V s = vadd(y, v);
+    return vdiv(s, vmax(vset1(1.0), s));
+  } else {
+    static_assert(S == SNorm::kUnboundedSum);
+    return vadd(y, v);
+  }
+}
+
+// Whether (T, S) folds as a fraction; see above.
+template <TNorm T, SNorm S>
+inline constexpr bool kRationalFold =
+    S == SNorm::kEinsteinSum ||
+    (T == TNorm::kEinsteinProduct && (S == SNorm::kAlgebraicSum || S == SNorm::kMaximum));
+
+// One sample group: the aggregated membership of kVectors vectors starting at sample i.
+template <TNorm T, SNorm S>
+inline void fold_vec(const double* const* row, const double* degree, int count,
+                     std::uint32_t offset, V eps, V* y) {
+  constexpr int kVectors = 4 / kWidth;
+  if constexpr (kRationalFold<T, S>) {
+    V num[kVectors];
+    V den[kVectors];
+    for (int j = 0; j < kVectors; ++j) {
+      num[j] = vzero();
+      den[j] = vset1(1.0);
+    }
+    for (int k = 0; k < count; ++k) {
+      const V d = vset1(degree[k]);
+      for (int j = 0; j < kVectors; ++j) {
+        const V m = vload(row[k] + offset + j * kWidth);
+        if constexpr (T == TNorm::kEinsteinProduct) {
+          // v = p / q with q = 2 - (m + d - m d) in [1, 2].
+          const V p = vmul(m, d);
+          const V q = vsub(vset1(2.0), vsub(vadd(m, d), p));
+          if constexpr (S == SNorm::kEinsteinSum) {
+            // (Y/Z + p/q) / (1 + Y p / (Z q)) = (Y q + p Z) / (Z q + Y p)
+            const V n = vadd(vmul(num[j], q), vmul(p, den[j]));
+            den[j] = vadd(vmul(den[j], q), vmul(num[j], p));
+            num[j] = n;
+          } else if constexpr (S == SNorm::kAlgebraicSum) {
+            // Y/Z + p/q - Y p / (Z q) = (Y (q - p) + p Z) / (Z q)
+            num[j] = vadd(vmul(num[j], vsub(q, p)), vmul(p, den[j]));
+            den[j] = vmul(den[j], q);
+          } else {
+            // max(Y/Z, p/q) with positive denominators: compare cross products.
+            const V take = vlt(vmul(num[j], q), vmul(p, den[j]));
+            num[j] = vselect(take, p, num[j]);
+            den[j] = vselect(take, q, den[j]);
+          }
+        } else {
+          // EinsteinSum of v: (Y/Z + v) / (1 + Y v / Z) = (Y + v Z) / (Z + Y v)
+          const V v = t_vec<T>(m, d, eps);
+          const V n = vadd(num[j], vmul(v, den[j]));
+          den[j] = vadd(den[j], vmul(num[j], v));
+          num[j] = n;
+        }
+      }
+      // Z grows by at most 3x per term: renormalise now and then so it cannot overflow.
+      if ((k & 63) == 63) {
+        for (int j = 0; j < kVectors; ++j) {
+          num[j] = vdiv(num[j], den[j]);
+          den[j] = vset1(1.0);
+        }
+      }
+    }
+    for (int j = 0; j < kVectors; ++j) y[j] = vdiv(num[j], den[j]);
+  } else {
+    for (int j = 0; j < kVectors; ++j) y[j] = vzero();
+    for (int k = 0; k < count; ++k) {
+      const V d = vset1(degree[k]);
+      for (int j = 0; j < kVectors; ++j) {
+        y[j] = s_vec<S>(y[j], t_vec<T>(vload(row[k] + offset + j * kWidth), d, eps), eps);
+      }
+    }
+  }
+}
+
+template <TNorm T, SNorm S>
+CentroidSums fused_centroid_kernel(const double* const* row, const double* degree, int count,
+                                   const double* xs, std::uint32_t lo, std::uint32_t hi,
+                                   double eps) noexcept {
+  constexpr int kVectors = 4 / kWidth;
+  const V veps = vset1(eps);
+  V xc[kVectors];
+  V ar[kVectors];
+  for (int j = 0; j < kVectors; ++j) xc[j] = ar[j] = vzero();
+  std::uint32_t i = lo;
+  for (; i + 4 <= hi; i += 4) {
+    V y[kVectors];
+    fold_vec<T, S>(row, degree, count, i, veps, y);
+    for (int j = 0; j < kVectors; ++j) {
+      xc[j] = vadd(xc[j], vmul(y[j], vload(xs + i + j * kWidth)));
+      ar[j] = vadd(ar[j], y[j]);
+    }
+  }
+  CentroidSums s;
+  for (int j = 0; j < kVectors; ++j) {
+    vstore(s.xc + j * kWidth, xc[j]);
+    vstore(s.ar + j * kWidth, ar[j]);
+  }
+  // The last < 4 samples in scalar, fuzzylite's own fold (the same values without NaN).
+  for (std::uint32_t l = 0; i < hi; ++i, ++l) {
+    double y = 0.0;
+    for (int k = 0; k < count; ++k) y = apply(S, y, apply(T, row[k][i], degree[k], eps), eps);
+    s.xc[l] += y * xs[i];
+    s.ar[l] += y;
+  }
+  return s;
+}

@@ -62,6 +62,28 @@ inline V vmul(V a, V b) {
 inline V vadd(V a, V b) {
   return _mm_add_pd(a, b);
 }
+inline V vsub(V a, V b) {
+  return _mm_sub_pd(a, b);
+}
+inline V vdiv(V a, V b) {
+  return _mm_div_pd(a, b);
+}
+inline V vor(V a, V b) {
+  return _mm_or_pd(a, b);
+}
+inline V veq(V a, V b) {
+  return _mm_cmpeq_pd(a, b);
+}
+inline V vlt(V a, V b) {
+  return _mm_cmplt_pd(a, b);
+}
+inline V vabs(V a) {
+  return _mm_andnot_pd(_mm_set1_pd(-0.0), a);
+}
+// mask ? a : b, per lane (mask lanes all ones or all zeros).
+inline V vselect(V mask, V a, V b) {
+  return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
+}
 #include "core/fuzzy/centroid_kernel.inc"
 }  // namespace sse2
 
@@ -94,6 +116,27 @@ inline V vmul(V a, V b) {
 inline V vadd(V a, V b) {
   return _mm256_add_pd(a, b);
 }
+inline V vsub(V a, V b) {
+  return _mm256_sub_pd(a, b);
+}
+inline V vdiv(V a, V b) {
+  return _mm256_div_pd(a, b);
+}
+inline V vor(V a, V b) {
+  return _mm256_or_pd(a, b);
+}
+inline V veq(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_EQ_OQ);
+}
+inline V vlt(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_LT_OQ);
+}
+inline V vabs(V a) {
+  return _mm256_andnot_pd(_mm256_set1_pd(-0.0), a);
+}
+inline V vselect(V mask, V a, V b) {
+  return _mm256_blendv_pd(b, a, mask);
+}
 #include "core/fuzzy/centroid_kernel.inc"
 }  // namespace avx2
 #pragma GCC pop_options
@@ -105,6 +148,80 @@ CentroidSums centroid_kernel(const double* const* row, const double* degree, int
                              const double* xs, std::uint32_t lo, std::uint32_t hi) noexcept {
   return kHasAvx2 ? avx2::centroid_kernel<K, kMinimum>(row, degree, count, xs, lo, hi)
                   : sse2::centroid_kernel<K, kMinimum>(row, degree, count, xs, lo, hi);
+}
+
+template <TNorm T, SNorm S>
+CentroidSums fused_centroid_kernel(const double* const* row, const double* degree, int count,
+                                   const double* xs, std::uint32_t lo, std::uint32_t hi,
+                                   double eps) noexcept {
+  return kHasAvx2 ? avx2::fused_centroid_kernel<T, S>(row, degree, count, xs, lo, hi, eps)
+                  : sse2::fused_centroid_kernel<T, S>(row, degree, count, xs, lo, hi, eps);
+}
+
+template <TNorm T>
+bool fused_centroid_for(SNorm s, const double* const* row, const double* degree, int count,
+                        const double* xs, std::uint32_t lo, std::uint32_t hi, double eps,
+                        CentroidSums& sums) noexcept {
+  switch (s) {
+    case SNorm::kMaximum:
+      sums = fused_centroid_kernel<T, SNorm::kMaximum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kAlgebraicSum:
+      sums = fused_centroid_kernel<T, SNorm::kAlgebraicSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kBoundedSum:
+      sums = fused_centroid_kernel<T, SNorm::kBoundedSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kEinsteinSum:
+      sums = fused_centroid_kernel<T, SNorm::kEinsteinSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kHamacherSum:
+      sums = fused_centroid_kernel<T, SNorm::kHamacherSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kNormalizedSum:
+      sums = fused_centroid_kernel<T, SNorm::kNormalizedSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kUnboundedSum:
+      sums = fused_centroid_kernel<T, SNorm::kUnboundedSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kDrasticSum:
+    case SNorm::kNilpotentMaximum:
+      return false;
+  }
+  return false;
+}
+
+// The fused pass for (t, s) when there is one; false for the tolerance-branching Drastic and
+// Nilpotent norms, which keep the two-pass path.
+bool fused_centroid(TNorm t, SNorm s, const double* const* row, const double* degree, int count,
+                    const double* xs, std::uint32_t lo, std::uint32_t hi, double eps,
+                    CentroidSums& sums) noexcept {
+  switch (t) {
+    case TNorm::kMinimum:
+      return fused_centroid_for<TNorm::kMinimum>(s, row, degree, count, xs, lo, hi, eps, sums);
+    case TNorm::kAlgebraicProduct:
+      return fused_centroid_for<TNorm::kAlgebraicProduct>(s, row, degree, count, xs, lo, hi, eps,
+                                                          sums);
+    case TNorm::kBoundedDifference:
+      return fused_centroid_for<TNorm::kBoundedDifference>(s, row, degree, count, xs, lo, hi, eps,
+                                                           sums);
+    case TNorm::kEinsteinProduct:
+      return fused_centroid_for<TNorm::kEinsteinProduct>(s, row, degree, count, xs, lo, hi, eps,
+                                                         sums);
+    case TNorm::kHamacherProduct:
+      return fused_centroid_for<TNorm::kHamacherProduct>(s, row, degree, count, xs, lo, hi, eps,
+                                                         sums);
+    case TNorm::kDrasticProduct:
+    case TNorm::kNilpotentMinimum:
+      return false;
+  }
+  return false;
+}
+
+double centroid_of(const CentroidSums& sums) noexcept {
+  const double* xc = sums.xc;
+  const double* ar = sums.ar;
+  return ((xc[0] + xc[1]) + (xc[2] + xc[3])) / ((ar[0] + ar[1]) + (ar[2] + ar[3]));
 }
 
 // v[i] = T(row[i], d) and y[i] = S(y[i], v[i]) over [lo, hi), one loop per norm so each
@@ -210,8 +327,10 @@ Workspace CompiledEngine::make_workspace() const {
   ws.rule_degrees_.assign(rules_.size(), 0.0);
   ws.term_degree_.assign(terms_.size(), kNaN);
   ws.touched_.assign(terms_.size(), 0U);
-  ws.row_pointers_.assign(terms_.size(), nullptr);
-  ws.row_degrees_.assign(terms_.size(), 0.0);
+  // Grouped terms (at most one per term) or fired terms in order (at most all activations).
+  const std::size_t rows = std::max(terms_.size(), activated);
+  ws.row_pointers_.assign(rows, nullptr);
+  ws.row_degrees_.assign(rows, 0.0);
   return ws;
 }
 
@@ -556,9 +675,35 @@ double CompiledEngine::centroid_grouped(const Output& out, TNorm implication, in
                      : centroid_kernel<0, false>(row, degree, touched, xs, lo, hi);
       break;
   }
-  const double* xc = sums.xc;
-  const double* ar = sums.ar;
-  return ((xc[0] + xc[1]) + (xc[2] + xc[3])) / ((ar[0] + ar[1]) + (ar[2] + ar[3]));
+  return centroid_of(sums);
+}
+
+bool CompiledEngine::centroid_fused(const Output& out, std::span<const ActivatedTerm> fired,
+                                    std::uint32_t lo, std::uint32_t hi, Workspace& ws,
+                                    double& result) const noexcept {
+  // Preconditions of fused_centroid_kernel: one implication, degrees and rows in [0, 1].
+  if (!out.has_aggregation) return false;
+  const TNorm implication = fired.front().implication;
+  const auto resolution = static_cast<std::size_t>(out.resolution);
+  const double* rows = grid_.data() + out.grid_begin;
+  const double** row = ws.row_pointers_.data();
+  double* degree = ws.row_degrees_.data();
+  for (std::size_t k = 0; k < fired.size(); ++k) {
+    const ActivatedTerm& a = fired[k];
+    if (a.implication != implication || !(a.degree >= 0.0 && a.degree <= 1.0) ||
+        !row_info_[a.term].unit) {
+      return false;
+    }
+    row[k] = rows + (a.term - out.term_begin) * resolution;
+    degree[k] = a.degree;
+  }
+  CentroidSums sums;
+  if (!fused_centroid(implication, out.aggregation, row, degree, static_cast<int>(fired.size()),
+                      grid_x_.data() + out.x_begin, lo, hi, eps_, sums)) {
+    return false;
+  }
+  result = centroid_of(sums);
+  return true;
 }
 
 double CompiledEngine::integral(const Output& out, std::span<const ActivatedTerm> fired,
@@ -593,6 +738,8 @@ double CompiledEngine::integral(const Output& out, std::span<const ActivatedTerm
         const int touched = group(out, fired, false, ws);
         if (touched >= 0)
           return centroid_grouped(out, fired.front().implication, touched, lo, hi, ws);
+        double result;
+        if (centroid_fused(out, fired, lo, hi, ws, result)) return result;
       }
       aggregate(out, fired, false, lo, hi, y, ws);
       if (bit_exact_) {

@@ -71,7 +71,7 @@ class Workspace {
   std::vector<double> rule_degrees_;         // their activation degrees
   std::vector<double> term_degree_;          // per global term, for grouped aggregation
   std::vector<std::uint32_t> touched_;       // terms with a degree this call
-  std::vector<const double*> row_pointers_;  // their precomputed rows
+  std::vector<const double*> row_pointers_;  // their precomputed rows (or of the fired terms)
   std::vector<double> row_degrees_;          // and their grouped degrees
 };
 
@@ -140,6 +140,7 @@ class CompiledEngine {
     std::uint32_t hi = 0;
     bool has_nan = false;
     bool non_negative = true;
+    bool unit = true;  // every sample in [0, 1]
   };
   struct Proposition {
     std::uint32_t variable = 0;
@@ -211,6 +212,11 @@ class CompiledEngine {
   // Centroid over grouped terms in one fused SIMD pass (CompileOptions::bit_exact false).
   double centroid_grouped(const Output& out, TNorm implication, int touched, std::uint32_t lo,
                           std::uint32_t hi, Workspace& ws) const noexcept;
+  // Centroid over the fired terms in firing order in one fused SIMD pass, any aggregation and
+  // implication but the Drastic and Nilpotent ones; false (nothing done) when a degree or a
+  // row sample lies outside [0, 1] or the implications differ.
+  bool centroid_fused(const Output& out, std::span<const ActivatedTerm> fired, std::uint32_t lo,
+                      std::uint32_t hi, Workspace& ws, double& result) const noexcept;
   // Aggregated membership at samples [lo, hi) of the left (or right) grid into `y`.
   void aggregate(const Output& out, std::span<const ActivatedTerm> fired, bool right,
                  std::uint32_t lo, std::uint32_t hi, double* y, Workspace& ws) const noexcept;

@@ -514,6 +514,7 @@ class EngineCompiler {
           e_.grid_.push_back(m);
           if (std::isnan(m)) info.has_nan = true;
           if (m < 0.0) info.non_negative = false;
+          if (!(m >= 0.0 && m <= 1.0)) info.unit = false;
           if (m != 0.0) {  // NaN counts as support
             info.lo = std::min(info.lo, static_cast<std::uint32_t>(i));
             info.hi = static_cast<std::uint32_t>(i) + 1;
