@@ -112,22 +112,24 @@ inline constexpr bool kRationalFold =
     S == SNorm::kEinsteinSum ||
     (T == TNorm::kEinsteinProduct && (S == SNorm::kAlgebraicSum || S == SNorm::kMaximum));
 
-// One sample group: the aggregated membership of kVectors vectors starting at sample i.
-template <TNorm T, SNorm S>
+// The aggregated membership of kN vectors starting at sample `offset`. The term loop is the
+// outer one so that the kN independent dependency chains (a fraction update is a multiply and
+// an add deep) overlap instead of stalling one after another.
+template <TNorm T, SNorm S, int kN>
 inline void fold_vec(const double* const* row, const double* degree, int count,
                      std::uint32_t offset, V eps, V* y) {
-  constexpr int kVectors = 4 / kWidth;
   if constexpr (kRationalFold<T, S>) {
-    V num[kVectors];
-    V den[kVectors];
-    for (int j = 0; j < kVectors; ++j) {
+    V num[kN];
+    V den[kN];
+    for (int j = 0; j < kN; ++j) {
       num[j] = vzero();
       den[j] = vset1(1.0);
     }
     for (int k = 0; k < count; ++k) {
       const V d = vset1(degree[k]);
-      for (int j = 0; j < kVectors; ++j) {
-        const V m = vload(row[k] + offset + j * kWidth);
+      const double* r = row[k] + offset;
+      for (int j = 0; j < kN; ++j) {
+        const V m = vload(r + j * kWidth);
         if constexpr (T == TNorm::kEinsteinProduct) {
           // v = p / q with q = 2 - (m + d - m d) in [1, 2].
           const V p = vmul(m, d);
@@ -157,46 +159,65 @@ inline void fold_vec(const double* const* row, const double* degree, int count,
       }
       // Z grows by at most 3x per term: renormalise now and then so it cannot overflow.
       if ((k & 63) == 63) {
-        for (int j = 0; j < kVectors; ++j) {
+        for (int j = 0; j < kN; ++j) {
           num[j] = vdiv(num[j], den[j]);
           den[j] = vset1(1.0);
         }
       }
     }
-    for (int j = 0; j < kVectors; ++j) y[j] = vdiv(num[j], den[j]);
+    for (int j = 0; j < kN; ++j) y[j] = vdiv(num[j], den[j]);
   } else {
-    for (int j = 0; j < kVectors; ++j) y[j] = vzero();
+    for (int j = 0; j < kN; ++j) y[j] = vzero();
     for (int k = 0; k < count; ++k) {
       const V d = vset1(degree[k]);
-      for (int j = 0; j < kVectors; ++j) {
-        y[j] = s_vec<S>(y[j], t_vec<T>(vload(row[k] + offset + j * kWidth), d, eps), eps);
+      const double* r = row[k] + offset;
+      for (int j = 0; j < kN; ++j) {
+        y[j] = s_vec<S>(y[j], t_vec<T>(vload(r + j * kWidth), d, eps), eps);
       }
     }
   }
 }
 
+// Sixteen samples per step in four groups of four; group g of a step adds into partial sums
+// 4g..4g+3, the 4-sample tail into group 0, the last < 4 samples into lanes 0..2. Both
+// instruction sets lay the sums out alike, so they give the same values.
 template <TNorm T, SNorm S>
 CentroidSums fused_centroid_kernel(const double* const* row, const double* degree, int count,
                                    const double* xs, std::uint32_t lo, std::uint32_t hi,
                                    double eps) noexcept {
-  constexpr int kVectors = 4 / kWidth;
+  constexpr int kN4 = 4 / kWidth;
+  constexpr int kN16 = 16 / kWidth;
   const V veps = vset1(eps);
-  V xc[kVectors];
-  V ar[kVectors];
-  for (int j = 0; j < kVectors; ++j) xc[j] = ar[j] = vzero();
+  V xc[kN16];
+  V ar[kN16];
+  for (int j = 0; j < kN16; ++j) xc[j] = ar[j] = vzero();
   std::uint32_t i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    V y[kVectors];
-    fold_vec<T, S>(row, degree, count, i, veps, y);
-    for (int j = 0; j < kVectors; ++j) {
+  for (; i + 16 <= hi; i += 16) {
+    V y[kN16];
+    fold_vec<T, S, kN16>(row, degree, count, i, veps, y);
+    for (int j = 0; j < kN16; ++j) {
       xc[j] = vadd(xc[j], vmul(y[j], vload(xs + i + j * kWidth)));
       ar[j] = vadd(ar[j], y[j]);
     }
   }
+  for (; i + 4 <= hi; i += 4) {
+    V y[kN4];
+    fold_vec<T, S, kN4>(row, degree, count, i, veps, y);
+    for (int j = 0; j < kN4; ++j) {
+      xc[j] = vadd(xc[j], vmul(y[j], vload(xs + i + j * kWidth)));
+      ar[j] = vadd(ar[j], y[j]);
+    }
+  }
+  alignas(32) double acc_xc[16];
+  alignas(32) double acc_ar[16];
+  for (int j = 0; j < kN16; ++j) {
+    vstore(acc_xc + j * kWidth, xc[j]);
+    vstore(acc_ar + j * kWidth, ar[j]);
+  }
   CentroidSums s;
-  for (int j = 0; j < kVectors; ++j) {
-    vstore(s.xc + j * kWidth, xc[j]);
-    vstore(s.ar + j * kWidth, ar[j]);
+  for (int l = 0; l < 4; ++l) {
+    s.xc[l] = (acc_xc[l] + acc_xc[4 + l]) + (acc_xc[8 + l] + acc_xc[12 + l]);
+    s.ar[l] = (acc_ar[l] + acc_ar[4 + l]) + (acc_ar[8 + l] + acc_ar[12 + l]);
   }
   // The last < 4 samples in scalar, fuzzylite's own fold (the same values without NaN).
   for (std::uint32_t l = 0; i < hi; ++i, ++l) {
