@@ -198,6 +198,40 @@ std::vector<std::vector<double>> default_specials(const fl::Engine& engine) {
   return result;
 }
 
+// Centroid under one implication and one aggregation, the SIMD kernels' domain: output terms
+// within [0, 1] (the fused pass) and one with a height of 1.5 (the two-pass fallback); Gaussian
+// inputs so that most of the 72 rules fire at once (more than 64 fired terms: the fraction
+// folds renormalise).
+std::string centroid_fll(const char* implication, const char* aggregation, int resolution) {
+  std::ostringstream f;
+  f << "Engine: centroid\n"
+    << "InputVariable: a\n  enabled: true\n  range: 0.000 1.000\n"
+    << "  term: a0 Gaussian 0.000 0.300\n  term: a1 Gaussian 0.500 0.200\n"
+    << "  term: a2 Triangle 0.200 0.600 0.900\n  term: a3 Gaussian 1.000 0.400\n"
+    << "InputVariable: b\n  enabled: true\n  range: -1.000 1.000\n"
+    << "  term: b0 Ramp 1.000 -1.000\n  term: b1 Gaussian 0.000 0.500\n"
+    << "  term: b2 Bell 0.500 0.500 2.000\n"
+    << "OutputVariable: y\n  enabled: true\n  range: 0.000 1.000\n"
+    << "  aggregation: " << aggregation << "\n  defuzzifier: Centroid " << resolution
+    << "\n  default: nan\n"
+    << "  term: y0 Gaussian 0.100 0.100\n  term: y1 Triangle 0.100 0.300 0.500\n"
+    << "  term: y2 Trapezoid 0.300 0.450 0.550 0.800\n  term: y3 Gaussian 0.800 0.200\n"
+    << "  term: y4 Ramp 0.700 1.000\n"
+    << "OutputVariable: w\n  enabled: true\n  range: 0.000 1.000\n"
+    << "  aggregation: " << aggregation << "\n  defuzzifier: Centroid " << resolution
+    << "\n  default: nan\n"
+    << "  term: w0 Triangle 0.000 0.300 0.600 1.500\n  term: w1 Gaussian 0.600 0.200\n"
+    << "RuleBlock: r\n  enabled: true\n  conjunction: AlgebraicProduct\n"
+    << "  disjunction: Maximum\n  implication: " << implication << "\n  activation: General\n";
+  const std::array<const char*, 5> weights = {"", " with 0.500", " with 0.900", "", " with 0.200"};
+  for (int k = 0; k < 72; ++k) {
+    f << "  rule: if a is a" << k % 4 << " and b is b" << (k / 4) % 3 << " then y is y" << k % 5;
+    if (k % 9 == 0) f << " and w is w" << (k / 9) % 2;
+    f << weights[static_cast<std::size_t>(k % 5)] << "\n";
+  }
+  return f.str();
+}
+
 // Param: CompileOptions::bit_exact.
 class FuzzyDifferential : public ::testing::TestWithParam<bool> {};
 
@@ -239,6 +273,23 @@ TEST_P(FuzzyDifferential, SyntheticEnginesCoverEveryOperator) {
     EXPECT_EQ(exact, compared);
   }
   RecordProperty("bit_identical", std::to_string(exact) + "/" + std::to_string(compared));
+}
+
+TEST_P(FuzzyDifferential, CentroidEveryImplicationAndAggregation) {
+  const CompileOptions options{GetParam()};
+  for (std::size_t t = 0; t < kTNorms.size(); ++t) {
+    for (std::size_t s = 0; s < kSNorms.size(); ++s) {
+      const std::string fll =
+          centroid_fll(kTNorms[t], kSNorms[s], (t + s) % 2 == 0 ? 200 : 101);  // 101: tails
+      SCOPED_TRACE(std::string(kTNorms[t]) + " / " + kSNorms[s]);
+      SideBySide both(fl_engine_from_fll(fll),
+                      CompiledEngine::compile(*fl_engine_from_fll(fll), options));
+      run_random(both, 77 + 9 * t + s, 60, default_specials(both.reference()));
+      if (options.bit_exact) {
+        EXPECT_EQ(both.exact(), both.compared());
+      }
+    }
+  }
 }
 
 TEST_P(FuzzyDifferential, DisabledVariablesAndRules) {
