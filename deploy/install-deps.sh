@@ -15,8 +15,9 @@ packages=(
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev libsystemd-dev
   libfuzzylite-dev fuzzylite
   # tests and benchmarks (tshark: the RTPS wire conformance test; DEBIAN_FRONTEND=noninteractive
-  # below answers wireshark-common/install-setuid with its default, no)
-  libgtest-dev libgmock-dev googletest libbenchmark-dev tshark
+  # below answers wireshark-common/install-setuid with its default, no; rt-tests: cyclictest,
+  # the wake-up lateness reference of fuzzynav-bench loop)
+  libgtest-dev libgmock-dev googletest libbenchmark-dev tshark rt-tests
 )
 
 missing=()

@@ -1,0 +1,175 @@
+#pragma once
+// The environment every mode of fuzzynav-bench runs in: a work folder, a generated daemon
+// config (own DDS domain, the source tree's planner and QoS), the real fuzzynavd as a child
+// process, and a fleet of robots (one robot-role transport publishing every robot, plus an
+// operator-role transport reading their statuses).
+#include <sys/types.h>
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "server/transport/transport.hpp"
+#include "tests/integration/process.hpp"
+
+namespace fuzzynav::bench {
+
+// Set by SIGINT/SIGTERM; every loop of the tool polls it.
+extern std::atomic<bool> g_stop_requested;
+void install_stop_handler();
+
+struct BenchOptions {
+  std::string mode;
+  double seconds = 10.0;
+  std::string json_path;
+  std::string md_path;
+  std::string svg_dir;
+  std::string backend = "fastdds";
+  int priority = 80;                    // SCHED_FIFO priority (daemon control thread, cyclictest)
+  int domain_id = -1;                   // -1: derived from the pid
+  std::string work_dir;                 // empty: a temporary folder, removed after a clean run
+  std::string daemon_path;              // empty: fuzzynavd beside this executable
+  std::uint32_t readings = 16;          // sonar readings per scan (a 16-sonar ring)
+  std::size_t robots = 10;              // soak
+  double rate_hz = 100.0;               // soak: daemon loop and robot publishing rate
+  double sample_s = 10.0;               // soak: RSS sampling interval
+  std::size_t samples = 10000;          // e2e: samples per configuration
+  std::size_t start_robots = 16;        // scale
+  std::size_t max_robots = 1024;        // scale: the daemon's robots.max_robots bound
+  std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
+  std::vector<double> periods_ms;       // loop: (empty: 10 and 1)
+};
+
+// Everything the generated fuzzynavd.yaml sets.
+struct DaemonSettings {
+  double period_s = 0.05;
+  double budget_s = 0.04;
+  std::size_t max_robots = 16;
+  double status_rate_hz = 2.0;
+  int fifo_priority = 0;
+  bool mlockall = false;
+  std::string trigger;           // empty: the daemon's default (periodic)
+  std::string fastdds_profiles;  // empty: the source tree's
+  double stale_timeout_s = 0.5;
+  std::string log_level = "info";
+};
+
+// Whether this process may use SCHED_FIFO at `priority` (probed on a throwaway thread).
+[[nodiscard]] bool can_use_fifo(int priority);
+// Applies SCHED_FIFO to the calling thread; false (and nothing changed) if not permitted.
+bool set_thread_fifo(int priority) noexcept;
+
+[[nodiscard]] std::int64_t monotonic_ns() noexcept;
+// Sleeps until `deadline_ns` (CLOCK_MONOTONIC, absolute).
+void sleep_until_ns(std::int64_t deadline_ns) noexcept;
+// Sleeps `seconds` in short steps; false when a stop was requested meanwhile.
+bool sleep_interruptible(double seconds);
+
+// The source tree (compiled in) and the folder of this executable.
+[[nodiscard]] std::string source_path(const std::string& relative);
+[[nodiscard]] std::string self_dir();
+
+// /proc/<pid>/status VmRSS and VmHWM in kB; utime + stime in seconds.
+struct ProcSample {
+  std::int64_t rss_kb = -1;
+  std::int64_t hwm_kb = -1;
+  double cpu_s = -1.0;
+};
+[[nodiscard]] ProcSample proc_sample(pid_t pid);
+
+class WorkDir {
+ public:
+  WorkDir(const std::string& requested, const std::string& tag);
+  ~WorkDir();
+  WorkDir(const WorkDir&) = delete;
+  WorkDir& operator=(const WorkDir&) = delete;
+  [[nodiscard]] std::string file(const std::string& name) const;
+  [[nodiscard]] const std::string& path() const noexcept { return path_; }
+  void keep() noexcept { keep_ = true; }
+
+ private:
+  std::string path_;
+  bool keep_ = false;
+};
+
+// fuzzynavd with a generated config, started in the constructor and stopped by stop() or the
+// destructor.
+class DaemonRun {
+ public:
+  DaemonRun(const BenchOptions& options, const DaemonSettings& settings, const WorkDir& dir,
+            const std::string& tag);
+  [[nodiscard]] const std::string& config_path() const noexcept { return config_path_; }
+  [[nodiscard]] pid_t pid() const noexcept { return process_->pid(); }
+  [[nodiscard]] bool running() { return process_->running(); }
+  // SIGTERM to its process group, SIGKILL after 5 s; the exit code (137: it was killed).
+  std::optional<int> stop();
+  [[nodiscard]] std::string log() const;  // stdout + stderr so far
+  [[nodiscard]] int domain_id() const noexcept { return domain_id_; }
+
+ private:
+  std::string config_path_;
+  int domain_id_ = 0;
+  std::unique_ptr<testing::ChildProcess> process_;
+};
+
+// Robots bench_r0000.. published from one robot-role transport; statuses read by an operator.
+class Fleet {
+ public:
+  Fleet(const std::string& daemon_config, const std::string& backend, std::size_t robots,
+        std::uint32_t readings, const std::string& tag);
+  ~Fleet();
+  Fleet(const Fleet&) = delete;
+  Fleet& operator=(const Fleet&) = delete;
+
+  // Waits for the daemon's endpoints (sonar, pose, goal, command and status); false on timeout.
+  bool wait_discovery(double timeout_s);
+  // An active goal far ahead for robots [begin, end) (all when end is 0); reliable, transient
+  // local. A goal makes the daemon take a robot in, so only robots about to publish get one.
+  void publish_goals(std::size_t begin = 0, std::size_t end = 0);
+  // Pose then sonar of robot i, stamped now; retries a full outbox until `give_up_ns`.
+  // Returns the sonar seq, 0 if it could not be queued.
+  std::uint64_t publish_inputs(std::size_t i, std::int64_t give_up_ns);
+  // Pose and sonar for every robot (one tick); returns how many could not be queued.
+  std::size_t publish_all(std::int64_t give_up_ns);
+
+  [[nodiscard]] std::size_t size() const noexcept { return ids_.size(); }
+  [[nodiscard]] const std::string& id(std::size_t i) const { return ids_[i]; }
+  [[nodiscard]] const server::transport::StatusSample* status(std::size_t i);
+  [[nodiscard]] const server::transport::CommandSample* command(std::size_t i);
+  [[nodiscard]] server::transport::Transport& robot_transport() noexcept { return *robot_; }
+  [[nodiscard]] server::transport::Transport& operator_transport() noexcept { return *operator_; }
+  [[nodiscard]] std::uint64_t outbox_retries() const noexcept { return outbox_retries_; }
+
+ private:
+  std::vector<std::string> ids_;
+  std::vector<std::uint64_t> seq_;
+  std::vector<std::optional<std::size_t>> status_slot_;
+  std::vector<std::optional<std::size_t>> command_slot_;
+  std::unique_ptr<server::transport::Transport> robot_;
+  std::unique_ptr<server::transport::Transport> operator_;
+  server::transport::SonarSample scan_;  // 16 kB: reused
+  std::uint64_t outbox_retries_ = 0;
+};
+
+// Waits up to 30 s for the daemon's endpoints; throws (naming `what`, keeping the logs in
+// `dir`, with the daemon's exit code if it died) when they do not appear.
+void require_discovery(Fleet& fleet, DaemonRun& daemon, WorkDir& dir, const std::string& what);
+
+// Total of a per-robot status counter over every robot that has a status.
+struct FleetCounters {
+  std::size_t with_status = 0;
+  std::size_t active = 0;  // state "active" in the newest status
+  std::uint64_t invalid_samples = 0;
+  std::uint64_t stale_events = 0;
+  std::uint64_t overruns = 0;         // loop-wide: the max over statuses
+  std::uint64_t skipped_slots = 0;    // loop-wide
+  std::uint64_t deadline_missed = 0;  // DDS requested deadline, service side (loop-wide)
+  std::uint64_t cycles = 0;
+  std::uint64_t stale_now = 0;  // robots whose newest status says sonar or pose stale
+};
+[[nodiscard]] FleetCounters fleet_counters(Fleet& fleet);
+
+}  // namespace fuzzynav::bench

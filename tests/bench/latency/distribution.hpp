@@ -1,0 +1,43 @@
+#pragma once
+// A latency distribution in nanoseconds, kept as (value, count) pairs so that exact samples
+// (e2e), cyclictest's 1 us histogram and the daemon's bucket histogram all fit one type.
+// Percentiles are nearest rank, as the daemon's TimingHistogram computes them.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace fuzzynav::bench {
+
+class Distribution {
+ public:
+  void add(std::int64_t value_ns, std::uint64_t count = 1);
+  [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
+  [[nodiscard]] bool empty() const noexcept { return count_ == 0; }
+  // Nearest rank: the smallest value v with at least q * count samples <= v.
+  [[nodiscard]] std::int64_t percentile_ns(double q) const noexcept;
+  [[nodiscard]] std::int64_t max_ns() const noexcept;
+  [[nodiscard]] std::int64_t min_ns() const noexcept;
+  [[nodiscard]] const std::map<std::int64_t, std::uint64_t>& values() const noexcept {
+    return values_;
+  }
+
+ private:
+  std::map<std::int64_t, std::uint64_t> values_;
+  std::uint64_t count_ = 0;
+};
+
+// p50, p99, p99.9 and max in microseconds (NaN where unknown).
+struct Percentiles {
+  double p50_us = 0.0;
+  double p99_us = 0.0;
+  double p999_us = 0.0;
+  double max_us = 0.0;
+  std::uint64_t count = 0;
+};
+[[nodiscard]] Percentiles percentiles(const Distribution& d) noexcept;
+
+// An SVG bar chart of `d` (x: microseconds, y: log10 count), self-contained.
+[[nodiscard]] std::string histogram_svg(const Distribution& d, const std::string& title);
+
+}  // namespace fuzzynav::bench

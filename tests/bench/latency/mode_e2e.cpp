@@ -1,0 +1,350 @@
+// e2e: reaction latency, a sonar scan published by the robot -> the command echoing its seq
+// (CommandSample.sonar_seq) received by the robot, timed by the robot's own clock (send time
+// vs the receive stamp its transport puts on the command). Per backend and transport (Fast
+// DDS: UDP and shared memory; Cyclone DDS: UDP), three paths in the same run:
+//  - raw: a second process of this tool (`pong`) echoes each scan from its DDS reader's
+//    listener with a SteeringCommand: the floor set by the middleware alone;
+//  - periodic: fuzzynavd with loop.trigger periodic (the reaction waits for the next slot: a
+//    random delay before each scan spreads the phase);
+//  - event: fuzzynavd with loop.trigger event (a cycle starts when a scan arrives).
+// Target: event p99 <= raw p99 + 30 us.
+#include <sys/prctl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <optional>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "tests/bench/latency/modes.hpp"
+#include "tests/bench/latency/pong.hpp"
+
+namespace fuzzynav::bench {
+
+namespace transport = server::transport;
+
+namespace {
+
+constexpr double kTargetMarginUs = 30.0;
+constexpr std::size_t kWarmup = 100;
+constexpr std::int64_t kPeriodNs = 10'000'000;  // the daemon's period (event: its watchdog)
+
+struct Setup {
+  std::string backend;
+  std::string transport;  // udp | shm
+  std::string qos_file;   // Fast DDS profiles or the Cyclone config
+};
+
+// The shipped Fast DDS profiles carry SHM and UDP (data then goes over SHM between processes
+// of one host); the UDP variant is the same file without SHM in the participant's transports.
+std::string fastdds_udp_profiles(const WorkDir& dir) {
+  std::ifstream in(source_path("config/qos/fastdds_profiles.xml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  const auto users = xml.find("<userTransports>");
+  const std::string shm = "<transport_id>fuzzynav_shm</transport_id>";
+  const auto at = users == std::string::npos ? users : xml.find(shm, users);
+  if (at == std::string::npos) {
+    throw std::runtime_error("config/qos/fastdds_profiles.xml: no fuzzynav_shm in userTransports");
+  }
+  xml.erase(at, shm.size());
+  const std::string path = dir.file("fastdds_profiles_udp.xml");
+  std::ofstream(path) << xml;
+  return path;
+}
+
+struct PathResult {
+  std::string name;
+  Distribution latency;
+  std::uint64_t lost = 0;
+  std::string error;
+};
+
+transport::TransportOptions client_options(const Setup& s, int domain) {
+  transport::TransportOptions o;
+  o.backend = s.backend;
+  o.domain_id = domain;
+  o.qos_file = s.qos_file;
+  o.role = transport::Role::kRobot;
+  o.participant_name = "fuzzynav_bench_e2e_robot";
+  o.max_robots = 4;
+  return o;
+}
+
+// One scan at a time: publish, wait for the command that echoes it. `spread_ns` > 0 adds a
+// uniform random delay before each scan (periodic mode: the scan's phase within the period).
+PathResult measure(transport::Transport& t, const std::string& name, std::size_t samples,
+                   std::uint32_t readings, std::int64_t spread_ns, bool daemon) {
+  PathResult r;
+  r.name = name;
+  const std::string robot = "bench_e2e";
+  transport::SonarSample scan;
+  scan.robot_id.assign(robot);
+  const std::uint32_t n = std::min<std::uint32_t>(readings, core::kMaxReadings);
+  for (std::uint32_t k = 0; k < n; ++k) {
+    scan.readings[k] = {
+        -3.14159 + 6.28318 * (k + 0.5) / n, 0.0, 0.0, 1.5 + 0.5 * (k % 3), 0.05, 5.0, 0.26, true};
+  }
+  scan.reading_count = n;
+  scan.received_count = n;
+  transport::PoseSample pose;
+  pose.robot_id.assign(robot);
+  std::mt19937_64 rng(42);
+  std::uniform_int_distribution<std::int64_t> phase(0, std::max<std::int64_t>(spread_ns, 1) - 1);
+  auto publish_pose = [&] {
+    ++pose.seq;
+    pose.stamp_ns = monotonic_ns();
+    (void)t.publish(pose);
+    for (int i = 0; i < 200 && !t.outbox_empty(); ++i) {
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
+    }
+  };
+  if (daemon) {
+    transport::GoalSample g;
+    g.robot_id.assign(robot);
+    g.seq = 1;
+    g.goal = {1000.0, 5.0, 0.5, true};
+    (void)t.publish(g);
+    publish_pose();
+  }
+  std::optional<std::size_t> slot;
+  const std::int64_t echo_timeout_ns = 4 * kPeriodNs + 200'000'000;
+  for (std::size_t k = 0; k < samples + kWarmup && !g_stop_requested.load(); ++k) {
+    if (daemon && k % 10 == 0) {
+      publish_pose();  // the pose stays fresh; never in the outbox with a measured scan
+    }
+    if (spread_ns > 0) {
+      sleep_until_ns(monotonic_ns() + phase(rng));
+    }
+    scan.seq = k + 1;
+    const std::int64_t sent = monotonic_ns();
+    scan.stamp_ns = sent;
+    if (!t.publish(scan)) {
+      ++r.lost;
+      continue;
+    }
+    const std::int64_t give_up = sent + echo_timeout_ns;
+    bool echoed = false;
+    while (monotonic_ns() < give_up && !g_stop_requested.load()) {
+      if (!slot) {
+        slot = t.robots().find(robot);
+      }
+      const transport::CommandSample* c = slot ? t.latest_command(*slot) : nullptr;
+      if (c != nullptr && c->sonar_seq >= scan.seq) {
+        if (c->sonar_seq == scan.seq && k >= kWarmup) {
+          r.latency.add(c->receive_ns - sent);
+        }
+        echoed = true;
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::microseconds(10));
+    }
+    if (!echoed && k >= kWarmup) {
+      ++r.lost;
+    }
+  }
+  return r;
+}
+
+bool wait_matched(transport::Transport& t, double timeout_s) {
+  const std::int64_t end = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (monotonic_ns() < end && !g_stop_requested.load()) {
+    if (t.matched(transport::Topic::kSonar) > 0 && t.matched(transport::Topic::kCommand) > 0) {
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return false;
+}
+
+PathResult run_raw(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain) {
+  testing::ChildProcess pong({self_dir() + "/fuzzynav-bench", "pong", "--backend", s.backend,
+                              "--qos", s.qos_file, "--domain", std::to_string(domain)},
+                             dir.file("pong_" + s.backend + "_" + s.transport));
+  auto t = transport::make_transport(client_options(s, domain));
+  t->start();
+  PathResult r;
+  if (!wait_matched(*t, 20.0)) {
+    r.name = "raw DDS echo";
+    r.error = "the pong process was not discovered (log: " + dir.file("pong_*") + ")";
+    t->stop();
+    return r;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both directions matched
+  r = measure(*t, "raw DDS echo", options.samples, options.readings, 0, false);
+  t->stop();
+  pong.kill_group();
+  return r;
+}
+
+PathResult run_daemon(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
+                      const std::string& trigger) {
+  BenchOptions o = options;
+  o.backend = s.backend;
+  o.domain_id = domain;
+  DaemonSettings ds;
+  ds.period_s = static_cast<double>(kPeriodNs) / 1e9;
+  ds.budget_s = 0.8 * ds.period_s;
+  ds.max_robots = 4;
+  ds.status_rate_hz = 1.0;
+  ds.fifo_priority = can_use_fifo(options.priority) ? options.priority : 0;
+  ds.mlockall = ds.fifo_priority > 0;
+  ds.fastdds_profiles = s.backend == "fastdds" ? s.qos_file : "";
+  if (trigger == "event") {
+    ds.trigger = "event";
+  }
+  const std::string tag = "e2e_" + s.backend + "_" + s.transport + "_" + trigger;
+  DaemonRun daemon(o, ds, dir, tag);
+  auto t = transport::make_transport(client_options(s, domain));
+  t->start();
+  PathResult r;
+  r.name = "fuzzynavd " + trigger;
+  if (!wait_matched(*t, 20.0)) {
+    const bool exited = !daemon.running();
+    r.error = exited ? "fuzzynavd exited at start (" + trigger +
+                           " mode unsupported by this build?): " + daemon.log().substr(0, 300)
+                     : "fuzzynavd not discovered within 20 s";
+    t->stop();
+    return r;
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  r = measure(*t, "fuzzynavd " + trigger, options.samples, options.readings,
+              trigger == "periodic" ? kPeriodNs : 0, true);
+  t->stop();
+  (void)daemon.stop();
+  return r;
+}
+
+}  // namespace
+
+Report run_e2e(const BenchOptions& options) {
+  Report report;
+  report.mode = "e2e";
+  // Echo polling sleeps 10 us: without this the kernel's default 50 us timer slack decides.
+  prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  WorkDir dir(options.work_dir, "e2e");
+  std::vector<std::string> backends = {options.backend};
+  if (options.backend == "both") {
+    backends = {"fastdds", "cyclonedds"};
+  }
+  std::vector<Setup> setups;
+  for (const auto& b : backends) {
+    for (const std::string tr : {"udp", "shm"}) {
+      if (!options.transports.empty() &&
+          std::find(options.transports.begin(), options.transports.end(), tr) ==
+              options.transports.end()) {
+        continue;
+      }
+      if (b == "fastdds") {
+        setups.push_back({b, tr,
+                          tr == "udp" ? fastdds_udp_profiles(dir)
+                                      : source_path("config/qos/fastdds_profiles.xml")});
+      } else if (tr == "udp") {
+        setups.push_back({b, tr, source_path("config/qos/cyclonedds.xml")});
+      } else {
+        report.notes.push_back(
+            "cyclonedds shm: not measured. Cyclone DDS 0.10 does shared memory only through "
+            "iceoryx, which Debian 12 does not package (libddsc is built without it)");
+      }
+    }
+  }
+  Table t;
+  t.title = "e2e reaction latency (scan published -> echoing command received), " +
+            std::to_string(options.samples) + " samples per row, " +
+            std::to_string(options.readings) + " readings per scan, daemon period 10 ms";
+  t.header = {"backend",  "transport", "path",       "samples", "lost",
+              "p50 (us)", "p99 (us)",  "p99.9 (us)", "max (us)"};
+  Table v;
+  v.title = "target: event p99 <= raw p99 + 30 us";
+  v.header = {"backend", "transport", "raw p99 (us)", "event p99 (us)", "margin (us)", "verdict"};
+  Json rows = Json::array();
+  const int base_domain =
+      options.domain_id >= 0 ? options.domain_id : 100 + static_cast<int>(getpid() % 100);
+  int run = 0;
+  for (const Setup& s : setups) {
+    if (g_stop_requested.load()) {
+      break;
+    }
+    std::printf("e2e: %s %s ...\n", s.backend.c_str(), s.transport.c_str());
+    std::fflush(stdout);
+    // A fresh domain per path: no endpoint of an earlier run lingers in discovery.
+    std::vector<PathResult> paths;
+    paths.push_back(run_raw(options, s, dir, base_domain + (run++ % 30)));
+    paths.push_back(run_daemon(options, s, dir, base_domain + (run++ % 30), "periodic"));
+    paths.push_back(run_daemon(options, s, dir, base_domain + (run++ % 30), "event"));
+    double raw_p99 = std::nan("");
+    double event_p99 = std::nan("");
+    for (const PathResult& p : paths) {
+      const Percentiles pc = percentiles(p.latency);
+      t.rows.push_back({s.backend, s.transport, p.name, std::to_string(pc.count),
+                        std::to_string(p.lost), fmt_num(pc.p50_us), fmt_num(pc.p99_us),
+                        fmt_num(pc.p999_us), fmt_num(pc.max_us)});
+      if (!p.error.empty()) {
+        report.notes.push_back(s.backend + " " + s.transport + " " + p.name + ": " + p.error);
+      }
+      if (p.name == "raw DDS echo") {
+        raw_p99 = pc.p99_us;
+      } else if (p.name == "fuzzynavd event") {
+        event_p99 = pc.p99_us;
+      }
+      std::string stem = s.backend + "_" + s.transport + "_" + p.name;
+      std::replace(stem.begin(), stem.end(), ' ', '_');
+      report.histograms.emplace_back(stem, p.latency);
+      Json row = Json::object();
+      row["backend"] = s.backend;
+      row["transport"] = s.transport;
+      row["path"] = p.name;
+      row["latency_us"] = to_json(pc);
+      row["lost"] = p.lost;
+      row["error"] = p.error;
+      rows.push(row);
+    }
+    const double margin = event_p99 - raw_p99;
+    const bool met = std::isfinite(margin) && margin <= kTargetMarginUs;
+    report.targets_met = report.targets_met && met;
+    v.rows.push_back({s.backend, s.transport, fmt_num(raw_p99), fmt_num(event_p99), fmt_num(margin),
+                      met ? "met" : "NOT met"});
+  }
+  report.tables.push_back(t);
+  report.tables.push_back(v);
+  Json& j = report.json;
+  j["mode"] = "e2e";
+  j["samples_per_path"] = static_cast<std::uint64_t>(options.samples);
+  j["readings"] = static_cast<std::uint64_t>(options.readings);
+  j["daemon_period_ms"] = static_cast<double>(kPeriodNs) / 1e6;
+  j["target_margin_us"] = kTargetMarginUs;
+  j["rows"] = rows;
+  return report;
+}
+
+int run_pong(const BenchOptions& options, const std::string& qos, const std::string& prefix) {
+  PongOptions p;
+  p.backend = options.backend;
+  p.qos_file = qos;
+  p.domain_id = options.domain_id < 0 ? 0 : options.domain_id;
+  p.topic_prefix = prefix;
+  std::uint64_t echoes = 0;
+  if (p.backend == "cyclonedds") {
+#ifdef FUZZYNAV_BENCH_HAVE_CYCLONEDDS
+    echoes = run_cyclonedds_pong(p, g_stop_requested);
+#else
+    throw std::runtime_error("pong: this build has no Cyclone DDS");
+#endif
+  } else {
+#ifdef FUZZYNAV_BENCH_HAVE_FASTDDS
+    echoes = run_fastdds_pong(p, g_stop_requested);
+#else
+    throw std::runtime_error("pong: this build has no Fast DDS");
+#endif
+  }
+  std::printf("pong: %llu echoes\n", static_cast<unsigned long long>(echoes));
+  return 0;
+}
+
+}  // namespace fuzzynav::bench

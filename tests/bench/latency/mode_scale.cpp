@@ -1,0 +1,273 @@
+// scale: N robots (keyed instances from one robot-role transport) at 20 Hz against one daemon
+// at 20 Hz; N doubles from start_robots until a deadline miss or a stale input appears in a
+// window of S seconds (30 s in the full run). The largest N with none, and the daemon's CPU
+// per robot (utime + stime over the window / N).
+// memory: the daemon's VmRSS idle, and with N robots (the largest the scale run allows).
+#include <cmath>
+#include <cstdio>
+
+#include "tests/bench/latency/modes.hpp"
+#include "tests/bench/latency/ticker.hpp"
+
+namespace fuzzynav::bench {
+
+namespace {
+
+constexpr double kRobotRateHz = 20.0;
+constexpr std::size_t kTargetRobots = 1000;
+
+DaemonSettings fleet_daemon(std::size_t max_robots) {
+  DaemonSettings ds;
+  ds.period_s = 1.0 / kRobotRateHz;
+  ds.budget_s = 0.8 * ds.period_s;
+  ds.max_robots = max_robots;
+  ds.status_rate_hz = 0.5;  // statuses are only read for their counters
+  return ds;
+}
+
+struct Window {
+  std::size_t robots = 0;
+  double seconds = 0.0;
+  std::size_t active_at_start = 0;
+  std::uint64_t overruns = 0;
+  std::uint64_t skipped = 0;
+  std::uint64_t stale_events = 0;
+  std::uint64_t invalid = 0;
+  std::uint64_t dds_deadline = 0;
+  double cpu_s = 0.0;
+  std::int64_t rss_kb = 0;
+  std::int64_t hwm_kb = 0;
+  std::uint64_t late_ticks = 0;
+  std::uint64_t unqueued = 0;
+  std::uint64_t commands = 0;
+  [[nodiscard]] bool clean() const {
+    return overruns == 0 && skipped == 0 && stale_events == 0 && active_at_start == robots;
+  }
+  [[nodiscard]] double cpu_percent_per_robot() const {
+    return robots == 0 ? 0.0 : 100.0 * cpu_s / seconds / static_cast<double>(robots);
+  }
+};
+
+// The first n robots of `fleet` publish at 20 Hz; after all are active, counters are taken
+// over `seconds`.
+Window run_window(DaemonRun& daemon, Fleet& fleet, std::size_t first_new, std::size_t n,
+                  double seconds) {
+  Window w;
+  w.robots = n;
+  // Goals are reliable and transient local: one per robot, before its first inputs.
+  fleet.publish_goals(first_new, n);
+  std::atomic<std::uint64_t> unqueued{0};
+  const auto period_ns = static_cast<std::int64_t>(1e9 / kRobotRateHz);
+  Ticker ticker(kRobotRateHz, 0, [&](std::int64_t slot_ns) {
+    for (std::size_t i = 0; i < n; ++i) {
+      if (fleet.publish_inputs(i, slot_ns + period_ns) == 0) {
+        unqueued.fetch_add(1);
+      }
+    }
+  });
+  const std::int64_t active_by = monotonic_ns() + 20'000'000'000;
+  FleetCounters c = fleet_counters(fleet);
+  while (monotonic_ns() < active_by && !g_stop_requested.load()) {
+    c = fleet_counters(fleet);
+    std::size_t active = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto* s = fleet.status(i);
+      active += (s != nullptr && s->state == std::string_view("active")) ? 1 : 0;
+    }
+    w.active_at_start = active;
+    if (active == n) {
+      break;
+    }
+    sleep_interruptible(0.2);
+  }
+  sleep_interruptible(2.5);  // statuses at 0.5 Hz: one full round after activation
+  const FleetCounters before = fleet_counters(fleet);
+  const ProcSample p0 = proc_sample(daemon.pid());
+  const std::uint64_t late0 = ticker.late_ticks();
+  const std::uint64_t unq0 = unqueued.load();
+  const auto commands = [&] {
+    return fleet.robot_transport()
+        .counters()
+        .received[static_cast<std::size_t>(server::transport::Topic::kCommand)];
+  };
+  const std::uint64_t cmd0 = commands();
+  const std::int64_t t0 = monotonic_ns();
+  sleep_interruptible(seconds);
+  const ProcSample p1 = proc_sample(daemon.pid());
+  w.seconds = static_cast<double>(monotonic_ns() - t0) / 1e9;
+  w.commands = commands() - cmd0;
+  w.late_ticks = ticker.late_ticks() - late0;
+  w.unqueued = unqueued.load() - unq0;
+  sleep_interruptible(2.5);  // the statuses that cover the window's end
+  const FleetCounters after = fleet_counters(fleet);
+  ticker.stop();
+  w.overruns = after.overruns - before.overruns;
+  w.skipped = after.skipped_slots - before.skipped_slots;
+  w.stale_events = after.stale_events - before.stale_events;
+  w.invalid = after.invalid_samples - before.invalid_samples;
+  w.dds_deadline = after.deadline_missed - before.deadline_missed;
+  w.cpu_s = p1.cpu_s - p0.cpu_s;
+  w.rss_kb = p1.rss_kb;
+  w.hwm_kb = p1.hwm_kb;
+  return w;
+}
+
+std::vector<std::string> window_row(const Window& w) {
+  return {std::to_string(w.robots),
+          std::to_string(w.active_at_start),
+          std::to_string(w.overruns),
+          std::to_string(w.skipped),
+          std::to_string(w.stale_events),
+          std::to_string(w.dds_deadline),
+          fmt_num(100.0 * w.cpu_s / std::max(w.seconds, 1e-9), 1),
+          fmt_num(w.cpu_percent_per_robot(), 3),
+          std::to_string(w.rss_kb),
+          std::to_string(w.commands) + " / " +
+              fmt_num(w.seconds * kRobotRateHz * static_cast<double>(w.robots), 0),
+          std::to_string(w.late_ticks) + " / " + std::to_string(w.unqueued),
+          w.clean() ? "clean" : "miss/stale"};
+}
+
+const std::vector<std::string> kWindowHeader = {"robots",
+                                                "active",
+                                                "overruns",
+                                                "skipped",
+                                                "stale",
+                                                "DDS deadline",
+                                                "daemon CPU %",
+                                                "CPU % per robot",
+                                                "RSS (kB)",
+                                                "commands recv / expected",
+                                                "bench late ticks / unqueued",
+                                                "verdict"};
+
+Json window_json(const Window& w) {
+  Json j = Json::object();
+  j["robots"] = static_cast<std::uint64_t>(w.robots);
+  j["seconds"] = w.seconds;
+  j["active_at_start"] = static_cast<std::uint64_t>(w.active_at_start);
+  j["overruns"] = w.overruns;
+  j["skipped_slots"] = w.skipped;
+  j["stale_events"] = w.stale_events;
+  j["invalid_samples"] = w.invalid;
+  j["dds_deadline_missed"] = w.dds_deadline;
+  j["daemon_cpu_s"] = w.cpu_s;
+  j["cpu_percent_per_robot"] = w.cpu_percent_per_robot();
+  j["rss_kb"] = w.rss_kb;
+  j["hwm_kb"] = w.hwm_kb;
+  j["commands_received"] = w.commands;
+  j["bench_late_ticks"] = w.late_ticks;
+  j["bench_unqueued"] = w.unqueued;
+  j["clean"] = w.clean();
+  return j;
+}
+
+}  // namespace
+
+Report run_scale(const BenchOptions& options) {
+  Report report;
+  report.mode = "scale";
+  WorkDir dir(options.work_dir, "scale");
+  const std::size_t max_n = options.max_robots;
+  DaemonRun daemon(options, fleet_daemon(max_n), dir, "scale");
+  Fleet fleet(daemon.config_path(), options.backend, max_n, options.readings, "scale");
+  require_discovery(fleet, daemon, dir, "scale");
+  Table t;
+  t.title = "scale: robots at 20 Hz, daemon at 20 Hz, " + options.backend + ", " +
+            fmt_num(options.seconds, 0) + " s per step";
+  t.header = kWindowHeader;
+  Json steps = Json::array();
+  std::size_t largest_clean = 0;
+  double cpu_per_robot = std::nan("");
+  bool limited_by_bench = false;
+  std::size_t previous = 0;
+  for (std::size_t n = std::min(options.start_robots, max_n); n <= max_n && !g_stop_requested;
+       n = n * 2 > max_n && n < max_n ? max_n : n * 2) {
+    std::printf("scale: %zu robots ...\n", n);
+    std::fflush(stdout);
+    const Window w = run_window(daemon, fleet, previous, n, options.seconds);
+    previous = n;
+    t.rows.push_back(window_row(w));
+    steps.push(window_json(w));
+    if (!w.clean()) {
+      limited_by_bench = w.late_ticks > 0 || w.unqueued > 0;
+      break;
+    }
+    largest_clean = n;
+    cpu_per_robot = w.cpu_percent_per_robot();
+    if (n == max_n) {
+      report.notes.push_back("reached robots.max_robots (" + std::to_string(max_n) +
+                             ", the daemon's configured bound) without a miss");
+      break;
+    }
+  }
+  (void)daemon.stop();
+  report.tables.push_back(t);
+  const bool met = largest_clean >= kTargetRobots;
+  report.targets_met = met;
+  report.notes.push_back(
+      "largest N with no deadline miss and no stale input: " + std::to_string(largest_clean) +
+      " (target >= 1000: " + (met ? "met" : "NOT met") + "), daemon CPU per robot " +
+      fmt_num(cpu_per_robot, 3) + " % of one core");
+  if (limited_by_bench) {
+    report.notes.push_back(
+        "the failing step also had late or unqueued publications on the "
+        "bench side: the load generator shares the machine with the daemon");
+  }
+  Json& j = report.json;
+  j["mode"] = "scale";
+  j["backend"] = options.backend;
+  j["rate_hz"] = kRobotRateHz;
+  j["seconds_per_step"] = options.seconds;
+  j["largest_clean_robots"] = static_cast<std::uint64_t>(largest_clean);
+  j["cpu_percent_per_robot"] = cpu_per_robot;
+  j["target_robots"] = static_cast<std::uint64_t>(kTargetRobots);
+  j["target_met"] = met;
+  j["steps"] = steps;
+  return report;
+}
+
+Report run_memory(const BenchOptions& options) {
+  Report report;
+  report.mode = "memory";
+  WorkDir dir(options.work_dir, "memory");
+  const std::size_t n = options.max_robots;
+  DaemonRun daemon(options, fleet_daemon(n), dir, "memory");
+  Fleet fleet(daemon.config_path(), options.backend, n, options.readings, "memory");
+  require_discovery(fleet, daemon, dir, "memory");
+  sleep_interruptible(2.0);  // idle: discovered, no robot yet
+  const ProcSample idle = proc_sample(daemon.pid());
+  const Window w = run_window(daemon, fleet, 0, n, options.seconds);
+  (void)daemon.stop();
+  Table t;
+  t.title =
+      "daemon memory, " + options.backend + " (robots.max_robots = " + std::to_string(n) + ")";
+  t.header = {"state", "VmRSS (kB)", "VmHWM (kB)"};
+  t.rows.push_back(
+      {"idle (discovered, no robot)", std::to_string(idle.rss_kb), std::to_string(idle.hwm_kb)});
+  t.rows.push_back(
+      {std::to_string(n) + " robots at 20 Hz", std::to_string(w.rss_kb), std::to_string(w.hwm_kb)});
+  report.tables.push_back(t);
+  Table wt;
+  wt.title = "the window the figure was taken in";
+  wt.header = kWindowHeader;
+  wt.rows.push_back(window_row(w));
+  report.tables.push_back(wt);
+  report.notes.push_back("RSS per robot: " +
+                         fmt_num(static_cast<double>(w.rss_kb - idle.rss_kb) /
+                                     static_cast<double>(std::max<std::size_t>(n, 1)),
+                                 1) +
+                         " kB");
+  Json& j = report.json;
+  j["mode"] = "memory";
+  j["backend"] = options.backend;
+  j["robots"] = static_cast<std::uint64_t>(n);
+  j["idle_rss_kb"] = idle.rss_kb;
+  j["idle_hwm_kb"] = idle.hwm_kb;
+  j["loaded_rss_kb"] = w.rss_kb;
+  j["loaded_hwm_kb"] = w.hwm_kb;
+  j["window"] = window_json(w);
+  return report;
+}
+
+}  // namespace fuzzynav::bench
