@@ -46,4 +46,6 @@ trap:
   stall_time_s: 15.0
   progress_m: 0.3
   follow_clearance_m: 0.35
-  escape_timeout_s: 15.0
+  escape_timeout_s: 15.0   # then back to the planner; the next trap takes the other side
+  leave_margin_m: 0.2
+  leave_lookahead_m: 1.5

@@ -42,12 +42,15 @@ void perceive(const PlannerInput& input, Perception& out) noexcept {
   out.goal_angle_rad = geometry::bearing_of(out.goal_m);
 }
 
-bool goal_way_clear(const Perception& p, double radius_m, double margin_m) noexcept {
+bool goal_way_clear(const Perception& p, double radius_m, double margin_m,
+                    double lookahead_m) noexcept {
+  if (p.goal_distance_m <= 0.0) return true;
+  const double along_max = std::min(1.0, lookahead_m / p.goal_distance_m);
   const geometry::Vec2 origin{0.0, 0.0};
   for (const ObstaclePoint& o : p.obstacles()) {
     const geometry::SegmentCoordinates s =
         geometry::segment_coordinates(origin, p.goal_m, o.position_m);
-    if (s.along > 0.0 && s.along < 1.0 && std::abs(s.lateral_m) < radius_m + margin_m) {
+    if (s.along > 0.0 && s.along < along_max && std::abs(s.lateral_m) < radius_m + margin_m) {
       return false;
     }
   }

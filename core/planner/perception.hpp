@@ -42,8 +42,11 @@ struct Perception {
 // Fills `out` from the input (pose and goal must be finite; checked by the caller).
 void perceive(const PlannerInput& input, Perception& out) noexcept;
 
-// True when no obstacle point bars the straight way from the robot to the goal: none lies
-// between them (along the way) closer laterally than radius + margin.
-bool goal_way_clear(const Perception& p, double radius_m, double margin_m) noexcept;
+// True when no obstacle point bars the straight way from the robot to the goal within
+// lookahead_m: none lies on that part of the way closer laterally than radius + margin.
+// (The near part is what the robot can judge: far points are few and sparse with sonar, and
+// the whole way across a cluttered field is almost never seen clear.)
+bool goal_way_clear(const Perception& p, double radius_m, double margin_m,
+                    double lookahead_m) noexcept;
 
 }  // namespace fuzzynav::core

@@ -176,10 +176,13 @@ std::vector<Field> fields() {
                                                       "clearance kept while following a boundary"),
       real<&C::trap, &TrapParams::escape_timeout_s>(
           "trap.escape_timeout_s", "s", 1.0, 3600.0,
-          "after this long on one side, follow the other"),
+          "after this long escaping, hand back to the planner (next trap: other side)"),
       real<&C::trap, &TrapParams::leave_margin_m>(
           "trap.leave_margin_m", "m", 0.0, 10.0,
           "leave the boundary once closer to the goal than at the trap by this"),
+      real<&C::trap, &TrapParams::leave_lookahead_m>(
+          "trap.leave_lookahead_m", "m", 0.1, 100.0,
+          "... and the straight way to the goal is clear this far ahead"),
   };
 }
 

@@ -66,8 +66,9 @@ struct TrapParams {
   double progress_m = 0.3;           // progress means the goal distance drops by this
   double spin_limit_rad = 12.6;      // net rotation without progress => trapped (loop/oscillation)
   double follow_clearance_m = 0.35;  // boundary following keeps this clearance
-  double escape_timeout_s = 15.0;    // give up one side after this long, try the other
+  double escape_timeout_s = 15.0;    // hand back to the planner after this long escaping
   double leave_margin_m = 0.2;       // leave when closer to the goal than at the trap by this
+  double leave_lookahead_m = 1.5;    // ... and the way to the goal is clear this far ahead
 };
 
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.

@@ -10,6 +10,8 @@ namespace fuzzynav::core {
 namespace {
 
 constexpr double kNsPerS = 1e9;
+// Beyond this many follow clearances the boundary counts as lost.
+constexpr double kLostBoundaryFactor = 3.0;
 
 // Which side to keep the boundary on: the one whose direction of travel along the nearest
 // obstacle (its tangent) points closer to the goal, as a Bug algorithm turns towards it.
@@ -37,44 +39,63 @@ void reset_trap(PlannerState& state, std::int64_t now_ns) noexcept {
   state.escape_side = 0;
 }
 
+namespace {
+
+// A fresh progress window from the current goal distance.
+void restart_window(PlannerState& state, double goal_distance_m, std::int64_t now_ns) noexcept {
+  state.best_goal_distance_m = goal_distance_m;
+  state.best_progress_ns = now_ns;
+  state.heading_integral_rad = 0.0;
+}
+
+// A boundary to follow: some point within the distance at which follow_boundary still
+// tracks one (beyond it, it has lost the boundary).
+bool boundary_near(const Perception& p, const TrapParams& params) noexcept {
+  return p.min_clearance_m < kLostBoundaryFactor * params.follow_clearance_m;
+}
+
+}  // namespace
+
 bool update_trap(const Perception& perception, const PlannerInput& input, PlannerState& state,
                  const TrapParams& params, double barrier_margin_m, std::int64_t now_ns,
                  double dt_s) noexcept {
   const double d = perception.goal_distance_m;
   if (state.best_goal_distance_m > 1e299 || state.last_step_ns < 0) {
-    state.best_goal_distance_m = d;
-    state.best_progress_ns = now_ns;
-    state.heading_integral_rad = 0.0;
+    restart_window(state, d, now_ns);
   }
   if (state.last_step_ns >= 0)
     state.heading_integral_rad += state.last_command.angular_radps * dt_s;
 
   if (state.escaping) {
     const bool closer = d < state.escape_start_goal_distance_m - params.leave_margin_m;
-    if (closer && goal_way_clear(perception, input.limits.radius_m, barrier_margin_m)) {
-      state.escaping = false;
-      state.best_goal_distance_m = d;
-      state.best_progress_ns = now_ns;
-      state.heading_integral_rad = 0.0;
-      return false;
-    }
-    if (static_cast<double>(now_ns - state.escape_start_ns) > params.escape_timeout_s * kNsPerS) {
-      state.escape_side = static_cast<std::int8_t>(-state.escape_side);
-      state.escape_start_ns = now_ns;
-    }
-    return true;
+    const bool leave = closer && goal_way_clear(perception, input.limits.radius_m, barrier_margin_m,
+                                                params.leave_lookahead_m);
+    // Timed out: the planner gets the robot back with a fresh window (rather than the
+    // boundary being followed back the other way, which returns the robot to the trap); a
+    // new trap takes the other side.
+    const bool timed_out =
+        static_cast<double>(now_ns - state.escape_start_ns) > params.escape_timeout_s * kNsPerS;
+    // Lost the boundary (open space): following it no longer leads anywhere.
+    if (!leave && !timed_out && boundary_near(perception, params)) return true;
+    state.escaping = false;
+    restart_window(state, d, now_ns);
+    return false;
   }
 
   if (d < state.best_goal_distance_m - params.progress_m) {
-    state.best_goal_distance_m = d;
-    state.best_progress_ns = now_ns;
-    state.heading_integral_rad = 0.0;
+    restart_window(state, d, now_ns);
     return false;
   }
   const bool stalled =
       static_cast<double>(now_ns - state.best_progress_ns) > params.stall_time_s * kNsPerS;
   const bool spinning = std::abs(state.heading_integral_rad) > params.spin_limit_rad;
   if (!stalled && !spinning) return false;
+  if (!boundary_near(perception, params)) {
+    // Stalled in the open: there is no boundary to follow, the planner keeps the robot.
+    state.best_progress_ns = now_ns;
+    state.heading_integral_rad = 0.0;
+    return false;
+  }
 
   state.escaping = true;
   ++state.trap_events;
@@ -108,7 +129,8 @@ MotionRequest follow_boundary(const Perception& perception, const PlannerState& 
   if (front_blocked) {
     heading = -s * geometry::kPi / 2.0;  // turn away from the boundary side
     speed = 0.0;
-  } else if (nearest == nullptr || nearest->clearance_m > 3.0 * params.follow_clearance_m) {
+  } else if (nearest == nullptr ||
+             nearest->clearance_m > kLostBoundaryFactor * params.follow_clearance_m) {
     heading = s * geometry::kPi / 4.0;  // lost the boundary: curve back towards it
   } else {
     // Tangent to the boundary, bent towards it when too far and away when too close.

@@ -65,36 +65,106 @@ TEST(TrapEscape, ProgressPostponesDetection) {
   }
 }
 
-TEST(TrapEscape, LeavesWhenGoalVisibleAndCloser) {
-  const PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+// A perception with one wall point on the left at `clearance_m` and the goal ahead.
+Perception wall_on_left(const PlannerConfig& config, double clearance_m, double goal_m) {
   Perception p;
-  p.goal_m = {5.0, 0.0};
-  p.goal_distance_m = 5.0;
-  PlannerInput in;
-  in.limits = config.limits;
+  p.goal_m = {goal_m, 0.0};
+  p.goal_distance_m = goal_m;
+  const double distance_m = clearance_m + config.limits.radius_m;
+  p.points[0].position_m = {0.0, distance_m};
+  p.points[0].distance_m = distance_m;
+  p.points[0].clearance_m = clearance_m;
+  p.points[0].angle_rad = testing::kPi / 2;
+  p.point_count = 1;
+  p.min_clearance_m = clearance_m;
+  return p;
+}
+
+PlannerState escaping_state(double trap_goal_distance_m) {
   PlannerState state;
   state.escaping = true;
   state.escape_side = 1;
-  state.escape_start_goal_distance_m = 6.0;
+  state.escape_start_goal_distance_m = trap_goal_distance_m;
   state.escape_start_ns = 0;
   state.last_step_ns = 0;
-  state.best_goal_distance_m = 6.0;
-  // Closer and nothing in the way: leave.
+  state.best_goal_distance_m = trap_goal_distance_m;
+  state.trap_events = 1;
+  return state;
+}
+
+TEST(TrapEscape, LeavesWhenCloserAndTheNearWayIsClear) {
+  const PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+  PlannerInput in;
+  in.limits = config.limits;
+  Perception p = wall_on_left(config, 0.3, 5.0);
+  // Closer than at the trap and nothing on the way: leave, with a fresh progress window.
+  PlannerState state = escaping_state(6.0);
   EXPECT_FALSE(update_trap(p, in, state, config.trap, 0.1, kStepNs, 0.1));
   EXPECT_FALSE(state.escaping);
-  // Closer but a point bars the way: keep following.
-  state.escaping = true;
-  p.points[0].position_m = {2.0, 0.1};
-  p.point_count = 1;
+  EXPECT_EQ(state.best_goal_distance_m, 5.0);
+  EXPECT_EQ(state.best_progress_ns, kStepNs);
+  // Closer but a point bars the near way: keep following.
+  state = escaping_state(6.0);
+  p.points[1].position_m = {0.5 * config.trap.leave_lookahead_m, 0.1};
+  p.point_count = 2;
   EXPECT_TRUE(update_trap(p, in, state, config.trap, 0.1, 2 * kStepNs, 0.1));
-  // Not closer than at the trap point: keep following.
-  p.point_count = 0;
-  p.goal_distance_m = 5.9;
-  EXPECT_TRUE(update_trap(p, in, state, config.trap, 0.1, 3 * kStepNs, 0.1));
-  // After the escape timeout the side flips.
-  const std::int64_t late = static_cast<std::int64_t>((config.trap.escape_timeout_s + 1) * 1e9);
-  EXPECT_TRUE(update_trap(p, in, state, config.trap, 0.1, late, 0.1));
-  EXPECT_EQ(state.escape_side, -1);
+  // A point on the way but beyond the look-ahead does not keep the robot following.
+  p.points[1].position_m = {config.trap.leave_lookahead_m + 0.5, 0.1};
+  EXPECT_FALSE(update_trap(p, in, state, config.trap, 0.1, 3 * kStepNs, 0.1));
+  // Not closer than at the trap point by the leave margin: keep following.
+  state = escaping_state(6.0);
+  p.point_count = 1;
+  p.goal_distance_m = 6.0 - 0.5 * config.trap.leave_margin_m;
+  p.goal_m = {p.goal_distance_m, 0.0};
+  EXPECT_TRUE(update_trap(p, in, state, config.trap, 0.1, 4 * kStepNs, 0.1));
+}
+
+TEST(TrapEscape, TimeoutAndLostBoundaryHandBackToThePlanner) {
+  const PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+  PlannerInput in;
+  in.limits = config.limits;
+  const Perception p = wall_on_left(config, 0.3, 6.0);  // not closer: no leave
+  PlannerState state = escaping_state(6.0);
+  const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
+  EXPECT_TRUE(
+      update_trap(p, in, state, config.trap, 0.1, ns(config.trap.escape_timeout_s - 1), 0.1));
+  // Timed out: back to the planner on a fresh window (not the other side of the boundary).
+  const std::int64_t late = ns(config.trap.escape_timeout_s + 1);
+  EXPECT_FALSE(update_trap(p, in, state, config.trap, 0.1, late, 0.1));
+  EXPECT_FALSE(state.escaping);
+  EXPECT_EQ(state.best_progress_ns, late);
+  // Lost the boundary: nothing within reach of the follower, back to the planner at once.
+  state = escaping_state(6.0);
+  const Perception open = wall_on_left(config, 10.0 * config.trap.follow_clearance_m, 6.0);
+  EXPECT_FALSE(update_trap(open, in, state, config.trap, 0.1, kStepNs, 0.1));
+  EXPECT_FALSE(state.escaping);
+}
+
+TEST(TrapEscape, StallInTheOpenStartsNoEscapeAndRepeatedTrapsAlternateSides) {
+  const PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+  PlannerInput in;
+  in.limits = config.limits;
+  const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
+  const double stall_s = config.trap.stall_time_s + 1;
+  // No boundary near: the stall restarts the window instead of escaping.
+  const Perception open = wall_on_left(config, 10.0 * config.trap.follow_clearance_m, 6.0);
+  PlannerState state;
+  EXPECT_FALSE(update_trap(open, in, state, config.trap, 0.1, 0, 0.1));
+  state.last_step_ns = 0;
+  EXPECT_FALSE(update_trap(open, in, state, config.trap, 0.1, ns(stall_s), 0.1));
+  EXPECT_EQ(state.trap_events, 0U);
+  EXPECT_EQ(state.best_progress_ns, ns(stall_s));
+  // A wall near: the same stall is a trap; after a hand-back the next trap takes the other side.
+  const Perception wall = wall_on_left(config, 0.3, 6.0);
+  EXPECT_TRUE(update_trap(wall, in, state, config.trap, 0.1, ns(2 * stall_s), 0.1));
+  EXPECT_EQ(state.trap_events, 1U);
+  const std::int8_t first_side = state.escape_side;
+  EXPECT_NE(first_side, 0);
+  const std::int64_t back = ns(2 * stall_s + config.trap.escape_timeout_s + 1);
+  EXPECT_FALSE(update_trap(wall, in, state, config.trap, 0.1, back, 0.1));
+  EXPECT_TRUE(update_trap(wall, in, state, config.trap, 0.1, back + ns(stall_s), 0.1));
+  EXPECT_EQ(state.trap_events, 2U);
+  EXPECT_EQ(state.escape_side, -first_side);
 }
 
 TEST(TrapEscape, BoundaryFollowingKeepsTheWallOnItsSide) {
