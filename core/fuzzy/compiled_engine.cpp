@@ -84,7 +84,24 @@ inline V vabs(V a) {
 inline V vselect(V mask, V a, V b) {
   return _mm_or_pd(_mm_and_pd(mask, a), _mm_andnot_pd(mask, b));
 }
+inline V vand(V a, V b) {
+  return _mm_and_pd(a, b);
+}
+// ~a & b
+inline V vandnot(V a, V b) {
+  return _mm_andnot_pd(a, b);
+}
+inline V vunord(V a, V b) {
+  return _mm_cmpunord_pd(a, b);
+}
+inline bool vany(V mask) {
+  return _mm_movemask_pd(mask) != 0;
+}
+inline V vgather(const double* base, const std::uint32_t* index) {
+  return _mm_set_pd(base[index[1]], base[index[0]]);
+}
 #include "core/fuzzy/centroid_kernel.inc"
+#include "core/fuzzy/membership_kernel.inc"
 }  // namespace sse2
 
 #pragma GCC push_options
@@ -137,11 +154,33 @@ inline V vabs(V a) {
 inline V vselect(V mask, V a, V b) {
   return _mm256_blendv_pd(b, a, mask);
 }
+inline V vand(V a, V b) {
+  return _mm256_and_pd(a, b);
+}
+inline V vandnot(V a, V b) {
+  return _mm256_andnot_pd(a, b);
+}
+inline V vunord(V a, V b) {
+  return _mm256_cmp_pd(a, b, _CMP_UNORD_Q);
+}
+inline bool vany(V mask) {
+  return _mm256_movemask_pd(mask) != 0;
+}
+inline V vgather(const double* base, const std::uint32_t* index) {
+  return _mm256_set_pd(base[index[3]], base[index[2]], base[index[1]], base[index[0]]);
+}
 #include "core/fuzzy/centroid_kernel.inc"
+#include "core/fuzzy/membership_kernel.inc"
 }  // namespace avx2
 #pragma GCC pop_options
 
 const bool kHasAvx2 = __builtin_cpu_supports("avx2");
+
+bool shape_memberships(const double* params, const std::uint32_t* input, const std::uint32_t* term,
+                       std::size_t groups, const double* x_of, double* m, double eps) noexcept {
+  return kHasAvx2 ? avx2::shape_memberships(params, input, term, groups, x_of, m, eps)
+                  : sse2::shape_memberships(params, input, term, groups, x_of, m, eps);
+}
 
 template <int K, bool kMinimum>
 CentroidSums centroid_kernel(const double* const* row, const double* degree, int count,
@@ -312,7 +351,7 @@ std::size_t CompiledEngine::output_index(std::string_view name) const {
 Workspace CompiledEngine::make_workspace() const {
   Workspace ws;
   ws.input_values_.assign(inputs_.size(), kNaN);
-  ws.term_memberships_.assign(terms_.size(), kNaN);
+  ws.term_memberships_.assign(terms_.size() + 1, kNaN);  // + the padding lanes' slot
   ws.output_values_.assign(outputs_.size(), kNaN);
   ws.previous_values_.assign(outputs_.size(), kNaN);
   std::size_t activated = 0;
@@ -342,7 +381,7 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
                              Workspace& ws) const noexcept {
   if (inputs.size() != inputs_.size() || outputs.size() != outputs_.size() ||
       ws.input_values_.size() != inputs_.size() || ws.output_values_.size() != outputs_.size() ||
-      ws.term_memberships_.size() != terms_.size()) {
+      ws.term_memberships_.size() != terms_.size() + 1) {
     std::fill(outputs.begin(), outputs.end(), kNaN);
     return;
   }
@@ -352,19 +391,33 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
   }
   const TermContext ctx = term_context(ws);
   bool any_nan = false;
-  for (const auto& used : input_terms_used_) {
-    const Term& term = terms_[used.term];
-    const double x = ws.input_values_[used.input];
-    double m;
-    if (term.kind == TermKind::kTriangle && !std::isnan(x)) {
-      m = triangle_membership(term, x, eps_);
-    } else if (term.kind == TermKind::kTrapezoid && !std::isnan(x)) {
-      m = trapezoid_membership(term, x, eps_);
-    } else {
-      m = membership(term, x, ctx);
+  bool nan_input = false;
+  for (const double x : ws.input_values_) nan_input = nan_input || std::isnan(x);
+  if (!nan_input) {
+    // Triangles and trapezoids in SIMD, the other terms one by one.
+    any_nan = shape_memberships(shape_params_.data(), shape_input_.data(), shape_term_.data(),
+                                shape_input_.size() / 4, ws.input_values_.data(),
+                                ws.term_memberships_.data(), eps_);
+    for (const auto& used : input_terms_other_) {
+      const double m = membership(terms_[used.term], ws.input_values_[used.input], ctx);
+      ws.term_memberships_[used.term] = m;
+      any_nan = any_nan || std::isnan(m);
     }
-    ws.term_memberships_[used.term] = m;
-    any_nan = any_nan || std::isnan(m);
+  } else {
+    for (const auto& used : input_terms_used_) {
+      const Term& term = terms_[used.term];
+      const double x = ws.input_values_[used.input];
+      double m;
+      if (term.kind == TermKind::kTriangle && !std::isnan(x)) {
+        m = triangle_membership(term, x, eps_);
+      } else if (term.kind == TermKind::kTrapezoid && !std::isnan(x)) {
+        m = trapezoid_membership(term, x, eps_);
+      } else {
+        m = membership(term, x, ctx);
+      }
+      ws.term_memberships_[used.term] = m;
+      any_nan = any_nan || std::isnan(m);
+    }
   }
   ws.nan_memberships_ = any_nan;
   std::fill(ws.activated_count_.begin(), ws.activated_count_.end(), 0U);
@@ -427,15 +480,21 @@ void CompiledEngine::run_block(const RuleBlock& block, Workspace& ws) const noex
   std::uint32_t count = 0;
   if (block.min_pairs && !ws.nan_memberships_ && block.rule_begin < block.rule_end) {
     // The common case: every rule "a is x and b is y" under Minimum, no NaN membership.
+    // Flat weight and enabled arrays, bounds and eps in locals: the stores below may alias
+    // any double or uint32 the compiler would otherwise reload every iteration.
     const double* m = ws.term_memberships_.data();
     const std::uint32_t* load = loads_.data() + rules_[block.rule_begin].load_begin;
-    for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r, load += 2) {
+    const double* weight = rule_weight_.data();
+    const std::uint8_t* enabled = rule_enabled_.data();
+    const double eps = eps_;
+    const std::uint32_t end = block.rule_end;
+    for (std::uint32_t r = block.rule_begin; r < end; ++r, load += 2) {
       const double a = m[load[0]];
       const double b = m[load[1]];
-      const double degree = rules_[r].weight * (a < b ? a : b);
+      const double degree = weight[r] * (a < b ? a : b);
       degrees[r] = degree;
       firing[count] = r;
-      count += static_cast<std::uint32_t>(rules_[r].enabled & (degree >= eps_));
+      count += static_cast<std::uint32_t>(enabled[r] & (degree >= eps));
     }
   } else {
     for (std::uint32_t r = block.rule_begin; r < block.rule_end; ++r) {

@@ -57,7 +57,7 @@ class Workspace {
  private:
   friend class CompiledEngine;
   std::vector<double> input_values_;      // after lock-range
-  std::vector<double> term_memberships_;  // per global term, input terms only
+  std::vector<double> term_memberships_;  // per global term, input terms only (+ 1 scratch)
   bool nan_memberships_ = false;          // any of them NaN this call
   std::vector<double> output_values_;     // current value of each output (persists)
   std::vector<double> previous_values_;   // fl::OutputVariable::_previousValue
@@ -234,13 +234,22 @@ class CompiledEngine {
     std::uint32_t term = 0;
     std::uint32_t input = 0;
   };
-  std::vector<InputTerm> input_terms_used_;  // input terms that rules read
+  std::vector<InputTerm> input_terms_used_;   // input terms that rules read
+  std::vector<InputTerm> input_terms_other_;  // those that are no Triangle or Trapezoid
+  // The Triangle and Trapezoid terms among them, in groups of four SIMD lanes: per group
+  // a[4] b[4] c[4] d[4] height[4] kind[4] (1.0: trapezoid); padding lanes write to the slot
+  // after the last term.
+  std::vector<double> shape_params_;
+  std::vector<std::uint32_t> shape_input_;
+  std::vector<std::uint32_t> shape_term_;
   std::vector<Proposition> propositions_;
   std::vector<Hedge> hedges_;
   std::vector<Instruction> code_;
   std::vector<std::uint32_t> loads_;
   std::vector<Conclusion> conclusions_;
   std::vector<Rule> rules_;
+  std::vector<double> rule_weight_;         // rules_[r].weight, flat for the min-pairs loop
+  std::vector<std::uint8_t> rule_enabled_;  // rules_[r].enabled
   std::vector<RuleBlock> blocks_;
   std::vector<double> grid_x_;     // per integral output: its sample abscissae
   std::vector<double> grid_;       // precomputed output-term memberships

@@ -77,6 +77,11 @@ class EngineCompiler {
       begin += out.activated_capacity;
     }
     sample_outputs();
+    group_shapes();
+    for (const auto& rule : e_.rules_) {
+      e_.rule_weight_.push_back(rule.weight);
+      e_.rule_enabled_.push_back(rule.enabled ? 1 : 0);
+    }
     return std::move(e_);
   }
 
@@ -487,6 +492,42 @@ class EngineCompiler {
       e_.loads_.push_back(e_.propositions_[code[k].proposition].term);
     }
     r.load_count = static_cast<std::uint32_t>(e_.loads_.size()) - r.load_begin;
+  }
+
+  // Triangle and Trapezoid input terms into SIMD groups of four (CompiledEngine::process).
+  void group_shapes() {
+    std::vector<CompiledEngine::InputTerm> shapes;
+    for (const auto& used : e_.input_terms_used_) {
+      const TermKind kind = e_.terms_[used.term].kind;
+      if (kind == TermKind::kTriangle || kind == TermKind::kTrapezoid) {
+        shapes.push_back(used);
+      } else {
+        e_.input_terms_other_.push_back(used);
+      }
+    }
+    const auto padding = static_cast<std::uint32_t>(e_.terms_.size());
+    for (std::size_t g = 0; g < shapes.size(); g += 4) {
+      double lane[6][4] = {{0, 0, 0, 0}, {1, 1, 1, 1}, {2, 2, 2, 2},
+                           {3, 3, 3, 3}, {1, 1, 1, 1}, {0, 0, 0, 0}};
+      for (std::size_t l = 0; l < 4; ++l) {
+        if (g + l >= shapes.size()) {
+          e_.shape_input_.push_back(0);
+          e_.shape_term_.push_back(padding);
+          continue;
+        }
+        const Term& t = e_.terms_[shapes[g + l].term];
+        const bool trapezoid = t.kind == TermKind::kTrapezoid;
+        lane[0][l] = t.p[0];
+        lane[1][l] = t.p[1];
+        lane[2][l] = t.p[2];
+        lane[3][l] = trapezoid ? t.p[3] : t.p[2];
+        lane[4][l] = t.height;
+        lane[5][l] = trapezoid ? 1.0 : 0.0;
+        e_.shape_input_.push_back(shapes[g + l].input);
+        e_.shape_term_.push_back(shapes[g + l].term);
+      }
+      for (const auto& row : lane) e_.shape_params_.insert(e_.shape_params_.end(), row, row + 4);
+    }
   }
 
   // Every output term of an integral output, sampled where fuzzylite's defuzzifier samples.
