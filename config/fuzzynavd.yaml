@@ -1,6 +1,7 @@
 # fuzzynavd configuration. Units are SI; relative paths are relative to this file's folder.
 # Every key is optional (defaults and bounds: `fuzzynavd --help-config`, README "Configuration").
 loop:
+  trigger: periodic              # periodic | event (a cycle per arriving scan; period = watchdog)
   period_s: 0.05                 # 20 Hz control loop on absolute deadlines
   deadline_budget_s: 0.04        # a cycle ending later than this after its slot is an overrun
   max_consecutive_misses: 3      # K overruns in a row => safe stop to every robot

@@ -23,6 +23,9 @@ params::Schema build_schema() {
   Schema s;
   s.add(real("loop.period_s", "s", 0.001, 1.0, 0.05,
              "control period; cycles start at absolute deadlines"));
+  s.add(choice("loop.trigger", {"periodic", "event"}, "periodic",
+               "periodic: a cycle per period slot; event: a cycle per arriving sonar scan, "
+               "with the period as the watchdog (every robot stepped at least once per period)"));
   s.add(real("loop.deadline_budget_s", "s", 0.0001, 1.0, 0.04,
              "compute budget; a cycle finishing later than this after its slot is an overrun"));
   s.add(integer("loop.max_consecutive_misses", "", 1, 1000, 3,
@@ -83,6 +86,7 @@ DaemonConfig load_daemon_config(const std::string& path, const std::string& back
   DaemonConfig c;
   c.source_file = path;
   c.loop.period_ns = to_ns(v.real("loop.period_s"));
+  c.loop.trigger = v.text("loop.trigger") == "event" ? LoopTrigger::kEvent : LoopTrigger::kPeriodic;
   c.loop.budget_ns = to_ns(v.real("loop.deadline_budget_s"));
   if (c.loop.budget_ns > c.loop.period_ns) {
     v.fail("loop.deadline_budget_s", "must not exceed loop.period_s");

@@ -14,7 +14,12 @@
 
 namespace fuzzynav::server::config {
 
+// What starts a control cycle: the period's absolute slots, or a sonar scan arriving (the
+// period then only bounds the gap: a robot is stepped at least once per period regardless).
+enum class LoopTrigger : std::uint8_t { kPeriodic, kEvent };
+
 struct LoopConfig {
+  LoopTrigger trigger = LoopTrigger::kPeriodic;
   std::int64_t period_ns = 50'000'000;          // control period (absolute deadlines)
   std::int64_t budget_ns = 40'000'000;          // compute budget within the period
   std::uint32_t max_consecutive_misses = 3;     // K: then every robot gets a safe stop

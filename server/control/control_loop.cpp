@@ -1,5 +1,6 @@
 #include "server/control/control_loop.hpp"
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <ctime>
@@ -82,6 +83,11 @@ void SystemClock::sleep_until_ns(std::int64_t deadline_ns) noexcept {
   (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
 }
 
+bool SystemClock::wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+                                std::int64_t deadline_ns) noexcept {
+  return bell.wait(seen, deadline_ns);
+}
+
 ControlLoop::ControlLoop(const config::LoadedConfig& initial, transport::Transport& transport)
     : active_(&initial),
       transport_(transport),
@@ -104,6 +110,7 @@ bool ControlLoop::offer_pending() const noexcept {
 LoopStats ControlLoop::stats() const noexcept {
   LoopStats s;
   s.cycles = progress_.load(std::memory_order_relaxed);
+  s.event_cycles = event_cycles_.load(std::memory_order_relaxed);
   s.overruns = overruns_.load(std::memory_order_relaxed);
   s.skipped_slots = skipped_slots_.load(std::memory_order_relaxed);
   s.overrun_stops = overrun_stops_.load(std::memory_order_relaxed);
@@ -332,6 +339,7 @@ void ControlLoop::publish_command(std::size_t slot, RobotContext& r, const core:
     ++r.commands;
     if (state == RobotState::kActive || state == RobotState::kGoalReached) {
       r.latency.record(now_ns - r.sonar_rx_ns);
+      reaction_.record(now_ns - r.sonar_rx_ns);
     }
   } else {
     emit(LoopEventKind::kOutboxFull, slot, now_ns);
@@ -369,11 +377,35 @@ void ControlLoop::publish_status(std::size_t slot, RobotContext& r, std::int64_t
 }
 
 void ControlLoop::cycle(std::int64_t now_ns) noexcept {
+  cycle_robots(now_ns, true);
+}
+
+void ControlLoop::cycle_triggered(std::int64_t now_ns) noexcept {
+  cycle_robots(now_ns, false);
+}
+
+void ControlLoop::cycle_robots(std::int64_t now_ns, bool every_robot) noexcept {
   adopt_offered_config();
-  const std::size_t n = transport_.robots().size();
+  const std::size_t n = std::min(transport_.robots().size(), robots_.size());
+  const std::int64_t period_ns = active_->config.loop.period_ns;
+  transport::SonarDoorbell& bell = transport_.sonar_doorbell();
+  std::uint64_t marks = 0;
   std::uint64_t active = 0;
-  for (std::size_t slot = 0; slot < n && slot < robots_.size(); ++slot) {
+  for (std::size_t slot = 0; slot < n; ++slot) {
     RobotContext& r = robots_[slot];
+    if (!every_robot) {
+      // Marks of slots claimed after `n` was read may be taken here and lost: such a robot
+      // has never been stepped (last_step_ns < 0), so it is due in the next cycle anyway.
+      if (slot % 64 == 0) {
+        marks = bell.take(slot / 64);
+      }
+      const bool marked = ((marks >> (slot % 64)) & 1U) != 0;
+      if (!marked && r.last_step_ns >= 0 && now_ns - r.last_step_ns < period_ns) {
+        active += r.active ? 1 : 0;
+        continue;
+      }
+    }
+    r.last_step_ns = now_ns;
     step_robot(slot, r, now_ns);
     if (r.active) {
       ++active;
@@ -400,6 +432,23 @@ void ControlLoop::command_stop_all(std::int64_t now_ns, RobotState state) noexce
 CycleOutcome ControlLoop::complete_cycle(CycleClock& schedule, std::int64_t wake_ns,
                                          std::int64_t end_ns) noexcept {
   const CycleOutcome o = schedule.complete(wake_ns, end_ns);
+  record_outcome(o, end_ns);
+  return o;
+}
+
+CycleOutcome ControlLoop::complete_triggered_cycle(std::int64_t trigger_ns, std::int64_t wake_ns,
+                                                   std::int64_t end_ns) noexcept {
+  CycleOutcome o;
+  o.lateness_ns = wake_ns > trigger_ns ? wake_ns - trigger_ns : 0;
+  o.compute_ns = end_ns - wake_ns;
+  o.slack_ns = trigger_ns + active_->config.loop.budget_ns - end_ns;
+  o.overrun = o.slack_ns < 0;
+  o.next_slot_ns = wake_ns + active_->config.loop.period_ns;
+  record_outcome(o, end_ns);
+  return o;
+}
+
+void ControlLoop::record_outcome(const CycleOutcome& o, std::int64_t end_ns) noexcept {
   lateness_.record(o.lateness_ns);
   compute_.record(o.compute_ns);
   if (o.slack_ns >= 0) {
@@ -428,10 +477,27 @@ CycleOutcome ControlLoop::complete_cycle(CycleClock& schedule, std::int64_t wake
          static_cast<std::int64_t>(o.skipped_slots));
   }
   progress_.fetch_add(1, std::memory_order_release);
-  return o;
+}
+
+void ControlLoop::maybe_stall(MonotonicClock& clock, std::int64_t start_ns,
+                              std::int64_t wake_ns) noexcept {
+  const std::int64_t stall_ns = active_->config.loop.watchdog_stall_ns;
+  if (stall_ns > 0 && !stalled_once_ && wake_ns - start_ns > kStallAfterNs) {
+    stalled_once_ = true;  // test hook: a stuck loop (the watchdog must notice)
+    clock.sleep_until_ns(wake_ns + stall_ns);
+  }
 }
 
 void ControlLoop::run(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept {
+  if (active_->config.loop.trigger == config::LoopTrigger::kEvent) {
+    run_event(stop, clock);
+  } else {
+    run_periodic(stop, clock);
+  }
+  command_stop_all(clock.now_ns(), RobotState::kShutdown);
+}
+
+void ControlLoop::run_periodic(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept {
   const std::int64_t start_ns = clock.now_ns();
   CycleClock schedule(start_ns, active_->config.loop.period_ns, active_->config.loop.budget_ns);
   while (!stop.load(std::memory_order_acquire)) {
@@ -441,14 +507,35 @@ void ControlLoop::run(const std::atomic<bool>& stop, MonotonicClock& clock) noex
       continue;  // woken early by a signal: check the stop flag and sleep again
     }
     cycle(wake_ns);
-    const std::int64_t stall_ns = active_->config.loop.watchdog_stall_ns;
-    if (stall_ns > 0 && !stalled_once_ && wake_ns - start_ns > kStallAfterNs) {
-      stalled_once_ = true;  // test hook: a stuck loop (the watchdog must notice)
-      clock.sleep_until_ns(wake_ns + stall_ns);
-    }
+    maybe_stall(clock, start_ns, wake_ns);
     complete_cycle(schedule, wake_ns, clock.now_ns());
   }
-  command_stop_all(clock.now_ns(), RobotState::kShutdown);
+}
+
+void ControlLoop::run_event(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept {
+  const std::int64_t start_ns = clock.now_ns();
+  transport::SonarDoorbell& bell = transport_.sonar_doorbell();
+  std::uint32_t served = bell.rings();
+  std::int64_t deadline_ns = start_ns;  // the first cycle runs at once, as in periodic mode
+  while (!stop.load(std::memory_order_acquire)) {
+    const bool rung = bell.rings() != served || clock.wait_until_ns(bell, served, deadline_ns);
+    const std::int64_t wake_ns = clock.now_ns();
+    if (!rung && wake_ns < deadline_ns) {
+      continue;
+    }
+    // Read before the marks are taken: every ring counted here has its mark set already.
+    served = bell.rings();
+    std::int64_t trigger_ns = deadline_ns;
+    if (rung) {
+      const std::int64_t ring_ns = bell.last_ring_ns();
+      trigger_ns = ring_ns < wake_ns ? ring_ns : wake_ns;
+      event_cycles_.fetch_add(1, std::memory_order_relaxed);
+    }
+    cycle_triggered(wake_ns);
+    maybe_stall(clock, start_ns, wake_ns);
+    complete_triggered_cycle(trigger_ns, wake_ns, clock.now_ns());
+    deadline_ns = wake_ns + active_->config.loop.period_ns;
+  }
 }
 
 }  // namespace fuzzynav::server::control

@@ -1,7 +1,8 @@
 #pragma once
 // The control loop of fuzzynavd.
 //
-// Data flow, every period at an absolute deadline (control thread only):
+// Data flow, every period at an absolute deadline (loop.trigger periodic), or whenever a sonar
+// scan arrives with the period as the watchdog (loop.trigger event), on the control thread:
 //   transport.latest_{sonar,pose,goal}(slot)  ──validate──▶  RobotContext (per robot)
 //     ──fresh? valid? goal?──▶  planner.step(input, state, now)  ──▶  transport.publish(cmd)
 //   timing (lateness, compute, slack) ──▶ histograms;  events ──▶ lock-free queue ──▶ logger
@@ -32,6 +33,15 @@ class MonotonicClock {
   // Sleeps until the absolute time (CLOCK_MONOTONIC, TIMER_ABSTIME) or returns early on a
   // signal; a fake clock simply jumps there.
   virtual void sleep_until_ns(std::int64_t deadline_ns) noexcept = 0;
+  // Event mode: parks until the doorbell's count differs from `seen` or deadline_ns; true when
+  // rung. The default (fake clocks) jumps to the deadline unless already rung.
+  virtual bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+                             std::int64_t deadline_ns) noexcept {
+    if (bell.rings() == seen) {
+      sleep_until_ns(deadline_ns);
+    }
+    return bell.rings() != seen;
+  }
 };
 
 // CLOCK_MONOTONIC with clock_nanosleep(TIMER_ABSTIME).
@@ -39,6 +49,9 @@ class SystemClock final : public MonotonicClock {
  public:
   [[nodiscard]] std::int64_t now_ns() noexcept override;
   void sleep_until_ns(std::int64_t deadline_ns) noexcept override;
+  // A futex wait on the doorbell with an absolute CLOCK_MONOTONIC timeout.
+  bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+                     std::int64_t deadline_ns) noexcept override;
 };
 
 // Per-robot state, owned by the control thread.
@@ -49,6 +62,7 @@ struct RobotContext {
   std::int64_t pose_rx_ns = -1;
   std::int64_t goal_rx_ns = -1;
   std::int64_t last_input_ns = -1;
+  std::int64_t last_step_ns = -1;  // event mode: a robot not stepped for a period is due
   std::uint64_t sonar_seq = 0;
   std::int64_t sonar_stamp_ns = 0;
   std::uint64_t pose_seq = 0;
@@ -81,6 +95,7 @@ struct RobotContext {
 // Loop-wide counters, readable from any thread (STATUS= lines, tests).
 struct LoopStats {
   std::uint64_t cycles = 0;
+  std::uint64_t event_cycles = 0;  // event mode: cycles started by a scan (the rest: watchdog)
   std::uint64_t overruns = 0;
   std::uint64_t skipped_slots = 0;
   std::uint64_t overrun_stops = 0;
@@ -98,14 +113,25 @@ class ControlLoop {
   ControlLoop& operator=(const ControlLoop&) = delete;
 
   // --- control thread ---
-  // Runs until `stop` is set: sleeps to each absolute slot, cycles, records timing. On exit
+  // Runs until `stop` is set, in the configured loop.trigger mode; records timing. On exit
   // every known robot is sent a stop command (state shutdown). Applies no RT settings itself.
+  //  periodic: sleeps to each absolute slot, then cycle().
+  //  event: parks on the transport's sonar doorbell with the next watchdog deadline (the last
+  //         cycle's start + period) as timeout, then cycle_triggered(); the stop flag is seen
+  //         within one period.
   void run(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept;
   // One cycle over every robot at time now_ns (what run() calls per slot).
   void cycle(std::int64_t now_ns) noexcept;
+  // Event mode: one cycle over the robots whose sonar rang the doorbell since the last take,
+  // and those not stepped for a period (staleness, expiry and safe stops still happen).
+  void cycle_triggered(std::int64_t now_ns) noexcept;
   // Timing bookkeeping of a finished cycle; returns the outcome (what run() does after cycle()).
   CycleOutcome complete_cycle(CycleClock& schedule, std::int64_t wake_ns,
                               std::int64_t end_ns) noexcept;
+  // Event mode: lateness is wake - trigger (the scan's arrival, or the watchdog deadline); an
+  // overrun is a cycle ending after trigger + budget. No slots, so none are skipped.
+  CycleOutcome complete_triggered_cycle(std::int64_t trigger_ns, std::int64_t wake_ns,
+                                        std::int64_t end_ns) noexcept;
   // Stop command to every known robot with `state` (shutdown, overrun stop).
   void command_stop_all(std::int64_t now_ns, transport::RobotState state) noexcept;
 
@@ -130,9 +156,16 @@ class ControlLoop {
   [[nodiscard]] const TimingHistogram& compute_histogram() const noexcept { return compute_; }
   [[nodiscard]] const TimingHistogram& lateness_histogram() const noexcept { return lateness_; }
   [[nodiscard]] const TimingHistogram& slack_histogram() const noexcept { return slack_; }
+  // Every robot: sonar receive -> command hand-off to the outbox, planned commands only.
+  [[nodiscard]] const TimingHistogram& reaction_histogram() const noexcept { return reaction_; }
   [[nodiscard]] std::uint32_t consecutive_misses() const noexcept { return consecutive_misses_; }
 
  private:
+  void run_periodic(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept;
+  void run_event(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept;
+  void cycle_robots(std::int64_t now_ns, bool every_robot) noexcept;
+  void record_outcome(const CycleOutcome& o, std::int64_t end_ns) noexcept;
+  void maybe_stall(MonotonicClock& clock, std::int64_t start_ns, std::int64_t wake_ns) noexcept;
   void adopt_offered_config() noexcept;
   void take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
   void step_robot(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
@@ -154,11 +187,13 @@ class ControlLoop {
   TimingHistogram compute_;
   TimingHistogram lateness_;
   TimingHistogram slack_;  // only non-negative slack is recorded; overruns are counted
+  TimingHistogram reaction_;
   std::uint32_t consecutive_misses_ = 0;
   bool overrun_stop_ = false;
   bool stalled_once_ = false;
 
   std::atomic<std::uint64_t> progress_{0};
+  std::atomic<std::uint64_t> event_cycles_{0};
   std::atomic<std::uint64_t> overruns_{0};
   std::atomic<std::uint64_t> skipped_slots_{0};
   std::atomic<std::uint64_t> overrun_stops_{0};

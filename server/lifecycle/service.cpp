@@ -43,6 +43,9 @@ void warn_restart_only(const config::DaemonConfig& now, const config::DaemonConf
   if (now.loop.period_ns != next.loop.period_ns || now.loop.budget_ns != next.loop.budget_ns) {
     warn("loop period/budget");
   }
+  if (now.loop.trigger != next.loop.trigger) {
+    warn("loop.trigger");
+  }
   if (now.robots.max_robots != next.robots.max_robots) {
     warn("robots.max_robots");
   }
@@ -122,10 +125,13 @@ int Service::run() {
     log_->error("transport: {}", e.what());
     return kExitUnavailable;
   }
-  log_->info("fuzzynavd: {} on domain {}, topics {}/*, QoS {}, planner {} ({}), period {:.1f} ms",
-             cfg.transport.backend, cfg.transport.domain_id, cfg.transport.topic_prefix,
-             cfg.transport.qos_file, configs_.current().planner->name(), cfg.planner_file,
-             static_cast<double>(cfg.loop.period_ns) / 1e6);
+  log_->info(
+      "fuzzynavd: {} on domain {}, topics {}/*, QoS {}, planner {} ({}), period {:.1f} ms, {}",
+      cfg.transport.backend, cfg.transport.domain_id, cfg.transport.topic_prefix,
+      cfg.transport.qos_file, configs_.current().planner->name(), cfg.planner_file,
+      static_cast<double>(cfg.loop.period_ns) / 1e6,
+      cfg.loop.trigger == config::LoopTrigger::kEvent ? "event-triggered (period = watchdog)"
+                                                      : "periodic");
   loop_ = std::make_unique<control::ControlLoop>(configs_.current(), *transport_);
   EventLogger events(*loop_, log_, cfg.logging.rate_limit_ns);
 

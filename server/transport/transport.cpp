@@ -1,5 +1,10 @@
 #include "server/transport/transport.hpp"
 
+#include <linux/futex.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <ctime>
 
@@ -12,7 +17,46 @@ constexpr std::size_t kInputOutboxDepth = 8;
 std::size_t fleet_depth(const TransportOptions& o) {
   return 2 * o.max_robots + 16;
 }
+
+long futex(std::atomic<std::uint32_t>& word, int op, std::uint32_t value,
+           const timespec* timeout) noexcept {
+  static_assert(sizeof(std::atomic<std::uint32_t>) == sizeof(std::uint32_t));
+  return syscall(SYS_futex, reinterpret_cast<std::uint32_t*>(&word), op, value, timeout, nullptr,
+                 FUTEX_BITSET_MATCH_ANY);
+}
+
 }  // namespace
+
+SonarDoorbell::SonarDoorbell(std::size_t capacity)
+    : words_((capacity + 63) / 64),
+      marks_(std::make_unique<std::atomic<std::uint64_t>[]>(words_ == 0 ? 1 : words_)) {}
+
+void SonarDoorbell::ring(std::size_t slot, std::int64_t now_ns) noexcept {
+  if (slot / 64 < words_) {
+    marks_[slot / 64].fetch_or(std::uint64_t{1} << (slot % 64), std::memory_order_release);
+  }
+  last_ring_ns_.store(now_ns, std::memory_order_release);
+  // seq_cst pairs with wait(): either the waiter sees the new count, or we see it parked.
+  count_.fetch_add(1, std::memory_order_seq_cst);
+  if (parked_.load(std::memory_order_seq_cst) != 0) {
+    (void)futex(count_, FUTEX_WAKE_PRIVATE, 1, nullptr);
+  }
+}
+
+bool SonarDoorbell::wait(std::uint32_t seen, std::int64_t deadline_ns) noexcept {
+  timespec deadline{};
+  deadline.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
+  deadline.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
+  parked_.store(1, std::memory_order_seq_cst);
+  while (count_.load(std::memory_order_seq_cst) == seen) {
+    // FUTEX_WAIT_BITSET: an absolute CLOCK_MONOTONIC timeout; the kernel re-checks the count.
+    if (futex(count_, FUTEX_WAIT_BITSET_PRIVATE, seen, &deadline) != 0 && errno == ETIMEDOUT) {
+      break;
+    }
+  }
+  parked_.store(0, std::memory_order_relaxed);
+  return count_.load(std::memory_order_acquire) != seen;
+}
 
 std::string_view to_string(RobotState s) noexcept {
   switch (s) {
@@ -91,6 +135,7 @@ bool subscribes(Role role, Topic topic) noexcept {
 Transport::Transport(const TransportOptions& options)
     : options_(options),
       robots_(options.max_robots),
+      sonar_bell_(options.max_robots),
       sonar_(options.max_robots),
       pose_(options.max_robots),
       goal_(options.max_robots),

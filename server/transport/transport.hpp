@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -46,6 +47,43 @@ struct TransportOptions {
   Role role = Role::kService;
   std::size_t max_robots = 64;
   SecurityOptions security;  // off by default
+};
+
+// Sonar arrivals for an event-triggered control loop. A DDS listener marks the robot's slot and
+// rings (an atomic add, plus a futex wake only while the control thread is parked); the control
+// thread parks on the ring counter with an absolute CLOCK_MONOTONIC deadline, then takes the
+// marks. No lock, no allocation on either side.
+class SonarDoorbell {
+ public:
+  explicit SonarDoorbell(std::size_t capacity);
+
+  // --- listener threads ---
+  void ring(std::size_t slot, std::int64_t now_ns) noexcept;
+
+  // --- the control thread ---
+  // Monotonic ring count (wraps); a mark is set before the count moves, so marks taken after
+  // reading the count include every ring it counts.
+  [[nodiscard]] std::uint32_t rings() const noexcept {
+    return count_.load(std::memory_order_acquire);
+  }
+  // CLOCK_MONOTONIC time of the newest ring (0: none yet).
+  [[nodiscard]] std::int64_t last_ring_ns() const noexcept {
+    return last_ring_ns_.load(std::memory_order_acquire);
+  }
+  // Parks until rings() != seen or CLOCK_MONOTONIC reaches deadline_ns; true when rung.
+  bool wait(std::uint32_t seen, std::int64_t deadline_ns) noexcept;
+  // The slots marked in 64-slot word `word` since its last take, cleared (bit i: slot 64w + i).
+  [[nodiscard]] std::uint64_t take(std::size_t word) noexcept {
+    return marks_[word].exchange(0, std::memory_order_acq_rel);
+  }
+  [[nodiscard]] std::size_t words() const noexcept { return words_; }
+
+ private:
+  std::size_t words_;
+  std::unique_ptr<std::atomic<std::uint64_t>[]> marks_;
+  alignas(64) std::atomic<std::uint32_t> count_{0};
+  std::atomic<std::uint32_t> parked_{0};
+  std::atomic<std::int64_t> last_ring_ns_{0};
 };
 
 class TransportError : public std::runtime_error {
@@ -87,6 +125,8 @@ class Transport {
 
   // --- reading (one reader thread per topic; lock-free, allocation-free) ---
   [[nodiscard]] const RobotDirectory& robots() const noexcept { return robots_; }
+  // Rung by every delivered sonar sample (the event-triggered loop waits on it).
+  [[nodiscard]] SonarDoorbell& sonar_doorbell() noexcept { return sonar_bell_; }
   [[nodiscard]] const SonarSample* latest_sonar(std::size_t slot) noexcept {
     return sonar_.latest(slot);
   }
@@ -122,7 +162,9 @@ class Transport {
   // in place and returns false when the wire sample is unusable. ---
   template <class Fill>
   void deliver_sonar(std::string_view robot_id, Fill&& fill) {
-    deliver(Topic::kSonar, sonar_, robot_id, fill);
+    if (const auto slot = deliver(Topic::kSonar, sonar_, robot_id, fill)) {
+      sonar_bell_.ring(*slot, monotonic_now_ns());
+    }
   }
   template <class Fill>
   void deliver_pose(std::string_view robot_id, Fill&& fill) {
@@ -168,8 +210,10 @@ class Transport {
  private:
   template <class Sample>
   bool enqueue(Topic topic, SpscQueue<Sample>& queue, const Sample& sample) noexcept;
+  // The slot written, or nullopt when the robot was rejected or the sample discarded.
   template <class Sample, class Fill>
-  void deliver(Topic topic, LatestTable<Sample>& table, std::string_view robot_id, Fill& fill);
+  std::optional<std::size_t> deliver(Topic topic, LatestTable<Sample>& table,
+                                     std::string_view robot_id, Fill& fill);
   void publisher_loop();
   void wake_publisher() noexcept;
 
@@ -188,6 +232,7 @@ class Transport {
 
   TransportOptions options_;
   RobotDirectory robots_;
+  SonarDoorbell sonar_bell_;
   LatestTable<SonarSample> sonar_;
   LatestTable<PoseSample> pose_;
   LatestTable<GoalSample> goal_;
@@ -218,13 +263,13 @@ bool Transport::enqueue(Topic topic, SpscQueue<Sample>& queue, const Sample& sam
 }
 
 template <class Sample, class Fill>
-void Transport::deliver(Topic topic, LatestTable<Sample>& table, std::string_view robot_id,
-                        Fill& fill) {
+std::optional<std::size_t> Transport::deliver(Topic topic, LatestTable<Sample>& table,
+                                              std::string_view robot_id, Fill& fill) {
   const auto t = static_cast<std::size_t>(topic);
   const auto slot = robots_.find_or_claim(robot_id);
   if (!slot) {
     counters_.robots_rejected.fetch_add(1, std::memory_order_relaxed);
-    return;
+    return std::nullopt;
   }
   const std::int64_t now_ns = monotonic_now_ns();
   const bool converted = table.write(*slot, [&](Sample& s) {
@@ -235,7 +280,9 @@ void Transport::deliver(Topic topic, LatestTable<Sample>& table, std::string_vie
   counters_.received[t].fetch_add(1, std::memory_order_relaxed);
   if (!converted) {
     counters_.invalid_wire.fetch_add(1, std::memory_order_relaxed);
+    return std::nullopt;
   }
+  return slot;
 }
 
 // Backend names this build knows, e.g. {"fastdds", "cyclonedds"}.

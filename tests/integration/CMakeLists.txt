@@ -15,3 +15,8 @@ fuzzynav_add_gtest(NAME test_integration_closed_loop LABEL integration TIMEOUT 2
   SOURCES closed_loop_test.cpp
   LIBS fuzzynav::transport)
 add_dependencies(test_integration_closed_loop fuzzynavd fuzzynav-sim)
+# Event-triggered mode, slot expiry and fault injection (domains 175-189).
+fuzzynav_add_gtest(NAME test_integration_event_mode LABEL integration TIMEOUT 60
+  SOURCES event_mode_test.cpp
+  LIBS fuzzynav::transport)
+add_dependencies(test_integration_event_mode fuzzynavd)

@@ -5,6 +5,7 @@
 #include <sys/socket.h>
 #include <sys/un.h>
 
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <fstream>
@@ -15,145 +16,10 @@
 #include "tests/integration/daemon_fixture.hpp"
 #include "tests/integration/process.hpp"
 #include "tests/integration/raw_sonar_writer.hpp"
+#include "tests/integration/test_clients.hpp"
 
 namespace fuzzynav::testing {
 namespace {
-
-using namespace std::chrono_literals;
-using server::transport::CommandSample;
-using server::transport::GoalSample;
-using server::transport::PoseSample;
-using server::transport::RobotState;
-using server::transport::Role;
-using server::transport::SonarSample;
-using server::transport::StatusSample;
-using server::transport::Topic;
-using server::transport::Transport;
-
-std::int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-SonarSample ring(const std::string& id, std::uint64_t seq, double range_m) {
-  SonarSample s;
-  s.robot_id.assign(id);
-  s.seq = seq;
-  s.stamp_ns = now_ns();
-  s.reading_count = 16;
-  s.received_count = 16;
-  for (std::size_t i = 0; i < 16; ++i) {
-    auto& r = s.readings[i];
-    r.bearing_rad = -M_PI + M_PI / 8.0 * static_cast<double>(i);
-    r.range_m = range_m;
-    r.min_range_m = 0.1;
-    r.max_range_m = 5.0;
-    r.cone_width_rad = 0.26;
-    r.valid = true;
-  }
-  return s;
-}
-
-PoseSample pose(const std::string& id, std::uint64_t seq) {
-  PoseSample p;
-  p.robot_id.assign(id);
-  p.seq = seq;
-  p.stamp_ns = now_ns();
-  return p;
-}
-
-GoalSample goal(const std::string& id, double x_m, double y_m) {
-  GoalSample g;
-  g.robot_id.assign(id);
-  g.seq = 1;
-  g.goal = {x_m, y_m, 0.3, true};
-  return g;
-}
-
-// A test-owned robot: publishes at 10 Hz from its own thread until told otherwise.
-class FakeRobot {
- public:
-  FakeRobot(int domain, std::string id) : id_(std::move(id)) {
-    transport_ =
-        server::transport::make_transport(client_options(Role::kRobot, domain, "it_robot_" + id_));
-    transport_->start();
-  }
-  ~FakeRobot() { transport_->stop(); }
-  bool wait_for_daemon() {
-    return eventually(
-        [&] {
-          return transport_->matched(Topic::kSonar) > 0 &&
-                 transport_->matched(Topic::kCommand) > 0 && transport_->matched(Topic::kGoal) > 0;
-        },
-        15s);
-  }
-  void send(const SonarSample* scan, bool with_pose = true) {
-    ++seq_;
-    if (with_pose) {
-      (void)transport_->publish(pose(id_, seq_));
-    }
-    if (scan != nullptr) {
-      (void)transport_->publish(*scan);
-    }
-  }
-  void send_ring(double range_m = 3.0) {
-    const SonarSample s = ring(id_, seq_ + 1, range_m);
-    send(&s);
-  }
-  void send_goal(double x_m, double y_m) { (void)transport_->publish(goal(id_, x_m, y_m)); }
-  const CommandSample* command() {
-    const auto slot = transport_->robots().find(id_);
-    return slot ? transport_->latest_command(*slot) : nullptr;
-  }
-  // Publishes valid inputs every 100 ms until a command in `state` arrives (bounded).
-  bool drive_until(RobotState state, std::chrono::milliseconds timeout) {
-    return eventually(
-        [&] {
-          send_ring();
-          std::this_thread::sleep_for(90ms);
-          const CommandSample* c = command();
-          return c != nullptr && c->state == state;
-        },
-        timeout);
-  }
-  Transport& transport() { return *transport_; }
-
- private:
-  std::string id_;
-  std::unique_ptr<Transport> transport_;
-  std::uint64_t seq_ = 0;
-};
-
-// A test-owned operator: reads fuzzynav/status.
-class Operator {
- public:
-  explicit Operator(int domain) {
-    transport_ =
-        server::transport::make_transport(client_options(Role::kOperator, domain, "it_operator"));
-    transport_->start();
-  }
-  ~Operator() { transport_->stop(); }
-  // The newest status of `id` (copied), waiting up to `timeout` for one newer than `after_seq`.
-  std::optional<StatusSample> status(const std::string& id, std::uint64_t after_seq = 0,
-                                     std::chrono::milliseconds timeout = 3s) {
-    std::optional<StatusSample> out;
-    eventually(
-        [&] {
-          const auto slot = transport_->robots().find(id);
-          const StatusSample* s = slot ? transport_->latest_status(*slot) : nullptr;
-          if (s != nullptr && s->seq > after_seq) {
-            out = *s;
-          }
-          return out.has_value();
-        },
-        timeout);
-    return out;
-  }
-
- private:
-  std::unique_ptr<Transport> transport_;
-};
 
 TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysStale) {
   constexpr int kDomain = 161;
@@ -175,7 +41,7 @@ TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysS
         robot.send(nullptr);  // pose only: the sonar has stopped
         const CommandSample* c = robot.command();
         if (c != nullptr && c->state == RobotState::kStale) {
-          stopped_ns = now_ns();
+          stopped_ns = c->stamp_ns;  // the daemon's decision (same CLOCK_MONOTONIC as ours)
           EXPECT_EQ(c->command.linear_mps, 0.0);
           EXPECT_EQ(c->command.angular_radps, 0.0);
           EXPECT_TRUE(c->safe_stop);
@@ -187,9 +53,19 @@ TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysS
       5s);
   ASSERT_GE(stopped_ns, 0) << "no stale stop; daemon log:\n" << daemon->err();
   EXPECT_LE(stopped_ns - last_sonar_ns, stale_ns + 2 * period_ns);
+  // Pose keeps coming while the statuses are awaited (else it turns stale too).
+  std::atomic<bool> done{false};
+  std::thread poses([&] {
+    while (!done.load()) {
+      robot.send(nullptr);
+      std::this_thread::sleep_for(50ms);
+    }
+  });
   const auto status = op.status("stale_bot", 0, 3s);
+  const auto later = status ? op.status("stale_bot", status->seq, 3s) : std::nullopt;
+  done.store(true);
+  poses.join();
   ASSERT_TRUE(status.has_value());
-  const auto later = op.status("stale_bot", status->seq, 3s);
   ASSERT_TRUE(later.has_value());
   EXPECT_EQ(later->state.view(), "stale");
   EXPECT_TRUE(later->sonar_stale);
@@ -344,48 +220,6 @@ TEST(Daemon, SighupWithAValidConfigSwapsIt) {
       << daemon->err();
   EXPECT_TRUE(daemon->running());
 }
-
-// sd_notify over a test-owned NOTIFY_SOCKET.
-class NotifySocket {
- public:
-  explicit NotifySocket(const std::string& path) : path_(path) {
-    fd_ = socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
-    sockaddr_un addr{};
-    addr.sun_family = AF_UNIX;
-    std::snprintf(addr.sun_path, sizeof(addr.sun_path), "%s", path.c_str());
-    ::unlink(path.c_str());
-    if (bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
-      throw std::runtime_error("bind " + path);
-    }
-    timeval tv{0, 100'000};
-    setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof(tv));
-  }
-  ~NotifySocket() {
-    ::close(fd_);
-    ::unlink(path_.c_str());
-  }
-  struct Message {
-    std::int64_t at_ns;
-    std::string text;
-  };
-  // Collects messages for `duration`.
-  std::vector<Message> collect(std::chrono::milliseconds duration) const {
-    std::vector<Message> out;
-    const auto end = std::chrono::steady_clock::now() + duration;
-    char buf[4096];
-    while (std::chrono::steady_clock::now() < end) {
-      const ssize_t n = recv(fd_, buf, sizeof(buf), 0);
-      if (n > 0) {
-        out.push_back({now_ns(), std::string(buf, static_cast<std::size_t>(n))});
-      }
-    }
-    return out;
-  }
-
- private:
-  std::string path_;
-  int fd_ = -1;
-};
 
 TEST(Daemon, NotifySocketGetsReadyAndWatchdogsAndAStalledLoopStopsTheWatchdog) {
   constexpr int kDomain = 166;

@@ -2,6 +2,7 @@
 // driving through a BARN world, pose, goal), statuses included, counted on the control thread.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <vector>
 
 #include "server/control/control_loop.hpp"
@@ -18,29 +19,41 @@ namespace {
 constexpr int kCycles = 10'000;
 constexpr std::size_t kSweeps = 200;
 
-void expect_allocation_free_cycles(core::PlannerKind kind) {
-  const sim::World world = sim::load_world(FUZZYNAV_BARN_DIR "/world_001.txt");
-  const sim::ObstacleMap map(world);
-  sim::RangeSensor sensor(sim::make_beam_ring("ring32", 32, 2.0 * M_PI), 3);
-  // Sweeps along the straight line from start to goal, prepared before counting.
-  std::vector<transport::SonarSample> scans(kSweeps);
-  std::vector<transport::PoseSample> poses(kSweeps);
-  for (std::size_t i = 0; i < kSweeps; ++i) {
-    const double f = static_cast<double>(i) / kSweeps;
-    core::Pose2D p{world.start.x_m + f * (world.goal_m.x() - world.start.x_m),
-                   world.start.y_m + f * (world.goal_m.y() - world.start.y_m),
-                   world.start.theta_rad};
-    scans[i] = server::testing::ring_sample("barn", i + 1, 1.0);
-    scans[i].reading_count = 32;
-    scans[i].received_count = 32;
-    sensor.sense(map, p, std::span<core::RangeReading>(scans[i].readings.data(), 32));
-    poses[i] = server::testing::pose_sample("barn", i + 1, p.x_m, p.y_m);
-    poses[i].pose.theta_rad = p.theta_rad;
+// Sweeps along the straight line from start to goal of BARN world 1, prepared before counting.
+struct BarnDrive {
+  BarnDrive()
+      : world(sim::load_world(FUZZYNAV_BARN_DIR "/world_001.txt")), scans(kSweeps), poses(kSweeps) {
+    const sim::ObstacleMap map(world);
+    sim::RangeSensor sensor(sim::make_beam_ring("ring32", 32, 2.0 * M_PI), 3);
+    for (std::size_t i = 0; i < kSweeps; ++i) {
+      const double f = static_cast<double>(i) / kSweeps;
+      core::Pose2D p{world.start.x_m + f * (world.goal_m.x() - world.start.x_m),
+                     world.start.y_m + f * (world.goal_m.y() - world.start.y_m),
+                     world.start.theta_rad};
+      scans[i] = server::testing::ring_sample("barn", i + 1, 1.0);
+      scans[i].reading_count = 32;
+      scans[i].received_count = 32;
+      sensor.sense(map, p, std::span<core::RangeReading>(scans[i].readings.data(), 32));
+      poses[i] = server::testing::pose_sample("barn", i + 1, p.x_m, p.y_m);
+      poses[i].pose.theta_rad = p.theta_rad;
+    }
   }
+  [[nodiscard]] transport::GoalSample goal() const {
+    return server::testing::goal_sample("barn", world.goal_m.x(), world.goal_m.y());
+  }
+  sim::World world;
+  std::vector<transport::SonarSample> scans;
+  std::vector<transport::PoseSample> poses;
+};
+
+void expect_allocation_free_cycles(core::PlannerKind kind) {
+  const BarnDrive drive;
+  const auto& scans = drive.scans;
+  const auto& poses = drive.poses;
   const config::LoadedConfig loaded = server::testing::shipped_config(kind);
   server::testing::FakeTransport transport(4);
   ControlLoop loop(loaded, transport);
-  transport.send(server::testing::goal_sample("barn", world.goal_m.x(), world.goal_m.y()), 0);
+  transport.send(drive.goal(), 0);
   const std::int64_t period = loaded.config.loop.period_ns;
   CycleClock schedule(0, period, loaded.config.loop.budget_ns);
 
@@ -69,6 +82,70 @@ void expect_allocation_free_cycles(core::PlannerKind kind) {
   // Planned, not stopped: the inputs were real and fresh.
   EXPECT_NE(transport.last_command[0].state, transport::RobotState::kInvalidInput);
   EXPECT_NE(transport.last_command[0].state, transport::RobotState::kStale);
+}
+
+// Event mode, the whole run() counted: a fake clock delivers a scan on every second wait (as
+// the DDS listener would) and lets the watchdog fire on the others, draining the outbox and the
+// event queue as the publisher and logger threads would: none of it may allocate either.
+class EventClock final : public MonotonicClock {
+ public:
+  EventClock(const BarnDrive& drive, server::testing::FakeTransport& transport, ControlLoop& loop,
+             std::atomic<bool>& stop)
+      : drive_(drive), transport_(transport), loop_(loop), stop_(stop) {}
+  std::int64_t now_ns() noexcept override { return now_; }
+  void sleep_until_ns(std::int64_t t) noexcept override { now_ = t > now_ ? t : now_; }
+  bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+                     std::int64_t deadline_ns) noexcept override {
+    transport_.drain();
+    LoopEvent event;
+    while (loop_.events().pop(event)) {
+    }
+    if (++waits_ >= kCycles) {
+      stop_.store(true);
+    }
+    if (waits_ % 2 == 0) {
+      const std::size_t k = (waits_ / 2) % kSweeps;
+      now_ += 1'000'000;
+      transport_.send(drive_.scans[k], now_);
+      transport_.send(drive_.poses[k], now_);
+      return bell.rings() != seen;
+    }
+    now_ = deadline_ns;
+    return false;
+  }
+
+ private:
+  const BarnDrive& drive_;
+  server::testing::FakeTransport& transport_;
+  ControlLoop& loop_;
+  std::atomic<bool>& stop_;
+  std::int64_t now_ = 0;
+  std::uint64_t waits_ = 0;
+};
+
+TEST(ControlLoopAllocation, TenThousandEventTriggeredCyclesAllocateNothing) {
+  const BarnDrive drive;
+  config::LoadedConfig loaded = server::testing::shipped_config(core::PlannerKind::kFuzzy);
+  loaded.config.loop.trigger = config::LoopTrigger::kEvent;
+  server::testing::FakeTransport transport(4);
+  ControlLoop loop(loaded, transport);
+  transport.send(drive.goal(), 0);
+  std::atomic<bool> stop{false};
+  EventClock clock(drive, transport, loop, stop);
+  std::uint64_t allocations = 0;
+  {
+    const fuzzynav::testing::AllocationScope scope;
+    loop.run(stop, clock);
+    allocations = scope.allocations();
+  }
+  transport.drain();
+  EXPECT_EQ(allocations, 0U);
+  EXPECT_EQ(loop.stats().cycles, static_cast<std::uint64_t>(kCycles));
+  EXPECT_EQ(loop.stats().event_cycles, static_cast<std::uint64_t>(kCycles / 2));
+  EXPECT_GE(transport.command_count[0], static_cast<std::size_t>(kCycles / 2));
+  EXPECT_GT(transport.status_count[0], 10U);
+  EXPECT_EQ(loop.robot(0).invalid_samples, 0U);
+  EXPECT_GT(loop.reaction_histogram().count(), static_cast<std::uint64_t>(kCycles / 4));
 }
 
 TEST(ControlLoopAllocation, TenThousandCyclesWithTheFuzzyPlannerAllocateNothing) {

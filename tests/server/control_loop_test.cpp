@@ -287,5 +287,117 @@ TEST(ControlLoop, RunStopsEveryRobotOnExit) {
   EXPECT_GE(f.loop->progress(), 4U);
 }
 
+TEST(ControlLoop, EventModeStepsRobotsWhoseScanArrivedAndTheRestOncePerPeriod) {
+  Fixture f;
+  f.loaded.config.loop.trigger = config::LoopTrigger::kEvent;
+  const std::int64_t period = f.loaded.config.loop.period_ns;
+  auto scan = [&](const char* id, std::uint64_t seq, std::int64_t t) {
+    f.transport.send(ring_sample(id, seq, 2.0), t);
+    f.transport.send(pose_sample(id, seq, 0.0, 0.0), t);
+  };
+  scan("a", 1, 0);
+  scan("b", 1, 0);
+  f.loop->cycle_triggered(1 * kMs);
+  f.transport.drain();
+  EXPECT_EQ(f.transport.command_count[0], 1U);
+  EXPECT_EQ(f.transport.command_count[1], 1U);
+
+  scan("a", 2, 5 * kMs);  // only a's scan rings
+  f.loop->cycle_triggered(6 * kMs);
+  f.transport.drain();
+  EXPECT_EQ(f.transport.command_count[0], 2U);
+  EXPECT_EQ(f.transport.last_command[0].sonar_seq, 2U);
+  EXPECT_EQ(f.transport.command_count[1], 1U);
+  f.loop->cycle_triggered(7 * kMs);  // nothing rang, nobody due
+  f.transport.drain();
+  EXPECT_EQ(f.transport.command_count[0], 2U);
+  EXPECT_EQ(f.transport.command_count[1], 1U);
+
+  f.loop->cycle_triggered(1 * kMs + period);  // b is due (a was stepped 5 ms later)
+  f.transport.drain();
+  EXPECT_EQ(f.transport.command_count[0], 2U);
+  EXPECT_EQ(f.transport.command_count[1], 2U);
+  f.loop->cycle_triggered(6 * kMs + period);
+  f.transport.drain();
+  EXPECT_EQ(f.transport.command_count[0], 3U);
+  EXPECT_EQ(f.loop->stats().active_robots, 2U);
+}
+
+// Feeds r1 a scan every kGapNs until kScans, then lets the watchdog fire kWatchdogs times.
+class ScanClock final : public MonotonicClock {
+ public:
+  ScanClock(FakeTransport& t, std::atomic<bool>& stop) : transport_(t), stop_(stop) {}
+  std::int64_t now_ns() noexcept override { return now_; }
+  void sleep_until_ns(std::int64_t t) noexcept override { now_ = t > now_ ? t : now_; }
+  bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+                     std::int64_t deadline_ns) noexcept override {
+    transport_.drain();
+    const transport::CommandSample& c = transport_.last_command[0];
+    if (sent_ > 0 && last_was_scan_ && c.sonar_seq == sent_ && c.stamp_ns == now_) {
+      ++echoed_;  // the cycle right after scan k answered scan k
+    }
+    if (c.state == transport::RobotState::kStale && stale_at_ns < 0) {
+      stale_at_ns = c.stamp_ns;
+    }
+    if (bell.rings() != seen) {
+      return true;
+    }
+    if (sent_ < kScans && now_ + kGapNs < deadline_ns) {
+      now_ += kGapNs;
+      ++sent_;
+      last_scan_ns = now_;
+      transport_.send(ring_sample("r1", sent_, 2.0), now_);
+      transport_.send(pose_sample("r1", sent_, 0.0, 0.0), now_);
+      last_was_scan_ = true;
+      return true;
+    }
+    last_was_scan_ = false;
+    now_ = deadline_ns;
+    if (++watchdogs == kWatchdogs) {
+      stop_.store(true);
+    }
+    return false;
+  }
+  static constexpr std::uint64_t kScans = 20;
+  static constexpr int kWatchdogs = 30;
+  static constexpr std::int64_t kGapNs = 10 * kMs;
+  int watchdogs = 0;
+  std::int64_t last_scan_ns = -1;
+  std::int64_t stale_at_ns = -1;
+  std::uint64_t echoed_ = 0;
+
+ private:
+  FakeTransport& transport_;
+  std::atomic<bool>& stop_;
+  std::int64_t now_ = 0;
+  std::uint64_t sent_ = 0;
+  bool last_was_scan_ = false;
+};
+
+// Event mode on a fake clock: a scan every 10 ms for 200 ms, then silence. Each scan starts a
+// cycle whose command echoes it; afterwards the period's watchdog keeps cycling and stops the
+// robot as stale within the stale timeout.
+TEST(ControlLoop, EventModeRunCyclesOnEachScanAndFallsBackToThePeriodAsWatchdog) {
+  Fixture f;
+  f.loaded.config.loop.trigger = config::LoopTrigger::kEvent;
+  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+
+  std::atomic<bool> stop{false};
+  ScanClock clock(f.transport, stop);
+  f.loop->run(stop, clock);
+
+  const LoopStats s = f.loop->stats();
+  EXPECT_EQ(s.event_cycles, ScanClock::kScans);
+  EXPECT_EQ(s.cycles, ScanClock::kScans + ScanClock::kWatchdogs);
+  EXPECT_EQ(clock.echoed_, ScanClock::kScans);
+  EXPECT_GE(f.planner->steps, static_cast<int>(ScanClock::kScans));
+  ASSERT_GE(clock.stale_at_ns, 0);
+  EXPECT_LE(clock.stale_at_ns - clock.last_scan_ns,
+            f.loaded.config.inputs.sonar_stale_ns + f.loaded.config.loop.period_ns);
+  EXPECT_EQ(s.overruns, 0U);
+  EXPECT_EQ(f.loop->lateness_histogram().max_ns(), 0);  // a fake clock: wake = trigger
+  EXPECT_EQ(f.command().state, RobotState::kShutdown);
+}
+
 }  // namespace
 }  // namespace fuzzynav::server::control

@@ -60,6 +60,7 @@ TEST(DaemonConfig, ShippedFileLoadsWithItsPlannerAndQos) {
   EXPECT_EQ(c.loop.period_ns, 50'000'000);
   EXPECT_EQ(c.loop.budget_ns, 40'000'000);
   EXPECT_EQ(c.loop.max_consecutive_misses, 3U);
+  EXPECT_EQ(c.loop.trigger, LoopTrigger::kPeriodic);
   EXPECT_EQ(c.transport.backend, "fastdds");
   EXPECT_EQ(c.transport.role, transport::Role::kService);
   EXPECT_EQ(c.transport.qos_file, source_path("config/qos/fastdds_profiles.xml"));
@@ -77,8 +78,16 @@ TEST(DaemonConfig, ErrorsNameFileLineAndKey) {
   expect_error("dds:\n  domain_id: 3\n  fastdds_profiles: nowhere.xml\n", 3, "dds.fastdds_profiles",
                "no such file");
   expect_error("dds:\n  backend: zeromq\n", 2, "dds.backend", "");
+  expect_error("loop:\n  trigger: scan\n", 2, "loop.trigger", "");
   expect_error("planner:\n  config: missing.yaml\n", 2, "planner.config", "");
   expect_error("robots:\n  expire_timeout_s: 0.2\n", 2, "robots.expire_timeout_s", "must exceed");
+}
+
+TEST(DaemonConfig, EventTriggerKeepsThePeriodAsTheWatchdog) {
+  const TempConfig cfg("loop:\n  trigger: event\n  period_s: 0.1\n");
+  const DaemonConfig c = load_daemon_config(cfg.path());
+  EXPECT_EQ(c.loop.trigger, LoopTrigger::kEvent);
+  EXPECT_EQ(c.loop.period_ns, 100'000'000);
 }
 
 TEST(DaemonConfig, RobotOverridesAndRelativePaths) {
