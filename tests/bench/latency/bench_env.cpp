@@ -51,6 +51,32 @@ bool set_thread_fifo(int priority) noexcept {
   return pthread_setschedparam(pthread_self(), SCHED_FIFO, &p) == 0;
 }
 
+int auto_domain(const std::string& mode, int span) {
+  const auto pick = static_cast<int>(getpid() % 10);
+  if (mode == "loop") {
+    return 100 + pick;
+  }
+  if (mode == "scale") {
+    return 110 + pick;
+  }
+  if (mode == "memory") {
+    return 120 + pick;
+  }
+  if (mode == "soak") {
+    return 130 + pick;
+  }
+  return 140 + pick * std::min(span, 9);  // e2e: 140 .. 229
+}
+
+bool enter_fifo(int priority) noexcept {
+  return priority > 0 && set_thread_fifo(priority);
+}
+
+void leave_fifo() noexcept {
+  sched_param none{};
+  pthread_setschedparam(pthread_self(), SCHED_OTHER, &none);
+}
+
 bool can_use_fifo(int priority) {
   bool ok = false;
   std::thread probe([&] { ok = set_thread_fifo(priority); });
@@ -159,7 +185,7 @@ std::string WorkDir::file(const std::string& name) const {
 DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings,
                      const WorkDir& dir, const std::string& tag) {
   // Own domain per run (several benches and tests share the machine): 100..229 from the pid.
-  domain_id_ = options.domain_id >= 0 ? options.domain_id : 100 + static_cast<int>(getpid() % 130);
+  domain_id_ = options.domain_id >= 0 ? options.domain_id : auto_domain(options.mode);
   config_path_ = dir.file(tag + "_fuzzynavd.yaml");
   const std::string profiles = settings.fastdds_profiles.empty()
                                    ? source_path("config/qos/fastdds_profiles.xml")

@@ -28,17 +28,18 @@ struct BenchOptions {
   std::string md_path;
   std::string svg_dir;
   std::string backend = "fastdds";
-  int priority = 80;                    // SCHED_FIFO priority (daemon control thread, cyclictest)
-  int domain_id = -1;                   // -1: derived from the pid
-  std::string work_dir;                 // empty: a temporary folder, removed after a clean run
-  std::string daemon_path;              // empty: fuzzynavd beside this executable
-  std::uint32_t readings = 16;          // sonar readings per scan (a 16-sonar ring)
-  std::size_t robots = 10;              // soak
-  double rate_hz = 100.0;               // soak: daemon loop and robot publishing rate
-  double sample_s = 10.0;               // soak: RSS sampling interval
-  std::size_t samples = 10000;          // e2e: samples per configuration
-  std::size_t start_robots = 16;        // scale
-  std::size_t max_robots = 1024;        // scale: the daemon's robots.max_robots bound
+  int priority = 80;              // SCHED_FIFO priority (daemon control thread, cyclictest)
+  int domain_id = -1;             // -1: auto_domain()                   // -1: derived from the pid
+  std::string work_dir;           // empty: a temporary folder, removed after a clean run
+  std::string daemon_path;        // empty: fuzzynavd beside this executable
+  std::uint32_t readings = 16;    // sonar readings per scan (a 16-sonar ring)
+  std::size_t robots = 10;        // soak
+  double rate_hz = 100.0;         // soak: daemon loop and robot publishing rate
+  double sample_s = 10.0;         // soak: RSS sampling interval
+  std::size_t samples = 10000;    // e2e: samples per configuration
+  int dds_priority = -1;          // e2e, soak: SCHED_FIFO of every thread of every process; 0: off
+  std::size_t start_robots = 16;  // scale
+  std::size_t max_robots = 1024;  // scale: the daemon's robots.max_robots bound
   std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
   std::vector<double> periods_ms;       // loop: (empty: 10 and 1)
 };
@@ -56,6 +57,16 @@ struct DaemonSettings {
   double stale_timeout_s = 0.5;
   std::string log_level = "info";
 };
+
+// A DDS domain id for `mode` when --domain is not given: a range per mode (so that modes run
+// side by side never meet), the pid choosing within it. e2e gets `span` consecutive ids.
+[[nodiscard]] int auto_domain(const std::string& mode, int span = 1);
+
+// Puts the calling thread under SCHED_FIFO `priority` before anything else starts: every
+// thread it creates afterwards (DDS threads included) and every child process inherits it.
+// Returns whether it applied (false also for priority 0); leave_fifo() goes back.
+bool enter_fifo(int priority) noexcept;
+void leave_fifo() noexcept;
 
 // Whether this process may use SCHED_FIFO at `priority` (probed on a throwaway thread).
 [[nodiscard]] bool can_use_fifo(int priority);

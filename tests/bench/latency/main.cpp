@@ -55,6 +55,10 @@ int main(int argc, char** argv) {
   soak->add_option("--robots", o.robots, "robots")->check(CLI::Range(1, 1024));
   soak->add_option("--rate", o.rate_hz, "loop and publishing rate, Hz")
       ->check(CLI::Range(1.0, 1000.0));
+  soak->add_option("--dds-priority", o.dds_priority,
+                   "SCHED_FIFO priority of every other thread of the bench and the daemon "
+                   "(default: --priority - 5; 0: SCHED_OTHER)")
+      ->check(CLI::Range(0, 97));
   soak->add_option("--sample-interval", o.sample_s, "RSS sampling interval, s")
       ->check(CLI::Range(0.1, 600.0));
   modes["soak"] = fuzzynav::bench::run_soak;
@@ -71,6 +75,10 @@ int main(int argc, char** argv) {
                                  "daemon periodic and event-triggered");
   CLI::Option* e2e_backend = add_common(*e2e, o, true);
   e2e->add_option("--samples", o.samples, "samples per path")->check(CLI::Range(10, 10000000));
+  e2e->add_option("--dds-priority", o.dds_priority,
+                  "SCHED_FIFO priority of every thread of the bench, the pong and the daemon "
+                  "(their DDS threads included; default 70; 0: SCHED_OTHER)")
+      ->check(CLI::Range(0, 97));
   e2e->add_option("--transports", o.transports, "udp and/or shm (default: both)")
       ->check(CLI::IsMember({"udp", "shm"}));
   modes["e2e"] = fuzzynav::bench::run_e2e;

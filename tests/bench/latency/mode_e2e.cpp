@@ -8,6 +8,8 @@
 //    random delay before each scan spreads the phase);
 //  - event: fuzzynavd with loop.trigger event (a cycle starts when a scan arrives).
 // Target: event p99 <= raw p99 + 30 us.
+#include <pthread.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <unistd.h>
 
@@ -33,6 +35,7 @@ namespace {
 constexpr double kTargetMarginUs = 30.0;
 constexpr std::size_t kWarmup = 100;
 constexpr std::int64_t kPeriodNs = 10'000'000;  // the daemon's period (event: its watchdog)
+constexpr int kDdsPriority = 70;  // below a soak's 75: a soak beside it keeps its inputs flowing
 
 struct Setup {
   std::string backend;
@@ -228,6 +231,20 @@ Report run_e2e(const BenchOptions& options) {
   report.mode = "e2e";
   // Echo polling sleeps 10 us: without this the kernel's default 50 us timer slack decides.
   prctl(PR_SET_TIMERSLACK, 1UL, 0UL, 0UL, 0UL);
+  // The middleware's threads decide the tails: under load, SCHED_OTHER listener threads wait
+  // for milliseconds behind compilers. With --dds-priority the calling thread goes SCHED_FIFO
+  // before anything starts, so every thread created after it (our DDS threads) and every child
+  // (the pong, the daemon and theirs) inherits it: raw and daemon paths are scheduled alike.
+  const int dds_priority = options.dds_priority < 0 ? kDdsPriority : options.dds_priority;
+  const bool dds_fifo = enter_fifo(dds_priority);
+  if (dds_priority > 0 && !dds_fifo) {
+    report.notes.push_back("WARNING: SCHED_FIFO not permitted: every DDS thread runs SCHED_OTHER");
+  }
+  report.notes.push_back(
+      dds_fifo ? "every thread of the bench, the pong and fuzzynavd ran SCHED_FIFO " +
+                     std::to_string(dds_priority) +
+                     " (the daemon's control thread: " + std::to_string(options.priority) + ")"
+               : "DDS threads ran SCHED_OTHER (--dds-priority 0)");
   WorkDir dir(options.work_dir, "e2e");
   std::vector<std::string> backends = {options.backend};
   if (options.backend == "both") {
@@ -264,8 +281,7 @@ Report run_e2e(const BenchOptions& options) {
   v.title = "target: event p99 <= raw p99 + 30 us";
   v.header = {"backend", "transport", "raw p99 (us)", "event p99 (us)", "margin (us)", "verdict"};
   Json rows = Json::array();
-  const int base_domain =
-      options.domain_id >= 0 ? options.domain_id : 100 + static_cast<int>(getpid() % 100);
+  const int base_domain = options.domain_id >= 0 ? options.domain_id : auto_domain("e2e", 9);
   int run = 0;
   for (const Setup& s : setups) {
     if (g_stop_requested.load()) {
@@ -275,9 +291,9 @@ Report run_e2e(const BenchOptions& options) {
     std::fflush(stdout);
     // A fresh domain per path: no endpoint of an earlier run lingers in discovery.
     std::vector<PathResult> paths;
-    paths.push_back(run_raw(options, s, dir, base_domain + (run++ % 30)));
-    paths.push_back(run_daemon(options, s, dir, base_domain + (run++ % 30), "periodic"));
-    paths.push_back(run_daemon(options, s, dir, base_domain + (run++ % 30), "event"));
+    paths.push_back(run_raw(options, s, dir, base_domain + run++));
+    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "periodic"));
+    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "event"));
     double raw_p99 = std::nan("");
     double event_p99 = std::nan("");
     for (const PathResult& p : paths) {
@@ -313,12 +329,16 @@ Report run_e2e(const BenchOptions& options) {
   }
   report.tables.push_back(t);
   report.tables.push_back(v);
+  if (dds_fifo) {
+    leave_fifo();
+  }
   Json& j = report.json;
   j["mode"] = "e2e";
   j["samples_per_path"] = static_cast<std::uint64_t>(options.samples);
   j["readings"] = static_cast<std::uint64_t>(options.readings);
   j["daemon_period_ms"] = static_cast<double>(kPeriodNs) / 1e6;
   j["target_margin_us"] = kTargetMarginUs;
+  j["dds_sched_fifo_priority"] = dds_fifo ? dds_priority : 0;
   j["rows"] = rows;
   return report;
 }

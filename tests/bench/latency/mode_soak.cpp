@@ -55,6 +55,17 @@ Report run_soak(const BenchOptions& options) {
         "SCHED_FIFO not permitted: the daemon's control thread and the robots "
         "run SCHED_OTHER (figures are then load-dependent)");
   }
+  // Every thread of this process and of the daemon (DDS threads included) runs SCHED_FIFO
+  // below the daemon's control thread: the figures then measure the daemon, not the CPU share
+  // left by the compilers and benchmarks running beside it.
+  const int dds_priority =
+      options.dds_priority < 0 ? (fifo ? options.priority - 5 : 0) : options.dds_priority;
+  const bool dds_fifo = enter_fifo(dds_priority);
+  report.notes.push_back(dds_fifo
+                             ? "every thread of the bench and of fuzzynavd ran SCHED_FIFO " +
+                                   std::to_string(dds_priority) + ", the daemon's control thread " +
+                                   std::to_string(options.priority)
+                             : "DDS threads ran SCHED_OTHER");
   DaemonSettings ds;
   ds.period_s = 1.0 / options.rate_hz;
   ds.budget_s = 0.8 * ds.period_s;
@@ -206,6 +217,7 @@ Report run_soak(const BenchOptions& options) {
   j["rate_hz"] = options.rate_hz;
   j["seconds"] = wall_s;
   j["sched_fifo"] = fifo;
+  j["dds_sched_fifo_priority"] = dds_fifo ? dds_priority : 0;
   j["rss_first_kb"] = first.proc.rss_kb;
   j["rss_last_kb"] = last.proc.rss_kb;
   j["rss_growth_kb"] = last.proc.rss_kb - first.proc.rss_kb;
