@@ -1,0 +1,36 @@
+# fuzzynavd configuration. Units are SI; relative paths are relative to this file's folder.
+# Every key is optional (defaults and bounds: `fuzzynavd --help-config`, README "Configuration").
+loop:
+  period_s: 0.05                 # 20 Hz control loop on absolute deadlines
+  deadline_budget_s: 0.04        # a cycle ending later than this after its slot is an overrun
+  max_consecutive_misses: 3      # K overruns in a row => safe stop to every robot
+  status_rate_hz: 2.0            # fuzzynav/status per robot
+
+inputs:
+  sonar_stale_timeout_s: 0.5     # judged by the service's own receive clock
+  pose_stale_timeout_s: 0.5
+  max_range_m: 100.0
+
+robots:
+  max_robots: 16
+  expire_timeout_s: 10.0
+
+planner:
+  config: planner.yaml           # kind, mode, rule bases, gains (core/planner)
+
+realtime:                        # each falls back with one warning where not permitted
+  sched_fifo_priority: 0         # e.g. 80 as root or with CAP_SYS_NICE; 0 keeps SCHED_OTHER
+  cpu: -1                        # pin the control thread; -1: no pinning
+  mlockall: false
+
+logging:
+  level: info
+  rate_limit_s: 1.0
+
+dds:
+  backend: fastdds               # fastdds | cyclonedds
+  domain_id: 0
+  fastdds_profiles: qos/fastdds_profiles.xml
+  cyclonedds_config: qos/cyclonedds.xml
+  topic_prefix: fuzzynav
+  participant_name: fuzzynavd
