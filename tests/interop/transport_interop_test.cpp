@@ -21,6 +21,15 @@ using tr::Topic;
 constexpr auto kDiscovery = std::chrono::seconds(15);
 constexpr auto kDelivery = std::chrono::seconds(10);
 
+// Publishes again only once the previous samples left the outbox: the polling loops below can
+// outpace the publisher thread (TSan, a loaded machine), and a full outbox refuses by design.
+template <class... Samples>
+void publish_when_drained(tr::Transport& t, const Samples&... samples) {
+  if (t.outbox_empty()) {
+    ([&] { EXPECT_TRUE(t.publish(samples)); }(), ...);
+  }
+}
+
 // A full-size scan (the IDL bound): 16 kB on the wire, fragmented by both vendors.
 tr::SonarSample full_scan(const std::string& robot_id) {
   tr::SonarSample s;
@@ -89,8 +98,7 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   const tr::GoalSample* got_goal = nullptr;
   ASSERT_TRUE(wait_until(
       [&] {
-        EXPECT_TRUE(robot->publish(scan));
-        EXPECT_TRUE(robot->publish(pose));
+        publish_when_drained(*robot, scan, pose);
         const auto slot = service->robots().find(id);
         if (!slot) {
           return false;
@@ -168,8 +176,7 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   const tr::StatusSample* got_status = nullptr;
   ASSERT_TRUE(wait_until(
       [&] {
-        EXPECT_TRUE(service->publish(cmd));
-        EXPECT_TRUE(service->publish(status));
+        publish_when_drained(*service, cmd, status);
         const auto rs = robot->robots().find(id);
         const auto os = op->robots().find(id);
         got_cmd = rs ? robot->latest_command(*rs) : nullptr;
@@ -206,6 +213,8 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   EXPECT_EQ(got_status->latency.max_us, 300.0);
   EXPECT_EQ(got_status->last_error.view(), "sonar stale for 0.6 s");
 
+  // The publisher thread counts a write once it returned, maybe after the reader has the sample.
+  ASSERT_TRUE(wait_until([&] { return service->outbox_empty(); }, kDelivery));
   const tr::EventCounters sc = service->counters();
   EXPECT_GE(sc.received[static_cast<std::size_t>(Topic::kSonar)], 1U);
   EXPECT_GE(sc.published[static_cast<std::size_t>(Topic::kCommand)], 1U);
@@ -231,7 +240,7 @@ TEST_P(TransportInterop, MissedSonarDeadlineIsCountedOnBothSides) {
   scan.reading_count = 1;
   ASSERT_TRUE(wait_until(
       [&] {
-        EXPECT_TRUE(robot->publish(scan));
+        publish_when_drained(*robot, scan);
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
         return service->robots().find(id).has_value();
       },
