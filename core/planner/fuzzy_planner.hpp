@@ -16,6 +16,7 @@
 //     a visible goal (A high) pulls; near a dangerous point (D high) avoidance wins.
 //   speed fraction = 1 - danger_speed_gain * D, then the shared braking governor and the
 //     turn and goal slow-downs of the command mapping.
+#include <array>
 #include <atomic>
 #include <memory>
 
@@ -26,8 +27,29 @@ namespace fuzzynav::core {
 
 class FuzzyPlanner final : public LocalPlanner {
  public:
+  struct Options {
+    // Reuse a rule base's result for inputs that give every one of its input terms the same
+    // membership as an earlier evaluation (see FlatRegions): same output to the last bit,
+    // fewer evaluations. false: every point is evaluated (the reference for tests).
+    bool reuse_results = true;
+  };
+
+  // Intervals of one input over which every term of that input has a constant membership
+  // (0 or a plateau), derived from the rule base's terms at load time: all values in one
+  // interval give the rule base the same output (e.g. every clearance beyond the last
+  // vertex of "far", every bearing behind the last vertex of "quite_left").
+  struct FlatRegions {
+    static constexpr std::size_t kMax = 32;
+    std::array<double, kMax> lo{};
+    std::array<double, kMax> hi{};
+    std::size_t count = 0;
+    // Index of the interval holding x, or -1 (also for NaN).
+    int find(double x) const noexcept;
+  };
+
   // Loads and compiles the four rule bases; throws fuzzy::LoadError naming the file.
-  explicit FuzzyPlanner(const PlannerConfig& config);
+  explicit FuzzyPlanner(const PlannerConfig& config) : FuzzyPlanner(config, Options{}) {}
+  FuzzyPlanner(const PlannerConfig& config, Options options);
   ~FuzzyPlanner() override;
   FuzzyPlanner(const FuzzyPlanner&) = delete;
   FuzzyPlanner& operator=(const FuzzyPlanner&) = delete;
@@ -39,6 +61,11 @@ class FuzzyPlanner final : public LocalPlanner {
   const fuzzy::CompiledEngine& level2() const noexcept { return level2_.engine; }
   const fuzzy::CompiledEngine& goal_level1() const noexcept { return goal1_.engine; }
   const fuzzy::CompiledEngine& goal_level2() const noexcept { return goal2_.engine; }
+  // Flat regions of input `input` (0 or 1, the order of the names the planner reads) of
+  // level 1 (which = 0) or level 2 (which = 1).
+  const FlatRegions& flat_regions(int which, int input) const noexcept {
+    return (which == 0 ? level1_ : level2_).flat[input];
+  }
 
  protected:
   PlanResult plan(const Perception& perception, const PlannerInput& input, PlannerState& state,
@@ -52,6 +79,8 @@ class FuzzyPlanner final : public LocalPlanner {
     std::size_t out[2] = {0, 0};
     double in_min[2] = {0, 0};
     double in_max[2] = {0, 0};
+    FlatRegions flat[2] = {};
+    bool pure = false;  // output a function of the inputs alone (no lock-previous)
   };
   // Scratch for one step; a small pool lets several threads step one planner (parallel
   // simulator episodes) without locks: a slot is claimed with one atomic test-and-set.
@@ -64,6 +93,7 @@ class FuzzyPlanner final : public LocalPlanner {
   RuleBase level2_;
   RuleBase goal1_;
   RuleBase goal2_;
+  Options options_;
   double goal_danger_floor_ = 0.0;  // goal layer 1 with nothing barring the way
   std::unique_ptr<Slot[]> slots_;
 };

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <memory>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -35,21 +36,36 @@ std::vector<RangeReading> cluttered_ring(std::size_t n) {
   return ring;
 }
 
-void bm_step(benchmark::State& bench, PlannerKind kind) {
+// kind, or (reference) the fuzzy planner evaluating every point without its shortcuts.
+void bm_step(benchmark::State& bench, PlannerKind kind, bool reference = false) {
   PlannerConfig config = load_planner_config(kConfig);
   config.kind = kind;
-  const auto planner = make_planner(config);
-  const auto ring = cluttered_ring(static_cast<std::size_t>(bench.range(0)));
+  std::unique_ptr<const Planner> planner;
+  if (reference) {
+    planner = std::make_unique<const FuzzyPlanner>(config, FuzzyPlanner::Options{false});
+  } else {
+    planner = make_planner(config);
+  }
+  const auto clean = cluttered_ring(static_cast<std::size_t>(bench.range(0)));
+  auto ring = clean;
   PlannerInput in;
   in.readings = ring;
   in.goal = Goal{6.0, 2.0, 0.5, true};
   in.limits = config.limits;
   PlannerState state;
   std::int64_t now_ns = 0;
+  std::uint64_t noise = 1;
   for (auto _ : bench) {
     now_ns += 100'000'000;
     // Small pose changes keep the trap detector in its normal (progressing) branch.
     in.pose.x_m = 1e-3 * static_cast<double>(now_ns % 1'000'000'000 / 100'000'000);
+    // Range noise (up to +-1 cm, cheap LCG) as from a real sensor, so that no planner is
+    // timed on a scan it has seen before (the fuzzy planner reuses results for equal inputs).
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      noise = noise * 6364136223846793005ULL + 1442695040888963407ULL;
+      ring[i].range_m =
+          clean[i].range_m + 0.01 * (static_cast<double>(noise >> 11) * 0x1p-53 - 0.5) * 2.0;
+    }
     PlannerOutput out = planner->step(in, state, now_ns);
     benchmark::DoNotOptimize(out);
   }
@@ -58,6 +74,9 @@ void bm_step(benchmark::State& bench, PlannerKind kind) {
 
 void bm_fuzzy(benchmark::State& s) {
   bm_step(s, PlannerKind::kFuzzy);
+}
+void bm_fuzzy_reference(benchmark::State& s) {
+  bm_step(s, PlannerKind::kFuzzy, true);
 }
 void bm_apf(benchmark::State& s) {
   bm_step(s, PlannerKind::kApf);
@@ -95,6 +114,7 @@ BENCHMARK_CAPTURE(bm_rule_base, goal1, 2)->Name("rulebase/goal_level1");
 BENCHMARK_CAPTURE(bm_rule_base, goal2, 3)->Name("rulebase/goal_level2");
 
 BENCHMARK(bm_fuzzy)->Name("fuzzy")->Arg(16)->Arg(64)->Arg(180);
+BENCHMARK(bm_fuzzy_reference)->Name("fuzzy_every_point")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_apf)->Name("apf")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_vfh)->Name("vfh")->Arg(16)->Arg(64)->Arg(180);
 
@@ -116,15 +136,16 @@ class TableReporter : public benchmark::ConsoleReporter {
   }
   void print_table() const {
     std::printf(
-        "\n| readings | fuzzy [us/step] | APF [us/step] | VFH+ [us/step] | fuzzy [ns/reading] |\n");
-    std::printf("|---:|---:|---:|---:|---:|\n");
+        "\n| readings | fuzzy [us/step] | APF [us/step] | VFH+ [us/step] | fuzzy [ns/reading] | "
+        "fuzzy, every point evaluated [us/step] |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& [readings, by_planner] : times_us_) {
       auto get = [&](const char* k) {
         const auto it = by_planner.find(k);
         return it == by_planner.end() ? std::nan("") : it->second;
       };
-      std::printf("| %d | %.2f | %.2f | %.2f | %.0f |\n", readings, get("fuzzy"), get("apf"),
-                  get("vfh"), 1e3 * get("fuzzy") / readings);
+      std::printf("| %d | %.2f | %.2f | %.2f | %.0f | %.2f |\n", readings, get("fuzzy"), get("apf"),
+                  get("vfh"), 1e3 * get("fuzzy") / readings, get("fuzzy_every_point"));
     }
   }
 
