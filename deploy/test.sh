@@ -1,8 +1,13 @@
 #!/usr/bin/env bash
 # The test command of README.md (and of CI): installs what is missing, builds, runs every test
-# on the release build, then the unit tests again under AddressSanitizer + UBSan, then the
-# libFuzzer targets (clang, ASan + UBSan): each fuzzes for 60 s and replays its seed corpus and
-# regression inputs (tests/fuzz; ctest label fuzz).
+# on the release build, then
+#   - the unit tests again under AddressSanitizer + UBSan,
+#   - the threaded tests (mailboxes, control loop, both DDS backends in one process) under
+#     ThreadSanitizer, with the suppressions of tests/tsan.supp (library-internal reports only),
+#   - the libFuzzer targets (clang, ASan + UBSan; tests/fuzz): each fuzzes for 60 s and replays
+#     its seed corpus and regression inputs (ctest label fuzz).
+# GCC 12's TSan needs vm.mmap_rnd_bits <= 30: on kernels defaulting to 32, set it to 28 or run
+# this script under `setarch -R`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash deploy/install-deps.sh
@@ -13,6 +18,9 @@ ctest --preset release -j "$jobs"
 cmake --preset asan
 cmake --build --preset asan -j "$jobs"
 ctest --preset asan -j "$jobs"
+cmake --preset tsan
+cmake --build --preset tsan -j "$jobs"
+ctest --preset tsan -j "$jobs"
 cmake --preset fuzz
 cmake --build --preset fuzz -j "$jobs"
 ctest --preset fuzz -j "$jobs"

@@ -64,7 +64,8 @@ function(fuzz_target)
             -print_final_stats=1 -artifact_prefix=${work}/artifacts/ ${work}/corpus ${seeds})
   # -runs=0: execute every input of the folders once, then stop.
   add_test(NAME ${F_NAME}_replay
-    COMMAND ${F_NAME} -runs=0 -timeout=10 -rss_limit_mb=2048 ${seeds} ${regressions})
+    COMMAND ${F_NAME} -runs=0 -timeout=10 -rss_limit_mb=2048 -artifact_prefix=${work}/artifacts/
+            ${seeds} ${regressions})
   set_tests_properties(${F_NAME}_run ${F_NAME}_replay PROPERTIES LABELS fuzz
     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;UBSAN_OPTIONS=print_stacktrace=1")
   set_tests_properties(${F_NAME}_run PROPERTIES TIMEOUT 300)
