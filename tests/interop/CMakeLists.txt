@@ -26,11 +26,13 @@ if(FUZZYNAV_WITH_FASTDDS)
   add_dependencies(test_interop_liveliness interop_peer)
 endif()
 
-if(FUZZYNAV_WITH_FASTDDS)
-  # Captures on lo with tshark: needs root or capture rights, else it skips with the reason.
+if(FUZZYNAV_WITH_FASTDDS AND TARGET fuzzynavd AND TARGET fuzzynav-sim AND TARGET fuzzynav-ctl)
+  # A closed-loop episode (Fast DDS daemon, Cyclone sim and ctl) captured on lo with tshark: needs
+  # root or capture rights, else it skips with the reason.
   fuzzynav_add_gtest(NAME test_interop_wire LABEL integration TIMEOUT 180
     SOURCES wire_conformance_test.cpp child_process.cpp
     LIBS fuzzynav::transport)
+  add_dependencies(test_interop_wire fuzzynavd fuzzynav-sim fuzzynav-ctl)
 endif()
 
 # The four daemon/simulator pairings need the three programs of this build. fuzzynav-sim talks

@@ -77,13 +77,22 @@ std::optional<int> ChildProcess::wait_for_exit(std::chrono::milliseconds timeout
 }
 
 std::optional<int> ChildProcess::stop(int signal, std::chrono::milliseconds timeout) {
+  return signal_and_wait(pid_, signal, timeout);
+}
+
+std::optional<int> ChildProcess::stop_group(int signal, std::chrono::milliseconds timeout) {
+  return signal_and_wait(-pid_, signal, timeout);  // group id = pid (POSIX_SPAWN_SETPGROUP, 0)
+}
+
+std::optional<int> ChildProcess::signal_and_wait(pid_t target, int signal,
+                                                 std::chrono::milliseconds timeout) {
   if (running()) {
-    ::kill(pid_, signal);
+    ::kill(target, signal);
   }
   if (auto s = wait_for_exit(timeout)) {
     return s;
   }
-  ::kill(pid_, SIGKILL);
+  ::kill(target, SIGKILL);
   (void)wait_for_exit(std::chrono::seconds(5));
   return std::nullopt;
 }

@@ -25,10 +25,15 @@ class ChildProcess {
   std::optional<int> wait_for_exit(std::chrono::milliseconds timeout);
   // Sends `signal`, then waits up to `timeout`; SIGKILL after that.
   std::optional<int> stop(int signal, std::chrono::milliseconds timeout);
+  // The same for the child's whole process group (tshark and the dumpcap it runs).
+  std::optional<int> stop_group(int signal, std::chrono::milliseconds timeout);
   [[nodiscard]] std::string log() const;
   [[nodiscard]] const std::string& log_path() const { return log_path_; }
 
  private:
+  // `target`: the pid, or minus the process group id.
+  std::optional<int> signal_and_wait(pid_t target, int signal, std::chrono::milliseconds timeout);
+
   pid_t pid_ = -1;
   std::optional<int> status_;
   std::string log_path_;

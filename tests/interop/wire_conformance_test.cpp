@@ -1,13 +1,20 @@
-// RTPS wire conformance between the vendors: tshark captures a Cyclone DDS robot/operator and
-// a Fast DDS service exchanging inputs, commands and statuses on `lo` (capture filter: this
-// test's domain ports only). From the capture: discovery from each vendor id (Fast DDS 0x010f,
-// Cyclone DDS 0x0110) announces every topic of DESIGN.md with its type name, and user data
-// from both vendors flows in XCDR1 (CDR encapsulation, not XCDR2). Skips, saying why, when
-// tshark is missing or capture is not permitted.
+// RTPS wire conformance between the vendors, over a whole closed-loop episode: tshark captures
+// `lo` (capture filter: this test's domain ports only) while fuzzynavd on Fast DDS drives
+// fuzzynav-sim on Cyclone DDS through config/worlds/open_field.txt and fuzzynav-ctl (Cyclone)
+// reads the daemon's status. From the capture: SEDP discovery from each vendor id (Fast DDS
+// 0x010f, Cyclone DDS 0x0110) announces every topic of DESIGN.md with its type name, and user
+// data flows on every topic of the episode from the vendor that writes it (Cyclone: sonar, pose,
+// goal; Fast DDS: cmd, status), in XCDR1 (CDR encapsulation, not XCDR2).
+//
+// The capture must cover the episode: the peers start only once tshark says "Capturing on",
+// tshark is stopped by SIGINT (it and its dumpcap flush the file) and waited for. The test skips,
+// saying why, only when capture on lo is not permitted.
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <map>
 #include <set>
@@ -16,15 +23,11 @@
 #include <utility>
 #include <vector>
 
-#include "server/transport/transport.hpp"
 #include "tests/interop/child_process.hpp"
 #include "tests/interop/interop_support.hpp"
 
 namespace fuzzynav::interop {
 namespace {
-
-namespace tr = server::transport;
-using tr::Topic;
 
 constexpr int kDomain = 220;
 // RTPS well-known ports: PB + DG * domain + offsets < PG * participants; 250 ports per domain.
@@ -32,6 +35,12 @@ constexpr int kFirstPort = 7400 + 250 * kDomain;
 constexpr int kLastPort = kFirstPort + 249;
 constexpr std::uint32_t kFastDdsVendor = 0x010f;
 constexpr std::uint32_t kCycloneVendor = 0x0110;
+// SEDP built-in writers: publications (DATA(w)) and subscriptions (DATA(r)).
+constexpr const char* kSedpFilter =
+    "rtps.sm.wrEntityId == 0x000003c2 || rtps.sm.wrEntityId == 0x000004c2";
+
+const std::string kBin = std::string(FUZZYNAV_BINARY_DIR) + "/bin/";
+const std::string kConfig = std::string(FUZZYNAV_SOURCE_DIR) + "/config/";
 
 // DESIGN.md, "Topics and types".
 const std::set<std::pair<std::string, std::string>> kDesignTopics = {
@@ -40,6 +49,13 @@ const std::set<std::pair<std::string, std::string>> kDesignTopics = {
     {"fuzzynav/goal", "fuzzynav::msg::Goal"},
     {"fuzzynav/cmd", "fuzzynav::msg::SteeringCommand"},
     {"fuzzynav/status", "fuzzynav::msg::PlannerStatus"},
+};
+// Who writes what in this episode: the Cyclone simulator the robot's inputs, the Fast DDS
+// daemon the commands and statuses.
+const std::map<std::string, std::uint32_t> kEpisodeWriters = {
+    {"fuzzynav/sonar", kCycloneVendor},  {"fuzzynav/pose", kCycloneVendor},
+    {"fuzzynav/goal", kCycloneVendor},   {"fuzzynav/cmd", kFastDdsVendor},
+    {"fuzzynav/status", kFastDdsVendor},
 };
 
 std::vector<std::string> split(const std::string& s, char sep) {
@@ -74,7 +90,7 @@ std::vector<std::vector<std::string>> read_fields(const std::string& pcap,
     argv.push_back(f);
   }
   const CommandResult r =
-      run_command(argv, std::chrono::seconds(60), temp_path("fields.txt"), temp_path("fields.err"));
+      run_command(argv, std::chrono::seconds(90), temp_path("fields.txt"), temp_path("fields.err"));
   EXPECT_EQ(r.status, 0) << read_file(temp_path("fields.err"));
   std::vector<std::vector<std::string>> rows;
   for (const auto& line : split(r.output, '\n')) {
@@ -85,80 +101,82 @@ std::vector<std::vector<std::string>> read_fields(const std::string& pcap,
   return rows;
 }
 
-TEST(WireConformance, DiscoveryAndUserDataFromBothVendors) {
-  if (::access("/usr/bin/tshark", X_OK) != 0) {
-    GTEST_SKIP() << "tshark is not installed (deploy/install-deps.sh installs it)";
+bool not_permitted(const std::string& tshark_log) {
+  for (const char* reason : {"ermission", "not permitted", "Operation not permitted"}) {
+    if (tshark_log.find(reason) != std::string::npos) {
+      return true;
+    }
   }
+  return false;
+}
+
+// The daemon's configuration with this test's domain; every path absolute, other keys default.
+std::string write_daemon_config() {
+  const std::string path = temp_path("fuzzynavd.yaml");
+  std::ofstream out(path);
+  out << "planner:\n  config: " << kConfig << "planner.yaml\n"
+      << "dds:\n  domain_id: " << kDomain << "\n  fastdds_profiles: " << kConfig
+      << "qos/fastdds_profiles.xml\n  cyclonedds_config: " << kConfig << "qos/cyclonedds.xml\n";
+  return path;
+}
+
+TEST(WireConformance, EpisodeDiscoveryAndUserDataFromBothVendors) {
+  ASSERT_EQ(::access("/usr/bin/tshark", X_OK), 0)
+      << "tshark is not installed (deploy/install-deps.sh installs it)";
   const std::string pcap = temp_path("capture.pcapng");
+  const std::string config = write_daemon_config();
   const std::string filter =
       "udp portrange " + std::to_string(kFirstPort) + "-" + std::to_string(kLastPort);
-  ChildProcess tshark({"tshark", "-n", "-i", "lo", "-f", filter, "-w", pcap},
+  ChildProcess tshark({"tshark", "-n", "-q", "-i", "lo", "-f", filter, "-w", pcap},
                       temp_path("tshark.log"));
-  // tshark says "Capturing on 'Loopback: lo'" once the capture runs, or exits with the reason.
-  ASSERT_TRUE(wait_until(
+  // tshark prints "Capturing on 'Loopback: lo'" once its dumpcap captures, or exits with the
+  // reason. Its start-up (dissector tables) takes seconds on a loaded machine: a generous bound.
+  const bool capturing = wait_until(
       [&] { return !tshark.running() || tshark.log().find("Capturing on") != std::string::npos; },
-      std::chrono::seconds(20)));
-  if (!tshark.running()) {
+      std::chrono::seconds(90));
+  if (!tshark.running() && not_permitted(tshark.log())) {
     GTEST_SKIP() << "capture on lo is not permitted here: " << tshark.log();
   }
+  ASSERT_TRUE(capturing && tshark.running()) << "tshark did not start capturing within 90 s:\n"
+                                             << tshark.log();
 
-  const std::string id = unique_robot_id("wire");
-  auto robot = tr::make_transport(options_for("cyclonedds", Role::kRobot, kDomain));
-  auto op = tr::make_transport(options_for("cyclonedds", Role::kOperator, kDomain));
-  auto service = tr::make_transport(options_for("fastdds", Role::kService, kDomain));
-  service->start();
-  robot->start();
-  op->start();
-  ASSERT_TRUE(wait_until(
-      [&] {
-        return robot->matched(Topic::kSonar) > 0 && robot->matched(Topic::kPose) > 0 &&
-               robot->matched(Topic::kGoal) > 0 && robot->matched(Topic::kCommand) > 0 &&
-               op->matched(Topic::kStatus) > 0;
-      },
-      std::chrono::seconds(15)))
-      << "no discovery";
-  tr::SonarSample scan;
-  scan.robot_id.assign(id);
-  scan.reading_count = 16;
-  tr::PoseSample pose;
-  pose.robot_id.assign(id);
-  tr::GoalSample goal;
-  goal.robot_id.assign(id);
-  goal.goal = {1.0, 2.0, 0.2, true};
-  tr::CommandSample cmd;
-  cmd.robot_id.assign(id);
-  tr::StatusSample status;
-  status.robot_id.assign(id);
-  status.state = "active";
-  ASSERT_TRUE(wait_until(
-      [&] {
-        robot->publish(scan);
-        robot->publish(pose);
-        robot->publish(goal);
-        service->publish(cmd);
-        service->publish(status);
-        std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        const auto s = service->robots().find(id);
-        const auto r = robot->robots().find(id);
-        const auto o = op->robots().find(id);
-        return s && service->latest_sonar(*s) && service->latest_pose(*s) &&
-               service->latest_goal(*s) && r && robot->latest_command(*r) && o &&
-               op->latest_status(*o);
-      },
-      std::chrono::seconds(10)))
-      << "samples did not cross";
-  op->stop();
-  robot->stop();
-  service->stop();
-  ASSERT_TRUE(tshark.running()) << "tshark stopped before the exchange ended:\n" << tshark.log();
-  ASSERT_TRUE(tshark.stop(SIGINT, std::chrono::seconds(20)).has_value()) << tshark.log();
+  const std::string robot = unique_robot_id("wire");
+  ChildProcess daemon({kBin + "fuzzynavd", "--config", config, "--backend", "fastdds"},
+                      temp_path("daemon.log"));
+  // open_field: 10 m past six posts, 60 s timeout; the episode runs in real time (~15 s).
+  const CommandResult sim = run_command(
+      {kBin + "fuzzynav-sim", "run", "--world", kConfig + "worlds/open_field.txt", "--link", "dds",
+       "--backend", "cyclonedds", "--robot-id", robot, "--daemon-config", config},
+      std::chrono::seconds(100), temp_path("sim.out"), temp_path("sim.err"));
+  std::cout << "wire: fastdds daemon / cyclonedds sim: " << sim.output;
+  EXPECT_EQ(sim.status, 0) << sim.output << read_file(temp_path("sim.err")) << "\ndaemon:\n"
+                           << daemon.log();
+  EXPECT_NE(sim.output.find(": reached after"), std::string::npos)
+      << sim.output << read_file(temp_path("sim.err"));
+  // The operator path: a Cyclone reader of the Fast DDS daemon's status.
+  const CommandResult status =
+      run_command({kBin + "fuzzynav-ctl", "--config", config, "--backend", "cyclonedds",
+                   "--timeout", "10", "status", robot, "--json"},
+                  std::chrono::seconds(30), temp_path("ctl.out"), temp_path("ctl.err"));
+  EXPECT_EQ(status.status, 0) << status.output << read_file(temp_path("ctl.err"));
+  EXPECT_NE(status.output.find(robot), std::string::npos) << status.output;
+  const auto daemon_exit = daemon.stop(SIGTERM, std::chrono::seconds(15));
+  EXPECT_EQ(daemon_exit, std::optional<int>(0)) << daemon.log();
+
+  ASSERT_TRUE(tshark.running()) << "tshark stopped before the episode ended:\n" << tshark.log();
+  // SIGINT to the group: tshark and its dumpcap close the file cleanly.
+  const auto tshark_exit = tshark.stop_group(SIGINT, std::chrono::seconds(30));
+  ASSERT_EQ(tshark_exit, std::optional<int>(0)) << tshark.log();
+  const std::string tshark_log = tshark.log();
+  if (const auto at = tshark_log.find("packets captured"); at != std::string::npos) {
+    std::cout << "wire: tshark: " << tshark_log.substr(tshark_log.rfind('\n', at) + 1);
+  }
 
   // Discovery: SEDP DATA(w)/DATA(r) carry PID_TOPIC_NAME and PID_TYPE_NAME; the first vendor id
   // of a packet is the RTPS header's.
   std::map<std::uint32_t, std::set<std::pair<std::string, std::string>>> announced;
-  for (const auto& row :
-       read_fields(pcap, "rtps.param.topicName",
-                   {"rtps.vendorId", "rtps.param.topicName", "rtps.param.typeName"})) {
+  for (const auto& row : read_fields(
+           pcap, kSedpFilter, {"rtps.vendorId", "rtps.param.topicName", "rtps.param.typeName"})) {
     ASSERT_EQ(row.size(), 3U);
     const auto topics = split(row[1], ',');
     const auto types = split(row[2], ',');
@@ -176,34 +194,37 @@ TEST(WireConformance, DiscoveryAndUserDataFromBothVendors) {
     }
   }
 
-  // User data: DATA (0x15) or DATA_FRAG (0x16) from user writers (entity kind 0x02, keyed)
-  // only; the payload encapsulation is CDR (0x0000/0x0001 = XCDR1).
-  std::map<std::uint32_t, int> user_samples;
-  for (const auto& row :
-       read_fields(pcap, "rtps.sm.id == 0x15 || rtps.sm.id == 0x16",
-                   {"rtps.vendorId", "rtps.sm.wrEntityId", "rtps.param.serialize.encap_kind"})) {
+  // User data: packets with DATA (0x15) or DATA_FRAG (0x16) from user writers (entity kind
+  // 0x02, keyed) and no built-in writer; Wireshark names each writer's topic from the captured
+  // discovery. The payload encapsulation is CDR (0x0000/0x0001 = XCDR1).
+  std::map<std::uint32_t, std::map<std::string, int>> user_packets;
+  for (const auto& row : read_fields(
+           pcap,
+           "(rtps.sm.id == 0x15 || rtps.sm.id == 0x16) && rtps.sm.wrEntityId.entityKind == 0x02 "
+           "&& !(rtps.sm.wrEntityId.entityKind ~= 0x02)",
+           {"rtps.vendorId", "rtps.param.topicName", "rtps.param.serialize.encap_kind"})) {
     ASSERT_GE(row.size(), 2U);
-    bool user = true;
-    for (const auto& writer : split(row[1], ',')) {
-      user = user && (hex(writer) & 0xffU) == 0x02U;
-    }
-    if (!user) {
-      continue;  // builtin discovery writers (kinds 0xc2, 0xc3, ...)
-    }
     const std::uint32_t vendor = hex(split(row[0], ',').front());
-    ++user_samples[vendor];
-    ASSERT_GE(row.size(), 3U);
-    for (const auto& kind : split(row[2], ',')) {
-      EXPECT_LE(hex(kind), 0x0001U)
-          << "vendor " << std::hex << vendor << ": encapsulation " << kind << " is not XCDR1";
+    const auto names = split(row[1], ',');  // one per submessage: count each topic once
+    for (const auto& topic : std::set<std::string>(names.begin(), names.end())) {
+      ++user_packets[vendor][topic];
+    }
+    if (row.size() >= 3) {
+      for (const auto& kind : split(row[2], ',')) {
+        EXPECT_LE(hex(kind), 0x0001U)
+            << "vendor " << std::hex << vendor << ": encapsulation " << kind << " is not XCDR1";
+      }
     }
   }
-  std::cout << "wire: user-data packets Fast DDS " << user_samples[kFastDdsVendor]
-            << ", Cyclone DDS " << user_samples[kCycloneVendor] << "; topics announced Fast DDS "
-            << announced[kFastDdsVendor].size() << ", Cyclone DDS "
-            << announced[kCycloneVendor].size() << '\n';
-  EXPECT_GT(user_samples[kFastDdsVendor], 0) << "no user data from Fast DDS (cmd, status)";
-  EXPECT_GT(user_samples[kCycloneVendor], 0) << "no user data from Cyclone DDS (sonar, pose, goal)";
+  for (const auto& [topic, vendor] : kEpisodeWriters) {
+    std::cout << "wire: " << topic << ": " << user_packets[vendor][topic]
+              << " user-data packets from "
+              << (vendor == kFastDdsVendor ? "Fast DDS" : "Cyclone DDS") << '\n';
+    EXPECT_GT(user_packets[vendor][topic], 0)
+        << "no user data on " << topic << " from vendor " << std::hex << vendor;
+  }
+  std::cout << "wire: topics announced Fast DDS " << announced[kFastDdsVendor].size()
+            << ", Cyclone DDS " << announced[kCycloneVendor].size() << '\n';
   if (HasFailure()) {
     std::cout << "capture kept for inspection: " << pcap << '\n';
   } else {
