@@ -182,6 +182,54 @@ std::string WorkDir::file(const std::string& name) const {
   return (std::filesystem::path(path_) / name).string();
 }
 
+std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only, std::size_t max_instances) {
+  const std::string source = source_path("config/qos/fastdds_profiles.xml");
+  std::ifstream in(source);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string xml = text.str();
+  if (udp_only) {
+    const auto users = xml.find("<userTransports>");
+    const std::string shm = "<transport_id>fuzzynav_shm</transport_id>";
+    const auto at = users == std::string::npos ? users : xml.find(shm, users);
+    if (at == std::string::npos) {
+      throw std::runtime_error(source + ": no fuzzynav_shm in userTransports");
+    }
+    xml.erase(at, shm.size());
+  }
+  if (max_instances > 0) {
+    const std::string history = "</historyQos>";
+    const std::string n = std::to_string(max_instances);
+    std::string limits = "<resourceLimitsQos><max_samples>";
+    limits += n;
+    limits += "</max_samples><max_instances>";
+    limits += n;
+    limits += "</max_instances><max_samples_per_instance>1</max_samples_per_instance>";
+    limits += "</resourceLimitsQos>";
+    std::size_t count = 0;
+    for (auto at = xml.find(history); at != std::string::npos;
+         at = xml.find(history, at + history.size() + limits.size())) {
+      xml.insert(at + history.size(), limits);
+      ++count;
+    }
+    if (count == 0) {
+      throw std::runtime_error(source + ": no historyQos to add resource limits to");
+    }
+  }
+  std::string name = "fastdds_profiles";
+  if (udp_only) {
+    name += "_udp";
+  }
+  if (max_instances > 0) {
+    name += "_";
+    name += std::to_string(max_instances);
+  }
+  name += ".xml";
+  const std::string path = dir.file(name);
+  std::ofstream(path) << xml;
+  return path;
+}
+
 DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings,
                      const WorkDir& dir, const std::string& tag) {
   // Own domain per run (several benches and tests share the machine): 100..229 from the pid.

@@ -40,6 +40,7 @@ struct BenchOptions {
   int dds_priority = -1;          // e2e, soak: SCHED_FIFO of every thread of every process; 0: off
   std::size_t start_robots = 16;  // scale
   std::size_t max_robots = 1024;  // scale: the daemon's robots.max_robots bound
+  bool shipped_qos = false;       // scale, memory: Fast DDS profiles exactly as shipped
   std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
   std::vector<double> periods_ms;       // loop: (empty: 10 and 1)
 };
@@ -90,6 +91,16 @@ struct ProcSample {
   double cpu_s = -1.0;
 };
 [[nodiscard]] ProcSample proc_sample(pid_t pid);
+
+class WorkDir;
+
+// config/qos/fastdds_profiles.xml adapted for a measurement, written into `dir`:
+//  - udp_only: without SHM in the participant's transports (the shipped file has SHM and UDP,
+//    and data then goes over SHM between processes of one host);
+//  - max_instances > 0: every endpoint may hold that many keyed instances (robots); Fast DDS'
+//    default resource limits stop at 10.
+[[nodiscard]] std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only,
+                                                   std::size_t max_instances);
 
 class WorkDir {
  public:

@@ -90,12 +90,15 @@ int main(int argc, char** argv) {
   scale->add_option("--start-robots", o.start_robots, "first N")->check(CLI::Range(1, 100000));
   scale->add_option("--max-robots", o.max_robots, "last N (the daemon's robots.max_robots)")
       ->check(CLI::Range(1, 100000));
+  scale->add_flag("--shipped-qos", o.shipped_qos,
+                  "Fast DDS profiles as shipped (default resource limits: 10 instances)");
   modes["scale"] = fuzzynav::bench::run_scale;
 
   auto* memory = app.add_subcommand("memory", "daemon VmRSS idle and with N robots");
   add_common(*memory, o);
   memory->add_option("--robots", o.max_robots, "robots (default: 1024)")
       ->check(CLI::Range(1, 100000));
+  memory->add_flag("--shipped-qos", o.shipped_qos, "Fast DDS profiles as shipped");
   modes["memory"] = fuzzynav::bench::run_memory;
 
   // The raw DDS echo peer of e2e: a second process of the tool, not for direct use.

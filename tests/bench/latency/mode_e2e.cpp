@@ -43,25 +43,6 @@ struct Setup {
   std::string qos_file;   // Fast DDS profiles or the Cyclone config
 };
 
-// The shipped Fast DDS profiles carry SHM and UDP (data then goes over SHM between processes
-// of one host); the UDP variant is the same file without SHM in the participant's transports.
-std::string fastdds_udp_profiles(const WorkDir& dir) {
-  std::ifstream in(source_path("config/qos/fastdds_profiles.xml"));
-  std::stringstream text;
-  text << in.rdbuf();
-  std::string xml = text.str();
-  const auto users = xml.find("<userTransports>");
-  const std::string shm = "<transport_id>fuzzynav_shm</transport_id>";
-  const auto at = users == std::string::npos ? users : xml.find(shm, users);
-  if (at == std::string::npos) {
-    throw std::runtime_error("config/qos/fastdds_profiles.xml: no fuzzynav_shm in userTransports");
-  }
-  xml.erase(at, shm.size());
-  const std::string path = dir.file("fastdds_profiles_udp.xml");
-  std::ofstream(path) << xml;
-  return path;
-}
-
 struct PathResult {
   std::string name;
   Distribution latency;
@@ -260,7 +241,7 @@ Report run_e2e(const BenchOptions& options) {
       }
       if (b == "fastdds") {
         setups.push_back({b, tr,
-                          tr == "udp" ? fastdds_udp_profiles(dir)
+                          tr == "udp" ? derived_fastdds_profiles(dir, true, 0)
                                       : source_path("config/qos/fastdds_profiles.xml")});
       } else if (tr == "udp") {
         setups.push_back({b, tr, source_path("config/qos/cyclonedds.xml")});

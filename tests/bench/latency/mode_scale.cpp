@@ -16,8 +16,21 @@ namespace {
 constexpr double kRobotRateHz = 20.0;
 constexpr std::size_t kTargetRobots = 1000;
 
-DaemonSettings fleet_daemon(std::size_t max_robots) {
+// Fast DDS' default resource limits hold 10 instances per endpoint: with the shipped profiles
+// the daemon serves 10 robots at most. Unless --shipped-qos, every endpoint (daemon and bench)
+// gets room for max_robots instances.
+DaemonSettings fleet_daemon(const BenchOptions& options, const WorkDir& dir, std::size_t max_robots,
+                            Report& report) {
   DaemonSettings ds;
+  if (options.backend == "fastdds" && !options.shipped_qos) {
+    ds.fastdds_profiles = derived_fastdds_profiles(dir, false, max_robots);
+    report.notes.push_back(
+        "Fast DDS profiles: the shipped config/qos/fastdds_profiles.xml plus resourceLimitsQos "
+        "max_instances = " +
+        std::to_string(max_robots) +
+        " on every endpoint (the shipped file keeps Fast DDS' default of 10 instances: "
+        "--shipped-qos shows that ceiling)");
+  }
   ds.period_s = 1.0 / kRobotRateHz;
   ds.budget_s = 0.8 * ds.period_s;
   ds.max_robots = max_robots;
@@ -169,7 +182,7 @@ Report run_scale(const BenchOptions& options) {
   report.mode = "scale";
   WorkDir dir(options.work_dir, "scale");
   const std::size_t max_n = options.max_robots;
-  DaemonRun daemon(options, fleet_daemon(max_n), dir, "scale");
+  DaemonRun daemon(options, fleet_daemon(options, dir, max_n, report), dir, "scale");
   Fleet fleet(daemon.config_path(), options.backend, max_n, options.readings, "scale");
   require_discovery(fleet, daemon, dir, "scale");
   Table t;
@@ -232,7 +245,7 @@ Report run_memory(const BenchOptions& options) {
   report.mode = "memory";
   WorkDir dir(options.work_dir, "memory");
   const std::size_t n = options.max_robots;
-  DaemonRun daemon(options, fleet_daemon(n), dir, "memory");
+  DaemonRun daemon(options, fleet_daemon(options, dir, n, report), dir, "memory");
   Fleet fleet(daemon.config_path(), options.backend, n, options.readings, "memory");
   require_discovery(fleet, daemon, dir, "memory");
   sleep_interruptible(2.0);  // idle: discovered, no robot yet
