@@ -58,9 +58,13 @@ function(fuzz_target)
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${F_NAME})
   set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${F_NAME})
   file(MAKE_DIRECTORY ${work}/corpus ${work}/artifacts)
+  set(dict)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${F_NAME}.dict)
+    set(dict -dict=${CMAKE_CURRENT_SOURCE_DIR}/${F_NAME}.dict)
+  endif()
   # New inputs go to the build tree's corpus (first folder); the seeds are only read.
   add_test(NAME ${F_NAME}_run
-    COMMAND ${F_NAME} -max_total_time=${FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+    COMMAND ${F_NAME} -max_total_time=${FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 ${dict}
             -print_final_stats=1 -artifact_prefix=${work}/artifacts/ ${work}/corpus ${seeds})
   # -runs=0: execute every input of the folders once, then stop.
   add_test(NAME ${F_NAME}_replay
