@@ -1,59 +1,11 @@
 // Included by compiled_engine.cpp once per instruction set, inside a namespace that defines
 // V, kWidth and the v* operations. Not a header: no include guard on purpose.
 //
-// The fused Max-Min (kMinimum) or Max-Product centroid pass over `count` grouped terms; K > 0
-// fixes the count at compile time so the degrees stay in registers. _mm*_min_pd(a, b) is
-// (a < b ? a : b) and _mm*_max_pd(a, b) is (a > b ? a : b): the scalar selections exactly.
-template <int K, bool kMinimum>
-CentroidSums centroid_kernel(const double* const* row, const double* degree, int count,
-                             const double* xs, std::uint32_t lo, std::uint32_t hi) noexcept {
-  constexpr int kVectors = 4 / kWidth;  // vectors per step of four samples
-  const int n = K > 0 ? K : count;
-  V d[K > 0 ? K : 1];
-  if constexpr (K > 0) {
-    for (int k = 0; k < K; ++k) d[k] = vset1(degree[k]);
-  }
-  V xc[kVectors];
-  V ar[kVectors];
-  for (int j = 0; j < kVectors; ++j) xc[j] = ar[j] = vzero();
-  std::uint32_t i = lo;
-  for (; i + 4 <= hi; i += 4) {
-    V y[kVectors];
-    for (int j = 0; j < kVectors; ++j) y[j] = vzero();
-    for (int k = 0; k < n; ++k) {
-      const V dk = K > 0 ? d[K > 0 ? k : 0] : vset1(degree[k]);
-      for (int j = 0; j < kVectors; ++j) {
-        const V m = vload(row[k] + i + j * kWidth);
-        y[j] = vmax(y[j], kMinimum ? vmin(m, dk) : vmul(m, dk));
-      }
-    }
-    for (int j = 0; j < kVectors; ++j) {
-      xc[j] = vadd(xc[j], vmul(y[j], vload(xs + i + j * kWidth)));
-      ar[j] = vadd(ar[j], y[j]);
-    }
-  }
-  CentroidSums s;
-  for (int j = 0; j < kVectors; ++j) {
-    vstore(s.xc + j * kWidth, xc[j]);
-    vstore(s.ar + j * kWidth, ar[j]);
-  }
-  for (std::uint32_t l = 0; i < hi; ++i, ++l) {
-    double y = 0.0;
-    for (int k = 0; k < n; ++k) {
-      const double m = row[k][i];
-      const double v = kMinimum ? (m < degree[k] ? m : degree[k]) : m * degree[k];
-      y = y > v ? y : v;
-    }
-    s.xc[l] += y * xs[i];
-    s.ar[l] += y;
-  }
-  return s;
-}
-
 // The general fused centroid pass: each sample folds the fired terms in firing order,
 // y = S(y, T(m_k, d_k)), exactly as fuzzylite does, and adds into the four partial sums.
 // Preconditions (checked by the caller): every degree and every row sample lies in [0, 1],
-// so no norm can produce NaN and the selections below equal fl::Op::min / max.
+// so no norm can produce NaN and the selections below equal fl::Op::min / max. (Max-Min and
+// Max-Product over grouped terms need less: no NaN anywhere, see CompiledEngine::group.)
 //
 // When the fold would divide per term (EinsteinSum aggregation, EinsteinProduct
 // implication), y is carried as a fraction Y / Z and divided once per sample: the same
@@ -115,9 +67,10 @@ inline constexpr bool kRationalFold =
 // The aggregated membership of kN vectors starting at sample `offset`. The term loop is the
 // outer one so that the kN independent dependency chains (a fraction update is a multiply and
 // an add deep) overlap instead of stalling one after another.
-template <TNorm T, SNorm S, int kN>
-inline void fold_vec(const double* const* row, const double* degree, int count,
+template <TNorm T, SNorm S, int kN, int K>
+inline void fold_vec(const double* const* row, const double* degree, int terms,
                      std::uint32_t offset, V eps, V* y) {
+  const int count = K > 0 ? K : terms;  // K > 0: the term count is known at compile time
   if constexpr (kRationalFold<T, S>) {
     V num[kN];
     V den[kN];
@@ -180,8 +133,9 @@ inline void fold_vec(const double* const* row, const double* degree, int count,
 
 // Sixteen samples per step in four groups of four; group g of a step adds into partial sums
 // 4g..4g+3, the 4-sample tail into group 0, the last < 4 samples into lanes 0..2. Both
-// instruction sets lay the sums out alike, so they give the same values.
-template <TNorm T, SNorm S>
+// instruction sets lay the sums out alike, so they give the same values. K > 0 fixes the
+// number of terms at compile time (fully unrolled term loop).
+template <TNorm T, SNorm S, int K = 0>
 CentroidSums fused_centroid_kernel(const double* const* row, const double* degree, int count,
                                    const double* xs, std::uint32_t lo, std::uint32_t hi,
                                    double eps) noexcept {
@@ -194,7 +148,7 @@ CentroidSums fused_centroid_kernel(const double* const* row, const double* degre
   std::uint32_t i = lo;
   for (; i + 16 <= hi; i += 16) {
     V y[kN16];
-    fold_vec<T, S, kN16>(row, degree, count, i, veps, y);
+    fold_vec<T, S, kN16, K>(row, degree, count, i, veps, y);
     for (int j = 0; j < kN16; ++j) {
       xc[j] = vadd(xc[j], vmul(y[j], vload(xs + i + j * kWidth)));
       ar[j] = vadd(ar[j], y[j]);
@@ -202,7 +156,7 @@ CentroidSums fused_centroid_kernel(const double* const* row, const double* degre
   }
   for (; i + 4 <= hi; i += 4) {
     V y[kN4];
-    fold_vec<T, S, kN4>(row, degree, count, i, veps, y);
+    fold_vec<T, S, kN4, K>(row, degree, count, i, veps, y);
     for (int j = 0; j < kN4; ++j) {
       xc[j] = vadd(xc[j], vmul(y[j], vload(xs + i + j * kWidth)));
       ar[j] = vadd(ar[j], y[j]);

@@ -182,19 +182,33 @@ bool shape_memberships(const double* params, const std::uint32_t* input, const s
                   : sse2::shape_memberships(params, input, term, groups, x_of, m, eps);
 }
 
-template <int K, bool kMinimum>
-CentroidSums centroid_kernel(const double* const* row, const double* degree, int count,
-                             const double* xs, std::uint32_t lo, std::uint32_t hi) noexcept {
-  return kHasAvx2 ? avx2::centroid_kernel<K, kMinimum>(row, degree, count, xs, lo, hi)
-                  : sse2::centroid_kernel<K, kMinimum>(row, degree, count, xs, lo, hi);
-}
-
-template <TNorm T, SNorm S>
+template <TNorm T, SNorm S, int K = 0>
 CentroidSums fused_centroid_kernel(const double* const* row, const double* degree, int count,
                                    const double* xs, std::uint32_t lo, std::uint32_t hi,
                                    double eps) noexcept {
-  return kHasAvx2 ? avx2::fused_centroid_kernel<T, S>(row, degree, count, xs, lo, hi, eps)
-                  : sse2::fused_centroid_kernel<T, S>(row, degree, count, xs, lo, hi, eps);
+  return kHasAvx2 ? avx2::fused_centroid_kernel<T, S, K>(row, degree, count, xs, lo, hi, eps)
+                  : sse2::fused_centroid_kernel<T, S, K>(row, degree, count, xs, lo, hi, eps);
+}
+
+// Max-Min or Max-Product over `count` grouped terms, the count fixed at compile time for the
+// common small ones.
+template <TNorm T>
+CentroidSums max_centroid(const double* const* row, const double* degree, int count,
+                          const double* xs, std::uint32_t lo, std::uint32_t hi,
+                          double eps) noexcept {
+  constexpr SNorm kMax = SNorm::kMaximum;
+  switch (count) {
+    case 1:
+      return fused_centroid_kernel<T, kMax, 1>(row, degree, count, xs, lo, hi, eps);
+    case 2:
+      return fused_centroid_kernel<T, kMax, 2>(row, degree, count, xs, lo, hi, eps);
+    case 3:
+      return fused_centroid_kernel<T, kMax, 3>(row, degree, count, xs, lo, hi, eps);
+    case 4:
+      return fused_centroid_kernel<T, kMax, 4>(row, degree, count, xs, lo, hi, eps);
+    default:
+      return fused_centroid_kernel<T, kMax>(row, degree, count, xs, lo, hi, eps);
+  }
 }
 
 template <TNorm T>
@@ -695,10 +709,9 @@ void CompiledEngine::aggregate(const Output& out, std::span<const ActivatedTerm>
 double CompiledEngine::centroid_grouped(const Output& out, TNorm implication, int touched,
                                         std::uint32_t lo, std::uint32_t hi,
                                         Workspace& ws) const noexcept {
-  // One pass, two samples per SSE2 register, four partial sums per quantity: aggregation
-  // (the grouped Max-Min / Max-Product of group()) and the centroid sums are fused, so the
-  // aggregated membership is never stored. _mm_min_pd(a, b) is (a < b ? a : b) and
-  // _mm_max_pd(a, b) is (a > b ? a : b): the same selections as the scalar path.
+  // Aggregation (the grouped Max-Min / Max-Product of group()) and the centroid sums in one
+  // fused pass, so the aggregated membership is never stored. group() has excluded NaN, the
+  // one case where the kernel's selections and fl::Op::min / max differ.
   const auto resolution = static_cast<std::size_t>(out.resolution);
   const double* rows = grid_.data() + out.grid_begin;
   const double* xs = grid_x_.data() + out.x_begin;
@@ -710,30 +723,11 @@ double CompiledEngine::centroid_grouped(const Output& out, TNorm implication, in
     degree[k] = ws.term_degree_[t];
     ws.term_degree_[t] = kNaN;
   }
-  const bool minimum = implication == TNorm::kMinimum;
-  CentroidSums sums;
-  switch (touched) {
-    case 1:
-      sums = minimum ? centroid_kernel<1, true>(row, degree, touched, xs, lo, hi)
-                     : centroid_kernel<1, false>(row, degree, touched, xs, lo, hi);
-      break;
-    case 2:
-      sums = minimum ? centroid_kernel<2, true>(row, degree, touched, xs, lo, hi)
-                     : centroid_kernel<2, false>(row, degree, touched, xs, lo, hi);
-      break;
-    case 3:
-      sums = minimum ? centroid_kernel<3, true>(row, degree, touched, xs, lo, hi)
-                     : centroid_kernel<3, false>(row, degree, touched, xs, lo, hi);
-      break;
-    case 4:
-      sums = minimum ? centroid_kernel<4, true>(row, degree, touched, xs, lo, hi)
-                     : centroid_kernel<4, false>(row, degree, touched, xs, lo, hi);
-      break;
-    default:
-      sums = minimum ? centroid_kernel<0, true>(row, degree, touched, xs, lo, hi)
-                     : centroid_kernel<0, false>(row, degree, touched, xs, lo, hi);
-      break;
-  }
+  // Grouped, at most one term per output term: the fused Max-Min / Max-Product pass.
+  const CentroidSums sums =
+      implication == TNorm::kMinimum
+          ? max_centroid<TNorm::kMinimum>(row, degree, touched, xs, lo, hi, eps_)
+          : max_centroid<TNorm::kAlgebraicProduct>(row, degree, touched, xs, lo, hi, eps_);
   return centroid_of(sums);
 }
 

@@ -201,16 +201,20 @@ std::vector<std::vector<double>> default_specials(const fl::Engine& engine) {
 // Centroid under one implication and one aggregation, the SIMD kernels' domain: output terms
 // within [0, 1] (the fused pass) and one with a height of 1.5 (the two-pass fallback); Gaussian
 // inputs so that most of the 72 rules fire at once (more than 64 fired terms: the fraction
-// folds renormalise).
+// folds renormalise); triangles and trapezoids with heights and infinite parameters (the SIMD
+// memberships).
 std::string centroid_fll(const char* implication, const char* aggregation, int resolution) {
   std::ostringstream f;
   f << "Engine: centroid\n"
     << "InputVariable: a\n  enabled: true\n  range: 0.000 1.000\n"
     << "  term: a0 Gaussian 0.000 0.300\n  term: a1 Gaussian 0.500 0.200\n"
     << "  term: a2 Triangle 0.200 0.600 0.900\n  term: a3 Gaussian 1.000 0.400\n"
+    << "  term: a4 Trapezoid 0.100 0.300 0.400 0.600 0.900\n"
     << "InputVariable: b\n  enabled: true\n  range: -1.000 1.000\n"
     << "  term: b0 Ramp 1.000 -1.000\n  term: b1 Gaussian 0.000 0.500\n"
     << "  term: b2 Bell 0.500 0.500 2.000\n"
+    << "  term: b3 Trapezoid -inf -inf -0.500 0.000 0.700\n  term: b4 Triangle 0.200 0.600 inf\n"
+    << "  term: b5 Trapezoid 0.000 0.500 inf inf\n  term: b6 Triangle -inf -0.500 0.000 1.200\n"
     << "OutputVariable: y\n  enabled: true\n  range: 0.000 1.000\n"
     << "  aggregation: " << aggregation << "\n  defuzzifier: Centroid " << resolution
     << "\n  default: nan\n"
@@ -225,7 +229,8 @@ std::string centroid_fll(const char* implication, const char* aggregation, int r
     << "  disjunction: Maximum\n  implication: " << implication << "\n  activation: General\n";
   const std::array<const char*, 5> weights = {"", " with 0.500", " with 0.900", "", " with 0.200"};
   for (int k = 0; k < 72; ++k) {
-    f << "  rule: if a is a" << k % 4 << " and b is b" << (k / 4) % 3 << " then y is y" << k % 5;
+    f << "  rule: if a is a" << k % 5 << " and b is b" << (k / 5) % 7 << " then y is y"
+      << (k / 7) % 5;
     if (k % 9 == 0) f << " and w is w" << (k / 9) % 2;
     f << weights[static_cast<std::size_t>(k % 5)] << "\n";
   }
