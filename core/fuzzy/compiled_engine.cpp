@@ -731,6 +731,44 @@ double CompiledEngine::centroid_grouped(const Output& out, TNorm implication, in
   return centroid_of(sums);
 }
 
+bool CompiledEngine::centroid_max(const Output& out, std::span<const ActivatedTerm> fired,
+                                  Workspace& ws, double& result) const noexcept {
+  // The common Mamdani case, Maximum over Minimum or AlgebraicProduct: the checks of group(),
+  // the grouping and the support range in two short sweeps. Samples where every fired term is
+  // zero aggregate to max(0, T(0, d)) = 0 (fl::Op::max skips a NaN product) and are skipped.
+  if (!out.has_aggregation || out.aggregation != SNorm::kMaximum) return false;
+  const TNorm implication = fired.front().implication;
+  const bool product = implication == TNorm::kAlgebraicProduct;
+  if (!product && implication != TNorm::kMinimum) return false;
+  std::uint32_t lo = static_cast<std::uint32_t>(std::max(0, out.resolution));
+  std::uint32_t hi = 0;
+  bool exact = true;
+  for (const ActivatedTerm& a : fired) {
+    const RowInfo& info = row_info_[a.term];
+    exact = exact & (a.implication == implication) & !std::isnan(a.degree) & !info.has_nan &
+            (!product | info.non_negative);
+    lo = std::min(lo, info.lo);
+    hi = std::max(hi, info.hi);
+  }
+  if (lo >= hi && exact) {
+    result = kNaN;  // fuzzylite: 0 / 0
+    return true;
+  }
+  if (!exact) return false;
+  int touched = 0;
+  for (const ActivatedTerm& a : fired) {
+    double& d = ws.term_degree_[a.term];
+    if (std::isnan(d)) {
+      ws.touched_[static_cast<std::size_t>(touched++)] = a.term;
+      d = a.degree;
+    } else {
+      d = d > a.degree ? d : a.degree;
+    }
+  }
+  result = centroid_grouped(out, implication, touched, lo, hi, ws);
+  return true;
+}
+
 bool CompiledEngine::centroid_fused(const Output& out, std::span<const ActivatedTerm> fired,
                                     std::uint32_t lo, std::uint32_t hi, Workspace& ws,
                                     double& result) const noexcept {
@@ -770,6 +808,10 @@ double CompiledEngine::integral(const Output& out, std::span<const ActivatedTerm
 
   switch (out.defuzzifier) {
     case DefuzzifierKind::kCentroid: {
+      if (!bit_exact_) {
+        double result;
+        if (centroid_max(out, fired, ws, result)) return result;
+      }
       // Samples where every fired term is exactly zero aggregate to the value below; when it
       // is zero they add nothing to either sum and are skipped.
       double zero = 0.0;
@@ -788,9 +830,6 @@ double CompiledEngine::integral(const Output& out, std::span<const ActivatedTerm
         if (lo >= hi) return kNaN;  // fuzzylite: 0 / 0
       }
       if (!bit_exact_) {
-        const int touched = group(out, fired, false, ws);
-        if (touched >= 0)
-          return centroid_grouped(out, fired.front().implication, touched, lo, hi, ws);
         double result;
         if (centroid_fused(out, fired, lo, hi, ws, result)) return result;
       }

@@ -212,6 +212,10 @@ class CompiledEngine {
   // Centroid over grouped terms in one fused SIMD pass (CompileOptions::bit_exact false).
   double centroid_grouped(const Output& out, TNorm implication, int touched, std::uint32_t lo,
                           std::uint32_t hi, Workspace& ws) const noexcept;
+  // Centroid under Maximum over Minimum / AlgebraicProduct, grouped per term; false (nothing
+  // done) when NaN or the implications rule the grouping out.
+  bool centroid_max(const Output& out, std::span<const ActivatedTerm> fired, Workspace& ws,
+                    double& result) const noexcept;
   // Centroid over the fired terms in firing order in one fused SIMD pass, any aggregation and
   // implication but the Drastic and Nilpotent ones; false (nothing done) when a degree or a
   // row sample lies outside [0, 1] or the implications differ.
