@@ -21,21 +21,15 @@ foreach(lib fuzzynav_fuzzy fuzzynav_params fuzzynav_planner)
 endforeach()
 
 # compiled_engine.cpp selects its AVX2 kernels with `#pragma GCC target`, which clang ignores
-# (and then refuses the AVX2 intrinsics). Until it also uses clang's `#pragma clang attribute`,
-# the fuzz build compiles that one file for AVX2 throughout (CI machines have it).
-include(CheckCXXSourceCompiles)
-set(CMAKE_REQUIRED_FLAGS -Werror)
-check_cxx_source_compiles([=[
-#include <immintrin.h>
-#pragma GCC push_options
-#pragma GCC target("avx2")
-__m256d f() { return _mm256_setzero_pd(); }
-#pragma GCC pop_options
-int main() { return 0; }]=] FUZZYNAV_GCC_TARGET_PRAGMA_WORKS)
-unset(CMAKE_REQUIRED_FLAGS)
-if(NOT FUZZYNAV_GCC_TARGET_PRAGMA_WORKS)
-  set_source_files_properties(${PROJECT_SOURCE_DIR}/core/fuzzy/compiled_engine.cpp
-    TARGET_DIRECTORY fuzzynav_fuzzy PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-unknown-pragmas")
+# (and then refuses the AVX2 intrinsics). Until it also uses clang's `#pragma clang attribute`
+# (tests/fuzz/open/engine-clang-avx2.patch), the fuzz build compiles that one file for AVX2
+# throughout (the CI machines have it).
+set(_engine ${PROJECT_SOURCE_DIR}/core/fuzzy/compiled_engine.cpp)
+file(STRINGS ${_engine} _clang_pragma REGEX "pragma clang attribute")
+file(STRINGS ${_engine} _gcc_pragma REGEX "pragma GCC target")
+if(_gcc_pragma AND NOT _clang_pragma)
+  set_source_files_properties(${_engine} TARGET_DIRECTORY fuzzynav_fuzzy
+    PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-unknown-pragmas")
 endif()
 
 set(FUZZ_SECONDS 60 CACHE STRING "Length of each fuzz target's ctest run, seconds")
