@@ -648,6 +648,10 @@ int CompiledEngine::group(const Output& out, std::span<const ActivatedTerm> fire
       return -1;
     }
   }
+  return group_degrees(fired, ws);
+}
+
+int CompiledEngine::group_degrees(std::span<const ActivatedTerm> fired, Workspace& ws) noexcept {
   int touched = 0;
   for (const ActivatedTerm& a : fired) {
     double& d = ws.term_degree_[a.term];
@@ -755,17 +759,7 @@ bool CompiledEngine::centroid_max(const Output& out, std::span<const ActivatedTe
     return true;
   }
   if (!exact) return false;
-  int touched = 0;
-  for (const ActivatedTerm& a : fired) {
-    double& d = ws.term_degree_[a.term];
-    if (std::isnan(d)) {
-      ws.touched_[static_cast<std::size_t>(touched++)] = a.term;
-      d = a.degree;
-    } else {
-      d = d > a.degree ? d : a.degree;
-    }
-  }
-  result = centroid_grouped(out, implication, touched, lo, hi, ws);
+  result = centroid_grouped(out, implication, group_degrees(fired, ws), lo, hi, ws);
   return true;
 }
 

@@ -209,6 +209,9 @@ class CompiledEngine {
   // when the grouping would not be exact.
   int group(const Output& out, std::span<const ActivatedTerm> fired, bool right,
             Workspace& ws) const noexcept;
+  // The grouping itself: per fired term the maximum degree into term_degree_ (NaN: none yet),
+  // the distinct terms into touched_; returns their number. No degree may be NaN.
+  static int group_degrees(std::span<const ActivatedTerm> fired, Workspace& ws) noexcept;
   // Centroid over grouped terms in one fused SIMD pass (CompileOptions::bit_exact false).
   double centroid_grouped(const Output& out, TNorm implication, int touched, std::uint32_t lo,
                           std::uint32_t hi, Workspace& ws) const noexcept;
