@@ -90,6 +90,10 @@ int main(int argc, char** argv) {
   scale->add_option("--start-robots", o.start_robots, "first N")->check(CLI::Range(1, 100000));
   scale->add_option("--max-robots", o.max_robots, "last N (the daemon's robots.max_robots)")
       ->check(CLI::Range(1, 100000));
+  scale
+      ->add_option("--dds-priority", o.dds_priority,
+                   "SCHED_FIFO priority of every other thread (default 70; 0: SCHED_OTHER)")
+      ->check(CLI::Range(0, 97));
   scale->add_flag("--shipped-qos", o.shipped_qos,
                   "Fast DDS profiles as shipped (default resource limits: 10 instances)");
   modes["scale"] = fuzzynav::bench::run_scale;
@@ -98,6 +102,10 @@ int main(int argc, char** argv) {
   add_common(*memory, o);
   memory->add_option("--robots", o.max_robots, "robots (default: 1024)")
       ->check(CLI::Range(1, 100000));
+  memory
+      ->add_option("--dds-priority", o.dds_priority,
+                   "SCHED_FIFO priority of every other thread (default 70; 0: SCHED_OTHER)")
+      ->check(CLI::Range(0, 97));
   memory->add_flag("--shipped-qos", o.shipped_qos, "Fast DDS profiles as shipped");
   modes["memory"] = fuzzynav::bench::run_memory;
 

@@ -35,8 +35,37 @@ DaemonSettings fleet_daemon(const BenchOptions& options, const WorkDir& dir, std
   ds.budget_s = 0.8 * ds.period_s;
   ds.max_robots = max_robots;
   ds.status_rate_hz = 0.5;  // statuses are only read for their counters
+  ds.fifo_priority = can_use_fifo(options.priority) ? options.priority : 0;
   return ds;
 }
+
+// As in e2e: every thread of the bench and the daemon SCHED_FIFO (below the control thread),
+// so that a deadline miss is the daemon's and not the share the compilers beside it leave.
+// Kernel RT throttling (95 %) still leaves the rest of the machine a little air.
+class FifoTree {
+ public:
+  FifoTree(const BenchOptions& options, Report& report)
+      : priority_(options.dds_priority < 0 ? kDdsPriority : options.dds_priority),
+        applied_(enter_fifo(priority_)) {
+    report.notes.push_back(applied_
+                               ? "every thread of the bench and of fuzzynavd ran SCHED_FIFO " +
+                                     std::to_string(priority_) + ", the daemon's control thread " +
+                                     std::to_string(options.priority)
+                               : "bench and daemon ran SCHED_OTHER (but the control thread)");
+  }
+  ~FifoTree() {
+    if (applied_) {
+      leave_fifo();
+    }
+  }
+  FifoTree(const FifoTree&) = delete;
+  FifoTree& operator=(const FifoTree&) = delete;
+
+ private:
+  static constexpr int kDdsPriority = 70;
+  int priority_;
+  bool applied_;
+};
 
 struct Window {
   std::size_t robots = 0;
@@ -181,6 +210,7 @@ Report run_scale(const BenchOptions& options) {
   Report report;
   report.mode = "scale";
   WorkDir dir(options.work_dir, "scale");
+  const FifoTree fifo(options, report);
   const std::size_t max_n = options.max_robots;
   DaemonRun daemon(options, fleet_daemon(options, dir, max_n, report), dir, "scale");
   Fleet fleet(daemon.config_path(), options.backend, max_n, options.readings, "scale");
@@ -244,6 +274,7 @@ Report run_memory(const BenchOptions& options) {
   Report report;
   report.mode = "memory";
   WorkDir dir(options.work_dir, "memory");
+  const FifoTree fifo(options, report);
   const std::size_t n = options.max_robots;
   DaemonRun daemon(options, fleet_daemon(options, dir, n, report), dir, "memory");
   Fleet fleet(daemon.config_path(), options.backend, n, options.readings, "memory");
