@@ -9,3 +9,15 @@ add_library(fuzzynav::transport_cyclonedds ALIAS fuzzynav_transport_cyclonedds)
 target_link_libraries(fuzzynav_transport_cyclonedds
   PUBLIC fuzzynav::transport_core
   PRIVATE fuzzynav::idl_cyclonedds tinyxml2::tinyxml2 fuzzynav::options)
+# DDS Security plugins: loaded at run time by path. Debian keeps them beside libddsc in a
+# private folder (libddsc0debian/); upstream installs them in the library folder itself.
+find_path(FUZZYNAV_CYCLONE_SECURITY_DIR libdds_security_auth.so
+  PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}
+        /usr/local/lib /usr/lib
+  DOC "Folder of Cyclone DDS' libdds_security_{auth,ac,crypto}.so")
+if(NOT FUZZYNAV_CYCLONE_SECURITY_DIR)
+  message(WARNING "Cyclone DDS Security plugins not found: dds.security on Cyclone will fail")
+  set(FUZZYNAV_CYCLONE_SECURITY_DIR /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian)
+endif()
+target_compile_definitions(fuzzynav_transport_cyclonedds PRIVATE
+  FUZZYNAV_CYCLONE_SECURITY_DIR="${FUZZYNAV_CYCLONE_SECURITY_DIR}")

@@ -9,7 +9,9 @@
 #include <array>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <map>
 #include <mutex>
 #include <string>
@@ -132,6 +134,47 @@ dds_qos_t* make_qos(const EndpointQos& q, bool writer) {
   return qos;
 }
 
+// DDS Security by participant QoS properties (Cyclone reads the same names as its <Security>
+// XML section). The builtin plugins are shared libraries; Debian installs them beside libddsc
+// in a private folder that the build found (FUZZYNAV_CYCLONE_SECURITY_DIR).
+void add_security_properties(dds_qos_t* qos, const transport::SecurityOptions& s) {
+  const std::string problem = transport::security_files_problem(s);
+  if (!problem.empty()) {
+    throw TransportError("cyclonedds: DDS Security: " + problem);
+  }
+  const std::filesystem::path dir = FUZZYNAV_CYCLONE_SECURITY_DIR;
+  struct Plugin {
+    const char* kind;  // property prefix
+    const char* library;
+    const char* init;
+    const char* finalize;
+  };
+  for (const Plugin& p :
+       {Plugin{"auth", "libdds_security_auth.so", "init_authentication", "finalize_authentication"},
+        Plugin{"access", "libdds_security_ac.so", "init_access_control", "finalize_access_control"},
+        Plugin{"crypto", "libdds_security_crypto.so", "init_crypto", "finalize_crypto"}}) {
+    const std::filesystem::path library = dir / p.library;
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(library, ec)) {
+      throw TransportError("cyclonedds: DDS Security plugin " + library.string() +
+                           " is not installed (Debian: libddsc0debian)");
+    }
+    const std::string prefix = std::string("dds.sec.") + p.kind + ".library.";
+    dds_qset_prop(qos, (prefix + "path").c_str(), library.c_str());
+    dds_qset_prop(qos, (prefix + "init").c_str(), p.init);
+    dds_qset_prop(qos, (prefix + "finalize").c_str(), p.finalize);
+  }
+  auto uri = [](const std::string& path) {
+    return "file:" + std::filesystem::absolute(path).lexically_normal().string();
+  };
+  dds_qset_prop(qos, "dds.sec.auth.identity_ca", uri(s.identity_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.identity_certificate", uri(s.identity_certificate).c_str());
+  dds_qset_prop(qos, "dds.sec.auth.private_key", uri(s.private_key).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions_ca", uri(s.permissions_ca).c_str());
+  dds_qset_prop(qos, "dds.sec.access.governance", uri(s.governance).c_str());
+  dds_qset_prop(qos, "dds.sec.access.permissions", uri(s.permissions).c_str());
+}
+
 void attach(dds_sequence_fuzzynav_msg_RangeReading& seq,
             std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings>& buffer) {
   seq._buffer = buffer.data();
@@ -242,15 +285,29 @@ void CycloneDdsTransport::start() {
   DomainRegistry::instance().acquire(options().domain_id, config_);
   domain_acquired_ = true;
   try {
+    const transport::SecurityOptions& security = options().security;
     dds_qos_t* pqos = dds_create_qos();
     dds_qset_entity_name(pqos, options().participant_name.c_str());
+    try {
+      if (security.enabled) {
+        add_security_properties(pqos, security);
+      }
+    } catch (...) {
+      dds_delete_qos(pqos);
+      throw;
+    }
     participant_ =
         dds_create_participant(static_cast<dds_domainid_t>(options().domain_id), pqos, nullptr);
     dds_delete_qos(pqos);
     if (participant_ < 0) {
-      throw TransportError("cyclonedds: cannot create a participant on domain " +
-                           std::to_string(options().domain_id) + " (" + error_text(participant_) +
-                           ")");
+      throw TransportError(
+          "cyclonedds: cannot create a participant on domain " +
+          std::to_string(options().domain_id) + " (" + error_text(participant_) + ")" +
+          (security.enabled
+               ? ": DDS Security refused the identity (" + security.identity_certificate +
+                     "), governance (" + security.governance + ") or permissions (" +
+                     security.permissions + "); the Cyclone log above says which"
+               : ""));
     }
     create_endpoints(Topic::kSonar, fuzzynav_msg_SonarScan_desc);
     create_endpoints(Topic::kPose, fuzzynav_msg_Pose2D_desc);
@@ -293,6 +350,21 @@ void CycloneDdsTransport::create_endpoints(Topic topic, const dds_topic_descript
   const std::string name = topic_name(topic);
   const dds_entity_t dds_topic =
       dds_create_topic(participant_, &descriptor, name.c_str(), nullptr, nullptr);
+  // Cyclone checks the permissions when the topic is created (either direction allows it) and
+  // again per endpoint. Only a refused writer may be left out (skip_denied_writers).
+  const transport::SecurityOptions& security = options().security;
+  auto refused = [&](bool writer) {
+    if (!writer || !security.skip_denied_writers) {
+      throw TransportError("cyclonedds: the permissions " + security.permissions +
+                           " do not allow " + (writer ? "publishing " : "subscribing to ") + name);
+    }
+    std::fprintf(stderr, "cyclonedds: no writer for %s (refused by %s); its samples are dropped\n",
+                 name.c_str(), security.permissions.c_str());
+  };
+  if (dds_topic == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+    refused(!sub);
+    return;
+  }
   if (dds_topic < 0) {
     throw TransportError("cyclonedds: cannot create topic " + name + " (" + error_text(dds_topic) +
                          ")");
@@ -306,6 +378,10 @@ void CycloneDdsTransport::create_endpoints(Topic topic, const dds_topic_descript
                                        : dds_create_reader(participant_, dds_topic, qos, listener);
     dds_delete_listener(listener);
     dds_delete_qos(qos);
+    if (entity == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
+      refused(writer);
+      return dds_entity_t{0};
+    }
     if (entity < 0) {
       throw TransportError(config_.path + ":" + std::to_string(q.line) + ": cannot create the " +
                            (writer ? "writer" : "reader") + " of " + name + " (" +

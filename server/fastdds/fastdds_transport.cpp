@@ -7,6 +7,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
 #include <fastdds/dds/core/status/StatusMask.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -19,6 +20,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <filesystem>
 #include <mutex>
 #include <string>
 
@@ -46,6 +48,30 @@ std::string_view view(const eprosima::fastrtps::fixed_string<63>& s) {
 std::mutex& factory_mutex() {
   static std::mutex m;
   return m;
+}
+
+// DDS Security by participant properties: the builtin plugins of Fast DDS 2.9, with every
+// document as a file:// URI of an absolute path.
+void add_security_properties(dds::DomainParticipantQos& qos, const transport::SecurityOptions& s) {
+  const std::string problem = transport::security_files_problem(s);
+  if (!problem.empty()) {
+    throw transport::TransportError("fastdds: DDS Security: " + problem);
+  }
+  auto uri = [](const std::string& path) {
+    return "file://" + std::filesystem::absolute(path).lexically_normal().string();
+  };
+  auto& p = qos.properties().properties();
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back(auth + "identity_ca", uri(s.identity_ca));
+  p.emplace_back(auth + "identity_certificate", uri(s.identity_certificate));
+  p.emplace_back(auth + "private_key", uri(s.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back(access + "permissions_ca", uri(s.permissions_ca));
+  p.emplace_back(access + "governance", uri(s.governance));
+  p.emplace_back(access + "permissions", uri(s.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
 }  // namespace
@@ -198,10 +224,19 @@ void FastDdsTransport::start() {
     pqos = factory->get_default_participant_qos();
   }
   pqos.name(options().participant_name);
+  const transport::SecurityOptions& security = options().security;
+  if (security.enabled) {
+    add_security_properties(pqos, security);
+  }
   participant_ = factory->create_participant(options().domain_id, pqos);
   if (participant_ == nullptr) {
-    throw transport::TransportError("fastdds: cannot create a participant on domain " +
-                                    std::to_string(options().domain_id));
+    throw transport::TransportError(
+        "fastdds: cannot create a participant on domain " + std::to_string(options().domain_id) +
+        (security.enabled
+             ? ": DDS Security refused the identity (" + security.identity_certificate +
+                   "), governance (" + security.governance + ") or permissions (" +
+                   security.permissions + "); the Fast DDS log above says which"
+             : ""));
   }
   publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
@@ -246,9 +281,16 @@ void FastDdsTransport::create_endpoints(Topic topic, ReaderListener<Msg>* listen
     writer_listeners_[t] = std::make_unique<WriterListener>(*this, topic);
     writers_[t] = publisher_->create_datawriter_with_profile(
         dds_topic, profile, writer_listeners_[t].get(), dds::StatusMask::all());
-    if (writers_[t] == nullptr) {
-      throw transport::TransportError(where + ": no usable data_writer profile '" + profile +
-                                      "' for " + name);
+    const transport::SecurityOptions& security = options().security;
+    if (writers_[t] == nullptr && security.enabled && security.skip_denied_writers) {
+      std::fprintf(stderr, "fastdds: no writer for %s (refused by %s); its samples are dropped\n",
+                   name.c_str(), security.permissions.c_str());
+    } else if (writers_[t] == nullptr) {
+      throw transport::TransportError(
+          where + ": no usable data_writer profile '" + profile + "' for " + name +
+          (security.enabled
+               ? ", or the permissions " + security.permissions + " do not allow publishing it"
+               : ""));
     }
   }
   if (transport::subscribes(role, topic)) {
@@ -256,8 +298,11 @@ void FastDdsTransport::create_endpoints(Topic topic, ReaderListener<Msg>* listen
     readers_[t] = subscriber_->create_datareader_with_profile(dds_topic, profile, listener,
                                                               dds::StatusMask::all());
     if (readers_[t] == nullptr) {
-      throw transport::TransportError(where + ": no usable data_reader profile '" + profile +
-                                      "' for " + name);
+      throw transport::TransportError(
+          where + ": no usable data_reader profile '" + profile + "' for " + name +
+          (options().security.enabled ? ", or the permissions " + options().security.permissions +
+                                            " do not allow subscribing to it"
+                                      : ""));
     }
   }
 }

@@ -1,6 +1,8 @@
 #include "server/transport/transport_config.hpp"
 
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "core/params/config_error.hpp"
 #include "server/transport/config_search.hpp"
@@ -20,7 +22,48 @@ void add_transport_params(params::Schema& schema) {
   schema.add(
       params::text("dds.topic_prefix", "fuzzynav", "topics are PREFIX/sonar, PREFIX/cmd, ..."));
   schema.add(params::text("dds.participant_name", "fuzzynavd", "participant name of the service"));
+  // DDS Security: the defaults are the layout of `deploy/pki/make-dev-pki.sh pki` beside the
+  // config file, for the daemon's identity; a robot or operator config names its own.
+  schema.add(params::boolean("dds.security.enabled", false,
+                             "DDS Security (PKI-DH, signed access control, AES-GCM-GMAC)"));
+  schema.add(params::path("dds.security.identity_ca", "pki/identity_ca.pem",
+                          "PEM certificate of the identity CA"));
+  schema.add(params::path("dds.security.identity_certificate", "pki/fuzzynavd/cert.pem",
+                          "PEM certificate of this participant, signed by the identity CA"));
+  schema.add(params::path("dds.security.private_key", "pki/fuzzynavd/key.pem",
+                          "PEM private key of this participant (keep it 0600)"));
+  schema.add(params::path("dds.security.permissions_ca", "pki/permissions_ca.pem",
+                          "PEM certificate of the permissions CA"));
+  schema.add(params::path("dds.security.governance", "pki/governance.p7s",
+                          "governance document, S/MIME-signed by the permissions CA"));
+  schema.add(params::path("dds.security.permissions", "pki/fuzzynavd/permissions.p7s",
+                          "this participant's permissions, S/MIME-signed by the permissions CA"));
 }
+
+namespace {
+
+SecurityOptions security_options_from(const params::ParamValues& values) {
+  SecurityOptions s;
+  s.enabled = values.boolean("dds.security.enabled");
+  s.identity_ca = values.text("dds.security.identity_ca");
+  s.identity_certificate = values.text("dds.security.identity_certificate");
+  s.private_key = values.text("dds.security.private_key");
+  s.permissions_ca = values.text("dds.security.permissions_ca");
+  s.governance = values.text("dds.security.governance");
+  s.permissions = values.text("dds.security.permissions");
+  if (s.enabled) {
+    // Checked here, where the key's file and line are known; the backends check again.
+    for (const auto& [name, path] : security_files(s)) {
+      const std::ifstream in(*path);
+      if (!in.good()) {
+        values.fail("dds.security." + std::string(name), "cannot read " + *path);
+      }
+    }
+  }
+  return s;
+}
+
+}  // namespace
 
 TransportOptions transport_options_from(const params::ParamValues& values, Role role,
                                         const std::string& backend_override) {
@@ -43,6 +86,7 @@ TransportOptions transport_options_from(const params::ParamValues& values, Role 
   if (role != Role::kService) {
     o.participant_name = std::string("fuzzynav_") + std::string(to_string(role));
   }
+  o.security = security_options_from(values);
   return o;
 }
 

@@ -256,9 +256,10 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   run->add_option("--robot-id", ro.robot_id, "robot id on DDS");
   run->add_flag("--no-goal", ro.no_goal, "DDS: do not publish the goal (fuzzynav-ctl goal does)");
-  run->add_option("--daemon-config", ro.daemon_config,
-                  "DDS: the daemon's fuzzynavd.yaml, for topic names and QoS (default: "
-                  "$FUZZYNAV_DAEMON_CONFIG, else the installed or source-tree config)");
+  run->add_option("--daemon-config,--dds-config", ro.daemon_config,
+                  "DDS: a fuzzynavd.yaml whose dds section gives the domain, topics, QoS and "
+                  "this robot's dds.security identity (default: $FUZZYNAV_DAEMON_CONFIG, else "
+                  "the installed or source-tree config)");
   run->add_option("--seed", ro.seed, "sensor noise seed")->each([&](const std::string&) {
     ro.seed_set = true;
   });

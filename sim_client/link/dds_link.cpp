@@ -52,6 +52,9 @@ void DdsLink::start(const EpisodeSetup& setup) {
     transport::TransportOptions o =
         transport::load_transport_options(config, transport::Role::kRobot, options_.backend);
     o.participant_name = "fuzzynav_sim_" + options_.robot_id;
+    // A robot identity may not publish goals: with --no-goal the goal writer it would be
+    // refused is left out rather than failing the link.
+    o.security.skip_denied_writers = !options_.publish_goal;
     o.max_robots = 4;  // we only read our own commands
     transport_ = transport::make_transport(o);
     transport_->start();

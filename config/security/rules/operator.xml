@@ -1,0 +1,10 @@
+      <!-- an operator (fuzzynav-ctl): sets goals and reads status; never sonar, pose or commands -->
+      <allow_rule>
+        <domains><id_range><min>0</min><max>230</max></id_range></domains>
+        <publish>
+          <topics><topic>@PREFIX@/goal</topic></topics>
+        </publish>
+        <subscribe>
+          <topics><topic>@PREFIX@/status</topic></topics>
+        </subscribe>
+      </allow_rule>

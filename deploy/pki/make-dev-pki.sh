@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# A development PKI for fuzzynav's DDS Security (never for production: keys are unencrypted).
+#
+#   deploy/pki/make-dev-pki.sh [OUT_DIR]        (default: build/pki in the repository)
+#
+# Creates, with openssl only:
+#   OUT/identity_ca.pem       identity CA (signs participant certificates)
+#   OUT/permissions_ca.pem    permissions CA (signs governance and permissions)
+#   OUT/governance.p7s        config/security/governance.xml, S/MIME-signed
+#   OUT/<name>/cert.pem key.pem permissions.xml permissions.p7s
+#       for fuzzynavd (daemon), robot1, robot2 (robots), operator (operator) and intruder
+#       (authenticated, permitted nothing)
+#   OUT/rogue/permissions_ca.pem, OUT/intruder/permissions_rogue.p7s
+#       a CA nobody trusts and "everything allowed" permissions signed by it, for the tests of
+#       an intruder that signs its own permissions.
+# Idempotent: keys and certificates are made once (all again when a CA key is missing); the
+# XML documents are regenerated and re-signed on every run (cheap), so template edits apply.
+# Environment: FUZZYNAV_TOPIC_PREFIX (default fuzzynav) is written into the permissions;
+# FUZZYNAV_RTPS_PROTECTION (default SIGN) is the governance's rtps_protection_kind.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+repo=$(cd "$here/../.." && pwd)
+templates=$repo/config/security
+out=${1:-$repo/build/pki}
+prefix=${FUZZYNAV_TOPIC_PREFIX:-fuzzynav}
+rtps_protection=${FUZZYNAV_RTPS_PROTECTION:-SIGN}
+days=3650
+org="/C=DE/O=fuzzynav"
+
+command -v openssl >/dev/null || { echo "make-dev-pki.sh: openssl is not installed" >&2; exit 69; }
+mkdir -p "$out"
+umask 077 # private keys readable by their owner only
+# Write to a temporary file, then rename: a concurrent reader never sees half a file.
+install_atomic() { mv -f "$1.tmp" "$1"; }
+
+new_key() { openssl genpkey -algorithm EC -pkeyopt ec_paramgen_curve:P-256 -out "$1.tmp" 2>/dev/null && install_atomic "$1"; }
+
+# CA: self-signed, ECDSA P-256 / SHA-256 (both DDS stacks accept it).
+make_ca() { # dir name common-name
+  local key=$1/$2.key cert=$1/$2.pem
+  if [[ -f $key && -f $cert ]]; then return 1; fi
+  mkdir -p "$1"
+  new_key "$key"
+  openssl req -x509 -new -key "$key" -sha256 -days "$days" -subj "$org/CN=$3" \
+    -addext "basicConstraints=critical,CA:TRUE" -addext "keyUsage=critical,keyCertSign,cRLSign,digitalSignature" \
+    -out "$cert.tmp" && install_atomic "$cert"
+  return 0
+}
+
+make_identity() { # name
+  local dir=$out/$1
+  mkdir -p "$dir"
+  if [[ -f $dir/key.pem && -f $dir/cert.pem && $fresh_ca -eq 0 ]]; then return; fi
+  new_key "$dir/key.pem"
+  openssl req -new -key "$dir/key.pem" -subj "$org/CN=$1" -out "$dir/req.csr"
+  printf 'basicConstraints=CA:FALSE\nkeyUsage=critical,digitalSignature,keyAgreement\n' >"$dir/ext.cnf"
+  openssl x509 -req -in "$dir/req.csr" -CA "$out/identity_ca.pem" -CAkey "$out/identity_ca.key" \
+    -set_serial "0x$(openssl rand -hex 8)" -days "$days" -sha256 -extfile "$dir/ext.cnf" \
+    -out "$dir/cert.pem.tmp" 2>/dev/null && install_atomic "$dir/cert.pem"
+  rm -f "$dir/req.csr" "$dir/ext.cnf"
+}
+
+# S/MIME clear-signed, as the builtin Access-Permissions plugins of Fast DDS and Cyclone DDS read it.
+sign() { # in.xml out.p7s ca-dir ca-name
+  openssl smime -sign -text -in "$1" -out "$2.tmp" -signer "$3/$4.pem" -inkey "$3/$4.key" &&
+    install_atomic "$2"
+}
+
+# Permissions of `name` from the role's rules (config/security/rules/<role>.xml).
+make_permissions() { # name role out.xml
+  local subject not_before not_after rules
+  # RFC 2253 order (CN first): what Fast DDS compares against; Cyclone DDS ignores the order.
+  subject=$(openssl x509 -in "$out/$1/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')
+  not_before=$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)
+  not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
+  rules=$(sed "s|@PREFIX@|$prefix|g" "$templates/rules/$2.xml")
+  awk -v name="$1" -v role="$2" -v subject="$subject" -v nb="$not_before" -v na="$not_after" \
+    -v rules="$rules" '{
+      gsub(/@NAME@/, name); gsub(/@ROLE@/, role); gsub(/@SUBJECT@/, subject)
+      gsub(/@NOT_BEFORE@/, nb); gsub(/@NOT_AFTER@/, na)
+      if ($0 == "@RULES@") print rules; else print
+    }' "$templates/permissions.xml.in" >"$3"
+}
+
+fresh_ca=0
+if make_ca "$out" identity_ca "fuzzynav dev identity CA"; then fresh_ca=1; fi
+make_ca "$out" permissions_ca "fuzzynav dev permissions CA" || true
+make_ca "$out/rogue" permissions_ca "rogue permissions CA" || true
+
+sed "s|@RTPS_PROTECTION@|$rtps_protection|" "$templates/governance.xml" >"$out/governance.xml"
+sign "$out/governance.xml" "$out/governance.p7s" "$out" permissions_ca
+# The rogue intruder trusts its own CA, so it needs a governance signed by it too.
+sign "$out/governance.xml" "$out/rogue/governance.p7s" "$out/rogue" permissions_ca
+
+for entry in fuzzynavd:daemon robot1:robot robot2:robot operator:operator intruder:none; do
+  name=${entry%%:*} role=${entry##*:}
+  make_identity "$name"
+  make_permissions "$name" "$role" "$out/$name/permissions.xml"
+  sign "$out/$name/permissions.xml" "$out/$name/permissions.p7s" "$out" permissions_ca
+done
+make_permissions intruder all "$out/intruder/permissions_rogue.xml"
+sign "$out/intruder/permissions_rogue.xml" "$out/intruder/permissions_rogue.p7s" "$out/rogue" permissions_ca
+
+# Certificates and signed documents are public; the private keys stay 0600.
+find "$out" \( -name '*.pem' ! -name key.pem -o -name '*.p7s' -o -name '*.xml' \) -exec chmod 0644 {} +
+echo "make-dev-pki.sh: development PKI in $out"

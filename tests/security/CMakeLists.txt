@@ -1,0 +1,44 @@
+# DDS Security on both backends (label integration, loopback only). The development PKI is made
+# at build time by deploy/pki/make-dev-pki.sh into this build folder: private keys never enter
+# the source tree. Cyclone DDS 0.10 parses no domain id above 230 in governance and
+# permissions, so these tests use domains 196 (transport) and 197 (episode), each under its
+# own ctest resource lock: the tests of one binary run one after the other.
+if(NOT FUZZYNAV_WITH_MIDDLEWARE OR NOT FUZZYNAV_WITH_FASTDDS OR NOT FUZZYNAV_WITH_CYCLONEDDS)
+  return()
+endif()
+find_program(FUZZYNAV_OPENSSL openssl REQUIRED)
+
+set(_pki ${CMAKE_CURRENT_BINARY_DIR}/pki)
+set(_script ${PROJECT_SOURCE_DIR}/deploy/pki/make-dev-pki.sh)
+file(GLOB _templates CONFIGURE_DEPENDS
+  ${PROJECT_SOURCE_DIR}/config/security/*.xml ${PROJECT_SOURCE_DIR}/config/security/*.xml.in
+  ${PROJECT_SOURCE_DIR}/config/security/rules/*.xml)
+add_custom_command(OUTPUT ${_pki}/governance.p7s ${_pki}/intruder/permissions_rogue.p7s
+  COMMAND bash ${_script} ${_pki}
+  DEPENDS ${_script} ${_templates}
+  COMMENT "Development PKI for the DDS Security tests (${_pki})")
+add_custom_target(fuzzynav_test_pki DEPENDS ${_pki}/governance.p7s ${_pki}/intruder/permissions_rogue.p7s)
+
+function(fuzzynav_security_test name domain timeout)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE fuzzynav::transport fuzzynav::options
+    GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
+  target_compile_definitions(${name} PRIVATE
+    FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FUZZYNAV_BINARY_DIR="${PROJECT_BINARY_DIR}"
+    FUZZYNAV_TEST_PKI_DIR="${_pki}")
+  add_dependencies(${name} fuzzynav_test_pki)
+  gtest_discover_tests(${name}
+    PROPERTIES LABELS integration TIMEOUT ${timeout} RESOURCE_LOCK fuzzynav_dds_domain_${domain}
+    DISCOVERY_TIMEOUT 60)
+endfunction()
+
+# Config keys, missing files and refused permissions; then who can talk to whom, in-process,
+# on both backends and across vendors.
+fuzzynav_security_test(test_security_transport 196 60
+  security_config_test.cpp secure_transport_test.cpp)
+# fuzzynavd, fuzzynav-sim and fuzzynav-ctl as processes, each with its own identity.
+if(TARGET fuzzynavd AND TARGET fuzzynav-sim AND TARGET fuzzynav-ctl)
+  fuzzynav_security_test(test_security_episode 197 120 secure_episode_test.cpp)
+  add_dependencies(test_security_episode fuzzynavd fuzzynav-sim fuzzynav-ctl)
+endif()

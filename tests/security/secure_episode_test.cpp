@@ -1,0 +1,129 @@
+// A secured closed loop with the real programs, each with its own identity: fuzzynavd
+// (fuzzynavd), fuzzynav-ctl goal (operator) and fuzzynav-sim --no-goal (robot1, whose
+// permissions forbid goals). Meanwhile two intruders in this process (no security; a genuine
+// certificate with self-signed permissions) publish a goal for robot1 far behind it and sonar
+// for a robot "victim": the episode still reaches the world's goal (no intruder goal reached
+// the planner) and the daemon never hears of "victim".
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "tests/integration/process.hpp"
+#include "tests/security/secure_fixture.hpp"
+
+namespace fuzzynav::testing {
+namespace {
+
+using namespace std::chrono_literals;
+using server::transport::Role;
+
+// A dds section for `backend` with the identity `name` of the test PKI (absolute paths).
+std::string dds_section(const std::string& backend, const std::string& name) {
+  return "dds:\n  backend: " + backend + "\n  domain_id: " + std::to_string(kEpisodeDomain) +
+         "\n  fastdds_profiles: " + src("config/qos/fastdds_profiles.xml") +
+         "\n  cyclonedds_config: " + src("config/qos/cyclonedds.xml") +
+         "\n  security:\n    enabled: true" + "\n    identity_ca: " + pki("identity_ca.pem") +
+         "\n    identity_certificate: " + pki(name + "/cert.pem") +
+         "\n    private_key: " + pki(name + "/key.pem") +
+         "\n    permissions_ca: " + pki("permissions_ca.pem") +
+         "\n    governance: " + pki("governance.p7s") +
+         "\n    permissions: " + pki(name + "/permissions.p7s") + "\n";
+}
+
+std::string write_file(const TempDir& dir, const std::string& name, const std::string& text) {
+  const std::string path = dir.file(name);
+  std::ofstream(path) << text;
+  return path;
+}
+
+struct Pairing {
+  const char* daemon;
+  const char* clients;  // sim and ctl
+  const char* rogue;    // at most one Cyclone participant in this process (see
+  const char* plain;    // secure_transport_test.cpp)
+};
+
+class SecureEpisode : public ::testing::TestWithParam<Pairing> {};
+
+TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
+  const std::string clients = GetParam().clients;
+  TempDir dir(std::string("secure_") + GetParam().daemon + "_" + clients);
+  const std::string daemon_config =
+      write_file(dir, "fuzzynavd.yaml",
+                 "planner:\n  config: " + src("config/planner.yaml") + "\n" +
+                     dds_section(GetParam().daemon, "fuzzynavd"));
+  const std::string robot_config = write_file(dir, "robot1.yaml", dds_section(clients, "robot1"));
+  const std::string operator_config =
+      write_file(dir, "operator.yaml", dds_section(clients, "operator"));
+  auto daemon = start_daemon(dir, daemon_config);
+
+  auto plain = start_transport(Role::kRobot, GetParam().plain, "plain_intruder", std::nullopt,
+                               kEpisodeDomain);
+  auto rogue = start_transport(Role::kRobot, GetParam().rogue, "rogue_intruder", rogue_identity(),
+                               kEpisodeDomain);
+  std::atomic<bool> intruding{true};
+  std::thread intruders([&] {
+    std::uint64_t seq = 0;
+    while (intruding.load()) {
+      ++seq;
+      for (auto* t : {plain.get(), rogue.get()}) {
+        server::transport::GoalSample g;
+        g.robot_id.assign("robot1");
+        g.seq = 1000 + seq;
+        g.goal = {-50.0, 0.0, 0.5, true};
+        (void)t->publish(g);
+        server::transport::SonarSample s;
+        s.robot_id.assign("victim");
+        s.seq = seq;
+        (void)t->publish(s);
+      }
+      std::this_thread::sleep_for(50ms);
+    }
+  });
+
+  ChildProcess ctl({bin("fuzzynav-ctl"), "--config", operator_config, "goal", "robot1", "10", "0",
+                    "--tolerance", "0.5"},
+                   dir.file("ctl"));
+  const auto ctl_rc = ctl.wait_exit(40s);
+  ASSERT_TRUE(ctl_rc.has_value()) << "fuzzynav-ctl goal hung";
+  ASSERT_EQ(*ctl_rc, 0) << ctl.err() << "\ndaemon:\n" << daemon->err();
+
+  ChildProcess sim({bin("fuzzynav-sim"), "run", "--world", src("config/worlds/open_field.txt"),
+                    "--link", "dds", "--robot-id", "robot1", "--no-goal", "--dds-config",
+                    robot_config, "--json", dir.file("robot1.json")},
+                   dir.file("sim"));
+  const auto sim_rc = sim.wait_exit(90s);
+  intruding = false;
+  intruders.join();
+  ASSERT_TRUE(sim_rc.has_value()) << "the episode did not end";
+  EXPECT_EQ(*sim_rc, 0) << sim.err();
+  EXPECT_NE(sim.out().find("reached"), std::string::npos) << sim.out() << sim.err() << "\ndaemon:\n"
+                                                          << daemon->err();
+  const std::string log = daemon->err() + daemon->out();
+  EXPECT_NE(log.find("robot1"), std::string::npos) << log;
+  EXPECT_EQ(log.find("victim"), std::string::npos) << "intruder sonar reached the daemon:\n" << log;
+  EXPECT_EQ(
+      plain->counters().received[static_cast<std::size_t>(server::transport::Topic::kCommand)], 0U);
+  EXPECT_EQ(
+      rogue->counters().received[static_cast<std::size_t>(server::transport::Topic::kCommand)], 0U);
+  plain->stop();
+  rogue->stop();
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait_exit(10s), 0) << daemon->err();
+}
+
+INSTANTIATE_TEST_SUITE_P(Backends, SecureEpisode,
+                         ::testing::Values(Pairing{"fastdds", "fastdds", "fastdds", "fastdds"},
+                                           Pairing{"cyclonedds", "cyclonedds", "cyclonedds",
+                                                   "fastdds"}),
+                         [](const auto& p) {
+                           return std::string(p.param.daemon) + "_daemon_" + p.param.clients +
+                                  "_clients";
+                         });
+
+}  // namespace
+}  // namespace fuzzynav::testing

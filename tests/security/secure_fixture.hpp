@@ -1,0 +1,71 @@
+#pragma once
+// The development PKI of the tests (deploy/pki/make-dev-pki.sh, run at build time into the
+// build folder) and transports that carry one of its identities. Each test binary has its own
+// DDS domain and ctest resource lock (tests/security/CMakeLists.txt says why).
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "server/transport/transport.hpp"
+#include "tests/integration/daemon_fixture.hpp"
+
+namespace fuzzynav::testing {
+
+inline constexpr int kTransportDomain = 196;  // test_security_transport
+inline constexpr int kEpisodeDomain = 197;    // test_security_episode
+
+inline std::string pki(const std::string& relative) {
+  return std::string(FUZZYNAV_TEST_PKI_DIR) + "/" + relative;
+}
+
+// The identity `name` of the PKI: fuzzynavd, robot1, robot2, operator or intruder.
+inline server::transport::SecurityOptions identity(const std::string& name) {
+  server::transport::SecurityOptions s;
+  s.enabled = true;
+  s.identity_ca = pki("identity_ca.pem");
+  s.identity_certificate = pki(name + "/cert.pem");
+  s.private_key = pki(name + "/key.pem");
+  s.permissions_ca = pki("permissions_ca.pem");
+  s.governance = pki("governance.p7s");
+  s.permissions = pki(name + "/permissions.p7s");
+  return s;
+}
+
+// The intruder's genuine certificate with "everything allowed" permissions that it signed
+// itself (its own permissions CA and governance): it passes its own local checks, so whatever
+// stops it happens at the remote side.
+inline server::transport::SecurityOptions rogue_identity() {
+  server::transport::SecurityOptions s = identity("intruder");
+  s.permissions_ca = pki("rogue/permissions_ca.pem");
+  s.governance = pki("rogue/governance.p7s");
+  s.permissions = pki("intruder/permissions_rogue.p7s");
+  return s;
+}
+
+inline server::transport::TransportOptions secure_options(
+    server::transport::Role role, const std::string& backend, const std::string& name,
+    const std::optional<server::transport::SecurityOptions>& security, int domain) {
+  server::transport::TransportOptions o;
+  o.backend = backend;
+  o.domain_id = domain;
+  o.role = role;
+  o.qos_file = src(backend == "cyclonedds" ? "config/qos/cyclonedds.xml"
+                                           : "config/qos/fastdds_profiles.xml");
+  o.participant_name = name;
+  o.max_robots = 8;
+  if (security) {
+    o.security = *security;
+  }
+  return o;
+}
+
+inline std::unique_ptr<server::transport::Transport> start_transport(
+    server::transport::Role role, const std::string& backend, const std::string& name,
+    const std::optional<server::transport::SecurityOptions>& security, int domain) {
+  auto t = server::transport::make_transport(secure_options(role, backend, name, security, domain));
+  t->start();
+  return t;
+}
+
+}  // namespace fuzzynav::testing

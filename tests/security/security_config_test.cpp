@@ -1,0 +1,81 @@
+// The dds.security section: paths relative to the config file's folder, every document
+// checked when security is on (FILE:LINE: key), nothing checked when it is off.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/params/config_error.hpp"
+#include "server/transport/transport_config.hpp"
+#include "tests/security/secure_fixture.hpp"
+
+namespace fuzzynav::testing {
+namespace {
+
+using server::transport::Role;
+
+// A robot config in a fresh folder whose pki/ links to the test PKI.
+std::string write_robot_config(const TempDir& dir, bool enabled, const std::string& key_path) {
+  std::filesystem::create_directory_symlink(FUZZYNAV_TEST_PKI_DIR, dir.path() / "pki");
+  const std::string path = dir.file("robot1.yaml");
+  std::ofstream(path) << "dds:\n"
+                      << "  domain_id: 196\n"
+                      << "  fastdds_profiles: " << src("config/qos/fastdds_profiles.xml") << "\n"
+                      << "  security:\n"
+                      << "    enabled: " << (enabled ? "true" : "false") << "\n"
+                      << "    identity_ca: pki/identity_ca.pem\n"
+                      << "    identity_certificate: pki/robot1/cert.pem\n"
+                      << "    private_key: " << key_path << "\n"  // line 8
+                      << "    permissions_ca: pki/permissions_ca.pem\n"
+                      << "    governance: pki/governance.p7s\n"
+                      << "    permissions: pki/robot1/permissions.p7s\n";
+  return path;
+}
+
+TEST(SecurityConfig, PathsAreRelativeToTheConfigFolder) {
+  TempDir dir("sec_cfg_paths");
+  const auto o = server::transport::load_transport_options(
+      write_robot_config(dir, true, "pki/robot1/key.pem"), Role::kRobot);
+  EXPECT_TRUE(o.security.enabled);
+  EXPECT_EQ(o.security.identity_ca, dir.file("pki/identity_ca.pem"));
+  EXPECT_EQ(o.security.identity_certificate, dir.file("pki/robot1/cert.pem"));
+  EXPECT_EQ(o.security.private_key, dir.file("pki/robot1/key.pem"));
+  EXPECT_EQ(o.security.permissions_ca, dir.file("pki/permissions_ca.pem"));
+  EXPECT_EQ(o.security.governance, dir.file("pki/governance.p7s"));
+  EXPECT_EQ(o.security.permissions, dir.file("pki/robot1/permissions.p7s"));
+}
+
+TEST(SecurityConfig, MissingDocumentNamesFileLineAndKey) {
+  TempDir dir("sec_cfg_missing");
+  const std::string path = write_robot_config(dir, true, "pki/robot1/missing.pem");
+  try {
+    (void)server::transport::load_transport_options(path, Role::kRobot);
+    FAIL() << "a missing private key was accepted";
+  } catch (const core::params::ConfigError& e) {
+    EXPECT_EQ(e.file(), path);
+    EXPECT_EQ(e.line(), 8);
+    EXPECT_EQ(e.key(), "dds.security.private_key");
+    EXPECT_NE(e.reason().find("cannot read " + dir.file("pki/robot1/missing.pem")),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(SecurityConfig, DisabledSecurityChecksNoFiles) {
+  TempDir dir("sec_cfg_off");
+  const auto o = server::transport::load_transport_options(
+      write_robot_config(dir, false, "pki/robot1/missing.pem"), Role::kRobot);
+  EXPECT_FALSE(o.security.enabled);
+}
+
+TEST(SecurityConfig, OffByDefault) {
+  TempDir dir("sec_cfg_default");
+  const std::string path = dir.file("plain.yaml");
+  std::ofstream(path) << "dds:\n  fastdds_profiles: " << src("config/qos/fastdds_profiles.xml")
+                      << "\n";
+  EXPECT_FALSE(server::transport::load_transport_options(path, Role::kService).security.enabled);
+}
+
+}  // namespace
+}  // namespace fuzzynav::testing
