@@ -2,8 +2,8 @@
 # optional and defaults as listed there). Units are SI; angles in radians.
 # Relative paths are relative to this file's folder.
 kind: fuzzy          # fuzzy | apf | vfh
-mode: paper          # paper (as published) | escape (trap detection + boundary following);
-                     # paper is the default: on BARN the escape does not pay (see README)
+mode: paper          # paper (as published) | escape (trap detection + escape, see trap:);
+                     # paper is the default, as published (BARN: escape within noise of it)
 
 robot:               # BARN's Clearpath Jackal (circumscribed radius of its collision model)
   radius_m: 0.309
@@ -43,6 +43,8 @@ vfh:
   wide_valley_sectors: 16
 
 trap:
+  behaviour: side_goal       # side_goal: the planner towards the goal turned by
+  side_goal_angle_rad: 2.2   #   this to the escape side | boundary: Bug-like following
   stall_time_s: 15.0
   progress_m: 0.3
   follow_clearance_m: 0.35

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "core/geometry/angle.hpp"
 #include "core/planner/trap_escape.hpp"
 
 namespace fuzzynav::core {
@@ -98,6 +99,24 @@ PlannerOutput stop(PlannerOutput out, PlannerStatus status, PlannerState& state,
 
 }  // namespace
 
+MotionRequest LocalPlanner::escape_request(Perception& perception, const PlannerInput& input,
+                                           PlannerState& state) const noexcept {
+  if (config_.trap.behaviour == EscapeBehaviour::kSideGoal) {
+    // The planner's own avoidance, towards the goal turned away to the escape side (+1 keeps
+    // the obstacle on the left: turn the goal right). Its diagnostics stay the real goal's.
+    const double s = state.escape_side >= 0 ? 1.0 : -1.0;
+    const double a =
+        geometry::normalize_angle(perception.goal_angle_rad - s * config_.trap.side_goal_angle_rad);
+    perception.goal_angle_rad = a;
+    perception.goal_m = {perception.goal_distance_m * std::cos(a),
+                         perception.goal_distance_m * std::sin(a)};
+    Diagnostics scratch;
+    const PlanResult side = plan(perception, input, state, scratch);
+    if (side.fired) return side.request;
+  }
+  return follow_boundary(perception, state, config_.trap, config_.command);
+}
+
 PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
                                  std::int64_t now_ns) const noexcept {
   PlannerOutput out;
@@ -135,7 +154,7 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
   if (config_.mode == TrapMode::kEscape &&
       update_trap(perception, input, state, config_.trap, config_.fuzzy.barrier_margin_m, now_ns,
                   dt_s)) {
-    plan_result.request = follow_boundary(perception, state, config_.trap, config_.command);
+    plan_result.request = escape_request(perception, input, state);
     plan_result.mode = PlannerMode::kEscaping;
     out.status = PlannerStatus::kTrapped;
   }

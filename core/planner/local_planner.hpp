@@ -31,6 +31,10 @@ class LocalPlanner : public Planner {
                           PlannerState& state, Diagnostics& diag) const noexcept = 0;
 
  private:
+  // The escape's motion (trap.behaviour); may turn perception's goal (side_goal).
+  MotionRequest escape_request(Perception& perception, const PlannerInput& input,
+                               PlannerState& state) const noexcept;
+
   PlannerConfig config_;
 };
 

@@ -183,6 +183,9 @@ std::vector<Field> fields() {
       real<&C::trap, &TrapParams::leave_lookahead_m>(
           "trap.leave_lookahead_m", "m", 0.1, 100.0,
           "... and the straight way to the goal is clear this far ahead"),
+      real<&C::trap, &TrapParams::side_goal_angle_rad>(
+          "trap.side_goal_angle_rad", "rad", 0.1, kPi,
+          "side_goal escape: the goal's bearing turned by this towards the escape side"),
   };
 }
 
@@ -195,9 +198,11 @@ params::Schema build_schema() {
   params::Schema s;
   s.add(params::choice("kind", {"fuzzy", "apf", "vfh"}, "fuzzy",
                        "planner: the paper's fuzzy planner, Khatib's APF or VFH+"));
-  s.add(
-      params::choice("mode", {"paper", "escape"}, "paper",
-                     "paper: as published; escape: trap detection and boundary-following escape"));
+  s.add(params::choice("mode", {"paper", "escape"}, "paper",
+                       "paper: as published; escape: trap detection and escape (trap.behaviour)"));
+  s.add(params::choice("trap.behaviour", {"side_goal", "boundary"}, "side_goal",
+                       "escape: the planner towards a goal turned to the escape side, or "
+                       "boundary following"));
   s.add(
       params::choice("robot.drive", {"differential", "ackermann"}, "differential", "drive model"));
   for (const Field& f : field_table()) s.add(f.spec);
@@ -220,6 +225,8 @@ PlannerConfig parse_planner_config(const YAML::Node& node, const std::string& fi
   c.kind =
       kind == "apf" ? PlannerKind::kApf : (kind == "vfh" ? PlannerKind::kVfh : PlannerKind::kFuzzy);
   c.mode = v.text("mode") == "paper" ? TrapMode::kPaper : TrapMode::kEscape;
+  c.trap.behaviour = v.text("trap.behaviour") == "boundary" ? EscapeBehaviour::kBoundary
+                                                            : EscapeBehaviour::kSideGoal;
   c.limits.drive =
       v.text("robot.drive") == "ackermann" ? DriveType::kAckermann : DriveType::kDifferential;
   for (const Field& f : field_table()) f.apply(c, v, f.spec.key);

@@ -11,6 +11,9 @@ namespace fuzzynav::core {
 enum class PlannerKind : std::uint8_t { kFuzzy, kApf, kVfh };
 // paper: the method as published (no trap handling); escape: trap detection + escape.
 enum class TrapMode : std::uint8_t { kPaper, kEscape };
+// How the escape drives: the planner itself towards a goal turned away to the escape side
+// (side_goal), or Bug-like boundary following (boundary).
+enum class EscapeBehaviour : std::uint8_t { kSideGoal, kBoundary };
 
 std::string_view to_string(PlannerKind k) noexcept;
 std::string_view to_string(TrapMode m) noexcept;
@@ -69,6 +72,8 @@ struct TrapParams {
   double escape_timeout_s = 15.0;    // hand back to the planner after this long escaping
   double leave_margin_m = 0.2;       // leave when closer to the goal than at the trap by this
   double leave_lookahead_m = 1.5;    // ... and the way to the goal is clear this far ahead
+  EscapeBehaviour behaviour = EscapeBehaviour::kSideGoal;
+  double side_goal_angle_rad = 2.2;  // side_goal: the goal's bearing turned by this
 };
 
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.

@@ -1,12 +1,14 @@
 #pragma once
-// Beyond the paper: detection of being trapped in a local minimum, and an escape by boundary
-// following (Bug-like): the robot keeps the obstacle on one side until it is closer to the
-// goal than where it was trapped and the near part of the straight way to the goal is clear.
-// The escape hands the robot back to the planner, with a fresh progress window, when it
-// loses the boundary (open space: nothing to follow) or times out; the next trap takes the
-// other side. A stall with no boundary near starts no escape. (The first version flipped
-// sides on timeout and required the whole way to be clear: it followed boundaries back into
-// the trap and almost never left; see the final report of issue 4 / README for BARN figures.)
+// Beyond the paper: detection of being trapped in a local minimum, and an escape. Trapped =
+// no progress to the goal for stall_time_s (or spinning) with an obstacle near. Escaping,
+// the robot drives (trap.behaviour) either with the planner itself towards the goal turned by
+// side_goal_angle_rad to the escape side (side_goal, the default), or by Bug-like boundary
+// following (boundary). It leaves once closer to the goal than where it was trapped and the
+// near part of the straight way is clear; it hands back to the planner, with a fresh progress
+// window, when it loses the boundary (open space) or times out; the next trap takes the other
+// side. BARN, 200 worlds, ring16 / lidar72 success: first version (side flip on timeout, whole
+// way clear to leave) 66 / 66 %; these rules with boundary following 78 / 74.5 %; side_goal
+// 80 / 81 % (paper mode 82 / 82 %; seed 7: 78.5 / 82.5 % against 81.5 / 82 %).
 #include <cstdint>
 
 #include "core/planner/command_mapping.hpp"

@@ -194,3 +194,37 @@ TEST(TrapEscape, BoundaryFollowingKeepsTheWallOnItsSide) {
 
 }  // namespace
 }  // namespace fuzzynav::core
+
+namespace fuzzynav::core {
+namespace {
+
+// side_goal: while escaping, every planner heads for the goal turned by side_goal_angle_rad
+// away to the escape side (+1 keeps the obstacle on the left: goal turned right), and the
+// diagnostics still describe the real goal.
+TEST(TrapEscape, SideGoalEscapeTurnsTheGoalToTheEscapeSide) {
+  for (const PlannerKind kind : {PlannerKind::kFuzzy, PlannerKind::kApf, PlannerKind::kVfh}) {
+    PlannerConfig config = shipped_config(kind, TrapMode::kEscape);
+    ASSERT_EQ(config.trap.behaviour, EscapeBehaviour::kSideGoal);
+    const auto planner = make_planner(config);
+    auto ring = empty_ring(32);
+    see(ring, 2.6, 0.8);  // a boundary behind on the left, so the escape goes on
+    const PlannerInput in = make_input(ring, 6.0, 0.0, config);  // goal dead ahead
+    for (const std::int8_t side : {std::int8_t{1}, std::int8_t{-1}}) {
+      PlannerState state;
+      state.escaping = true;
+      state.escape_side = side;
+      state.escape_start_goal_distance_m = 6.0;  // not closer: no leave
+      state.escape_start_ns = 0;
+      state.best_goal_distance_m = 6.0;
+      state.last_step_ns = 0;
+      const PlannerOutput out = planner->step(in, state, kStepNs);
+      EXPECT_EQ(out.status, PlannerStatus::kTrapped) << to_string(kind);
+      EXPECT_EQ(out.diag.mode, PlannerMode::kEscaping);
+      EXPECT_LT(side * out.command.angular_radps, 0.0) << to_string(kind) << " side " << +side;
+      EXPECT_EQ(out.diag.goal_distance_m, 6.0);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace fuzzynav::core
