@@ -66,7 +66,9 @@ std::string_view to_string(LoopEventKind k) noexcept {
     case LoopEventKind::kConfigSwapped:
       return "configuration swapped";
     case LoopEventKind::kRobotTableFull:
-      return "robot table full";
+      return "robot table full, no stale robot to evict: a new robot was refused";
+    case LoopEventKind::kRobotEvicted:
+      return "robot evicted (table full; least recently heard stale robot)";
   }
   return "unknown";
 }
@@ -118,6 +120,9 @@ LoopStats ControlLoop::stats() const noexcept {
   s.invalid_samples = invalid_samples_.load(std::memory_order_relaxed);
   s.events_dropped = events_dropped_.load(std::memory_order_relaxed);
   s.config_swaps = config_swaps_.load(std::memory_order_relaxed);
+  s.robots_expired = robots_expired_.load(std::memory_order_relaxed);
+  s.robots_evicted = robots_evicted_.load(std::memory_order_relaxed);
+  s.robots_refused = robots_refused_.load(std::memory_order_relaxed);
   return s;
 }
 
@@ -125,8 +130,8 @@ void ControlLoop::emit(LoopEventKind kind, std::size_t slot, std::int64_t now_ns
                        std::int64_t b, std::uint8_t detail, InputFault fault) noexcept {
   LoopEvent e;
   e.kind = kind;
-  if (slot < transport_.robots().size()) {
-    e.robot_id = transport_.robots().id(slot);
+  if (slot < robots_.size()) {
+    e.robot_id = robots_[slot].id;
   }
   e.stamp_ns = now_ns;
   e.value_a = a;
@@ -154,26 +159,71 @@ void ControlLoop::adopt_offered_config() noexcept {
   emit(LoopEventKind::kConfigSwapped, robots_.size(), 0);
 }
 
-void ControlLoop::reset_robot(RobotContext& r) noexcept {
-  // Keep the receive stamps: samples already seen must not bring the robot back.
-  const std::int64_t sonar_rx = r.sonar_rx_ns;
-  const std::int64_t pose_rx = r.pose_rx_ns;
-  const std::int64_t goal_rx = r.goal_rx_ns;
-  const std::uint64_t command_seq = r.command_seq;
-  const std::uint64_t status_seq = r.status_seq;
+void ControlLoop::adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
+                             std::int64_t now_ns) noexcept {
   r = RobotContext{};
-  r.sonar_rx_ns = sonar_rx;
-  r.pose_rx_ns = pose_rx;
-  r.goal_rx_ns = goal_rx;
-  r.command_seq = command_seq;
-  r.status_seq = status_seq;
+  r.slot_state = state;
+  r.id = transport_.robots().id(slot);  // stable: the slot is live and only we release it
+  r.adopted_ns = now_ns;
+}
+
+bool ControlLoop::owns(std::size_t slot, const RobotContext& r) const noexcept {
+  return r.slot_state != 0 && transport_.robots().state(slot) == r.slot_state;
+}
+
+void ControlLoop::forget_robot(std::size_t slot, RobotContext& r) noexcept {
+  transport_.release_robot(slot);
+  r = RobotContext{};
+}
+
+void ControlLoop::evict_for_newcomers(std::int64_t now_ns) noexcept {
+  const std::uint64_t refusals = transport_.robots().refusals();
+  if (refusals == seen_refusals_) {
+    return;
+  }
+  // Bounded work per cycle; refusals that keep coming are served by the next cycles.
+  constexpr std::uint64_t kMaxEvictionsPerCycle = 8;
+  const std::uint64_t wanted = std::min(refusals - seen_refusals_, kMaxEvictionsPerCycle);
+  seen_refusals_ = refusals;
+  const config::DaemonConfig& cfg = active_->config;
+  const std::int64_t stale_ns = std::max(cfg.inputs.sonar_stale_ns, cfg.inputs.pose_stale_ns);
+  const std::size_t n = std::min(transport_.robots().size(), robots_.size());
+  for (std::uint64_t k = 0; k < wanted; ++k) {
+    std::size_t oldest = n;
+    std::int64_t oldest_heard_ns = 0;
+    for (std::size_t slot = 0; slot < n; ++slot) {
+      const RobotContext& r = robots_[slot];
+      if (!owns(slot, r)) {
+        continue;
+      }
+      const std::int64_t heard_ns = std::max(r.last_input_ns, r.adopted_ns);
+      if (now_ns - heard_ns > stale_ns && (oldest == n || heard_ns < oldest_heard_ns)) {
+        oldest = slot;
+        oldest_heard_ns = heard_ns;
+      }
+    }
+    if (oldest == n) {  // every robot is live: never evict one
+      robots_refused_.fetch_add(1, std::memory_order_relaxed);
+      emit(LoopEventKind::kRobotTableFull, robots_.size(), now_ns);
+      return;
+    }
+    RobotContext& r = robots_[oldest];
+    emit(LoopEventKind::kRobotEvicted, oldest, now_ns, now_ns - oldest_heard_ns);
+    if (r.active) {
+      publish_command(oldest, r, {}, RobotState::kStale, true, now_ns);
+    }
+    robots_evicted_.fetch_add(1, std::memory_order_relaxed);
+    forget_robot(oldest, r);
+  }
 }
 
 void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept {
   const config::InputConfig& limits = active_->config.inputs;
   bool fresh_input = false;
+  // A sample whose id is not the slot owner's was written for the slot's previous robot just
+  // before it was recycled: never taken in.
   if (const transport::SonarSample* s = transport_.latest_sonar(slot);
-      s != nullptr && s->receive_ns != r.sonar_rx_ns) {
+      s != nullptr && s->receive_ns != r.sonar_rx_ns && s->robot_id == r.id) {
     r.sonar_rx_ns = s->receive_ns;
     fresh_input = true;
     std::size_t count = 0;
@@ -193,7 +243,7 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
     }
   }
   if (const transport::PoseSample* p = transport_.latest_pose(slot);
-      p != nullptr && p->receive_ns != r.pose_rx_ns) {
+      p != nullptr && p->receive_ns != r.pose_rx_ns && p->robot_id == r.id) {
     r.pose_rx_ns = p->receive_ns;
     fresh_input = true;
     const InputFault fault = validate_pose(*p);
@@ -213,7 +263,7 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
     }
   }
   if (const transport::GoalSample* g = transport_.latest_goal(slot);
-      g != nullptr && g->receive_ns != r.goal_rx_ns) {
+      g != nullptr && g->receive_ns != r.goal_rx_ns && g->robot_id == r.id) {
     r.goal_rx_ns = g->receive_ns;
     fresh_input = true;
     const InputFault fault = validate_goal(*g);
@@ -239,8 +289,13 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
   const config::DaemonConfig& cfg = active_->config;
   take_in_inputs(slot, r, now_ns);
   if (!r.active) {
-    // A robot appears with its first sample after being unknown or expired.
-    if (r.last_input_ns < 0 || now_ns - r.last_input_ns > cfg.robots.expire_ns) {
+    // A robot appears with its first sample taken in. A slot claimed for samples that were
+    // never usable (discarded on conversion, or another robot's) is freed after the timeout.
+    if (r.last_input_ns < 0) {
+      if (now_ns - r.adopted_ns > cfg.robots.expire_ns) {
+        robots_expired_.fetch_add(1, std::memory_order_relaxed);
+        forget_robot(slot, r);
+      }
       return;
     }
     r.active = true;
@@ -249,7 +304,8 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
   } else if (now_ns - r.last_input_ns > cfg.robots.expire_ns) {
     emit(LoopEventKind::kRobotExpired, slot, now_ns, now_ns - r.last_input_ns);
     publish_command(slot, r, {}, RobotState::kStale, true, now_ns);
-    reset_robot(r);
+    robots_expired_.fetch_add(1, std::memory_order_relaxed);
+    forget_robot(slot, r);
     return;
   }
 
@@ -323,7 +379,7 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
 void ControlLoop::publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
                                   RobotState state, bool safe_stop, std::int64_t now_ns) noexcept {
   transport::CommandSample c;
-  c.robot_id = transport_.robots().id(slot);
+  c.robot_id = r.id;
   c.seq = ++r.command_seq;
   c.stamp_ns = now_ns;
   c.command = command;
@@ -346,10 +402,11 @@ void ControlLoop::publish_command(std::size_t slot, RobotContext& r, const core:
   }
 }
 
-void ControlLoop::publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept {
+void ControlLoop::publish_status(std::size_t /*slot*/, RobotContext& r,
+                                 std::int64_t now_ns) noexcept {
   const transport::EventCounters tc = transport_.counters();
   transport::StatusSample s;
-  s.robot_id = transport_.robots().id(slot);
+  s.robot_id = r.id;
   s.seq = ++r.status_seq;
   s.stamp_ns = now_ns;
   s.state.assign(transport::to_string(r.state));
@@ -386,7 +443,9 @@ void ControlLoop::cycle_triggered(std::int64_t now_ns) noexcept {
 
 void ControlLoop::cycle_robots(std::int64_t now_ns, bool every_robot) noexcept {
   adopt_offered_config();
-  const std::size_t n = std::min(transport_.robots().size(), robots_.size());
+  evict_for_newcomers(now_ns);
+  const transport::RobotDirectory& directory = transport_.robots();
+  const std::size_t n = std::min(directory.size(), robots_.size());
   const std::int64_t period_ns = active_->config.loop.period_ns;
   transport::SonarDoorbell& bell = transport_.sonar_doorbell();
   std::uint64_t marks = 0;
@@ -399,6 +458,15 @@ void ControlLoop::cycle_robots(std::int64_t now_ns, bool every_robot) noexcept {
       if (slot % 64 == 0) {
         marks = bell.take(slot / 64);
       }
+    }
+    const std::uint32_t state = directory.state(slot);
+    if (!transport::RobotDirectory::is_live(state)) {
+      continue;  // free: its context was reset when we released it
+    }
+    if (state != r.slot_state) {
+      adopt_slot(slot, r, state, now_ns);  // a new robot in this slot
+    }
+    if (!every_robot) {
       const bool marked = ((marks >> (slot % 64)) & 1U) != 0;
       if (!marked && r.last_step_ns >= 0 && now_ns - r.last_step_ns < period_ns) {
         active += r.active ? 1 : 0;
@@ -422,7 +490,7 @@ void ControlLoop::command_stop_all(std::int64_t now_ns, RobotState state) noexce
   const std::size_t n = transport_.robots().size();
   for (std::size_t slot = 0; slot < n && slot < robots_.size(); ++slot) {
     RobotContext& r = robots_[slot];
-    if (r.last_input_ns >= 0) {
+    if (owns(slot, r) && r.last_input_ns >= 0) {
       r.planner_state.last_command = {};
       publish_command(slot, r, {}, state, true, now_ns);
     }

@@ -56,6 +56,11 @@ class SystemClock final : public MonotonicClock {
 
 // Per-robot state, owned by the control thread.
 struct RobotContext {
+  // The directory slot state (claim generation) this context belongs to; 0: none. A different
+  // live state means a new robot took the slot: the context starts afresh.
+  std::uint32_t slot_state = 0;
+  transport::RobotId id;         // copied at adoption: the control thread's own
+  std::int64_t adopted_ns = -1;  // when this context took the slot
   bool active = false;
   // Receive stamps (service clock) of the newest samples already taken in; -1: none yet.
   std::int64_t sonar_rx_ns = -1;
@@ -103,6 +108,9 @@ struct LoopStats {
   std::uint64_t invalid_samples = 0;
   std::uint64_t events_dropped = 0;
   std::uint64_t config_swaps = 0;
+  std::uint64_t robots_expired = 0;  // silent for robots.expire_timeout_s: slot freed
+  std::uint64_t robots_evicted = 0;  // table full: the least recently heard stale robot
+  std::uint64_t robots_refused = 0;  // table full and nobody stale: the newcomer waits
 };
 
 class ControlLoop {
@@ -172,7 +180,11 @@ class ControlLoop {
   void publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
                        transport::RobotState state, bool safe_stop, std::int64_t now_ns) noexcept;
   void publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
-  void reset_robot(RobotContext& r) noexcept;
+  void adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
+                  std::int64_t now_ns) noexcept;
+  void forget_robot(std::size_t slot, RobotContext& r) noexcept;
+  void evict_for_newcomers(std::int64_t now_ns) noexcept;
+  [[nodiscard]] bool owns(std::size_t slot, const RobotContext& r) const noexcept;
   void emit(LoopEventKind kind, std::size_t slot, std::int64_t now_ns, std::int64_t a = 0,
             std::int64_t b = 0, std::uint8_t detail = 0,
             InputFault fault = InputFault::kNone) noexcept;
@@ -201,6 +213,10 @@ class ControlLoop {
   std::atomic<std::uint64_t> invalid_samples_{0};
   std::atomic<std::uint64_t> events_dropped_{0};
   std::atomic<std::uint64_t> config_swaps_{0};
+  std::atomic<std::uint64_t> robots_expired_{0};
+  std::atomic<std::uint64_t> robots_evicted_{0};
+  std::atomic<std::uint64_t> robots_refused_{0};
+  std::uint64_t seen_refusals_ = 0;
 };
 
 }  // namespace fuzzynav::server::control

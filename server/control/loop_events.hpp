@@ -11,8 +11,8 @@ namespace fuzzynav::server::control {
 
 enum class LoopEventKind : std::uint8_t {
   kRobotAppeared,
-  kRobotExpired,
-  kInputStale,  // detail: 0 sonar, 1 pose; value_a: age ns
+  kRobotExpired,  // value_a: ns since last heard; its slot is free again
+  kInputStale,    // detail: 0 sonar, 1 pose; value_a: age ns
   kInputFresh,
   kInvalidSample,  // fault; detail: 0 sonar, 1 pose, 2 goal
   kGoalSet,        // value_a, value_b: goal x, y in mm; detail: 1 set, 0 cleared
@@ -23,9 +23,10 @@ enum class LoopEventKind : std::uint8_t {
   kOverrunRecovered,
   kOutboxFull,
   kConfigSwapped,
-  kRobotTableFull,
+  kRobotTableFull,  // a new robot was refused: every slot live, none stale enough to evict
+  kRobotEvicted,    // value_a: ns since last heard; its slot went to a new robot
 };
-inline constexpr std::size_t kLoopEventKindCount = 14;
+inline constexpr std::size_t kLoopEventKindCount = 15;
 
 std::string_view to_string(LoopEventKind k) noexcept;
 

@@ -26,17 +26,51 @@ EventLogger::EventLogger(control::ControlLoop& loop, std::shared_ptr<spdlog::log
                          std::int64_t rate_limit_ns)
     : loop_(loop), logger_(std::move(logger)), rate_limit_ns_(rate_limit_ns) {}
 
+namespace {
+// Lines per event kind per rate-limit interval, across robots.
+constexpr std::uint32_t kLinesPerKind = 10;
+// Per-robot limits tracked before lapsed ones are pruned.
+constexpr std::size_t kMaxTrackedLimits = 1024;
+}  // namespace
+
 void EventLogger::poll(std::int64_t now_ns) {
   control::LoopEvent e;
   while (loop_.events().pop(e)) {
+    KindWindow& window = kinds_[static_cast<std::size_t>(e.kind) % kinds_.size()];
+    if (now_ns >= window.end_ns) {
+      window.end_ns = now_ns + rate_limit_ns_;
+      window.lines = 0;
+    }
+    if (window.lines >= kLinesPerKind) {
+      ++window.suppressed;
+      continue;
+    }
+    if (limits_.size() >= kMaxTrackedLimits) {
+      prune(now_ns);
+    }
     Limit& limit = limits_[{e.kind, std::string(e.robot_id.view())}];
     if (now_ns < limit.next_ns) {
       ++limit.suppressed;
       continue;
     }
-    log(e, limit.suppressed);
+    log(e, limit.suppressed + window.suppressed);
     limit.suppressed = 0;
+    window.suppressed = 0;
+    ++window.lines;
     limit.next_ns = now_ns + rate_limit_ns_;
+  }
+}
+
+void EventLogger::prune(std::int64_t now_ns) {
+  for (auto it = limits_.begin(); it != limits_.end();) {
+    if (it->second.next_ns <= now_ns) {
+      // Its suppressed count is reported with the kind's next line.
+      kinds_[static_cast<std::size_t>(it->first.first) % kinds_.size()].suppressed +=
+          it->second.suppressed;
+      it = limits_.erase(it);
+    } else {
+      ++it;
+    }
   }
 }
 
@@ -65,7 +99,11 @@ void EventLogger::log(const control::LoopEvent& e, std::uint64_t suppressed) {
       }
       break;
     case LoopEventKind::kRobotExpired:
-      logger_->warn("robot {}: {} after {:.1f} s without input{}", id, what,
+      logger_->warn("robot {}: {} after {:.1f} s without input; slot freed{}", id, what,
+                    static_cast<double>(e.value_a) / 1e9, more);
+      break;
+    case LoopEventKind::kRobotEvicted:
+      logger_->warn("robot {}: {}, last heard {:.1f} s ago{}", id, what,
                     static_cast<double>(e.value_a) / 1e9, more);
       break;
     case LoopEventKind::kInputStale:
@@ -90,8 +128,10 @@ void EventLogger::log(const control::LoopEvent& e, std::uint64_t suppressed) {
       logger_->error("{} ({} in a row){}", what, e.value_a, more);
       break;
     case LoopEventKind::kOutboxFull:
-    case LoopEventKind::kRobotTableFull:
       logger_->error("robot {}: {}{}", id, what, more);
+      break;
+    case LoopEventKind::kRobotTableFull:
+      logger_->error("{}{}", what, more);
       break;
   }
 }

@@ -101,7 +101,7 @@ struct EventCounters {
   std::uint64_t liveliness_lost = 0;                // our writers lost liveliness
   std::uint64_t liveliness_changed = 0;             // a matched remote writer stopped being alive
   std::uint64_t samples_lost = 0;
-  std::uint64_t robots_rejected = 0;  // samples of robots beyond max_robots or with a bad id
+  std::uint64_t robots_rejected = 0;  // samples of robots with no free slot or a bad id
   std::uint64_t invalid_wire = 0;     // samples the backend could not convert
 };
 
@@ -125,6 +125,8 @@ class Transport {
 
   // --- reading (one reader thread per topic; lock-free, allocation-free) ---
   [[nodiscard]] const RobotDirectory& robots() const noexcept { return robots_; }
+  // The control thread only: frees an expired or evicted robot's slot for the next new robot.
+  void release_robot(std::size_t slot) noexcept { robots_.release(slot); }
   // Rung by every delivered sonar sample (the event-triggered loop waits on it).
   [[nodiscard]] SonarDoorbell& sonar_doorbell() noexcept { return sonar_bell_; }
   [[nodiscard]] const SonarSample* latest_sonar(std::size_t slot) noexcept {

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "tests/server/control_test_support.hpp"
 #include "tests/server/fake_transport.hpp"
@@ -397,6 +398,97 @@ TEST(ControlLoop, EventModeRunCyclesOnEachScanAndFallsBackToThePeriodAsWatchdog)
   EXPECT_EQ(s.overruns, 0U);
   EXPECT_EQ(f.loop->lateness_histogram().max_ns(), 0);  // a fake clock: wake = trigger
   EXPECT_EQ(f.command().state, RobotState::kShutdown);
+}
+
+TEST(ControlLoop, SilentRobotExpiresAndItsSlotGoesToTheNextNewRobot) {
+  Fixture f;  // 4 slots
+  const std::int64_t period = f.loaded.config.loop.period_ns;
+  const std::int64_t expire = f.loaded.config.robots.expire_ns;
+  const char* ids[] = {"a", "b", "c", "d"};
+  for (const char* id : ids) {
+    f.transport.send(ring_sample(id, 1, 2.0), 0);
+    f.transport.send(pose_sample(id, 1, 0.0, 0.0), 0);
+  }
+  f.loop->cycle(1 * kMs);
+  EXPECT_EQ(f.loop->stats().active_robots, 4U);
+  // "d" falls silent; the others keep talking past d's expiry.
+  std::uint64_t seq = 2;
+  std::int64_t t = period;
+  for (; t <= expire + 2 * period; t += period, ++seq) {
+    for (const char* id : {"a", "b", "c"}) {
+      f.transport.send(ring_sample(id, seq, 2.0), t);
+      f.transport.send(pose_sample(id, seq, 0.0, 0.0), t);
+    }
+    f.loop->cycle(t + 1 * kMs);
+    f.transport.drain();
+  }
+  EXPECT_EQ(f.loop->stats().robots_expired, 1U);
+  EXPECT_EQ(f.loop->stats().robots_evicted, 0U);
+  EXPECT_FALSE(f.transport.robots().live(3));
+  EXPECT_FALSE(f.transport.robots().find("d").has_value());
+  EXPECT_EQ(f.transport.last_command[7].robot_id.view(), "d");  // its stop, sent as it expired
+  EXPECT_EQ(f.transport.last_command[7].state, RobotState::kStale);
+  EXPECT_TRUE(f.transport.last_command[7].safe_stop);
+
+  f.transport.send(ring_sample("e", 1, 2.0), t);  // a newcomer takes the freed slot
+  f.transport.send(pose_sample("e", 1, 0.0, 0.0), t);
+  f.loop->cycle(t + 1 * kMs);
+  EXPECT_EQ(f.transport.robots().find("e"), 3U);
+  EXPECT_EQ(f.loop->robot(3).id.view(), "e");
+  EXPECT_TRUE(f.loop->robot(3).active);
+  EXPECT_EQ(f.loop->robot(3).invalid_samples, 0U);
+  f.transport.drain();
+  EXPECT_EQ(f.transport.last_command[3].robot_id.view(), "e");
+}
+
+// 10,000 distinct ids, 50 new ones per cycle, through a 4-slot table while robots "a" and "b"
+// keep talking: the table never grows, stale newcomers are evicted oldest first, and "a" and
+// "b" are planned in every single cycle.
+TEST(ControlLoop, TenThousandIdsEvictOnlyStaleRobotsAndTheLiveOnesAreServedThroughout) {
+  Fixture f;
+  f.transport.send(goal_sample("a", 5.0, 0.0), 0);
+  f.transport.send(goal_sample("b", 5.0, 0.0), 0);
+  const std::int64_t period = f.loaded.config.loop.period_ns;
+  std::int64_t t = 0;
+  int next_id = 0;
+  std::uint64_t planned_a = 0;
+  std::uint64_t planned_b = 0;
+  std::uint64_t cycles = 0;
+  for (std::uint64_t seq = 1; next_id < 10'000; ++seq, t += period, ++cycles) {
+    for (const char* id : {"a", "b"}) {
+      f.transport.send(ring_sample(id, seq, 2.0), t);
+      f.transport.send(pose_sample(id, seq, 0.0, 0.0), t);
+    }
+    for (int k = 0; k < 50; ++k, ++next_id) {
+      const std::string id = "flood" + std::to_string(next_id);
+      f.transport.send(ring_sample(id.c_str(), 1, 2.0), t);
+    }
+    f.loop->cycle(t + 1 * kMs);
+    f.transport.drain();
+    planned_a += f.transport.last_command[0].state == RobotState::kActive &&
+                         f.transport.last_command[0].sonar_seq == seq
+                     ? 1
+                     : 0;
+    planned_b += f.transport.last_command[1].state == RobotState::kActive &&
+                         f.transport.last_command[1].sonar_seq == seq
+                     ? 1
+                     : 0;
+    LoopEvent e;
+    while (f.loop->events().pop(e)) {
+      EXPECT_FALSE(e.kind == LoopEventKind::kRobotEvicted &&
+                   (e.robot_id.view() == "a" || e.robot_id.view() == "b"));
+    }
+  }
+  EXPECT_EQ(planned_a, cycles);
+  EXPECT_EQ(planned_b, cycles);
+  EXPECT_EQ(f.loop->robot(0).id.view(), "a");
+  EXPECT_EQ(f.loop->robot(1).id.view(), "b");
+  EXPECT_LE(f.transport.robots().size(), 4U);
+  const LoopStats s = f.loop->stats();
+  // Two flood slots, each freed once its holder is stale (0.5 s = 10 cycles): ~2 per 10 cycles.
+  EXPECT_GE(s.robots_evicted, cycles / 10);
+  EXPECT_GT(s.robots_refused, 0U);
+  EXPECT_GT(f.transport.counters().robots_rejected, 9'000U);
 }
 
 }  // namespace

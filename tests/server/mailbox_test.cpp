@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cstdint>
 #include <ctime>
+#include <string>
 #include <thread>
 
 #include "server/transport/latest_value.hpp"
@@ -208,6 +209,53 @@ TEST(RobotDirectory, ClaimsOnceRejectsWhenFullOrBadId) {
   EXPECT_FALSE(d.find("r3").has_value());
   RobotDirectory big(1);
   EXPECT_FALSE(big.find_or_claim(std::string(RobotId::kCapacity + 1, 'x')).has_value());
+}
+
+TEST(RobotDirectory, ReleasedSlotsAreReusedWithANewGenerationAndRefusalsCounted) {
+  RobotDirectory d(2);
+  EXPECT_EQ(d.find_or_claim("r1"), 0U);
+  EXPECT_EQ(d.find_or_claim("r2"), 1U);
+  const std::uint32_t first = d.state(0);
+  EXPECT_TRUE(RobotDirectory::is_live(first));
+  EXPECT_FALSE(d.find_or_claim("r3").has_value());
+  EXPECT_EQ(d.refusals(), 1U);
+  d.release(0);
+  EXPECT_FALSE(d.live(0));
+  EXPECT_FALSE(d.find("r1").has_value());  // a released robot is unknown
+  EXPECT_EQ(d.live_count(), 1U);
+  EXPECT_EQ(d.find_or_claim("r3"), 0U);
+  EXPECT_NE(d.state(0), first);  // a new owner: a new generation
+  EXPECT_TRUE(d.live(0));
+  EXPECT_EQ(d.id(0).view(), "r3");
+  EXPECT_EQ(d.size(), 2U);
+  EXPECT_EQ(d.find_or_claim("r1"), std::nullopt);  // full again
+  EXPECT_EQ(d.refusals(), 2U);
+}
+
+TEST(RobotDirectory, TenThousandIdsThroughTwoSlotsWhileAReaderReleasesThem) {
+  RobotDirectory d(2);
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    for (int i = 0; i < 10'000; ++i) {
+      while (!d.find_or_claim("id" + std::to_string(i)).has_value()) {
+        std::this_thread::yield();
+      }
+    }
+    done.store(true);
+  });
+  std::uint64_t released = 0;
+  while (!done.load()) {  // the reader: releases every live slot it sees, checking its id
+    for (std::size_t s = 0; s < d.size(); ++s) {
+      if (d.live(s)) {
+        EXPECT_EQ(d.id(s).view().substr(0, 2), "id");
+        d.release(s);
+        ++released;
+      }
+    }
+  }
+  writer.join();
+  EXPECT_GE(released, 9'998U);
+  EXPECT_LE(d.size(), 2U);
 }
 
 TEST(LatestTable, DiscardedFillKeepsThePreviousSample) {
