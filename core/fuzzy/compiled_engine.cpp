@@ -32,9 +32,8 @@ struct CentroidSums {
   alignas(32) double ar[4];
 };
 
-// The fused centroid kernel, compiled twice from one source: for SSE2 (every x86-64) and for
-// AVX2 (chosen at run time). Lane l of the four partial sums holds the samples with
-// (i - lo) % 4 == l in both, so both give the same values.
+// The SIMD kernels, compiled twice from one source: for SSE2 (every x86-64) and for AVX2
+// (chosen at run time). Both lay out the partial sums alike, so both give the same values.
 namespace sse2 {
 using V = __m128d;
 constexpr int kWidth = 2;

@@ -32,10 +32,11 @@ class CompiledEngine;
 
 struct CompileOptions {
   // true: every floating-point operation in fuzzylite's order; outputs are bit-identical to
-  // fl::Engine::process(). false (the default): Centroid adds its samples into four
-  // interleaved partial sums instead of one running sum, which removes the defuzzifier's
-  // serial dependency chain (3-4x faster); same samples, same formula, results differ from
-  // fuzzylite's only in the last bits (tested to 1e-9 of the output range, typically 1e-16).
+  // fl::Engine::process(). false (the default): Centroid aggregates 16 samples at a time in
+  // SIMD fused with the centroid sums, kept in partial sums instead of one running sum, and
+  // folds Einstein norms as fractions (one division per sample, not two per fired term); same
+  // samples, same formulas, results differ from fuzzylite's only in the last bits (tested to
+  // 1e-9 of the output range, typically 1e-16).
   bool bit_exact = false;
 };
 

@@ -248,7 +248,7 @@ int main(int argc, char** argv) {
 
   std::printf(
       "\nCPU ns per evaluation; ratio = fuzzylite / fuzzynav. fuzzynav: default engine "
-      "(Centroid in 4 partial sums); exact: CompileOptions::bit_exact. identical: outputs "
+      "(fused SIMD Centroid); exact: CompileOptions::bit_exact. identical: outputs "
       "bit-identical to fuzzylite on the %zu benchmark inputs; max diff: of the output range; "
       "interleaved: fastest of alternating %zu-evaluation batches (robust on a loaded machine), "
       "the column the target is judged on.\n",
