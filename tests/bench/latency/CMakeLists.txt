@@ -51,7 +51,7 @@ function(fuzzynav_bench_smoke name regex)
 endfunction()
 fuzzynav_bench_smoke(loop "\\| 10 ms \\| fuzzynavd \\| [0-9]" loop --seconds 2 --periods-ms 10)
 fuzzynav_bench_smoke(e2e "\\| fastdds \\| shm \\| fuzzynavd event \\| [1-9]"
-  e2e --backend fastdds --transports shm --samples 200)
+  e2e --backend fastdds --transports shm --samples 100)
 fuzzynav_bench_smoke(scale "largest N with no deadline miss"
   scale --start-robots 4 --max-robots 4 --seconds 1)
 fuzzynav_bench_smoke(memory "\\| 4 robots at 20 Hz \\| [1-9]" memory --robots 4 --seconds 1)

@@ -40,6 +40,7 @@ struct BenchOptions {
   int dds_priority = -1;          // e2e, soak: SCHED_FIFO of every thread of every process; 0: off
   std::size_t start_robots = 16;  // scale
   std::size_t max_robots = 1024;  // scale: the daemon's robots.max_robots bound
+  int attempts = 2;               // scale: windows per step before it counts as failed
   bool shipped_qos = false;       // scale, memory: Fast DDS profiles exactly as shipped
   std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
   std::vector<double> periods_ms;       // loop: (empty: 10 and 1)

@@ -33,7 +33,7 @@ namespace transport = server::transport;
 namespace {
 
 constexpr double kTargetMarginUs = 30.0;
-constexpr std::size_t kWarmup = 100;
+constexpr std::size_t kWarmup = 100;            // at most; a short run warms up on a fifth
 constexpr std::int64_t kPeriodNs = 10'000'000;  // the daemon's period (event: its watchdog)
 constexpr int kDdsPriority = 70;  // below a soak's 75: a soak beside it keeps its inputs flowing
 
@@ -51,6 +51,11 @@ struct PathResult {
 };
 
 transport::TransportOptions client_options(const Setup& s, int domain) {
+#ifdef FUZZYNAV_BENCH_HAVE_FASTDDS
+  if (s.backend == "fastdds") {
+    forget_fastdds_profiles();  // this setup's profile file must be the one in effect
+  }
+#endif
   transport::TransportOptions o;
   o.backend = s.backend;
   o.domain_id = domain;
@@ -97,9 +102,10 @@ PathResult measure(transport::Transport& t, const std::string& name, std::size_t
     (void)t.publish(g);
     publish_pose();
   }
+  const std::size_t warmup = std::min(kWarmup, samples / 5);
   std::optional<std::size_t> slot;
   const std::int64_t echo_timeout_ns = 4 * kPeriodNs + 200'000'000;
-  for (std::size_t k = 0; k < samples + kWarmup && !g_stop_requested.load(); ++k) {
+  for (std::size_t k = 0; k < samples + warmup && !g_stop_requested.load(); ++k) {
     if (daemon && k % 10 == 0) {
       publish_pose();  // the pose stays fresh; never in the outbox with a measured scan
     }
@@ -121,7 +127,7 @@ PathResult measure(transport::Transport& t, const std::string& name, std::size_t
       }
       const transport::CommandSample* c = slot ? t.latest_command(*slot) : nullptr;
       if (c != nullptr && c->sonar_seq >= scan.seq) {
-        if (c->sonar_seq == scan.seq && k >= kWarmup) {
+        if (c->sonar_seq == scan.seq && k >= warmup) {
           r.latency.add(c->receive_ns - sent);
         }
         echoed = true;
@@ -129,7 +135,7 @@ PathResult measure(transport::Transport& t, const std::string& name, std::size_t
       }
       std::this_thread::sleep_for(std::chrono::microseconds(10));
     }
-    if (!echoed && k >= kWarmup) {
+    if (!echoed && k >= warmup) {
       ++r.lost;
     }
   }

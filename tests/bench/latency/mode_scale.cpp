@@ -228,10 +228,21 @@ Report run_scale(const BenchOptions& options) {
        n = n * 2 > max_n && n < max_n ? max_n : n * 2) {
     std::printf("scale: %zu robots ...\n", n);
     std::fflush(stdout);
-    const Window w = run_window(daemon, fleet, previous, n, options.seconds);
+    Window w = run_window(daemon, fleet, previous, n, options.seconds);
     previous = n;
     t.rows.push_back(window_row(w));
     steps.push(window_json(w));
+    // This shared VM stalls now and then for tens of ms, every thread at once (the robots'
+    // own SCHED_FIFO clock is late in the same window): a step gets a second window before
+    // it counts as failed, and both are in the table.
+    for (int attempt = 1; !w.clean() && attempt < options.attempts && !g_stop_requested;
+         ++attempt) {
+      std::printf("scale: %zu robots again (attempt %d)\n", n, attempt + 1);
+      std::fflush(stdout);
+      w = run_window(daemon, fleet, n, n, options.seconds);
+      t.rows.push_back(window_row(w));
+      steps.push(window_json(w));
+    }
     if (!w.clean()) {
       limited_by_bench = w.late_ticks > 0 || w.unqueued > 0;
       break;

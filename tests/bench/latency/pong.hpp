@@ -18,6 +18,11 @@ struct PongOptions {
 };
 
 // Run until `stop`; return the number of echoes written. Throw std::runtime_error on set-up.
+// Fast DDS keeps every loaded XML profile process-wide and refuses a second file with the
+// same profile names: before a transport on another profile file (e2e's UDP vs SHM) the loaded
+// profiles are dropped, so that file's load takes effect. Call with no participant alive.
+void forget_fastdds_profiles();
+
 std::uint64_t run_fastdds_pong(const PongOptions& options, const std::atomic<bool>& stop);
 std::uint64_t run_cyclonedds_pong(const PongOptions& options, const std::atomic<bool>& stop);
 

@@ -1,3 +1,5 @@
+#include <fastrtps/xmlparser/XMLProfileManager.h>
+
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -56,6 +58,10 @@ class EchoListener final : public dds::DataReaderListener {
 };
 
 }  // namespace
+
+void forget_fastdds_profiles() {
+  eprosima::fastrtps::xmlparser::XMLProfileManager::DeleteInstance();
+}
 
 std::uint64_t run_fastdds_pong(const PongOptions& options, const std::atomic<bool>& stop) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
