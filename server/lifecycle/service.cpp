@@ -220,8 +220,11 @@ void Service::reload() {
 
 std::string Service::status_line() const {
   const control::LoopStats s = loop_->stats();
-  return fmt::format("cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}", s.cycles,
-                     s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples);
+  return fmt::format(
+      "cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}, robots expired {}, "
+      "evicted {}, refused {}",
+      s.cycles, s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples, s.robots_expired,
+      s.robots_evicted, s.robots_refused);
 }
 
 }  // namespace

@@ -20,3 +20,7 @@ fuzzynav_add_gtest(NAME test_integration_event_mode LABEL integration TIMEOUT 60
   SOURCES event_mode_test.cpp
   LIBS fuzzynav::transport)
 add_dependencies(test_integration_event_mode fuzzynavd)
+fuzzynav_add_gtest(NAME test_integration_robot_churn LABEL integration TIMEOUT 90
+  SOURCES robot_churn_test.cpp raw_sonar_writer.cpp
+  LIBS fuzzynav::transport fuzzynav::idl_fastdds)
+add_dependencies(test_integration_robot_churn fuzzynavd)

@@ -52,7 +52,7 @@ bool RawSonarWriter::matched() const {
   return status.current_count > 0;
 }
 
-bool RawSonarWriter::write_ring(const std::string& robot_id, std::size_t count) {
+bool RawSonarWriter::write_ring(const std::string& robot_id, std::size_t count, bool unregister) {
   fuzzynav::msg::SonarScan scan;
   scan.robot_id(robot_id);
   scan.seq(++impl_->seq);
@@ -65,7 +65,11 @@ bool RawSonarWriter::write_ring(const std::string& robot_id, std::size_t count) 
     r.max_range_m(5.0);
     r.valid(true);
   }
-  return impl_->writer->write(&scan);
+  const bool written = impl_->writer->write(&scan);
+  if (unregister) {
+    (void)impl_->writer->unregister_instance(&scan, dds::HANDLE_NIL);
+  }
+  return written;
 }
 
 }  // namespace fuzzynav::testing

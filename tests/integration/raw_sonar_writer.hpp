@@ -13,7 +13,8 @@ class RawSonarWriter {
   RawSonarWriter& operator=(const RawSonarWriter&) = delete;
   [[nodiscard]] bool matched() const;
   // A ring of `count` valid 3 m readings; true when the DDS write succeeded.
-  bool write_ring(const std::string& robot_id, std::size_t count);
+  // With unregister, the instance is unregistered right after (a robot that came and went).
+  bool write_ring(const std::string& robot_id, std::size_t count, bool unregister = false);
 
  private:
   struct Impl;
