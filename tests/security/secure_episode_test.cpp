@@ -66,27 +66,36 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
   auto rogue = start_transport(Role::kRobot, GetParam().rogue, "rogue_intruder", rogue_identity(),
                                kEpisodeDomain);
   std::atomic<bool> intruding{true};
-  std::thread intruders([&] {
-    std::uint64_t seq = 0;
-    while (intruding.load()) {
-      ++seq;
-      for (auto* t : {plain.get(), rogue.get()}) {
-        server::transport::GoalSample g;
-        g.robot_id.assign("robot1");
-        g.seq = 1000 + seq;
-        g.goal = {-50.0, 0.0, 0.5, true};
-        (void)t->publish(g);
-        server::transport::SonarSample s;
-        s.robot_id.assign("victim");
-        s.seq = seq;
-        (void)t->publish(s);
-      }
-      std::this_thread::sleep_for(50ms);
+  // Stopped and joined on every way out of the test, failed assertions included.
+  struct Joiner {
+    std::atomic<bool>& flag;
+    std::thread thread;
+    ~Joiner() {
+      flag = false;
+      thread.join();
     }
-  });
+  };
+  Joiner intruders{intruding, std::thread([&] {
+                     std::uint64_t seq = 0;
+                     while (intruding.load()) {
+                       ++seq;
+                       for (auto* t : {plain.get(), rogue.get()}) {
+                         server::transport::GoalSample g;
+                         g.robot_id.assign("robot1");
+                         g.seq = 1000 + seq;
+                         g.goal = {-50.0, 0.0, 0.5, true};
+                         (void)t->publish(g);
+                         server::transport::SonarSample s;
+                         s.robot_id.assign("victim");
+                         s.seq = seq;
+                         (void)t->publish(s);
+                       }
+                       std::this_thread::sleep_for(50ms);
+                     }
+                   })};
 
   ChildProcess ctl({bin("fuzzynav-ctl"), "--config", operator_config, "goal", "robot1", "10", "0",
-                    "--tolerance", "0.5"},
+                    "--tolerance", "0.5", "--timeout", "30"},
                    dir.file("ctl"));
   const auto ctl_rc = ctl.wait_exit(40s);
   ASSERT_TRUE(ctl_rc.has_value()) << "fuzzynav-ctl goal hung";
@@ -97,8 +106,6 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
                     robot_config, "--json", dir.file("robot1.json")},
                    dir.file("sim"));
   const auto sim_rc = sim.wait_exit(90s);
-  intruding = false;
-  intruders.join();
   ASSERT_TRUE(sim_rc.has_value()) << "the episode did not end";
   EXPECT_EQ(*sim_rc, 0) << sim.err();
   EXPECT_NE(sim.out().find("reached"), std::string::npos) << sim.out() << sim.err() << "\ndaemon:\n"
