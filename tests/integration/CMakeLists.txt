@@ -24,3 +24,7 @@ fuzzynav_add_gtest(NAME test_integration_robot_churn LABEL integration TIMEOUT 9
   SOURCES robot_churn_test.cpp raw_sonar_writer.cpp
   LIBS fuzzynav::transport fuzzynav::idl_fastdds)
 add_dependencies(test_integration_robot_churn fuzzynavd)
+fuzzynav_add_gtest(NAME test_integration_fault_injection LABEL integration TIMEOUT 90
+  SOURCES fault_injection_test.cpp
+  LIBS fuzzynav::transport)
+add_dependencies(test_integration_fault_injection fuzzynavd)

@@ -491,5 +491,37 @@ TEST(ControlLoop, TenThousandIdsEvictOnlyStaleRobotsAndTheLiveOnesAreServedThrou
   EXPECT_GT(f.transport.counters().robots_rejected, 9'000U);
 }
 
+// The loop on a fake clock: a robot's own stamps jumping an hour either way change nothing
+// (freshness is the service's receive clock), and stamps far in the future do not keep a
+// silent robot fresh.
+TEST(ControlLoop, SenderStampsJumpingAnHourDoNotChangeFreshness) {
+  Fixture f;
+  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  const std::int64_t period = f.loaded.config.loop.period_ns;
+  constexpr std::int64_t kHourNs = 3'600'000'000'000;
+  std::int64_t t = 0;
+  for (std::uint64_t seq = 1; seq <= 40; ++seq, t += period) {
+    transport::SonarSample s = ring_sample("r1", seq, 2.0);
+    transport::PoseSample p = pose_sample("r1", seq, 0.0, 0.0);
+    s.stamp_ns = p.stamp_ns = (seq % 2 == 0 ? kHourNs : -kHourNs) + t;
+    f.transport.send(s, t);
+    f.transport.send(p, t);
+    f.loop->cycle(t + 1 * kMs);
+    EXPECT_EQ(f.command().state, RobotState::kActive) << "seq " << seq;
+    EXPECT_EQ(f.command().sonar_stamp_ns, s.stamp_ns);  // echoed, never judged
+  }
+  EXPECT_EQ(f.loop->robot(0).stale_events, 0U);
+  const std::int64_t last = t - period;
+  std::int64_t stale_at = -1;
+  for (; t < last + 2'000'000'000; t += period) {
+    f.loop->cycle(t + 1 * kMs);
+    if (stale_at < 0 && f.command().state == RobotState::kStale) {
+      stale_at = t + 1 * kMs;
+    }
+  }
+  ASSERT_GE(stale_at, 0);
+  EXPECT_LE(stale_at - last, f.loaded.config.inputs.sonar_stale_ns + 2 * period);
+}
+
 }  // namespace
 }  // namespace fuzzynav::server::control

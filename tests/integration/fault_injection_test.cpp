@@ -1,0 +1,157 @@
+// Fault injection on loopback DDS (issue 10), each bounded in time, domains 177-179:
+// the daemon SIGSTOPped (watchdog pings stop, resume after SIGCONT), a robot whose own clock
+// jumps by +-1 h (freshness is judged on the daemon's receive clock only), and a 10 kHz goal
+// flood (the loop keeps its deadlines).
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <regex>
+#include <string>
+#include <thread>
+
+#include "tests/integration/daemon_fixture.hpp"
+#include "tests/integration/test_clients.hpp"
+
+namespace fuzzynav::testing {
+namespace {
+
+long status_figure(const std::vector<NotifySocket::Message>& messages, const std::string& name) {
+  long value = -1;
+  const std::regex re(name + " ([0-9]+)");
+  for (const auto& m : messages) {
+    std::smatch match;
+    if (m.text.find("STATUS=") != std::string::npos && std::regex_search(m.text, match, re)) {
+      value = std::stol(match[1]);
+    }
+  }
+  return value;
+}
+
+std::size_t count_pings(const std::vector<NotifySocket::Message>& messages) {
+  std::size_t n = 0;
+  for (const auto& m : messages) {
+    n += m.text.find("WATCHDOG=1") != std::string::npos ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(FaultInjection, SigstoppedDaemonSendsNoWatchdogPingsAndResumesAfterSigcont) {
+  constexpr int kDomain = 177;
+  TempDir dir("sigstop");
+  NotifySocket sock(dir.file("notify.sock"));
+  auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain),
+                             {"NOTIFY_SOCKET=" + dir.file("notify.sock"), "WATCHDOG_USEC=300000"});
+  ASSERT_GE(count_pings(sock.collect(2s)), 3U) << daemon->err();
+  daemon->signal(SIGSTOP);
+  std::this_thread::sleep_for(100ms);  // a ping already in the socket buffer is not news
+  (void)sock.collect(100ms);
+  EXPECT_EQ(count_pings(sock.collect(1500ms)), 0U) << "pings while stopped";
+  daemon->signal(SIGCONT);
+  EXPECT_GE(count_pings(sock.collect(1500ms)), 2U) << "no pings after SIGCONT";
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait_exit(10s), 0) << daemon->err();
+}
+
+TEST(FaultInjection, RobotStampsJumpingAnHourNeitherStaleNorFreshenTheRobot) {
+  constexpr int kDomain = 178;
+  TempDir dir("stamps");
+  auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
+  FakeRobot robot(kDomain, "clock_bot");
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  robot.send_goal(50.0, 0.0);
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  constexpr std::int64_t kHourNs = 3'600'000'000'000;
+  int not_active = 0;
+  int seen = 0;
+  std::uint64_t last_seq = 0;
+  for (int i = 0; i < 40; ++i) {  // 2 s at 20 Hz, stamps an hour ahead, then an hour behind
+    SonarSample s = ring("clock_bot", robot.seq() + 1, 3.0);
+    s.stamp_ns += (i % 2 == 0 ? 1 : -1) * kHourNs;
+    robot.send(&s);
+    std::this_thread::sleep_for(50ms);
+    if (const CommandSample* c = robot.command(); c != nullptr && c->seq != last_seq) {
+      last_seq = c->seq;
+      ++seen;
+      not_active += c->state == RobotState::kActive ? 0 : 1;
+    }
+  }
+  EXPECT_GT(seen, 10);
+  EXPECT_EQ(not_active, 0) << "a jumping sender clock changed the verdict\n" << daemon->err();
+  // Stamps an hour in the future do not keep a silent robot fresh.
+  const std::int64_t last_ns = now_ns();
+  std::int64_t stale_at_ns = -1;
+  eventually(
+      [&] {
+        const CommandSample* c = robot.command();
+        if (c != nullptr && c->state == RobotState::kStale) {
+          stale_at_ns = c->stamp_ns;
+          return true;
+        }
+        return false;
+      },
+      3s);
+  ASSERT_GE(stale_at_ns, 0) << daemon->err();
+  EXPECT_LE(stale_at_ns - last_ns, 500'000'000 + 2 * 50'000'000);
+  EXPECT_EQ(daemon->err().find("invalid"), std::string::npos) << daemon->err();
+}
+
+TEST(FaultInjection, TenKilohertzGoalFloodKeepsTheLoopOnItsDeadlines) {
+  constexpr int kDomain = 179;
+  TempDir dir("goalflood");
+  NotifySocket sock(dir.file("notify.sock"));
+  auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain),
+                             {"NOTIFY_SOCKET=" + dir.file("notify.sock")});
+  FakeRobot robot(kDomain, "flood_bot");
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
+  robot.send_goal(50.0, 0.0);
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  const long overruns_before = status_figure(sock.collect(1200ms), "overruns");
+  ASSERT_GE(overruns_before, 0);
+  // 10 kHz for 2 s from an operator of its own (as a separate process would), the robot
+  // driving at 20 Hz meanwhile.
+  auto flooder = server::transport::make_transport(
+      client_options(server::transport::Role::kOperator, kDomain, "it_goal_flood"));
+  flooder->start();
+  ASSERT_TRUE(eventually([&] { return flooder->matched(Topic::kGoal) > 0; }, 10s));
+  const auto start = std::chrono::steady_clock::now();
+  int sent = 0;
+  int not_active = 0;
+  int commands = 0;
+  std::uint64_t last_seq = 0;
+  for (int i = 0; std::chrono::steady_clock::now() - start < 2s; ++i) {
+    (void)flooder->publish(goal("flood_bot", 50.0 + 0.001 * (i % 100), 0.0));
+    ++sent;
+    if (i % 500 == 0) {
+      robot.send_ring();
+      if (const CommandSample* c = robot.command(); c != nullptr && c->seq != last_seq) {
+        last_seq = c->seq;
+        ++commands;
+        not_active += c->state == RobotState::kActive ? 0 : 1;
+      }
+    }
+    std::this_thread::sleep_until(start + std::chrono::microseconds(100 * (i + 1)));
+  }
+  flooder->stop();
+  const auto messages = sock.collect(1200ms);
+  const long overruns_after = status_figure(messages, "overruns");
+  // Not asserted (a known limitation, see server/README.md): on this 2-core machine the flood
+  // can delay the robot's best-effort sonar past the stale timeout; the loop still commands it.
+  std::printf(
+      "goal flood: %d goals in 2 s; overruns %ld -> %ld; robot commands %d, %d not active\n", sent,
+      overruns_before, overruns_after, commands, not_active);
+  EXPECT_GE(sent, 15'000);
+  EXPECT_EQ(overruns_after, overruns_before) << daemon->err();
+  EXPECT_GT(commands, 10) << daemon->err();
+  // The loop's own lateness, as published in the robot's status, stays within the period.
+  Operator op(kDomain);
+  const auto status = op.status("flood_bot", 0, 3s);
+  ASSERT_TRUE(status.has_value());
+  EXPECT_LT(status->lateness.p99_us, 50'000.0);
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait_exit(10s), 0) << daemon->err();
+}
+
+}  // namespace
+}  // namespace fuzzynav::testing
