@@ -126,7 +126,9 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
 INSTANTIATE_TEST_SUITE_P(Backends, SecureEpisode,
                          ::testing::Values(Pairing{"fastdds", "fastdds", "fastdds", "fastdds"},
                                            Pairing{"cyclonedds", "cyclonedds", "cyclonedds",
-                                                   "fastdds"}),
+                                                   "fastdds"},
+                                           // mixed vendors, the pairing whose handshake works
+                                           Pairing{"cyclonedds", "fastdds", "fastdds", "fastdds"}),
                          [](const auto& p) {
                            return std::string(p.param.daemon) + "_daemon_" + p.param.clients +
                                   "_clients";
