@@ -17,18 +17,6 @@
 namespace fuzzynav::testing {
 namespace {
 
-long status_figure(const std::vector<NotifySocket::Message>& messages, const std::string& name) {
-  long value = -1;
-  const std::regex re(name + " ([0-9]+)");
-  for (const auto& m : messages) {
-    std::smatch match;
-    if (m.text.find("STATUS=") != std::string::npos && std::regex_search(m.text, match, re)) {
-      value = std::stol(match[1]);
-    }
-  }
-  return value;
-}
-
 std::size_t count_pings(const std::vector<NotifySocket::Message>& messages) {
   std::size_t n = 0;
   for (const auto& m : messages) {

@@ -30,19 +30,6 @@ long vm_rss_kb(pid_t pid) {
   return -1;
 }
 
-// The newest "NAME N" figure of the daemon's STATUS= lines.
-long status_figure(const std::vector<NotifySocket::Message>& messages, const std::string& name) {
-  long value = -1;
-  const std::regex re(name + " ([0-9]+)");
-  for (const auto& m : messages) {
-    std::smatch match;
-    if (m.text.find("STATUS=") != std::string::npos && std::regex_search(m.text, match, re)) {
-      value = std::stol(match[1]);
-    }
-  }
-  return value;
-}
-
 TEST(DaemonRobotChurn, TenThousandIdsKeepMemoryBoundedRecycleSlotsAndTheLiveRobotIsServed) {
   constexpr int kDomain = 176;
   constexpr int kIds = 10'000;

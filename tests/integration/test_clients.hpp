@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
+#include <regex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -201,5 +202,19 @@ class NotifySocket {
   std::string path_;
   int fd_ = -1;
 };
+
+// The newest "NAME N" figure of the daemon's STATUS= lines; -1 when none.
+inline long status_figure(const std::vector<NotifySocket::Message>& messages,
+                          const std::string& name) {
+  long value = -1;
+  const std::regex re(name + " ([0-9]+)");
+  for (const auto& m : messages) {
+    std::smatch match;
+    if (m.text.find("STATUS=") != std::string::npos && std::regex_search(m.text, match, re)) {
+      value = std::stol(match[1]);
+    }
+  }
+  return value;
+}
 
 }  // namespace fuzzynav::testing
