@@ -9,8 +9,9 @@ episode:
   physics_step_s: 0.01         # kinematics + exact collision check every 10 ms (<= 1 cm travel)
   trap_progress_m: 0.3         # progress = best goal distance so far drops by this ...
   trap_window_s: 8.0           # ... else one trap event after this long
-  stuck_time_s: 60.0           # ... else the episode ends as stuck (room for an escape to
-                               #     try both sides: planner.yaml trap.escape_timeout_s = 30 s)
+  stuck_time_s: 60.0           # ... else the episode ends as stuck (room for several escape
+                               #     attempts: planner.yaml trap.escape_timeout_s = 15 s, then
+                               #     the planner takes over and the next trap takes the other side)
   clock_start_distance_m: 0.1  # BARN: the clock starts once the robot has moved 0.1 m
 
 # The sonar ring ("ring<N>", N = number of sonars). Without `sonars:` it is the Pioneer 3-DX

@@ -2,7 +2,9 @@
 <!-- fuzzynav QoS for Fast DDS: the one place where QoS is set (the code only names profiles).
      Discovery is unicast to 127.0.0.1 (loopback has no multicast); user data goes over shared
      memory between processes of this host, with segments sized for 16 kB sonar scans.
-     Deadlines: writers offer less than readers request (offered <= requested is the DDS rule). -->
+     Deadlines: writers offer less than readers request (offered <= requested is the DDS rule).
+     Resource limits: one instance per robot (keyed by robot_id), up to 1024 robots, the
+     newest sample of each; Fast DDS' default of 10 instances would cap the fleet at 10. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>
@@ -61,7 +63,8 @@
           <announcement_period><nanosec>500000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="sonar_reader">
       <qos>
@@ -71,7 +74,8 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_reader>
 
     <data_writer profile_name="pose_writer">
@@ -83,7 +87,8 @@
           <announcement_period><nanosec>500000000</nanosec></announcement_period></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="pose_reader">
       <qos>
@@ -93,7 +98,8 @@
         <liveliness><kind>AUTOMATIC</kind><lease_duration><sec>3</sec></lease_duration></liveliness>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_reader>
 
     <!-- operator -> service: a late-joining daemon still gets the current goal -->
@@ -103,7 +109,8 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="goal_reader">
       <qos>
@@ -111,7 +118,8 @@
         <durability><kind>TRANSIENT_LOCAL</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_reader>
 
     <!-- service -> robot: reliable so a final stop is not lost; keep last 1 per robot -->
@@ -124,7 +132,8 @@
         <publishMode><kind>SYNCHRONOUS</kind></publishMode>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
       <times>
         <heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod>
       </times>
@@ -136,7 +145,8 @@
         <deadline><period><nanosec>500000000</nanosec></period></deadline>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_reader>
 
     <!-- service -> operators -->
@@ -147,7 +157,8 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_writer>
     <data_reader profile_name="status_reader">
       <qos>
@@ -155,7 +166,8 @@
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>
-      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos></topic>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_reader>
   </profiles>
 </dds>

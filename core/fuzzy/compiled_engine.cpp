@@ -103,8 +103,13 @@ inline V vgather(const double* base, const std::uint32_t* index) {
 #include "core/fuzzy/membership_kernel.inc"
 }  // namespace sse2
 
+// GCC's target pragma; clang ignores it and needs its attribute pragma instead.
+#if defined(__clang__)
+#pragma clang attribute push(__attribute__((target("avx2"))), apply_to = function)
+#else
 #pragma GCC push_options
 #pragma GCC target("avx2")
+#endif
 namespace avx2 {
 using V = __m256d;
 constexpr int kWidth = 4;
@@ -171,7 +176,11 @@ inline V vgather(const double* base, const std::uint32_t* index) {
 #include "core/fuzzy/centroid_kernel.inc"
 #include "core/fuzzy/membership_kernel.inc"
 }  // namespace avx2
+#if defined(__clang__)
+#pragma clang attribute pop
+#else
 #pragma GCC pop_options
+#endif
 
 const bool kHasAvx2 = __builtin_cpu_supports("avx2");
 
@@ -289,10 +298,15 @@ void s_pass(double* y, const double* v, std::uint32_t lo, std::uint32_t hi, doub
   for (std::uint32_t i = lo; i < hi; ++i) y[i] = apply(N, y[i], v[i], eps);
 }
 
-[[gnu::target_clones("avx2", "default")]] void implication_pass(TNorm norm, const double* row,
-                                                                double d, double* v,
-                                                                std::uint32_t lo, std::uint32_t hi,
-                                                                double eps) noexcept {
+// Function multi-versioning resolves through an ifunc that the loader runs before TSan is
+// initialised: TSan builds (and clang's fuzz builds) get the default version only.
+#if defined(__SANITIZE_THREAD__) || defined(__clang__)
+#define FUZZYNAV_CLONES
+#else
+#define FUZZYNAV_CLONES [[gnu::target_clones("avx2", "default")]]
+#endif
+FUZZYNAV_CLONES void implication_pass(TNorm norm, const double* row, double d, double* v,
+                                      std::uint32_t lo, std::uint32_t hi, double eps) noexcept {
   switch (norm) {
     case TNorm::kMinimum:
       return t_pass<TNorm::kMinimum>(row, d, v, lo, hi, eps);
@@ -311,10 +325,8 @@ void s_pass(double* y, const double* v, std::uint32_t lo, std::uint32_t hi, doub
   }
 }
 
-[[gnu::target_clones("avx2", "default")]] void aggregation_pass(SNorm norm, double* y,
-                                                                const double* v, std::uint32_t lo,
-                                                                std::uint32_t hi,
-                                                                double eps) noexcept {
+FUZZYNAV_CLONES void aggregation_pass(SNorm norm, double* y, const double* v, std::uint32_t lo,
+                                      std::uint32_t hi, double eps) noexcept {
   switch (norm) {
     case SNorm::kMaximum:
       return s_pass<SNorm::kMaximum>(y, v, lo, hi, eps);

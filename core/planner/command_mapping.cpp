@@ -21,7 +21,8 @@ double rate_limit(double target, double previous, double max_rate, double dt_s) 
 double step_dt_s(const PlannerState& state, std::int64_t now_ns,
                  const CommandParams& params) noexcept {
   if (state.last_step_ns < 0) return std::clamp(params.first_step_dt_s, kMinStepDtS, kMaxStepDtS);
-  const double dt = static_cast<double>(now_ns - state.last_step_ns) * 1e-9;
+  // In double: the difference of two arbitrary stamps may not fit an int64.
+  const double dt = (static_cast<double>(now_ns) - static_cast<double>(state.last_step_ns)) * 1e-9;
   return std::clamp(dt, kMinStepDtS, kMaxStepDtS);
 }
 

@@ -74,7 +74,8 @@ bool update_trap(const Perception& perception, const PlannerInput& input, Planne
     // boundary being followed back the other way, which returns the robot to the trap); a
     // new trap takes the other side.
     const bool timed_out =
-        static_cast<double>(now_ns - state.escape_start_ns) > params.escape_timeout_s * kNsPerS;
+        (static_cast<double>(now_ns) - static_cast<double>(state.escape_start_ns)) >
+        params.escape_timeout_s * kNsPerS;
     // Lost the boundary (open space): following it no longer leads anywhere.
     if (!leave && !timed_out && boundary_near(perception, params)) return true;
     state.escaping = false;
@@ -86,8 +87,8 @@ bool update_trap(const Perception& perception, const PlannerInput& input, Planne
     restart_window(state, d, now_ns);
     return false;
   }
-  const bool stalled =
-      static_cast<double>(now_ns - state.best_progress_ns) > params.stall_time_s * kNsPerS;
+  const bool stalled = (static_cast<double>(now_ns) - static_cast<double>(state.best_progress_ns)) >
+                       params.stall_time_s * kNsPerS;
   const bool spinning = std::abs(state.heading_integral_rad) > params.spin_limit_rad;
   if (!stalled && !spinning) return false;
   if (!boundary_near(perception, params)) {

@@ -18,7 +18,9 @@ struct Sectors {
   double width_rad = geometry::kTwoPi / 72.0;
 
   int index(double angle_rad) const noexcept {
-    const int k = static_cast<int>(std::floor((angle_rad + geometry::kPi) / width_rad));
+    // Normalised first: a huge (finite) angle would overflow the int conversion.
+    const double a = geometry::normalize_angle(angle_rad);
+    const int k = static_cast<int>(std::floor((a + geometry::kPi) / width_rad));
     return ((k % n) + n) % n;
   }
   double centre(int k) const noexcept { return -geometry::kPi + (k + 0.5) * width_rad; }
@@ -45,7 +47,7 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
   const double enlarge_m = input.limits.radius_m + p.safety_distance_m;
   // Sectors are fixed in the world frame, so the hysteresis memory (binary histogram)
   // stays attached to directions in the world while the robot turns.
-  const double heading_rad = input.pose.theta_rad;
+  const double heading_rad = geometry::normalize_angle(input.pose.theta_rad);
   const double d_max2 = p.window_m * p.window_m;
 
   // Primary polar histogram; magnitude 1 at the robot, 0 at the window edge (a = 1, b = 1/d^2).

@@ -20,18 +20,6 @@ foreach(lib fuzzynav_fuzzy fuzzynav_params fuzzynav_planner)
   target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
 endforeach()
 
-# compiled_engine.cpp selects its AVX2 kernels with `#pragma GCC target`, which clang ignores
-# (and then refuses the AVX2 intrinsics). Until it also uses clang's `#pragma clang attribute`
-# (tests/fuzz/open/engine-clang-avx2.patch), the fuzz build compiles that one file for AVX2
-# throughout (the CI machines have it).
-set(_engine ${PROJECT_SOURCE_DIR}/core/fuzzy/compiled_engine.cpp)
-file(STRINGS ${_engine} _clang_pragma REGEX "pragma clang attribute")
-file(STRINGS ${_engine} _gcc_pragma REGEX "pragma GCC target")
-if(_gcc_pragma AND NOT _clang_pragma)
-  set_source_files_properties(${_engine} TARGET_DIRECTORY fuzzynav_fuzzy
-    PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-unknown-pragmas")
-endif()
-
 set(FUZZ_SECONDS 60 CACHE STRING "Length of each fuzz target's ctest run, seconds")
 set(_server ${PROJECT_SOURCE_DIR}/server)
 

@@ -112,6 +112,8 @@ TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
   EXPECT_EQ(got_cmd->state, RobotState::kActive);
   EXPECT_FALSE(got_cmd->safe_stop);
 
+  // `published` counts after the write: read it once the outbox has drained.
+  ASSERT_TRUE(wait_until([&] { return service->outbox_empty(); }, std::chrono::milliseconds(5000)));
   const EventCounters c = service->counters();
   EXPECT_GE(c.received[static_cast<std::size_t>(Topic::kSonar)], 1U);
   EXPECT_GE(c.published[static_cast<std::size_t>(Topic::kCommand)], 1U);

@@ -3,7 +3,7 @@ fuzzynav_add_gtest(NAME test_planner_params LABEL unit
   LIBS fuzzynav::params fuzzynav::planner)
 fuzzynav_add_gtest(NAME test_planner LABEL unit
   SOURCES planner_behaviour_test.cpp trap_escape_test.cpp command_geometry_test.cpp
-    fast_path_test.cpp
+    fast_path_test.cpp extreme_input_test.cpp
   LIBS fuzzynav::planner)
 fuzzynav_add_gtest(NAME test_planner_rules LABEL unit
   SOURCES rule_table_test.cpp

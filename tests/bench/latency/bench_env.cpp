@@ -198,6 +198,16 @@ std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only, std::siz
     xml.erase(at, shm.size());
   }
   if (max_instances > 0) {
+    // The shipped limits (if any) give way to the requested ones.
+    for (auto at = xml.find("<resourceLimitsQos>"); at != std::string::npos;
+         at = xml.find("<resourceLimitsQos>", at)) {
+      const std::string close = "</resourceLimitsQos>";
+      const auto end = xml.find(close, at);
+      if (end == std::string::npos) {
+        throw std::runtime_error(source + ": unterminated resourceLimitsQos");
+      }
+      xml.erase(at, end + close.size() - at);
+    }
     const std::string history = "</historyQos>";
     const std::string n = std::to_string(max_instances);
     std::string limits = "<resourceLimitsQos><max_samples>";

@@ -1,0 +1,78 @@
+// Regressions of the fuzzer's findings (tests/fuzz/regressions/fuzz_planner_step): finite but
+// extreme inputs that once hit undefined behaviour (float->int and int64 overflows). Every
+// planner, in both modes, must answer with a finite command within the robot's limits.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+#include "tests/planner/planner_test_support.hpp"
+
+namespace fuzzynav::core {
+namespace {
+
+using testing::empty_ring;
+using testing::make_input;
+using testing::see;
+using testing::shipped_config;
+
+struct Case {
+  PlannerKind kind;
+  TrapMode mode;
+};
+
+class ExtremeInput : public ::testing::TestWithParam<Case> {};
+
+INSTANTIATE_TEST_SUITE_P(AllPlanners, ExtremeInput,
+                         ::testing::Values(Case{PlannerKind::kFuzzy, TrapMode::kPaper},
+                                           Case{PlannerKind::kFuzzy, TrapMode::kEscape},
+                                           Case{PlannerKind::kApf, TrapMode::kPaper},
+                                           Case{PlannerKind::kApf, TrapMode::kEscape},
+                                           Case{PlannerKind::kVfh, TrapMode::kPaper},
+                                           Case{PlannerKind::kVfh, TrapMode::kEscape}),
+                         [](const auto& p) {
+                           return std::string(to_string(p.param.kind)) +
+                                  (p.param.mode == TrapMode::kPaper ? "_paper" : "_escape");
+                         });
+
+void expect_bounded(const PlannerOutput& out, const RobotLimits& limits) {
+  ASSERT_TRUE(std::isfinite(out.command.linear_mps));
+  ASSERT_TRUE(std::isfinite(out.command.angular_radps));
+  ASSERT_TRUE(std::isfinite(out.command.steering));
+  EXPECT_LE(std::abs(out.command.linear_mps), limits.max_linear_mps + 1e-12);
+  EXPECT_LE(std::abs(out.command.angular_radps), limits.max_angular_radps + 1e-12);
+  EXPECT_LE(std::abs(out.command.steering), 1.0);
+}
+
+TEST_P(ExtremeInput, HugeFiniteHeadingGivesABoundedCommand) {
+  const PlannerConfig config = shipped_config(GetParam().kind, GetParam().mode);
+  const auto planner = make_planner(config);
+  auto ring = empty_ring(16);
+  see(ring, 0.3, 0.9);
+  for (const double theta : {1e300, -1e300, 3e9, -std::numeric_limits<double>::max()}) {
+    PlannerInput in = make_input(ring, 5.0, 1.0, config);
+    in.pose.theta_rad = theta;
+    PlannerState state;
+    for (int i = 0; i < 5; ++i) {
+      expect_bounded(planner->step(in, state, i * testing::kStepNs), config.limits);
+    }
+  }
+}
+
+TEST_P(ExtremeInput, StampsAtTheInt64ExtremesGiveABoundedCommand) {
+  const PlannerConfig config = shipped_config(GetParam().kind, GetParam().mode);
+  const auto planner = make_planner(config);
+  auto ring = empty_ring(16);
+  see(ring, 0.0, 0.6);  // an obstacle ahead: the trap logic keeps its clocks running
+  const PlannerInput in = make_input(ring, 5.0, 0.0, config);
+  constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  PlannerState state;
+  for (const std::int64_t now : {kMin, kMin + 1, std::int64_t{0}, kMax, kMin, kMax}) {
+    expect_bounded(planner->step(in, state, now), config.limits);
+  }
+}
+
+}  // namespace
+}  // namespace fuzzynav::core
