@@ -27,4 +27,4 @@ add_dependencies(test_integration_robot_churn fuzzynavd)
 fuzzynav_add_gtest(NAME test_integration_fault_injection LABEL integration TIMEOUT 90
   SOURCES fault_injection_test.cpp
   LIBS fuzzynav::transport)
-add_dependencies(test_integration_fault_injection fuzzynavd)
+add_dependencies(test_integration_fault_injection fuzzynavd fuzzynav-sim)

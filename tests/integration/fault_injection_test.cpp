@@ -1,7 +1,8 @@
 // Fault injection on loopback DDS (issue 10), each bounded in time, domains 177-179:
 // the daemon SIGSTOPped (watchdog pings stop, resume after SIGCONT), a robot whose own clock
 // jumps by +-1 h (freshness is judged on the daemon's receive clock only), and a 10 kHz goal
-// flood (the loop keeps its deadlines).
+// flood (the loop keeps its deadlines), and the simulated robot SIGKILLed mid-episode (a safe
+// stop within the stale timeout, domain 180).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -137,6 +138,56 @@ TEST(FaultInjection, TenKilohertzGoalFloodKeepsTheLoopOnItsDeadlines) {
   const auto status = op.status("flood_bot", 0, 3s);
   ASSERT_TRUE(status.has_value());
   EXPECT_LT(status->lateness.p99_us, 50'000.0);
+  daemon->signal(SIGTERM);
+  EXPECT_EQ(daemon->wait_exit(10s), 0) << daemon->err();
+}
+
+TEST(FaultInjection, SimKilledMidEpisodeIsStoppedWithinTheStaleTimeout) {
+  constexpr int kDomain = 180;
+  TempDir dir("simkill");
+  const std::string config = write_daemon_config(dir, kDomain);
+  auto daemon = start_daemon(dir, config);
+  // Listens to the commands for the sim's robot id; publishes nothing itself.
+  FakeRobot observer(kDomain, "doomed");
+  ASSERT_TRUE(observer.wait_for_daemon()) << daemon->err();
+  ChildProcess sim({bin("fuzzynav-sim"), "run", "--world", src("config/worlds/corridor_bend.txt"),
+                    "--link", "dds", "--robot-id", "doomed"},
+                   dir.file("sim"), {"FUZZYNAV_DAEMON_CONFIG=" + config});
+  // Mid-episode: the daemon is driving the robot (moving commands for a while).
+  int moving = 0;
+  ASSERT_TRUE(eventually(
+      [&] {
+        const CommandSample* c = observer.command();
+        moving += c != nullptr && c->state == RobotState::kActive && c->command.linear_mps > 0.0;
+        std::this_thread::sleep_for(50ms);
+        return moving >= 20;
+      },
+      30s))
+      << "the episode never got going\n"
+      << sim.err() << daemon->err();
+  sim.signal(SIGKILL);
+  const std::int64_t killed_ns = now_ns();
+  std::int64_t stopped_at_ns = -1;
+  const CommandSample* stop = nullptr;
+  ASSERT_TRUE(eventually(
+      [&] {
+        const CommandSample* c = observer.command();
+        if (c != nullptr && c->state == RobotState::kStale) {
+          stopped_at_ns = c->stamp_ns;  // the daemon's own decision time (same clock)
+          stop = c;
+          return true;
+        }
+        return false;
+      },
+      5s))
+      << daemon->err();
+  EXPECT_TRUE(stop->safe_stop);
+  EXPECT_EQ(stop->command.linear_mps, 0.0);
+  EXPECT_EQ(stop->command.angular_radps, 0.0);
+  std::printf("sim killed: stale stop %.0f ms after the kill\n", (stopped_at_ns - killed_ns) / 1e6);
+  // sonar_stale_timeout_s (0.5 s) after the last scan, plus two 50 ms periods and 100 ms of
+  // scheduling on a loaded 2-core machine (measured: 467 ms).
+  EXPECT_LE(stopped_at_ns - killed_ns, 500'000'000 + 2 * 50'000'000 + 100'000'000) << daemon->err();
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait_exit(10s), 0) << daemon->err();
 }
