@@ -6,6 +6,8 @@
 #include <string>
 #include <string_view>
 
+#include "core/util/xml_escape.hpp"
+
 namespace fuzzynav::sim {
 namespace {
 
@@ -13,27 +15,6 @@ std::string num(double v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "%.3f", v);
   return buf;
-}
-
-// Text content: world names come from file names, so escape XML's special characters.
-std::string xml(std::string_view text) {
-  std::string out;
-  for (const char c : text) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
 }
 
 // Blue (0) -> green -> yellow -> red (1).
@@ -194,9 +175,9 @@ void write_episode_svg(std::ostream& out, const World& world, const EpisodeResul
     marker_x(out, v, *r.collision_point_m, 7.0, "red");
   }
   out << "<text x=\"" << num(v.margin) << "\" y=\"" << num(v.height - 24) << "\" font-size=\"13\">"
-      << xml(r.world) << " · " << xml(r.planner) << " · " << xml(r.sensor) << " · "
-      << to_string(r.outcome) << " · " << num(r.time_s) << " s · BARN " << num(r.barn_metric)
-      << "</text>\n";
+      << core::util::xml_escape(r.world) << " · " << core::util::xml_escape(r.planner) << " · "
+      << core::util::xml_escape(r.sensor) << " · " << to_string(r.outcome) << " · " << num(r.time_s)
+      << " s · BARN " << num(r.barn_metric) << "</text>\n";
   out << "<text x=\"" << num(v.margin) << "\" y=\"" << num(v.height - 8)
       << "\" font-size=\"11\" fill=\"#555\">path colour: "
       << (colour == PathColour::kSpeed ? "speed (blue slow, red at max)"
@@ -218,8 +199,8 @@ void write_overview_svg(std::ostream& out, std::span<const ConfigSummary> summar
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     const ConfigSummary& s = summaries[i];
     const double y = kTop + kRowH * static_cast<double>(i);
-    out << "<text x=\"10\" y=\"" << num(y + 18) << "\">" << xml(s.planner) << " · " << xml(s.sensor)
-        << "</text>\n";
+    out << "<text x=\"10\" y=\"" << num(y + 18) << "\">" << core::util::xml_escape(s.planner)
+        << " · " << core::util::xml_escape(s.sensor) << "</text>\n";
     double x = kLabelW;
     const std::pair<double, const char*> parts[] = {{s.success_rate, "#2a2"},
                                                     {s.collision_rate, "#d22"},

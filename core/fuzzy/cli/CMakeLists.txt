@@ -1,2 +1,2 @@
 add_executable(fuzzynav-fis fuzzynav_fis.cpp surface_svg.cpp)
-target_link_libraries(fuzzynav-fis PRIVATE fuzzynav::fuzzy CLI11::CLI11 fuzzynav::options)
+target_link_libraries(fuzzynav-fis PRIVATE fuzzynav::fuzzy fuzzynav::util CLI11::CLI11 fuzzynav::options)

@@ -8,6 +8,8 @@
 #include <sstream>
 #include <vector>
 
+#include "core/util/xml_escape.hpp"
+
 namespace fuzzynav::core::fuzzy::cli {
 namespace {
 
@@ -55,26 +57,6 @@ std::string num(double v) {
   return buf;
 }
 
-std::string escape(std::string_view text) {
-  std::string r;
-  for (const char c : text) {
-    switch (c) {
-      case '<':
-        r += "&lt;";
-        break;
-      case '>':
-        r += "&gt;";
-        break;
-      case '&':
-        r += "&amp;";
-        break;
-      default:
-        r += c;
-    }
-  }
-  return r;
-}
-
 // About five round-numbered ticks within [lo, hi].
 std::vector<double> ticks(double lo, double hi) {
   std::vector<double> r;
@@ -107,7 +89,8 @@ class Plot {
   void text(double x, double y, std::string_view s, const char* anchor = "middle",
             double size = 13.0, const char* extra = "") {
     out_ << "<text x=\"" << num(x) << "\" y=\"" << num(y) << "\" font-size=\"" << num(size)
-         << "\" text-anchor=\"" << anchor << "\"" << extra << ">" << escape(s) << "</text>\n";
+         << "\" text-anchor=\"" << anchor << "\"" << extra << ">" << core::util::xml_escape(s)
+         << "</text>\n";
   }
   void line(double x1, double y1, double x2, double y2, const char* stroke = "#333") {
     out_ << "<line x1=\"" << num(x1) << "\" y1=\"" << num(y1) << "\" x2=\"" << num(x2) << "\" y2=\""

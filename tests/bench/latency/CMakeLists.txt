@@ -30,8 +30,8 @@ add_executable(fuzzynav-bench
 target_include_directories(fuzzynav-bench PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
 target_compile_definitions(fuzzynav-bench PRIVATE FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ${_pong_defs})
-target_link_libraries(fuzzynav-bench PRIVATE ${_pong_libs} fuzzynav::transport CLI11::CLI11
-  fuzzynav::options)
+target_link_libraries(fuzzynav-bench PRIVATE ${_pong_libs} fuzzynav::transport fuzzynav::util
+  CLI11::CLI11 fuzzynav::options)
 add_dependencies(fuzzynav-bench fuzzynavd)
 
 # The tool's own arithmetic (percentiles, cyclictest parse, JSON, SVG).

@@ -5,6 +5,8 @@
 #include <limits>
 #include <sstream>
 
+#include "core/util/xml_escape.hpp"
+
 namespace fuzzynav::bench {
 
 void Distribution::add(std::int64_t value_ns, std::uint64_t count) {
@@ -55,29 +57,7 @@ Percentiles percentiles(const Distribution& d) noexcept {
   return p;
 }
 
-namespace {
-
-std::string escape_xml(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '&':
-        out += "&amp;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string histogram_svg(const Distribution& d, const std::string& title) {
   constexpr int kWidth = 720;
@@ -92,7 +72,7 @@ std::string histogram_svg(const Distribution& d, const std::string& title) {
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << kWidth / 2 << "\" y=\"20\" text-anchor=\"middle\" font-size=\"14\">"
-      << escape_xml(title) << "</text>\n";
+      << core::util::xml_escape(title) << "</text>\n";
   if (d.empty()) {
     svg << "<text x=\"" << kWidth / 2 << "\" y=\"" << kHeight / 2
         << "\" text-anchor=\"middle\">no samples</text>\n</svg>\n";
