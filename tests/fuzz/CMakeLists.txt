@@ -21,6 +21,10 @@ foreach(lib fuzzynav_fuzzy fuzzynav_params fuzzynav_planner)
 endforeach()
 
 set(FUZZ_SECONDS 60 CACHE STRING "Length of each fuzz target's ctest run, seconds")
+# A fixed seed makes the ctest run reproducible: the same tree explores the same inputs first,
+# so a red run is caused by a change and replays with the same command. 0 = a new random seed
+# per run (exploration: `cmake --preset fuzz -DFUZZ_SEED=0`).
+set(FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the ctest runs (0: random)")
 set(_server ${PROJECT_SOURCE_DIR}/server)
 
 add_custom_target(fuzz_targets)
@@ -46,7 +50,7 @@ function(fuzz_target)
   endif()
   # New inputs go to the build tree's corpus (first folder); the seeds are only read.
   add_test(NAME ${F_NAME}_run
-    COMMAND ${F_NAME} -max_total_time=${FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 ${dict}
+    COMMAND ${F_NAME} -seed=${FUZZ_SEED} -max_total_time=${FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 ${dict}
             -print_final_stats=1 -artifact_prefix=${work}/artifacts/ ${work}/corpus ${seeds})
   # -runs=0: execute every input of the folders once, then stop.
   add_test(NAME ${F_NAME}_replay
