@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace fuzzynav::core::fuzzy {
@@ -395,6 +396,7 @@ Workspace CompiledEngine::make_workspace() const {
   const std::size_t rows = std::max(terms_.size(), activated);
   ws.row_pointers_.assign(rows, nullptr);
   ws.row_degrees_.assign(rows, 0.0);
+  ws.fast_degree_.assign(fast_targets_.size(), 0.0);
   return ws;
 }
 
@@ -445,6 +447,7 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
     }
   }
   ws.nan_memberships_ = any_nan;
+  if (fast_ && !any_nan && process_fast(outputs, ws)) return;
   std::fill(ws.activated_count_.begin(), ws.activated_count_.end(), 0U);
 
   for (const auto& block : blocks_) {
@@ -609,20 +612,111 @@ void CompiledEngine::fire(const Rule& rule, const RuleBlock& block, double degre
 void CompiledEngine::defuzzify(std::size_t o, Workspace& ws) const noexcept {
   const Output& out = outputs_[o];
   if (!out.enabled) return;
+  const std::span<const ActivatedTerm> fired(ws.activated_.data() + out.activated_begin,
+                                             ws.activated_count_[o]);
+  double result = kNaN;
+  if (!fired.empty()) {
+    result = is_integral(out.defuzzifier) ? integral(out, fired, ws) : weighted(out, fired, ws);
+  }
+  store_output(o, !fired.empty(), result, ws);
+}
+
+void CompiledEngine::store_output(std::size_t o, bool fired, double result,
+                                  Workspace& ws) const noexcept {
+  const Output& out = outputs_[o];
   double& value = ws.output_values_[o];
   double& previous = ws.previous_values_[o];
   if (is_finite(value)) previous = value;
-  const std::span<const ActivatedTerm> fired(ws.activated_.data() + out.activated_begin,
-                                             ws.activated_count_[o]);
-  double result;
-  if (!fired.empty()) {
-    result = is_integral(out.defuzzifier) ? integral(out, fired, ws) : weighted(out, fired, ws);
-  } else if (out.lock_previous && !std::isnan(previous)) {
-    result = previous;
-  } else {
-    result = out.default_value;
-  }
+  if (!fired) result = out.lock_previous && !std::isnan(previous) ? previous : out.default_value;
   value = out.lock_range ? fl_bound(result, out.minimum, out.maximum) : result;
+}
+
+// Per fast target the largest of its rules' degrees (weight x Minimum over kArity loads), or
+// 0 when none fires: fl::Op::isGt(degree, 0) is degree >= macheps, and the largest degree
+// passes that test exactly when some rule's does, so it is tested once per term. `v > d`
+// skips NaN (a rule with a NaN degree does not fire). Returns the largest degree, so the
+// caller can see an infinite one.
+template <std::uint32_t kArity, bool kWeighted>
+double CompiledEngine::fast_degrees(const Workspace& ws, double* degree) const noexcept {
+  const double* m = ws.term_memberships_.data();
+  const std::uint32_t* load = fast_loads_.data();
+  const double* weight = fast_weight_.data();
+  const FastTarget* targets = fast_targets_.data();
+  const std::size_t count = fast_targets_.size();
+  const __m128d eps = _mm_set_sd(eps_);
+  double largest = 0.0;
+  for (std::size_t t = 0; t < count; ++t) {
+    double d = 0.0;
+    const std::uint32_t end = targets[t].rule_end;
+    for (std::uint32_t r = targets[t].rule_begin; r < end; ++r) {
+      const std::uint32_t* l = load + static_cast<std::size_t>(r) * kArity;
+      double v = m[l[0]];
+      for (std::uint32_t k = 1; k < kArity; ++k) v = m[l[k]] < v ? m[l[k]] : v;
+      if constexpr (kWeighted) v = weight[r] * v;
+      d = v > d ? v : d;
+    }
+    // d >= eps ? d : 0 as a mask: which terms fire is what a branch predictor cannot learn.
+    const __m128d vd = _mm_set_sd(d);
+    d = _mm_cvtsd_f64(_mm_and_pd(_mm_cmpge_sd(vd, eps), vd));
+    degree[t] = d;
+    largest = d > largest ? d : largest;
+  }
+  return largest;
+}
+
+bool CompiledEngine::process_fast(std::span<double> outputs, Workspace& ws) const noexcept {
+  double* degree = ws.fast_degree_.data();
+  double largest;
+  if (fast_weighted_) {
+    largest = fast_arity_ == 1   ? fast_degrees<1, true>(ws, degree)
+              : fast_arity_ == 2 ? fast_degrees<2, true>(ws, degree)
+                                 : fast_degrees<3, true>(ws, degree);
+  } else {
+    largest = fast_arity_ == 1   ? fast_degrees<1, false>(ws, degree)
+              : fast_arity_ == 2 ? fast_degrees<2, false>(ws, degree)
+                                 : fast_degrees<3, false>(ws, degree);
+  }
+  // T(m, inf) is no longer in [0, 1]; the general path handles it as fuzzylite does.
+  if (!(largest <= std::numeric_limits<double>::max())) return false;
+  const double** row = ws.row_pointers_.data();
+  double* row_degree = ws.row_degrees_.data();
+  const FastTarget* targets = fast_targets_.data();
+  const RowInfo* infos = row_info_.data();
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    const Output& out = outputs_[o];
+    const FastOutput& fo = fast_outputs_[o];
+    const auto resolution = static_cast<std::size_t>(out.resolution);
+    const double* rows = grid_.data() + out.grid_begin;
+    // The fired terms, compacted without data-dependent branches, and their joint support.
+    std::uint32_t lo = static_cast<std::uint32_t>(resolution);
+    std::uint32_t hi = 0;
+    int count = 0;
+    const std::uint32_t end = fo.target_end;
+    for (std::uint32_t t = fo.target_begin; t < end; ++t) {
+      const std::uint32_t term = targets[t].term;
+      const double d = degree[t];
+      const bool fired = d > 0.0;
+      const std::uint32_t term_lo = fired ? infos[term].lo : lo;
+      const std::uint32_t term_hi = fired ? infos[term].hi : hi;
+      row[count] = rows + (term - out.term_begin) * resolution;
+      row_degree[count] = d;
+      count += fired ? 1 : 0;
+      lo = term_lo < lo ? term_lo : lo;
+      hi = term_hi > hi ? term_hi : hi;
+    }
+    double result = kNaN;  // fuzzylite: 0 / 0 when no sample has membership
+    if (count > 0 && lo < hi) {
+      const double* xs = grid_x_.data() + out.x_begin;
+      const CentroidSums sums =
+          fo.implication == TNorm::kMinimum
+              ? max_centroid<TNorm::kMinimum>(row, row_degree, count, xs, lo, hi, eps_)
+              : max_centroid<TNorm::kAlgebraicProduct>(row, row_degree, count, xs, lo, hi, eps_);
+      result = centroid_of(sums);
+    }
+    store_output(o, count > 0, result, ws);
+    outputs[o] = ws.output_values_[o];
+  }
+  return true;
 }
 
 double CompiledEngine::weighted(const Output& out, std::span<const ActivatedTerm> fired,

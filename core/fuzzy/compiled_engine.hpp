@@ -74,6 +74,7 @@ class Workspace {
   std::vector<std::uint32_t> touched_;       // terms with a degree this call
   std::vector<const double*> row_pointers_;  // their precomputed rows (or of the fired terms)
   std::vector<double> row_degrees_;          // and their grouped degrees
+  std::vector<double> fast_degree_;          // per CompiledEngine::FastTarget, this call
 };
 
 class CompiledEngine {
@@ -202,6 +203,13 @@ class CompiledEngine {
   double apply_hedges(std::uint32_t begin, std::uint32_t count, double x) const noexcept;
   void fire(const Rule& rule, const RuleBlock& block, double degree, Workspace& ws) const noexcept;
   void defuzzify(std::size_t o, Workspace& ws) const noexcept;
+  // The fast path (see fast_): rule degrees grouped per output term, then Centroid; false,
+  // with nothing changed, when a degree is infinite (the general path then runs).
+  bool process_fast(std::span<double> outputs, Workspace& ws) const noexcept;
+  template <std::uint32_t kArity, bool kWeighted>
+  double fast_degrees(const Workspace& ws, double* degree) const noexcept;
+  // fl::OutputVariable's bookkeeping around a defuzzified (or not fired) output.
+  void store_output(std::size_t o, bool fired, double result, Workspace& ws) const noexcept;
   double integral(const Output& out, std::span<const ActivatedTerm> fired,
                   Workspace& ws) const noexcept;
   double weighted(const Output& out, std::span<const ActivatedTerm> fired,
@@ -264,6 +272,32 @@ class CompiledEngine {
   std::vector<RowInfo> row_info_;  // per global term (output terms of integral outputs)
   std::size_t max_stack_ = 0;
   std::size_t max_resolution_ = 0;
+
+  // The fast path, chosen at compile time (never in bit-exact mode): every output is an
+  // enabled Centroid under Maximum aggregation, every enabled rule a Minimum chain of at most
+  // three plain input propositions with unhedged conclusions, implications Minimum or
+  // AlgebraicProduct. Maximum aggregation of those implications is exact per term
+  // (max_k T(m, d_k) == T(m, max_k d_k), see group()), and max is order-free without NaN, so
+  // the rules are grouped by the output term they conclude at compile time: at run time
+  // each term's degree is one max-fold over its rules' degrees, with no firing list, no
+  // activation records and no grouping. Same values as the general default-mode path.
+  struct FastTarget {
+    std::uint32_t term = 0;        // global output term index
+    std::uint32_t rule_begin = 0;  // its rules' entries in fast_loads_ / fast_weight_
+    std::uint32_t rule_end = 0;
+  };
+  struct FastOutput {
+    std::uint32_t target_begin = 0;
+    std::uint32_t target_end = 0;
+    TNorm implication = TNorm::kMinimum;
+  };
+  bool fast_ = false;
+  std::uint32_t fast_arity_ = 0;           // loads per rule entry (short chains padded)
+  bool fast_weighted_ = false;             // some rule weight is not 1
+  std::vector<std::uint32_t> fast_loads_;  // term indices, fast_arity_ per rule entry
+  std::vector<double> fast_weight_;        // per rule entry
+  std::vector<FastTarget> fast_targets_;   // by output, then term
+  std::vector<FastOutput> fast_outputs_;   // per output
 };
 
 }  // namespace fuzzynav::core::fuzzy

@@ -82,6 +82,7 @@ class EngineCompiler {
       e_.rule_weight_.push_back(rule.weight);
       e_.rule_enabled_.push_back(rule.enabled ? 1 : 0);
     }
+    if (!options_.bit_exact) plan_fast();
     return std::move(e_);
   }
 
@@ -403,6 +404,7 @@ class EngineCompiler {
     for (const fl::Rule* rule : block.rules()) add_rule(*rule, block, b);
     b.rule_end = static_cast<std::uint32_t>(e_.rules_.size());
     b.min_pairs = b.conjunction == TNorm::kMinimum && block.getConjunction() != nullptr;
+    block_min_conjunction_.push_back(b.min_pairs);
     for (std::uint32_t r = b.rule_begin; r < b.rule_end; ++r) {
       const auto& rule = e_.rules_[r];
       const auto& first = e_.rules_[b.rule_begin];
@@ -530,6 +532,88 @@ class EngineCompiler {
     }
   }
 
+  // CompiledEngine::fast_: whether the engine qualifies, and its rules grouped per output
+  // term (disabled rules and blocks never fire and are left out).
+  void plan_fast() {
+    std::vector<std::uint8_t> has_implication(e_.outputs_.size(), 0);
+    std::vector<TNorm> implication(e_.outputs_.size(), TNorm::kMinimum);
+    std::uint32_t arity = 1;
+    for (std::size_t bi = 0; bi < e_.blocks_.size(); ++bi) {
+      const auto& b = e_.blocks_[bi];
+      if (!b.enabled) continue;
+      if (b.reads_outputs || !b.has_implication) return;
+      if (b.implication != TNorm::kMinimum && b.implication != TNorm::kAlgebraicProduct) return;
+      for (std::uint32_t r = b.rule_begin; r < b.rule_end; ++r) {
+        const auto& rule = e_.rules_[r];
+        if (!rule.enabled) continue;
+        const bool single = rule.shape != CompiledEngine::Shape::kGeneric && rule.load_count == 1;
+        const bool chain = rule.shape == CompiledEngine::Shape::kConjunction &&
+                           block_min_conjunction_[bi] && rule.load_count <= 3;
+        if (!single && !chain) return;
+        arity = std::max(arity, rule.load_count);
+        for (std::uint32_t c = rule.conclusion_begin;
+             c < rule.conclusion_begin + rule.conclusion_count; ++c) {
+          const auto& conclusion = e_.conclusions_[c];
+          if (conclusion.hedge_count != 0) return;
+          if (has_implication[conclusion.output] &&
+              implication[conclusion.output] != b.implication) {
+            return;
+          }
+          has_implication[conclusion.output] = 1;
+          implication[conclusion.output] = b.implication;
+        }
+      }
+    }
+    for (std::size_t o = 0; o < e_.outputs_.size(); ++o) {
+      const auto& out = e_.outputs_[o];
+      if (!out.enabled || out.defuzzifier != DefuzzifierKind::kCentroid || !out.has_aggregation ||
+          out.aggregation != SNorm::kMaximum || !out.finite_range) {
+        return;
+      }
+      for (std::uint32_t t = out.term_begin; t < out.term_end; ++t) {
+        const auto& info = e_.row_info_[t];
+        if (info.has_nan) return;
+        if (implication[o] == TNorm::kAlgebraicProduct && !info.non_negative) return;
+      }
+    }
+    e_.fast_arity_ = arity;
+    for (std::size_t o = 0; o < e_.outputs_.size(); ++o) {
+      const auto& out = e_.outputs_[o];
+      CompiledEngine::FastOutput fo;
+      fo.implication = implication[o];
+      fo.target_begin = static_cast<std::uint32_t>(e_.fast_targets_.size());
+      for (std::uint32_t t = out.term_begin; t < out.term_end; ++t) {
+        CompiledEngine::FastTarget target;
+        target.term = t;
+        target.rule_begin = static_cast<std::uint32_t>(e_.fast_weight_.size());
+        for (const auto& b : e_.blocks_) {
+          if (!b.enabled) continue;
+          for (std::uint32_t r = b.rule_begin; r < b.rule_end; ++r) {
+            const auto& rule = e_.rules_[r];
+            if (!rule.enabled) continue;
+            for (std::uint32_t c = rule.conclusion_begin;
+                 c < rule.conclusion_begin + rule.conclusion_count; ++c) {
+              if (e_.conclusions_[c].output != o || e_.conclusions_[c].term != t) continue;
+              // Short chains repeat their first load: min(a, a) == a.
+              for (std::uint32_t k = 0; k < arity; ++k) {
+                const std::uint32_t at = k < rule.load_count ? k : 0;
+                e_.fast_loads_.push_back(e_.loads_[rule.load_begin + at]);
+              }
+              e_.fast_weight_.push_back(rule.weight);
+              e_.fast_weighted_ = e_.fast_weighted_ || rule.weight != 1.0;
+            }
+          }
+        }
+        target.rule_end = static_cast<std::uint32_t>(e_.fast_weight_.size());
+        // A term no rule concludes can never fire.
+        if (target.rule_end > target.rule_begin) e_.fast_targets_.push_back(target);
+      }
+      fo.target_end = static_cast<std::uint32_t>(e_.fast_targets_.size());
+      e_.fast_outputs_.push_back(fo);
+    }
+    e_.fast_ = true;
+  }
+
   // Every output term of an integral output, sampled where fuzzylite's defuzzifier samples.
   void sample_outputs() {
     e_.row_info_.assign(e_.terms_.size(), CompiledEngine::RowInfo{});
@@ -577,6 +661,7 @@ class EngineCompiler {
   const fl::Engine& engine_;
   CompileOptions options_;
   CompiledEngine e_;
+  std::vector<std::uint8_t> block_min_conjunction_;  // per block: Minimum conjunction given
 };
 
 CompiledEngine CompiledEngine::compile(const fl::Engine& engine, CompileOptions options) {
