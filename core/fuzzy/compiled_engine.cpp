@@ -426,7 +426,10 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
                                 shape_input_.size() / 4, ws.input_values_.data(),
                                 ws.term_memberships_.data(), eps_);
     for (const auto& used : input_terms_other_) {
-      const double m = membership(terms_[used.term], ws.input_values_[used.input], ctx);
+      const Term& term = terms_[used.term];
+      const double x = ws.input_values_[used.input];
+      const double m =
+          term.kind == TermKind::kRamp ? ramp_membership(term, x, eps_) : membership(term, x, ctx);
       ws.term_memberships_[used.term] = m;
       any_nan = any_nan || std::isnan(m);
     }

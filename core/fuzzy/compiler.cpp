@@ -496,21 +496,30 @@ class EngineCompiler {
     r.load_count = static_cast<std::uint32_t>(e_.loads_.size()) - r.load_begin;
   }
 
-  // Triangle and Trapezoid input terms into SIMD groups of four (CompiledEngine::process).
+  // Triangle and Trapezoid input terms into SIMD groups of four terms of one kind
+  // (CompiledEngine::process), so that each group computes one shape's formula only.
   void group_shapes() {
-    std::vector<CompiledEngine::InputTerm> shapes;
+    std::vector<CompiledEngine::InputTerm> triangles;
+    std::vector<CompiledEngine::InputTerm> trapezoids;
     for (const auto& used : e_.input_terms_used_) {
       const TermKind kind = e_.terms_[used.term].kind;
-      if (kind == TermKind::kTriangle || kind == TermKind::kTrapezoid) {
-        shapes.push_back(used);
+      if (kind == TermKind::kTriangle) {
+        triangles.push_back(used);
+      } else if (kind == TermKind::kTrapezoid) {
+        trapezoids.push_back(used);
       } else {
         e_.input_terms_other_.push_back(used);
       }
     }
+    add_shape_groups(triangles, 0.0);
+    add_shape_groups(trapezoids, 1.0);
+  }
+
+  void add_shape_groups(const std::vector<CompiledEngine::InputTerm>& shapes, double kind) {
     const auto padding = static_cast<std::uint32_t>(e_.terms_.size());
     for (std::size_t g = 0; g < shapes.size(); g += 4) {
       double lane[6][4] = {{0, 0, 0, 0}, {1, 1, 1, 1}, {2, 2, 2, 2},
-                           {3, 3, 3, 3}, {1, 1, 1, 1}, {0, 0, 0, 0}};
+                           {3, 3, 3, 3}, {1, 1, 1, 1}, {kind, kind, kind, kind}};
       for (std::size_t l = 0; l < 4; ++l) {
         if (g + l >= shapes.size()) {
           e_.shape_input_.push_back(0);

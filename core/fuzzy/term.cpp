@@ -95,18 +95,8 @@ double membership(const Term& t, double x, const TermContext& ctx) noexcept {
       return triangle_membership(t, x, eps);
     case TermKind::kTrapezoid:
       return trapezoid_membership(t, x, eps);
-    case TermKind::kRamp: {
-      const double start = p[0], end = p[1];
-      if (is_eq(start, end, eps)) return h * 0.0;
-      if (is_lt(start, end, eps)) {
-        if (x_le(x, start)) return h * 0.0;
-        if (x_ge(x, end)) return h * 1.0;
-        return h * (x - start) / (end - start);
-      }
-      if (x_ge(x, start)) return h * 0.0;
-      if (x_le(x, end)) return h * 1.0;
-      return h * (start - x) / (start - end);
-    }
+    case TermKind::kRamp:
+      return ramp_membership(t, x, eps);
     case TermKind::kRectangle:
       return (x_ge(x, p[0]) && x_le(x, p[1])) ? h * 1.0 : h * 0.0;
     case TermKind::kDiscrete:

@@ -11,6 +11,8 @@
 #include <string_view>
 #include <utility>
 
+#include "core/fuzzy/operation.hpp"
+
 namespace fuzzynav::core::fuzzy {
 
 enum class TermKind : std::uint8_t {
@@ -75,6 +77,9 @@ inline bool x_gt(double x, double p, double eps) noexcept {
 inline bool x_le(double x, double p, double eps) noexcept {
   return x_eq(x, p, eps) || x < p;
 }
+inline bool x_ge(double x, double p, double eps) noexcept {
+  return x_eq(x, p, eps) || x > p;
+}
 }  // namespace detail
 
 inline double triangle_membership(const Term& t, double x, double eps) noexcept {
@@ -109,6 +114,21 @@ inline double trapezoid_membership(const Term& t, double x, double eps) noexcept
   }
   if (d == kInfinity) return h * 1.0;
   return h * 0.0;
+}
+
+inline double ramp_membership(const Term& t, double x, double eps) noexcept {
+  using namespace detail;
+  const double h = t.height;
+  const double start = t.p[0], end = t.p[1];
+  if (is_eq(start, end, eps)) return h * 0.0;
+  if (is_lt(start, end, eps)) {
+    if (x_le(x, start, eps)) return h * 0.0;
+    if (x_ge(x, end, eps)) return h * 1.0;
+    return h * (x - start) / (end - start);
+  }
+  if (x_ge(x, start, eps)) return h * 0.0;
+  if (x_le(x, end, eps)) return h * 1.0;
+  return h * (start - x) / (start - end);
 }
 
 // fl::Term::tsukamoto: the inverse of a monotonic term at activation degree w; for the other
