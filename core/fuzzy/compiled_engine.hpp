@@ -84,6 +84,9 @@ class CompiledEngine {
   // Compile an engine already in memory; throws LoadError naming what is unsupported.
   static CompiledEngine compile(const fl::Engine& engine, CompileOptions options = {});
   bool bit_exact() const noexcept { return bit_exact_; }
+  // Whether process() takes the grouped Maximum/Centroid path (see fast_ below); chosen at
+  // compile time, never in bit-exact mode. For tests and benchmarks.
+  bool fast_path() const noexcept { return fast_; }
 
   std::string_view name() const noexcept { return name_; }
   std::size_t input_count() const noexcept { return inputs_.size(); }

@@ -318,6 +318,78 @@ TEST_P(FuzzyDifferential, DisabledVariablesAndRules) {
   run_random(both, 7, 200, default_specials(both.reference()));
 }
 
+// The grouped Maximum/Centroid path (CompiledEngine::fast_path): rule weights (0, < 1, > 1),
+// one-, two- and three-proposition chains, a rule concluding two terms of one output and
+// terms of two outputs, two blocks with different implications, a disabled rule and block,
+// terms no rule concludes, inputs where nothing fires (default, lock-previous, lock-range),
+// and an input term of infinite height, whose infinite degrees leave the fast path.
+std::string fast_path_fll(bool infinite_height) {
+  std::ostringstream f;
+  f << "Engine: fast\n"
+    << "InputVariable: a\n  range: -1 1\n  lock-range: true\n"
+    << "  term: n Trapezoid -1 -1 -0.6 -0.2\n  term: z Triangle -0.5 0 0.5\n"
+    << "  term: p Trapezoid 0.2 0.6 1 1\n  term: r Ramp -1 1\n"
+    << "InputVariable: b\n  range: 0 2\n"
+    << "  term: lo Triangle 0 0.3 0.9\n  term: mid Triangle 0.6 1 1.4 "
+    << (infinite_height ? "inf" : "0.8") << "\n  term: hi Ramp 1.2 1.8\n"
+    << "InputVariable: c\n  range: 0 1\n  term: on Triangle 0.2 0.6 1.0\n"
+    << "OutputVariable: y\n  range: -1 1\n  lock-range: true\n  aggregation: Maximum\n"
+    << "  defuzzifier: Centroid 100\n  default: nan\n  lock-previous: true\n"
+    << "  term: l Triangle -1 -0.5 0\n  term: m Triangle -0.3 0 0.3\n"
+    << "  term: h Trapezoid 0 0.5 1 1\n  term: never Triangle -1 0 1\n"
+    << "OutputVariable: w\n  range: 0 1\n  aggregation: Maximum\n"
+    << "  defuzzifier: Centroid 37\n  default: 0.25\n"
+    << "  term: w0 Ramp 1 0\n  term: w1 Ramp 0 1\n  term: w2 Triangle 0.3 0.5 0.7 0.6\n"
+    << "RuleBlock: first\n  conjunction: Minimum\n  implication: Minimum\n"
+    << "  activation: General\n"
+    << "  rule: if a is n and b is lo then y is l\n"
+    << "  rule: if a is z and b is mid and c is on then y is m with 0.5\n"
+    << "  rule: if b is hi then y is h with 1.3\n"
+    << "  rule: if a is p and b is lo then y is h and y is m\n"
+    << "  rule: if a is r and c is on then y is h with 0\n"
+    << "  rule: if a is z then y is l\n"
+    << "RuleBlock: second\n  conjunction: Minimum\n  implication: AlgebraicProduct\n"
+    << "  activation: General\n"
+    << "  rule: if b is mid then w is w1\n"
+    << "  rule: if a is n and b is hi and c is on then w is w0 with 0.7\n"
+    << "  rule: if b is lo then w is w2\n"
+    << "RuleBlock: off\n  enabled: false\n  conjunction: Minimum\n  implication: Minimum\n"
+    << "  activation: General\n  rule: if a is z then y is never and w is w0\n";
+  return f.str();
+}
+
+TEST_P(FuzzyDifferential, FastPathRuleBases) {
+  const CompileOptions options{GetParam()};
+  for (const bool infinite : {false, true}) {
+    const std::string fll = fast_path_fll(infinite);
+    SCOPED_TRACE(fll);
+    auto source = fl_engine_from_fll(fll);
+    source->getRuleBlock(0)->getRule(5)->setEnabled(false);
+    auto reference = fl_engine_from_fll(fll);
+    reference->getRuleBlock(0)->getRule(5)->setEnabled(false);
+    SideBySide both(std::move(reference), CompiledEngine::compile(*source, options));
+    EXPECT_EQ(both.compiled().fast_path(), !options.bit_exact);
+    run_random(both, infinite ? 11 : 12, 2000, default_specials(both.reference()));
+    if (options.bit_exact) {
+      EXPECT_EQ(both.exact(), both.compared());
+    }
+  }
+  // The rule bases the planner and the benchmark run, and the Debian Mamdani examples of that
+  // shape, take it.
+  for (const std::string name : {"mamdani/ObstacleAvoidance.fll", "mamdani/SimpleDimmer.fll"}) {
+    EXPECT_EQ(CompiledEngine::load_file((kExamples / name).string(), options).fast_path(),
+              !options.bit_exact)
+        << name;
+  }
+  for (const std::string name :
+       {"tests/bench/engine/paper_like.fll", "config/rules/obstacle_level2.fll",
+        "config/rules/goal_level2.fll"}) {
+    const auto path = std::filesystem::path(FUZZYNAV_SOURCE_DIR) / name;
+    EXPECT_EQ(CompiledEngine::load_file(path.string(), options).fast_path(), !options.bit_exact)
+        << name;
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Modes, FuzzyDifferential, ::testing::Values(true, false),
                          [](const ::testing::TestParamInfo<bool>& mode) {
                            return mode.param ? "BitExact" : "Fast";
