@@ -4,9 +4,14 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
+#include <string>
+#include <type_traits>
 
 namespace fuzzynav::server::transport {
 
@@ -16,6 +21,20 @@ namespace {
 constexpr std::size_t kInputOutboxDepth = 8;
 std::size_t fleet_depth(const TransportOptions& o) {
   return 2 * o.max_robots + 16;
+}
+
+// How long a listener that woke the control thread waits for that cycle's command before it
+// leaves the write to the publisher thread: a cycle of one robot takes tens of microseconds.
+constexpr std::int64_t kReplySpinNs = 500'000;
+// Hop trace: values kept per hop (the first ones of a run; enough for a 10,000-sample e2e).
+constexpr std::size_t kHopTraceCapacity = 1 << 16;
+
+void cpu_relax() noexcept {
+#if defined(__x86_64__) || defined(__i386__)
+  __builtin_ia32_pause();
+#elif defined(__aarch64__)
+  asm volatile("yield");
+#endif
 }
 
 long futex(std::atomic<std::uint32_t>& word, int op, std::uint32_t value,
@@ -31,7 +50,7 @@ SonarDoorbell::SonarDoorbell(std::size_t capacity)
     : words_((capacity + 63) / 64),
       marks_(std::make_unique<std::atomic<std::uint64_t>[]>(words_ == 0 ? 1 : words_)) {}
 
-void SonarDoorbell::ring(std::size_t slot, std::int64_t now_ns) noexcept {
+bool SonarDoorbell::ring(std::size_t slot, std::int64_t now_ns) noexcept {
   if (slot / 64 < words_) {
     marks_[slot / 64].fetch_or(std::uint64_t{1} << (slot % 64), std::memory_order_release);
   }
@@ -40,13 +59,16 @@ void SonarDoorbell::ring(std::size_t slot, std::int64_t now_ns) noexcept {
   count_.fetch_add(1, std::memory_order_seq_cst);
   if (parked_.load(std::memory_order_seq_cst) != 0) {
     (void)futex(count_, FUTEX_WAKE_PRIVATE, 1, nullptr);
+    return true;
   }
+  return false;
 }
 
 bool SonarDoorbell::wait(std::uint32_t seen, std::int64_t deadline_ns) noexcept {
   timespec deadline{};
   deadline.tv_sec = static_cast<time_t>(deadline_ns / 1'000'000'000);
   deadline.tv_nsec = static_cast<long>(deadline_ns % 1'000'000'000);
+  waits_.fetch_add(1, std::memory_order_release);  // the previous cycle is over
   parked_.store(1, std::memory_order_seq_cst);
   while (count_.load(std::memory_order_seq_cst) == seen) {
     // FUTEX_WAIT_BITSET: an absolute CLOCK_MONOTONIC timeout; the kernel re-checks the count.
@@ -56,6 +78,48 @@ bool SonarDoorbell::wait(std::uint32_t seen, std::int64_t deadline_ns) noexcept 
   }
   parked_.store(0, std::memory_order_relaxed);
   return count_.load(std::memory_order_acquire) != seen;
+}
+
+HopTrace::HopTrace() {
+  const char* env = std::getenv("FUZZYNAV_TRANSPORT_HOPS");
+  if (env == nullptr || std::string_view(env) != "1") {
+    return;
+  }
+  capacity_ = kHopTraceCapacity;
+  for (auto& v : values_) {
+    v = std::make_unique<std::int64_t[]>(capacity_);
+  }
+}
+
+void HopTrace::record(Hop hop, std::int64_t ns) noexcept {
+  if (counts_[hop] < capacity_) {
+    values_[hop][counts_[hop]++] = ns;
+  }
+}
+
+void HopTrace::print(std::string_view who) {
+  if (!enabled()) {
+    return;
+  }
+  static constexpr const char* kNames[kHopCount] = {
+      "sonar ring -> control cycle wake-up (command stamp)",
+      "wake-up -> command handed to the outbox (the cycle's work)",
+      "hand-off -> a writer thread has it (publisher wake-up or listener spin)", "DDS write call"};
+  for (std::size_t h = 0; h < kHopCount; ++h) {
+    std::int64_t* v = values_[h].get();
+    const std::size_t n = counts_[h];
+    if (n == 0) {
+      continue;
+    }
+    std::sort(v, v + n);  // the run is over: the trace may be reordered
+    auto at = [&](double q) {
+      return static_cast<double>(v[static_cast<std::size_t>(q * static_cast<double>(n - 1))]) / 1e3;
+    };
+    std::fprintf(stderr, "hops %.*s: %s: n %zu p50 %.1f us p99 %.1f us max %.1f us\n",
+                 static_cast<int>(who.size()), who.data(), kNames[h], n, at(0.5), at(0.99),
+                 at(1.0));
+    counts_[h] = 0;
+  }
 }
 
 std::string_view to_string(RobotState s) noexcept {
@@ -149,6 +213,9 @@ Transport::Transport(const TransportOptions& options)
   if (options.max_robots == 0) {
     throw TransportError("transport: max_robots must be at least 1");
   }
+  if (const char* env = std::getenv("FUZZYNAV_REPLY_ON_RECEIVE")) {
+    reply_enabled_ = std::string_view(env) != "0";
+  }
 }
 
 Transport::~Transport() = default;
@@ -176,7 +243,8 @@ EventCounters Transport::counters() const noexcept {
 
 bool Transport::outbox_empty() const noexcept {
   return sonar_out_.empty() && pose_out_.empty() && goal_out_.empty() && command_out_.empty() &&
-         status_out_.empty() && !publisher_busy_.load(std::memory_order_acquire);
+         status_out_.empty() && !publisher_busy_.load(std::memory_order_acquire) &&
+         !drain_lock_.load(std::memory_order_acquire);
 }
 
 void Transport::count_deadline_missed(Topic topic, std::uint64_t n) noexcept {
@@ -211,7 +279,53 @@ void Transport::start_publisher_thread() {
   if (publisher_running_.exchange(true)) {
     return;
   }
+  drain_lock_.store(false, std::memory_order_release);
   publisher_ = std::thread([this] { publisher_loop(); });
+}
+
+void Transport::reply_on_receive(std::size_t slot) noexcept {
+  const std::uint32_t generation = sonar_bell_.wait_generation();
+  // Only for a parked (event-triggered, idle) control thread: a periodic loop never parks, so
+  // there the listener never touches the outbox. A thread that parks just after this check is
+  // woken by the ring below and its command goes through the publisher thread as usual.
+  const bool can_reply =
+      reply_enabled_ && sonar_bell_.parked() && publisher_running_.load(std::memory_order_acquire);
+  if (can_reply) {
+    replying_.store(true, std::memory_order_seq_cst);  // before the ring: the cycle sees it
+  }
+  const bool woke = sonar_bell_.ring(slot, monotonic_now_ns());
+  if (!can_reply) {
+    return;
+  }
+  if (woke) {
+    // The control thread runs on another core (or preempts us here: it has the higher
+    // priority); its command lands in the outbox within one short cycle.
+    const std::int64_t give_up_ns = monotonic_now_ns() + kReplySpinNs;
+    while (command_out_.empty() && sonar_bell_.wait_generation() == generation &&
+           monotonic_now_ns() < give_up_ns) {
+      cpu_relax();
+    }
+  }
+  replying_.store(false, std::memory_order_seq_cst);
+  std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with enqueue()'s fence
+  if (!command_out_.empty() || !status_out_.empty()) {
+    if (!try_drain_exclusive()) {
+      wake_publisher();  // the publisher thread holds the outbox: it drains again
+    }
+  }
+}
+
+bool Transport::try_drain_exclusive() {
+  if (drain_lock_.exchange(true, std::memory_order_acquire)) {
+    return false;
+  }
+  // stop_publisher_thread() passes the lock after clearing publisher_running_: once stopping,
+  // a listener writes nothing (the backend may be deleting its writers).
+  if (publisher_running_.load(std::memory_order_acquire)) {
+    (void)drain_outbox();
+  }
+  drain_lock_.store(false, std::memory_order_release);
+  return true;
 }
 
 void Transport::stop_publisher_thread(std::int64_t drain_timeout_ns) noexcept {
@@ -228,6 +342,12 @@ void Transport::stop_publisher_thread(std::int64_t drain_timeout_ns) noexcept {
   if (publisher_.joinable()) {
     publisher_.join();
   }
+  // A replying listener still writing finishes; later ones see publisher_running_ false.
+  while (drain_lock_.exchange(true, std::memory_order_acquire)) {
+    std::this_thread::yield();
+  }
+  drain_lock_.store(false, std::memory_order_release);
+  hops_.print(to_string(options_.role));
 }
 
 bool Transport::drain_outbox() {
@@ -236,7 +356,21 @@ bool Transport::drain_outbox() {
     const auto t = static_cast<std::size_t>(topic);
     while (queue.pop(sample)) {
       any = true;
-      if (write(sample)) {
+      std::int64_t popped_ns = 0;
+      if (hops_.enabled() && topic == Topic::kCommand) {
+        popped_ns = monotonic_now_ns();
+        const std::int64_t handoff_ns = handoff_ns_.load(std::memory_order_relaxed);
+        if constexpr (std::is_same_v<std::decay_t<decltype(sample)>, CommandSample>) {
+          hops_.record(HopTrace::kRingToWake, sample.stamp_ns - sonar_bell_.last_ring_ns());
+          hops_.record(HopTrace::kWakeToHandoff, handoff_ns - sample.stamp_ns);
+        }
+        hops_.record(HopTrace::kHandoffToWriter, popped_ns - handoff_ns);
+      }
+      const bool written = write(sample);
+      if (popped_ns != 0) {
+        hops_.record(HopTrace::kWrite, monotonic_now_ns() - popped_ns);
+      }
+      if (written) {
         counters_.published[t].fetch_add(1, std::memory_order_relaxed);
       } else {
         counters_.write_failed[t].fetch_add(1, std::memory_order_relaxed);
@@ -257,14 +391,23 @@ bool Transport::drain_outbox() {
   return any;
 }
 
+void Transport::drain_locked() {
+  // A replying listener holds the lock for one write at most.
+  while (drain_lock_.exchange(true, std::memory_order_acquire)) {
+    std::this_thread::yield();
+  }
+  (void)drain_outbox();
+  drain_lock_.store(false, std::memory_order_release);
+}
+
 void Transport::publisher_loop() {
   while (true) {
     const std::uint32_t seen = pending_.load(std::memory_order_acquire);
     publisher_busy_.store(true, std::memory_order_release);
-    drain_outbox();
+    drain_locked();
     publisher_busy_.store(false, std::memory_order_release);
     if (!publisher_running_.load(std::memory_order_acquire)) {
-      drain_outbox();
+      drain_locked();
       return;
     }
     pending_.wait(seen, std::memory_order_acquire);

@@ -5,6 +5,9 @@
 //   DDS listener threads ──deliver_*()──▶ per-robot LatestTable (triple buffers)
 //                                              │ latest_*() : the control thread, lock-free
 //   control thread ──publish(Command|Status)──▶ SpscQueue outbox ──publisher thread──▶ write_*()
+// In an event-triggered loop the listener whose sonar woke the parked control thread waits for
+// that cycle and writes the command itself (one consumer of the outbox at a time), so the
+// reaction path has one thread wake-up (the control thread's), not two.
 // The robot role (fuzzynav-sim) publishes sonar, pose and goal and reads commands; the operator
 // role (fuzzynav-ctl) publishes goals and reads statuses. Samples are plain structs
 // (samples.hpp); no DDS type crosses this header.
@@ -58,7 +61,18 @@ class SonarDoorbell {
   explicit SonarDoorbell(std::size_t capacity);
 
   // --- listener threads ---
-  void ring(std::size_t slot, std::int64_t now_ns) noexcept;
+  // True when the control thread was parked in wait() (an event-triggered loop, idle): it is
+  // woken and will cycle; wait_generation() moves when it parks again after that cycle.
+  bool ring(std::size_t slot, std::int64_t now_ns) noexcept;
+  // Whether the control thread is parked in wait() now (only an event-triggered loop parks).
+  [[nodiscard]] bool parked() const noexcept {
+    return parked_.load(std::memory_order_seq_cst) != 0;
+  }
+  // Bumped each time the control thread enters wait(): its previous cycle has ended, and
+  // everything that cycle published is in the outbox.
+  [[nodiscard]] std::uint32_t wait_generation() const noexcept {
+    return waits_.load(std::memory_order_acquire);
+  }
 
   // --- the control thread ---
   // Monotonic ring count (wraps); a mark is set before the count moves, so marks taken after
@@ -83,7 +97,30 @@ class SonarDoorbell {
   std::unique_ptr<std::atomic<std::uint64_t>[]> marks_;
   alignas(64) std::atomic<std::uint32_t> count_{0};
   std::atomic<std::uint32_t> parked_{0};
+  std::atomic<std::uint32_t> waits_{0};
   std::atomic<std::int64_t> last_ring_ns_{0};
+};
+
+// Debug/bench-only hop stamps of the command path (FUZZYNAV_TRANSPORT_HOPS=1 in the
+// environment; otherwise nothing is allocated and each hop costs one predictable branch). Per
+// command: ring -> the cycle's wake-up (its stamp_ns), wake-up -> hand-off to the outbox (the
+// cycle's work), hand-off -> writer has it (the
+// publisher thread's wake-up, or the listener's spin), the DDS write call. Printed to stderr
+// when the publisher thread stops.
+class HopTrace {
+ public:
+  enum Hop : std::uint8_t { kRingToWake, kWakeToHandoff, kHandoffToWriter, kWrite, kHopCount };
+  HopTrace();
+  [[nodiscard]] bool enabled() const noexcept { return capacity_ != 0; }
+  // Any one thread per hop at a time (the hops are recorded by the consumer of the outbox).
+  void record(Hop hop, std::int64_t ns) noexcept;
+  // Prints and clears the trace (the publisher thread has stopped).
+  void print(std::string_view who);
+
+ private:
+  std::size_t capacity_ = 0;
+  std::unique_ptr<std::int64_t[]> values_[kHopCount];
+  std::size_t counts_[kHopCount] = {};
 };
 
 class TransportError : public std::runtime_error {
@@ -165,7 +202,7 @@ class Transport {
   template <class Fill>
   void deliver_sonar(std::string_view robot_id, Fill&& fill) {
     if (const auto slot = deliver(Topic::kSonar, sonar_, robot_id, fill)) {
-      sonar_bell_.ring(*slot, monotonic_now_ns());
+      reply_on_receive(*slot);
     }
   }
   template <class Fill>
@@ -218,6 +255,16 @@ class Transport {
                                      std::string_view robot_id, Fill& fill);
   void publisher_loop();
   void wake_publisher() noexcept;
+  // Rings the sonar doorbell. When that woke a parked event-triggered control thread, this
+  // listener thread waits (spinning, bounded by kReplySpinNs) for the cycle to end and writes
+  // its command itself, as a plain DDS echo does in its listener: no publisher-thread wake-up
+  // in the reaction path. Otherwise (periodic loop, busy control thread) it only rings.
+  void reply_on_receive(std::size_t slot) noexcept;
+  // Drains the outbox under drain_lock_ (the outbox has one consumer at a time: the publisher
+  // thread, or a replying listener). False when another thread holds it.
+  bool try_drain_exclusive();
+  // The publisher thread: waits for drain_lock_, then drains.
+  void drain_locked();
 
   struct AtomicCounters {
     std::atomic<std::uint64_t> received[kTopicCount] = {};
@@ -250,6 +297,15 @@ class Transport {
   std::atomic<std::uint32_t> pending_{0};
   std::atomic<bool> publisher_running_{false};
   std::atomic<bool> publisher_busy_{false};
+  // A listener is waiting to write the coming command itself: enqueue() leaves the publisher
+  // thread asleep.
+  std::atomic<bool> replying_{false};
+  // FUZZYNAV_REPLY_ON_RECEIVE=0 in the environment turns the listener reply off (A/B
+  // measurements; every command then goes through the publisher thread).
+  bool reply_enabled_ = true;
+  std::atomic<bool> drain_lock_{false};
+  HopTrace hops_;
+  std::atomic<std::int64_t> handoff_ns_{0};  // hop trace only: the newest command's hand-off
   std::thread publisher_;
 };
 
@@ -260,7 +316,15 @@ bool Transport::enqueue(Topic topic, SpscQueue<Sample>& queue, const Sample& sam
     counters_.outbox_dropped[t].fetch_add(1, std::memory_order_relaxed);
     return false;
   }
-  wake_publisher();
+  if (hops_.enabled() && topic == Topic::kCommand) {
+    handoff_ns_.store(monotonic_now_ns(), std::memory_order_relaxed);
+  }
+  // Pairs with the fence in reply_on_receive(): either we see the replying listener, or it
+  // sees this sample after it stopped waiting (store-buffering, so fences on both sides).
+  std::atomic_thread_fence(std::memory_order_seq_cst);
+  if (!replying_.load(std::memory_order_relaxed)) {
+    wake_publisher();
+  }
   return true;
 }
 

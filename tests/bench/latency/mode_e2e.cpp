@@ -17,10 +17,12 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <optional>
 #include <random>
 #include <sstream>
+#include <string_view>
 #include <thread>
 
 #include "tests/bench/latency/modes.hpp"
@@ -37,6 +39,51 @@ constexpr std::size_t kWarmup = 100;            // at most; a short run warms up
 constexpr std::int64_t kPeriodNs = 10'000'000;  // the daemon's period (event: its watchdog)
 constexpr int kDdsPriority = 70;  // below a soak's 75: a soak beside it keeps its inputs flowing
 
+// Affinity policy, the same for the raw echo and fuzzynavd: the responder process (pong or
+// daemon, every thread of it) on the last CPU, this client (its DDS threads and the measuring
+// thread) on the others. Both directions of the wire then cross CPUs alike, and what the
+// daemon adds (listener -> control thread -> writer) stays on the responder's CPU, as it would
+// on a host that gives the daemon its own core. FUZZYNAV_E2E_PIN=0 in the environment: no
+// pinning (every thread floats, as before).
+class CpuPlan {
+ public:
+  CpuPlan() {
+    const char* env = std::getenv("FUZZYNAV_E2E_PIN");
+    if ((env != nullptr && std::string_view(env) == "0") ||
+        sched_getaffinity(0, sizeof(original_), &original_) != 0 || CPU_COUNT(&original_) < 2) {
+      return;
+    }
+    int last = -1;
+    for (int c = 0; c < CPU_SETSIZE; ++c) {
+      if (CPU_ISSET(c, &original_)) {
+        last = c;
+      }
+    }
+    CPU_ZERO(&responder_);
+    CPU_SET(last, &responder_);
+    client_ = original_;
+    CPU_CLR(last, &client_);
+    responder_cpu_ = last;
+  }
+  [[nodiscard]] bool active() const noexcept { return responder_cpu_ >= 0; }
+  [[nodiscard]] int responder_cpu() const noexcept { return responder_cpu_; }
+  // The calling thread (and so whatever it forks or creates next) on the responder's CPU.
+  void for_responder() const noexcept { apply(responder_); }
+  void for_client() const noexcept { apply(client_); }
+  void restore() const noexcept { apply(original_); }
+
+ private:
+  void apply(const cpu_set_t& set) const noexcept {
+    if (active()) {
+      (void)sched_setaffinity(0, sizeof(set), &set);
+    }
+  }
+  cpu_set_t original_{};
+  cpu_set_t responder_{};
+  cpu_set_t client_{};
+  int responder_cpu_ = -1;
+};
+
 struct Setup {
   std::string backend;
   std::string transport;  // udp | shm
@@ -46,6 +93,11 @@ struct Setup {
 struct PathResult {
   std::string name;
   Distribution latency;
+  // The split at the responder's own stamp (CommandSample.stamp_ns, CLOCK_MONOTONIC of this
+  // host): the pong stamps in its reader listener, fuzzynavd at the control cycle's wake-up.
+  // forward: scan sent -> responder stamp; back: responder stamp -> command received.
+  Distribution forward;
+  Distribution back;
   std::uint64_t lost = 0;
   std::string error;
 };
@@ -129,6 +181,8 @@ PathResult measure(transport::Transport& t, const std::string& name, std::size_t
       if (c != nullptr && c->sonar_seq >= scan.seq) {
         if (c->sonar_seq == scan.seq && k >= warmup) {
           r.latency.add(c->receive_ns - sent);
+          r.forward.add(c->stamp_ns - sent);
+          r.back.add(c->receive_ns - c->stamp_ns);
         }
         echoed = true;
         break;
@@ -153,10 +207,13 @@ bool wait_matched(transport::Transport& t, double timeout_s) {
   return false;
 }
 
-PathResult run_raw(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain) {
+PathResult run_raw(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
+                   const CpuPlan& cpus) {
+  cpus.for_responder();
   testing::ChildProcess pong({self_dir() + "/fuzzynav-bench", "pong", "--backend", s.backend,
                               "--qos", s.qos_file, "--domain", std::to_string(domain)},
                              dir.file("pong_" + s.backend + "_" + s.transport));
+  cpus.for_client();
   auto t = transport::make_transport(client_options(s, domain));
   t->start();
   PathResult r;
@@ -170,11 +227,12 @@ PathResult run_raw(const BenchOptions& options, const Setup& s, const WorkDir& d
   r = measure(*t, "raw DDS echo", options.samples, options.readings, 0, false);
   t->stop();
   pong.kill_group();
+  cpus.restore();
   return r;
 }
 
 PathResult run_daemon(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
-                      const std::string& trigger) {
+                      const std::string& trigger, const CpuPlan& cpus) {
   BenchOptions o = options;
   o.backend = s.backend;
   o.domain_id = domain;
@@ -190,7 +248,9 @@ PathResult run_daemon(const BenchOptions& options, const Setup& s, const WorkDir
     ds.trigger = "event";
   }
   const std::string tag = "e2e_" + s.backend + "_" + s.transport + "_" + trigger;
+  cpus.for_responder();
   DaemonRun daemon(o, ds, dir, tag);
+  cpus.for_client();
   auto t = transport::make_transport(client_options(s, domain));
   t->start();
   PathResult r;
@@ -208,6 +268,7 @@ PathResult run_daemon(const BenchOptions& options, const Setup& s, const WorkDir
               trigger == "periodic" ? kPeriodNs : 0, true);
   t->stop();
   (void)daemon.stop();
+  cpus.restore();
   return r;
 }
 
@@ -233,6 +294,12 @@ Report run_e2e(const BenchOptions& options) {
                      " (the daemon's control thread: " + std::to_string(options.priority) + ")"
                : "DDS threads ran SCHED_OTHER (--dds-priority 0)");
   WorkDir dir(options.work_dir, "e2e");
+  const CpuPlan cpus;
+  report.notes.push_back(
+      cpus.active() ? "affinity: the responder (pong or fuzzynavd, all its threads) on CPU " +
+                          std::to_string(cpus.responder_cpu()) +
+                          ", this client on the other CPUs (FUZZYNAV_E2E_PIN=0: unpinned)"
+                    : "affinity: none (one CPU, or FUZZYNAV_E2E_PIN=0)");
   std::vector<std::string> backends = {options.backend};
   if (options.backend == "both") {
     backends = {"fastdds", "cyclonedds"};
@@ -264,6 +331,17 @@ Report run_e2e(const BenchOptions& options) {
             std::to_string(options.readings) + " readings per scan, daemon period 10 ms";
   t.header = {"backend",  "transport", "path",       "samples", "lost",
               "p50 (us)", "p99 (us)",  "p99.9 (us)", "max (us)"};
+  Table split;
+  split.title =
+      "where the time goes: scan sent -> responder's stamp (pong: its reader listener; "
+      "fuzzynavd: the control cycle's wake-up) -> command received";
+  split.header = {"backend",
+                  "transport",
+                  "path",
+                  "to stamp p50 (us)",
+                  "to stamp p99 (us)",
+                  "from stamp p50 (us)",
+                  "from stamp p99 (us)"};
   Table v;
   v.title = "target: event p99 <= raw p99 + 30 us";
   v.header = {"backend", "transport", "raw p99 (us)", "event p99 (us)", "margin (us)", "verdict"};
@@ -278,9 +356,9 @@ Report run_e2e(const BenchOptions& options) {
     std::fflush(stdout);
     // A fresh domain per path: no endpoint of an earlier run lingers in discovery.
     std::vector<PathResult> paths;
-    paths.push_back(run_raw(options, s, dir, base_domain + run++));
-    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "periodic"));
-    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "event"));
+    paths.push_back(run_raw(options, s, dir, base_domain + run++, cpus));
+    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "periodic", cpus));
+    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "event", cpus));
     double raw_p99 = std::nan("");
     double event_p99 = std::nan("");
     for (const PathResult& p : paths) {
@@ -288,6 +366,10 @@ Report run_e2e(const BenchOptions& options) {
       t.rows.push_back({s.backend, s.transport, p.name, std::to_string(pc.count),
                         std::to_string(p.lost), fmt_num(pc.p50_us), fmt_num(pc.p99_us),
                         fmt_num(pc.p999_us), fmt_num(pc.max_us)});
+      const Percentiles fw = percentiles(p.forward);
+      const Percentiles bk = percentiles(p.back);
+      split.rows.push_back({s.backend, s.transport, p.name, fmt_num(fw.p50_us), fmt_num(fw.p99_us),
+                            fmt_num(bk.p50_us), fmt_num(bk.p99_us)});
       if (!p.error.empty()) {
         report.notes.push_back(s.backend + " " + s.transport + " " + p.name + ": " + p.error);
       }
@@ -304,6 +386,8 @@ Report run_e2e(const BenchOptions& options) {
       row["transport"] = s.transport;
       row["path"] = p.name;
       row["latency_us"] = to_json(pc);
+      row["to_stamp_us"] = to_json(fw);
+      row["from_stamp_us"] = to_json(bk);
       row["lost"] = p.lost;
       row["error"] = p.error;
       rows.push(row);
@@ -315,6 +399,7 @@ Report run_e2e(const BenchOptions& options) {
                       met ? "met" : "NOT met"});
   }
   report.tables.push_back(t);
+  report.tables.push_back(split);
   report.tables.push_back(v);
   if (dds_fifo) {
     leave_fifo();
@@ -326,6 +411,7 @@ Report run_e2e(const BenchOptions& options) {
   j["daemon_period_ms"] = static_cast<double>(kPeriodNs) / 1e6;
   j["target_margin_us"] = kTargetMarginUs;
   j["dds_sched_fifo_priority"] = dds_fifo ? dds_priority : 0;
+  j["responder_cpu"] = static_cast<std::int64_t>(cpus.responder_cpu());  // -1: unpinned
   j["rows"] = rows;
   return report;
 }
