@@ -412,19 +412,22 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
     std::fill(outputs.begin(), outputs.end(), kNaN);
     return;
   }
+  bool nan_input = false;
   for (std::size_t i = 0; i < inputs_.size(); ++i) {
     const auto& in = inputs_[i];
-    ws.input_values_[i] = in.lock_range ? fl_bound(inputs[i], in.minimum, in.maximum) : inputs[i];
+    const double x = in.lock_range ? fl_bound(inputs[i], in.minimum, in.maximum) : inputs[i];
+    ws.input_values_[i] = x;
+    nan_input = nan_input || std::isnan(x);
   }
   const TermContext ctx = term_context(ws);
   bool any_nan = false;
-  bool nan_input = false;
-  for (const double x : ws.input_values_) nan_input = nan_input || std::isnan(x);
   if (!nan_input) {
     // Triangles and trapezoids in SIMD, the other terms one by one.
-    any_nan = shape_memberships(shape_params_.data(), shape_input_.data(), shape_term_.data(),
-                                shape_input_.size() / 4, ws.input_values_.data(),
-                                ws.term_memberships_.data(), eps_);
+    if (!shape_input_.empty()) {
+      any_nan = shape_memberships(shape_params_.data(), shape_input_.data(), shape_term_.data(),
+                                  shape_input_.size() / 4, ws.input_values_.data(),
+                                  ws.term_memberships_.data(), eps_);
+    }
     for (const auto& used : input_terms_other_) {
       const Term& term = terms_[used.term];
       const double x = ws.input_values_[used.input];
@@ -684,24 +687,20 @@ bool CompiledEngine::process_fast(std::span<double> outputs, Workspace& ws) cons
   const double** row = ws.row_pointers_.data();
   double* row_degree = ws.row_degrees_.data();
   const FastTarget* targets = fast_targets_.data();
-  const RowInfo* infos = row_info_.data();
+  const double* grid = grid_.data();
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
-    const Output& out = outputs_[o];
     const FastOutput& fo = fast_outputs_[o];
-    const auto resolution = static_cast<std::size_t>(out.resolution);
-    const double* rows = grid_.data() + out.grid_begin;
     // The fired terms, compacted without data-dependent branches, and their joint support.
-    std::uint32_t lo = static_cast<std::uint32_t>(resolution);
+    std::uint32_t lo = fo.resolution;
     std::uint32_t hi = 0;
     int count = 0;
     const std::uint32_t end = fo.target_end;
     for (std::uint32_t t = fo.target_begin; t < end; ++t) {
-      const std::uint32_t term = targets[t].term;
       const double d = degree[t];
       const bool fired = d > 0.0;
-      const std::uint32_t term_lo = fired ? infos[term].lo : lo;
-      const std::uint32_t term_hi = fired ? infos[term].hi : hi;
-      row[count] = rows + (term - out.term_begin) * resolution;
+      const std::uint32_t term_lo = fired ? targets[t].lo : lo;
+      const std::uint32_t term_hi = fired ? targets[t].hi : hi;
+      row[count] = grid + targets[t].row;
       row_degree[count] = d;
       count += fired ? 1 : 0;
       lo = term_lo < lo ? term_lo : lo;
@@ -709,7 +708,7 @@ bool CompiledEngine::process_fast(std::span<double> outputs, Workspace& ws) cons
     }
     double result = kNaN;  // fuzzylite: 0 / 0 when no sample has membership
     if (count > 0 && lo < hi) {
-      const double* xs = grid_x_.data() + out.x_begin;
+      const double* xs = grid_x_.data() + fo.x_begin;
       const CentroidSums sums =
           fo.implication == TNorm::kMinimum
               ? max_centroid<TNorm::kMinimum>(row, row_degree, count, xs, lo, hi, eps_)

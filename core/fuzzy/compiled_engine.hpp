@@ -285,13 +285,17 @@ class CompiledEngine {
   // each term's degree is one max-fold over its rules' degrees, with no firing list, no
   // activation records and no grouping. Same values as the general default-mode path.
   struct FastTarget {
-    std::uint32_t term = 0;        // global output term index
     std::uint32_t rule_begin = 0;  // its rules' entries in fast_loads_ / fast_weight_
     std::uint32_t rule_end = 0;
+    std::uint32_t row = 0;  // the term's precomputed row in grid_
+    std::uint32_t lo = 0;   // and its support, from row_info_
+    std::uint32_t hi = 0;
   };
   struct FastOutput {
     std::uint32_t target_begin = 0;
     std::uint32_t target_end = 0;
+    std::uint32_t resolution = 0;
+    std::uint32_t x_begin = 0;
     TNorm implication = TNorm::kMinimum;
   };
   bool fast_ = false;

@@ -590,10 +590,15 @@ class EngineCompiler {
       const auto& out = e_.outputs_[o];
       CompiledEngine::FastOutput fo;
       fo.implication = implication[o];
+      fo.resolution = static_cast<std::uint32_t>(std::max(0, out.resolution));
+      fo.x_begin = out.x_begin;
       fo.target_begin = static_cast<std::uint32_t>(e_.fast_targets_.size());
       for (std::uint32_t t = out.term_begin; t < out.term_end; ++t) {
         CompiledEngine::FastTarget target;
-        target.term = t;
+        target.row = out.grid_begin +
+                     (t - out.term_begin) * static_cast<std::uint32_t>(std::max(0, out.resolution));
+        target.lo = e_.row_info_[t].lo;
+        target.hi = e_.row_info_[t].hi;
         target.rule_begin = static_cast<std::uint32_t>(e_.fast_weight_.size());
         for (const auto& b : e_.blocks_) {
           if (!b.enabled) continue;
