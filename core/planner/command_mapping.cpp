@@ -42,12 +42,16 @@ double braking_speed_fraction(const Perception& perception, const RobotLimits& l
   for (const ObstaclePoint& o : perception.obstacles()) {
     const double reach_m = std::max(0.0, o.range_m - o.mount_m.norm());
     if (reach_m * reach_m - band_m * band_m >= (enough_m + band_m) * (enough_m + band_m)) continue;
-    // The return may come from the cone's axis or either edge: assume the worst of the three.
-    for (const double side : {-1.0, 0.0, 1.0}) {
-      const geometry::Vec2 q =
-          geometry::reading_point(o.mount_m, o.bearing_rad + side * o.half_cone_rad, o.range_m);
-      if (q.x() <= 0.0 || std::abs(q.y()) >= band_m) continue;
+    // The return may come from the cone's axis or either edge: assume the worst of the three
+    // (a narrow beam's edges are its axis, and the axis point is the perceived point).
+    const auto reach = [&](const geometry::Vec2& q) {
+      if (q.x() <= 0.0 || std::abs(q.y()) >= band_m) return;
       free_m = std::min(free_m, q.x() - std::sqrt(band_m * band_m - q.y() * q.y()));
+    };
+    reach(o.position_m);
+    if (o.half_cone_rad == 0.0) continue;
+    for (const double side : {-1.0, 1.0}) {
+      reach(geometry::reading_point(o.mount_m, o.bearing_rad + side * o.half_cone_rad, o.range_m));
     }
   }
   if (free_m > 1e299) return 1.0;

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -16,12 +17,8 @@ namespace fuzzynav::core {
 namespace {
 
 constexpr std::size_t kSlotCount = 16;
-
-// Points outside these bounds cannot bar the way (goal layer 1 gives its floor value there),
-// so they are not evaluated.
-constexpr double kBarrierPositionMin = -0.05;
-constexpr double kBarrierPositionMax = 1.1;
-constexpr double kBarrierOffsetMax_m = 0.4;
+// Where the goal unit's floor is taken: a point off the way, half-way to the goal.
+constexpr double kFloorPosition = 0.5;
 
 // danger^exponent; whole exponents (the usual case) by multiplication, cheaper than pow().
 double weight_power(double x, double exponent) noexcept {
@@ -43,6 +40,22 @@ int FuzzyPlanner::FlatRegions::find(double x) const noexcept {
 
 namespace {
 
+using Evaluation = ReadingMemo::Evaluation;
+
+// Whether `e` holds the result for the clamped inputs `x` in flat regions `region`.
+bool matches(const Evaluation& e, const int (&region)[2], const double (&x)[2]) noexcept {
+  for (int i = 0; i < 2; ++i) {
+    if (e.region[i] != region[i] || (region[i] < 0 && !(e.in[i] == x[i]))) return false;
+  }
+  return true;
+}
+
+Evaluation make_evaluation(const int (&region)[2], const double (&x)[2], double out) noexcept {
+  return Evaluation{{x[0], x[1]},
+                    out,
+                    {static_cast<std::int8_t>(region[0]), static_cast<std::int8_t>(region[1])}};
+}
+
 // The recent results of one single-output rule base, keyed by what decides its output: per
 // input the flat region, or the exact value outside any. A pure function of its inputs, so
 // entries stay valid across steps and callers.
@@ -52,29 +65,18 @@ class ResultMemo {
 
   const double* find(const int (&region)[2], const double (&x)[2]) const noexcept {
     for (std::size_t i = 0; i < used_; ++i) {
-      const Entry& e = entries_[i];
-      if (matches(e, region, x, 0) && matches(e, region, x, 1)) return &e.out;
+      if (matches(entries_[i], region, x)) return &entries_[i].out;
     }
     return nullptr;
   }
-  void add(const int (&region)[2], const double (&x)[2], double out) noexcept {
-    Entry& e = entries_[next_];
-    e = Entry{{region[0], region[1]}, {x[0], x[1]}, out};
+  void add(const Evaluation& e) noexcept {
+    entries_[next_] = e;
     next_ = (next_ + 1) % kEntries;
     used_ = std::max(used_, next_ == 0 ? kEntries : next_);
   }
 
  private:
-  struct Entry {
-    int region[2];
-    double x[2];
-    double out;
-  };
-  static bool matches(const Entry& e, const int (&region)[2], const double (&x)[2],
-                      int i) noexcept {
-    return e.region[i] == region[i] && (region[i] >= 0 || e.x[i] == x[i]);
-  }
-  std::array<Entry, kEntries> entries_{};
+  std::array<Evaluation, kEntries> entries_{};
   std::size_t next_ = 0;
   std::size_t used_ = 0;
 };
@@ -133,6 +135,112 @@ FuzzyPlanner::FlatRegions flat_regions_of(const fl::InputVariable& v) {
   return r;
 }
 
+// Where a term's membership is not zero, widened to infinity at its variable's range ends
+// (inputs are clamped into range) and by one ulp where the end itself has membership (the
+// box's intervals are open). Unknown term types: everywhere.
+void term_support(const fl::Term& term, double min, double max, double& lo, double& hi) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  lo = -kInf;
+  hi = kInf;
+  if (const auto* tri = dynamic_cast<const fl::Triangle*>(&term)) {
+    lo = tri->getVertexA();
+    hi = tri->getVertexC();
+  } else if (const auto* trap = dynamic_cast<const fl::Trapezoid*>(&term)) {
+    lo = trap->getVertexA();
+    hi = trap->getVertexD();
+  } else if (const auto* rect = dynamic_cast<const fl::Rectangle*>(&term)) {
+    lo = rect->getStart();
+    hi = rect->getEnd();
+  } else {
+    return;
+  }
+  if (!(lo > min)) {
+    lo = -kInf;
+  } else if (term.membership(lo) != 0.0) {
+    lo = std::nextafter(lo, -kInf);
+  }
+  if (!(hi < max)) {
+    hi = kInf;
+  } else if (term.membership(hi) != 0.0) {
+    hi = std::nextafter(hi, kInf);
+  }
+}
+
+// The union of the supports of the propositions on `v` in an antecedent; false when it has
+// none. A hedged proposition counts as everywhere.
+bool antecedent_support(const fl::Expression* e, const fl::InputVariable* v, double& lo,
+                        double& hi) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  if (e == nullptr) return false;
+  if (e->type() == fl::Expression::Proposition) {
+    const auto* p = static_cast<const fl::Proposition*>(e);
+    if (p->variable != v) return false;
+    double a = -kInf;
+    double b = kInf;
+    if (p->hedges.empty() && p->term != nullptr) {
+      term_support(*p->term, v->getMinimum(), v->getMaximum(), a, b);
+    }
+    lo = std::min(lo, a);
+    hi = std::max(hi, b);
+    return true;
+  }
+  const auto* op = static_cast<const fl::Operator*>(e);
+  const bool left = antecedent_support(op->left, v, lo, hi);
+  const bool right = antecedent_support(op->right, v, lo, hi);
+  return left || right;
+}
+
+FuzzyPlanner::BarrierBox barrier_box_of(const std::string& path, const char* offset_name,
+                                        const char* position_name, double position_floor) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  const fuzzy::ImportedEngine imported = fuzzy::import_file(path);
+  fl::Engine& engine = *imported.engine;
+  fl::InputVariable* v[2] = {engine.getInputVariable(offset_name),
+                             engine.getInputVariable(position_name)};
+  v[0]->setValue(v[0]->getMaximum());
+  v[1]->setValue(position_floor);
+  // What the rule base says when nothing bars the way.
+  std::vector<const fl::Term*> floor_terms;
+  for (std::size_t b = 0; b < engine.numberOfRuleBlocks(); ++b) {
+    const fl::RuleBlock* block = engine.getRuleBlock(b);
+    for (std::size_t k = 0; k < block->numberOfRules(); ++k) {
+      const fl::Rule* rule = block->getRule(k);
+      if (!rule->isLoaded() || !(rule->getAntecedent()->activationDegree(
+                                     block->getConjunction(), block->getDisjunction()) > 0.0)) {
+        continue;
+      }
+      for (const fl::Proposition* c : rule->getConsequent()->conclusions()) {
+        floor_terms.push_back(c->term);
+      }
+    }
+  }
+  FuzzyPlanner::BarrierBox box{{kInf, kInf}, {-kInf, -kInf}};  // empty
+  for (std::size_t b = 0; b < engine.numberOfRuleBlocks(); ++b) {
+    const fl::RuleBlock* block = engine.getRuleBlock(b);
+    for (std::size_t k = 0; k < block->numberOfRules(); ++k) {
+      const fl::Rule* rule = block->getRule(k);
+      if (!rule->isLoaded()) continue;
+      bool raises = false;  // concludes something else than the floor
+      for (const fl::Proposition* c : rule->getConsequent()->conclusions()) {
+        raises = raises ||
+                 std::find(floor_terms.begin(), floor_terms.end(), c->term) == floor_terms.end();
+      }
+      if (!raises) continue;
+      for (int i = 0; i < 2; ++i) {
+        double lo = kInf;
+        double hi = -kInf;
+        if (!antecedent_support(rule->getAntecedent()->getExpression(), v[i], lo, hi)) {
+          lo = -kInf;  // the rule does not look at this input
+          hi = kInf;
+        }
+        box.lo[i] = std::min(box.lo[i], lo);
+        box.hi[i] = std::max(box.hi[i], hi);
+      }
+    }
+  }
+  return box;
+}
+
 }  // namespace
 
 struct FuzzyPlanner::Slot {
@@ -185,7 +293,11 @@ FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options)
       goal2_(load(config.fuzzy.goal_level2_rules, "goal_danger", "goal_angle", "goal_steering",
                   "attention")),
       options_(options),
+      barrier_(
+          barrier_box_of(config.fuzzy.goal_level1_rules, "offset", "position", kFloorPosition)),
       slots_(std::make_unique<Slot[]>(kSlotCount)) {
+  static std::atomic<std::uint64_t> next_id{1};
+  id_ = next_id.fetch_add(1, std::memory_order_relaxed);
   for (std::size_t i = 0; i < kSlotCount; ++i) {
     slots_[i].l1 = level1_.engine.make_workspace();
     slots_[i].l2 = level2_.engine.make_workspace();
@@ -195,7 +307,7 @@ FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options)
   // The floor of the goal's dangerousness: a point far off the way, half-way to the goal.
   std::array<double, 2> in{};
   in[goal1_.in[0]] = goal1_.in_max[0];
-  in[goal1_.in[1]] = 0.5;
+  in[goal1_.in[1]] = kFloorPosition;
   std::array<double, 1> out{};
   goal1_.engine.process(in, out, slots_[0].g1);
   if (!std::isfinite(out[0])) {
@@ -220,10 +332,11 @@ void evaluate(const RuleBaseT& rb, double x0, double x1, std::span<double> out,
   rb.engine.process(in, out, ws);
 }
 
-// A single-output rule base through its memo (when allowed and the rule base is pure).
+// A single-output rule base through the reading's own memo (`local`, may be null), then the
+// shared one (when allowed and the rule base is pure).
 template <typename RuleBaseT>
-double evaluate_once(const RuleBaseT& rb, double x0, double x1, bool reuse, ResultMemo& memo,
-                     fuzzy::Workspace& ws) noexcept {
+double evaluate_once(const RuleBaseT& rb, double x0, double x1, bool reuse, Evaluation* local,
+                     ResultMemo& memo, fuzzy::Workspace& ws) noexcept {
   std::array<double, 1> out{};
   if (!reuse || !rb.pure) {
     evaluate(rb, x0, x1, out, ws);
@@ -231,18 +344,56 @@ double evaluate_once(const RuleBaseT& rb, double x0, double x1, bool reuse, Resu
   }
   const double x[2] = {std::clamp(x0, rb.in_min[0], rb.in_max[0]),
                        std::clamp(x1, rb.in_min[1], rb.in_max[1])};
+  // The same inputs as last step (a far point of a fixed sensor): no region search.
+  if (local != nullptr && local->region[0] >= -1 && local->in[0] == x[0] && local->in[1] == x[1]) {
+    return local->out;
+  }
   const int region[2] = {rb.flat[0].find(x[0]), rb.flat[1].find(x[1])};
-  if (const double* hit = memo.find(region, x)) return *hit;
+  if (local != nullptr && matches(*local, region, x)) {
+    local->in[0] = x[0];  // same regions: same output, and next time an exact match
+    local->in[1] = x[1];
+    return local->out;
+  }
+  // The shared memo serves what repeats across readings: inputs flat in both (e.g. far and
+  // behind); a reading's own exact repeats are its local memo's (when it has one).
+  const bool shared = (region[0] >= 0 && region[1] >= 0) || local == nullptr;
+  if (const double* hit = shared ? memo.find(region, x) : nullptr) {
+    if (local != nullptr) *local = make_evaluation(region, x, *hit);
+    return *hit;
+  }
   evaluate(rb, x[0], x[1], out, ws);
-  memo.add(region, x, out[0]);
+  const Evaluation e = make_evaluation(region, x, out[0]);
+  if (shared) memo.add(e);
+  if (local != nullptr) *local = e;
   return out[0];
 }
+
+// geometry::segment_coordinates from the robot to the goal, with the per-segment part (a
+// square root and two divisions) done once per step instead of once per point; the same
+// expressions, so the same bits.
+class WayFrame {
+ public:
+  explicit WayFrame(const geometry::Vec2& goal_m) noexcept
+      : length_(goal_m.norm()), u_(length_ > 0.0 ? geometry::Vec2(goal_m / length_) : goal_m) {}
+  geometry::SegmentCoordinates coordinates(const geometry::Vec2& q) const noexcept {
+    if (length_ <= 0.0) return {0.0, q.norm()};
+    return {q.dot(u_) / length_, u_.x() * q.y() - u_.y() * q.x()};
+  }
+
+ private:
+  double length_;
+  geometry::Vec2 u_;
+};
 
 }  // namespace
 
 PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& input,
-                              PlannerState& /*state*/, Diagnostics& diag) const noexcept {
+                              PlannerState& state, Diagnostics& diag) const noexcept {
   PlanResult r;
+  if (state.memo_owner != id_) {  // another planner's results (other rule bases): forget them
+    for (ReadingMemo& m : state.memo) m.fuzzy = {};
+    state.memo_owner = id_;
+  }
   Slot* slot = nullptr;
   for (std::size_t i = 0; i < kSlotCount && slot == nullptr; ++i) {
     if (!slots_[i].busy.test_and_set(std::memory_order_acquire)) slot = &slots_[i];
@@ -255,7 +406,7 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
   const FuzzyParams& p = config().fuzzy;
   const double radius_m = input.limits.radius_m;
   const bool reuse = options_.reuse_results;
-  const geometry::Vec2 origin{0.0, 0.0};
+  const WayFrame way(perception.goal_m);
   double sum_w = 0.0;
   double sum_w_tau = 0.0;
   double max_danger = 0.0;
@@ -263,9 +414,11 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
   bool fired = true;
   std::array<double, 1> out1{};
   for (const ObstaclePoint& o : perception.obstacles()) {
-    const double danger =
-        evaluate_once(level1_, o.clearance_m, o.angle_rad, reuse, slot->m1, slot->l1);
-    const double tau = evaluate_once(level2_, danger, o.angle_rad, reuse, slot->m2, slot->l2);
+    ReadingMemo* memo = o.reading < state.memo.size() ? &state.memo[o.reading] : nullptr;
+    const double danger = evaluate_once(level1_, o.clearance_m, o.angle_rad, reuse,
+                                        memo ? &memo->fuzzy[0] : nullptr, slot->m1, slot->l1);
+    const double tau = evaluate_once(level2_, danger, o.angle_rad, reuse,
+                                     memo ? &memo->fuzzy[1] : nullptr, slot->m2, slot->l2);
     if (!std::isfinite(danger) || !std::isfinite(tau)) {
       fired = false;
       break;
@@ -276,12 +429,12 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
     sum_w += w;
     sum_w_tau += w * tau;
 
-    // Goal unit, layer 1: only points that can bar the straight way are evaluated.
-    const geometry::SegmentCoordinates s =
-        geometry::segment_coordinates(origin, perception.goal_m, o.position_m);
+    // Goal unit, layer 1: only points that can bar the straight way are evaluated (the box
+    // derived from the rule base at load, see barrier_box_of).
+    const geometry::SegmentCoordinates s = way.coordinates(o.position_m);
     const double offset_m = std::abs(s.lateral_m) - radius_m;
-    if (s.along > kBarrierPositionMin && s.along < kBarrierPositionMax &&
-        offset_m < kBarrierOffsetMax_m) {
+    if (offset_m > barrier_.lo[0] && offset_m < barrier_.hi[0] && s.along > barrier_.lo[1] &&
+        s.along < barrier_.hi[1]) {
       evaluate(goal1_, offset_m, s.along, out1, slot->g1);
       if (std::isfinite(out1[0])) goal_danger = std::max(goal_danger, out1[0]);
     }

@@ -18,6 +18,7 @@
 //     turn and goal slow-downs of the command mapping.
 #include <array>
 #include <atomic>
+#include <cstdint>
 #include <memory>
 
 #include "core/fuzzy/compiled_engine.hpp"
@@ -47,6 +48,16 @@ class FuzzyPlanner final : public LocalPlanner {
     int find(double x) const noexcept;
   };
 
+  // The goal layer-1 inputs (0: offset, 1: position) that can bar the way: the bounding box
+  // of the antecedent terms' supports of every rule concluding another term than the rules
+  // that fire with nothing barring the way (offset at its maximum, half-way to the goal).
+  // Open intervals, infinite where a term reaches its range's end. Points outside give the
+  // floor value and are not evaluated.
+  struct BarrierBox {
+    double lo[2] = {0.0, 0.0};
+    double hi[2] = {0.0, 0.0};
+  };
+
   // Loads and compiles the four rule bases; throws fuzzy::LoadError naming the file.
   explicit FuzzyPlanner(const PlannerConfig& config) : FuzzyPlanner(config, Options{}) {}
   FuzzyPlanner(const PlannerConfig& config, Options options);
@@ -66,6 +77,7 @@ class FuzzyPlanner final : public LocalPlanner {
   const FlatRegions& flat_regions(int which, int input) const noexcept {
     return (which == 0 ? level1_ : level2_).flat[input];
   }
+  const BarrierBox& barrier_box() const noexcept { return barrier_; }
 
  protected:
   PlanResult plan(const Perception& perception, const PlannerInput& input, PlannerState& state,
@@ -95,6 +107,8 @@ class FuzzyPlanner final : public LocalPlanner {
   RuleBase goal2_;
   Options options_;
   double goal_danger_floor_ = 0.0;  // goal layer 1 with nothing barring the way
+  BarrierBox barrier_;
+  std::uint64_t id_ = 0;  // unique per instance: owner of the results in PlannerState::memo
   std::unique_ptr<Slot[]> slots_;
 };
 

@@ -134,7 +134,7 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
   }
 
   Perception perception;
-  perceive(input, perception);
+  perceive(input, state.memo, perception);
   out.diag.point_count = perception.reading_count;
   out.diag.invalid_readings = perception.invalid_readings;
   out.diag.goal_distance_m = perception.goal_distance_m;

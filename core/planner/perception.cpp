@@ -5,7 +5,7 @@
 
 namespace fuzzynav::core {
 
-void perceive(const PlannerInput& input, Perception& out) noexcept {
+void perceive(const PlannerInput& input, std::span<ReadingMemo> memo, Perception& out) noexcept {
   out.point_count = 0;
   out.usable_readings = 0;
   out.invalid_readings = 0;
@@ -24,7 +24,19 @@ void perceive(const PlannerInput& input, Perception& out) noexcept {
     ++out.usable_readings;
     if (r.range_m >= r.max_range_m) continue;  // nothing seen within reach
     ObstaclePoint& p = out.points[out.point_count++];
-    p.position_m = geometry::reading_point({r.mount_x_m, r.mount_y_m}, r.bearing_rad, r.range_m);
+    geometry::Vec2 direction;
+    if (i < memo.size()) {  // a fixed sensor's bearing repeats every step: cos/sin once
+      ReadingMemo& m = memo[i];
+      if (!(m.bearing_rad == r.bearing_rad)) {
+        m.bearing_rad = r.bearing_rad;
+        m.cos_bearing = std::cos(r.bearing_rad);
+        m.sin_bearing = std::sin(r.bearing_rad);
+      }
+      direction = {m.cos_bearing, m.sin_bearing};
+    } else {
+      direction = geometry::unit_vector(r.bearing_rad);
+    }
+    p.position_m = geometry::Vec2{r.mount_x_m, r.mount_y_m} + r.range_m * direction;
     p.distance_m = p.position_m.norm();
     p.clearance_m = p.distance_m - radius;
     p.angle_rad = geometry::bearing_of(p.position_m);

@@ -12,19 +12,22 @@
 
 namespace fuzzynav::core {
 
+// No default member values: a step's Perception holds kMaxReadings of them and fills only
+// point_count (zeroing them all cost more than the fuzzy planner's per-point work at 16 readings).
 struct ObstaclePoint {
-  geometry::Vec2 position_m;  // robot frame
-  double distance_m = 0.0;    // from the robot centre
-  double clearance_m = 0.0;   // distance - radius; <= 0 means contact
-  double angle_rad = 0.0;     // bearing from the robot centre, (-pi, pi]
-  std::uint16_t reading = 0;  // index of the reading it came from
+  geometry::Vec2 position_m;  // robot frame: reading_point(mount_m, bearing_rad, range_m)
+  double distance_m;          // from the robot centre
+  double clearance_m;         // distance - radius; <= 0 means contact
+  double angle_rad;           // bearing from the robot centre, (-pi, pi]
+  std::uint16_t reading;      // index of the reading it came from
   // The reading itself: a sonar return may come from anywhere across its cone.
   geometry::Vec2 mount_m;
-  double bearing_rad = 0.0;
-  double range_m = 0.0;
-  double half_cone_rad = 0.0;
+  double bearing_rad;
+  double range_m;
+  double half_cone_rad;
 };
 
+// points beyond point_count are uninitialised (`Perception p{};` zeroes them, for tests).
 struct Perception {
   std::array<ObstaclePoint, kMaxReadings> points;
   std::size_t point_count = 0;
@@ -39,8 +42,9 @@ struct Perception {
   std::span<const ObstaclePoint> obstacles() const noexcept { return {points.data(), point_count}; }
 };
 
-// Fills `out` from the input (pose and goal must be finite; checked by the caller).
-void perceive(const PlannerInput& input, Perception& out) noexcept;
+// Fills `out` from the input (pose and goal must be finite; checked by the caller). `memo`
+// (PlannerState::memo) keeps the cos and sin of the first readings' bearings across steps.
+void perceive(const PlannerInput& input, std::span<ReadingMemo> memo, Perception& out) noexcept;
 
 // True when no obstacle point bars the straight way from the robot to the goal within
 // lookahead_m: none lies on that part of the way closer laterally than radius + margin.

@@ -9,6 +9,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string_view>
 
@@ -106,6 +107,26 @@ struct PlannerOutput {
   Diagnostics diag;
 };
 
+// Per-reading memory that spares recomputing what a reading repeats from one step to the next
+// (the cos and sin of a fixed sensor bearing; the fuzzy planner's level 1 and 2 results for a
+// point whose inputs fall in the same flat region or repeat exactly). Each entry is checked
+// against the inputs it was computed from, so results are bit-identical to recomputing.
+// 88 bytes per reading, 22.5 kB per robot.
+inline constexpr std::size_t kMemoReadings = kMaxReadings;
+struct ReadingMemo {
+  // The result of a two-input rule base: valid for inputs whose flat-region index (>= 0)
+  // equals `region`, or, outside any flat region (-1), that equal `in`; -2 matches nothing.
+  struct Evaluation {
+    double in[2] = {0.0, 0.0};
+    double out = 0.0;
+    std::int8_t region[2] = {-2, -2};
+  };
+  double bearing_rad = std::numeric_limits<double>::quiet_NaN();  // of the cached cos/sin
+  double cos_bearing = 1.0;
+  double sin_bearing = 0.0;
+  std::array<Evaluation, 2> fuzzy{};  // levels 1 and 2
+};
+
 // All memory a planner keeps between steps, owned by the caller (one per robot).
 // Planners may only read and write the fields documented for them.
 struct PlannerState {
@@ -123,6 +144,10 @@ struct PlannerState {
   // VFH+ binary histogram with hysteresis (one bit per sector).
   std::array<std::uint8_t, 128> vfh_binary{};
   double vfh_previous_direction_rad = 0.0;
+  // Per-reading memory (perception: bearings; fuzzy: its rule-base results, valid only for
+  // the planner instance whose id is memo_owner; another one clears them first).
+  std::uint64_t memo_owner = 0;
+  std::array<ReadingMemo, kMemoReadings> memo{};
 };
 
 class Planner {

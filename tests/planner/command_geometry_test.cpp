@@ -148,7 +148,7 @@ namespace {
 
 // One obstacle point from a reading at the robot centre.
 Perception one_point(double bearing_rad, double range_m, double cone_rad, double radius_m) {
-  Perception p;
+  Perception p{};
   ObstaclePoint& o = p.points[0];
   o.mount_m = {0.0, 0.0};
   o.bearing_rad = bearing_rad;

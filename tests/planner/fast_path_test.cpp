@@ -1,9 +1,15 @@
 // The fuzzy planner's shortcuts (results reused across inputs in the same flat regions of a
-// rule base) against the reference path that evaluates every point: same commands and
-// diagnostics to the last bit on random scans, and flat regions derived from the rules.
+// rule base, per-reading memory across steps in PlannerState) against the reference path
+// that evaluates every point: same commands and diagnostics to the last bit on random scans,
+// fixed sensor layouts with noise, static scenes and a state handed between planners; flat
+// regions and the goal unit's barrier box derived from the rules.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+#include <limits>
 #include <random>
+#include <sstream>
 
 #include "core/planner/fuzzy_planner.hpp"
 #include "tests/planner/planner_test_support.hpp"
@@ -57,6 +63,135 @@ std::vector<RangeReading> random_scan(std::mt19937_64& rng, std::size_t n) {
   return scan;
 }
 
+// Every output bit the planner produces.
+void expect_same(const PlannerOutput& a, const PlannerOutput& b, int step) {
+  ASSERT_EQ(a.status, b.status) << step;
+  ASSERT_EQ(a.command.linear_mps, b.command.linear_mps) << step;
+  ASSERT_EQ(a.command.angular_radps, b.command.angular_radps) << step;
+  ASSERT_EQ(a.command.steering, b.command.steering) << step;
+  ASSERT_EQ(a.diag.max_danger, b.diag.max_danger) << step;
+  ASSERT_EQ(a.diag.goal_danger, b.diag.goal_danger) << step;
+  ASSERT_EQ(a.diag.goal_attention, b.diag.goal_attention) << step;
+  ASSERT_EQ(a.diag.mode, b.diag.mode) << step;
+  ASSERT_EQ(a.diag.point_danger, b.diag.point_danger) << step;
+}
+
+// A rule file of the shipped set with `from` replaced by `to`, written to the test's folder.
+std::string edited_rules(const std::string& name, const std::string& from, const std::string& to) {
+  std::ifstream in(std::string(FUZZYNAV_SOURCE_DIR) + "/config/rules/" + name);
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string s = text.str();
+  const auto at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  const std::string path = std::string(FUZZYNAV_BINARY_DIR) + "/edited_" + name;
+  std::ofstream(path) << s;
+  return path;
+}
+
+TEST(FuzzyFastPath, BarrierBoxComesFromTheGoalRules) {
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+  // Shipped: blocking / near offsets (near ends at 0.4; blocking reaches the range start),
+  // positions from near_robot's start to near_goal's end.
+  const FuzzyPlanner::BarrierBox box = FuzzyPlanner(config).barrier_box();
+  EXPECT_EQ(box.lo[0], -kInf);
+  EXPECT_EQ(box.hi[0], 0.4);
+  EXPECT_EQ(box.lo[1], -0.05);
+  EXPECT_EQ(box.hi[1], 1.1);
+  // (clear reaches the range end: were its rules, which conclude the floor term "low", counted,
+  // hi[0] would be infinite.) Moving the terms' ends moves the box.
+  config.fuzzy.goal_level1_rules =
+      edited_rules("goal_level1.fll", "term: near Triangle 0.000 0.150 0.400",
+                   "term: near Triangle 0.000 0.150 0.700");
+  EXPECT_EQ(FuzzyPlanner(config).barrier_box().hi[0], 0.7);
+  config.fuzzy.goal_level1_rules =
+      edited_rules("goal_level1.fll", "term: near_goal Trapezoid 0.650 0.850 1.000 1.100",
+                   "term: near_goal Trapezoid 0.650 0.850 1.000 1.050");
+  EXPECT_EQ(FuzzyPlanner(config).barrier_box().hi[1], 1.05);
+}
+
+// Sonar rings that stay fixed on the robot (bearings repeat every step, so the per-reading
+// memory hits): noisy ranges, some steps repeating the last scan exactly (a stopped robot),
+// a robot that drives and turns.
+TEST(FuzzyFastPath, FixedSensorsAndStaticScenesGiveTheReferenceBits) {
+  for (const TrapMode mode : {TrapMode::kPaper, TrapMode::kEscape}) {
+    const PlannerConfig config = shipped_config(PlannerKind::kFuzzy, mode);
+    const FuzzyPlanner fast(config);
+    const FuzzyPlanner reference(config, FuzzyPlanner::Options{false});
+    for (const std::size_t n : {16U, 64U, 180U}) {
+      std::mt19937_64 rng(7 + n);
+      std::uniform_real_distribution<double> u(0.0, 1.0);
+      auto layout = random_scan(rng, n);
+      for (RangeReading& r : layout) r.valid = true;
+      auto scan = layout;
+      PlannerState fast_state;
+      PlannerState reference_state;
+      Pose2D pose{0.0, 0.0, 0.0};
+      for (int step = 0; step < 300; ++step) {
+        if (step % 5 != 4) {  // every 5th step: the same scan again
+          for (std::size_t i = 0; i < n; ++i) {
+            // Around the layout's range, with far points (flat in the distance) and near ones.
+            scan[i].range_m = std::max(0.06, layout[i].range_m + 0.05 * (u(rng) - 0.5));
+            scan[i].valid = u(rng) > 0.02;
+          }
+          pose.x_m += 0.02 * u(rng);
+          pose.theta_rad += 0.1 * (u(rng) - 0.5);
+        }
+        PlannerInput in;
+        in.readings = scan;
+        in.pose = pose;
+        in.goal = Goal{5.0, 1.0, 0.3, true};
+        in.limits = config.limits;
+        const std::int64_t now_ns = step * kStepNs;
+        expect_same(fast.step(in, fast_state, now_ns), reference.step(in, reference_state, now_ns),
+                    step);
+        if (::testing::Test::HasFatalFailure()) return;
+      }
+    }
+  }
+}
+
+// The per-reading memory is filled with level 1's and 2's results and read back: a forged
+// entry for exactly the current inputs shows up in the output (which is how the test knows
+// the shortcut is taken), and a state handed to a planner with other rules is not misled.
+TEST(FuzzyFastPath, PerReadingMemoryIsUsedAndBelongsToOnePlanner) {
+  PlannerConfig config = shipped_config(PlannerKind::kFuzzy, TrapMode::kPaper);
+  const FuzzyPlanner planner(config);
+  auto ring = testing::empty_ring(16);
+  testing::see(ring, 0.0, 0.9);
+  const PlannerInput in = testing::make_input(ring, 6.0, 0.0, config);
+  PlannerState state;
+  const PlannerOutput first = planner.step(in, state, 0);
+  const ReadingMemo::Evaluation& level1 = state.memo[0].fuzzy[0];
+  EXPECT_EQ(static_cast<float>(level1.out), first.diag.point_danger[0]);
+  EXPECT_EQ(level1.in[0], 0.9 - config.limits.radius_m);
+  EXPECT_EQ(state.memo[0].fuzzy[1].in[0], level1.out);  // level 2 reads level 1's danger
+
+  PlannerState forged = state;
+  forged.memo[0].fuzzy[0].out = 0.5;
+  EXPECT_EQ(planner.step(in, forged, kStepNs).diag.point_danger[0], 0.5F);
+  EXPECT_EQ(planner.step(in, state, kStepNs).diag.point_danger[0], first.diag.point_danger[0]);
+
+  // Other level-1 rules: the same state gives that planner's own results, as a fresh one.
+  config.fuzzy.level1_rules = edited_rules(
+      "obstacle_level1.fll", "distance is far and angle is forward then danger is safe",
+      "distance is far and angle is forward then danger is dangerous");
+  const FuzzyPlanner other(config);
+  const auto without_memo = [](PlannerState st) {
+    for (ReadingMemo& m : st.memo) m.fuzzy = {};
+    st.memo_owner = 0;
+    return st;
+  };
+  PlannerState cleared = without_memo(state);
+  const PlannerOutput expected = other.step(in, cleared, kStepNs);
+  EXPECT_NE(expected.diag.point_danger[0], first.diag.point_danger[0]);
+  expect_same(other.step(in, state, kStepNs), expected, 0);
+  cleared = without_memo(state);  // and back
+  expect_same(planner.step(in, state, 2 * kStepNs), planner.step(in, cleared, 2 * kStepNs), 1);
+}
+
 TEST(FuzzyFastPath, SameCommandsAsEvaluatingEveryPoint) {
   for (const TrapMode mode : {TrapMode::kPaper, TrapMode::kEscape}) {
     const PlannerConfig config = shipped_config(PlannerKind::kFuzzy, mode);
@@ -74,16 +209,9 @@ TEST(FuzzyFastPath, SameCommandsAsEvaluatingEveryPoint) {
       in.goal = Goal{4.0 * u(rng), 4.0 * u(rng), 0.3, true};
       in.limits = config.limits;
       const std::int64_t now_ns = step * kStepNs;
-      const PlannerOutput a = fast.step(in, fast_state, now_ns);
-      const PlannerOutput b = reference.step(in, reference_state, now_ns);
-      ASSERT_EQ(a.status, b.status) << step;
-      ASSERT_EQ(a.command.linear_mps, b.command.linear_mps) << step;
-      ASSERT_EQ(a.command.angular_radps, b.command.angular_radps) << step;
-      ASSERT_EQ(a.command.steering, b.command.steering) << step;
-      ASSERT_EQ(a.diag.max_danger, b.diag.max_danger) << step;
-      ASSERT_EQ(a.diag.goal_danger, b.diag.goal_danger) << step;
-      ASSERT_EQ(a.diag.goal_attention, b.diag.goal_attention) << step;
-      ASSERT_EQ(a.diag.point_danger, b.diag.point_danger) << step;
+      expect_same(fast.step(in, fast_state, now_ns), reference.step(in, reference_state, now_ns),
+                  step);
+      if (::testing::Test::HasFatalFailure()) return;
     }
   }
 }

@@ -67,7 +67,7 @@ TEST(TrapEscape, ProgressPostponesDetection) {
 
 // A perception with one wall point on the left at `clearance_m` and the goal ahead.
 Perception wall_on_left(const PlannerConfig& config, double clearance_m, double goal_m) {
-  Perception p;
+  Perception p{};
   p.goal_m = {goal_m, 0.0};
   p.goal_distance_m = goal_m;
   const double distance_m = clearance_m + config.limits.radius_m;
@@ -169,7 +169,7 @@ TEST(TrapEscape, StallInTheOpenStartsNoEscapeAndRepeatedTrapsAlternateSides) {
 
 TEST(TrapEscape, BoundaryFollowingKeepsTheWallOnItsSide) {
   const PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
-  Perception p;
+  Perception p{};
   // A wall on the left at 0.6 m (clearance ~0.29 m), nothing ahead.
   p.points[0].position_m = {0.0, 0.6};
   p.points[0].distance_m = 0.6;

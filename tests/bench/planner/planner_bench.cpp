@@ -1,5 +1,5 @@
 // Per-step time of each planner at 16, 64 and 180 range readings, and a side-by-side table.
-// Every reading sees an obstacle (the worst case: no reading is skipped as "nothing seen").
+// The scans: bench_scan.hpp.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -12,6 +12,7 @@
 
 #include "core/planner/fuzzy_planner.hpp"
 #include "core/planner/planner_factory.hpp"
+#include "tests/bench/planner/bench_scan.hpp"
 
 namespace {
 
@@ -19,54 +20,14 @@ using namespace fuzzynav::core;
 
 const std::string kConfig = std::string(FUZZYNAV_SOURCE_DIR) + "/config/planner.yaml";
 
-std::vector<RangeReading> cluttered_ring(std::size_t n) {
-  std::vector<RangeReading> ring(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const double b =
-        std::remainder(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(n),
-                       2.0 * std::numbers::pi);
-    ring[i].bearing_rad = b;
-    ring[i].mount_x_m = 0.2 * std::cos(b);
-    ring[i].mount_y_m = 0.2 * std::sin(b);
-    ring[i].range_m = 0.4 + 1.6 * std::abs(std::sin(3.0 * b + 0.3));
-    ring[i].min_range_m = 0.02;
-    ring[i].max_range_m = 5.0;
-    ring[i].valid = true;
-  }
-  return ring;
-}
-
-// kind, or (reference) the fuzzy planner evaluating every point without its shortcuts.
-void bm_step(benchmark::State& bench, PlannerKind kind, bool reference = false) {
-  PlannerConfig config = load_planner_config(kConfig);
-  config.kind = kind;
-  std::unique_ptr<const Planner> planner;
-  if (reference) {
-    planner = std::make_unique<const FuzzyPlanner>(config, FuzzyPlanner::Options{false});
-  } else {
-    planner = make_planner(config);
-  }
-  const auto clean = cluttered_ring(static_cast<std::size_t>(bench.range(0)));
-  auto ring = clean;
-  PlannerInput in;
-  in.readings = ring;
-  in.goal = Goal{6.0, 2.0, 0.5, true};
-  in.limits = config.limits;
-  PlannerState state;
-  std::int64_t now_ns = 0;
-  std::uint64_t noise = 1;
+// kind, or (reference) the fuzzy planner evaluating every point without its shortcuts; near:
+// the scan with every point near (bench_scan.hpp).
+void bm_step(benchmark::State& bench, PlannerKind kind, bool reference = false, bool near = false) {
+  const PlannerConfig config = load_planner_config(kConfig);
+  const auto planner = bench::make_bench_planner(config, kind, reference);
+  bench::BenchScenario scenario(static_cast<std::size_t>(bench.range(0)), near, config.limits);
   for (auto _ : bench) {
-    now_ns += 100'000'000;
-    // Small pose changes keep the trap detector in its normal (progressing) branch.
-    in.pose.x_m = 1e-3 * static_cast<double>(now_ns % 1'000'000'000 / 100'000'000);
-    // Range noise (up to +-1 cm, cheap LCG) as from a real sensor, so that no planner is
-    // timed on a scan it has seen before (the fuzzy planner reuses results for equal inputs).
-    for (std::size_t i = 0; i < ring.size(); ++i) {
-      noise = noise * 6364136223846793005ULL + 1442695040888963407ULL;
-      ring[i].range_m =
-          clean[i].range_m + 0.01 * (static_cast<double>(noise >> 11) * 0x1p-53 - 0.5) * 2.0;
-    }
-    PlannerOutput out = planner->step(in, state, now_ns);
+    PlannerOutput out = scenario.step(*planner);
     benchmark::DoNotOptimize(out);
   }
   bench.SetItemsProcessed(bench.iterations() * bench.range(0));
@@ -77,6 +38,9 @@ void bm_fuzzy(benchmark::State& s) {
 }
 void bm_fuzzy_reference(benchmark::State& s) {
   bm_step(s, PlannerKind::kFuzzy, true);
+}
+void bm_fuzzy_near(benchmark::State& s) {
+  bm_step(s, PlannerKind::kFuzzy, false, true);
 }
 void bm_apf(benchmark::State& s) {
   bm_step(s, PlannerKind::kApf);
@@ -115,6 +79,7 @@ BENCHMARK_CAPTURE(bm_rule_base, goal2, 3)->Name("rulebase/goal_level2");
 
 BENCHMARK(bm_fuzzy)->Name("fuzzy")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_fuzzy_reference)->Name("fuzzy_every_point")->Arg(16)->Arg(64)->Arg(180);
+BENCHMARK(bm_fuzzy_near)->Name("fuzzy_near")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_apf)->Name("apf")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_vfh)->Name("vfh")->Arg(16)->Arg(64)->Arg(180);
 
@@ -137,15 +102,16 @@ class TableReporter : public benchmark::ConsoleReporter {
   void print_table() const {
     std::printf(
         "\n| readings | fuzzy [us/step] | APF [us/step] | VFH+ [us/step] | fuzzy [ns/reading] | "
-        "fuzzy, every point evaluated [us/step] |\n");
-    std::printf("|---:|---:|---:|---:|---:|---:|\n");
+        "fuzzy, every point evaluated [us/step] | fuzzy, every point near [us/step] |\n");
+    std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& [readings, by_planner] : times_us_) {
       auto get = [&](const char* k) {
         const auto it = by_planner.find(k);
         return it == by_planner.end() ? std::nan("") : it->second;
       };
-      std::printf("| %d | %.2f | %.2f | %.2f | %.0f | %.2f |\n", readings, get("fuzzy"), get("apf"),
-                  get("vfh"), 1e3 * get("fuzzy") / readings, get("fuzzy_every_point"));
+      std::printf("| %d | %.2f | %.2f | %.2f | %.0f | %.2f | %.2f |\n", readings, get("fuzzy"),
+                  get("apf"), get("vfh"), 1e3 * get("fuzzy") / readings, get("fuzzy_every_point"),
+                  get("fuzzy_near"));
     }
   }
 
