@@ -1,30 +1,56 @@
 #!/usr/bin/env bash
 # A development PKI for fuzzynav's DDS Security (never for production: keys are unencrypted).
 #
-#   deploy/pki/make-dev-pki.sh [OUT_DIR]        (default: build/pki in the repository)
+#   deploy/pki/make-dev-pki.sh [OUT_DIR]
+#       (default: build/pki in a source tree, ./pki when installed)
 #
 # Creates, with openssl only:
 #   OUT/identity_ca.pem       identity CA (signs participant certificates)
 #   OUT/permissions_ca.pem    permissions CA (signs governance and permissions)
 #   OUT/governance.p7s        config/security/governance.xml, S/MIME-signed
 #   OUT/<name>/cert.pem key.pem permissions.xml permissions.p7s
-#       for fuzzynavd (daemon), robot1, robot2 (robots), operator (operator) and intruder
-#       (authenticated, permitted nothing)
+#       for fuzzynavd (daemon), robot1, robot2 (robots, FUZZYNAV_ROBOTS), operator (operator)
+#       and intruder (authenticated, permitted nothing)
 #   OUT/rogue/permissions_ca.pem, OUT/intruder/permissions_rogue.p7s
 #       a CA nobody trusts and "everything allowed" permissions signed by it, for the tests of
 #       an intruder that signs its own permissions.
 # Idempotent: keys and certificates are made once (all again when a CA key is missing); the
 # XML documents are regenerated and re-signed on every run (cheap), so template edits apply.
 # Environment: FUZZYNAV_TOPIC_PREFIX (default fuzzynav) is written into the permissions;
-# FUZZYNAV_RTPS_PROTECTION (default SIGN) is the governance's rtps_protection_kind.
+# FUZZYNAV_RTPS_PROTECTION (default SIGN) is the governance's rtps_protection_kind;
+# FUZZYNAV_ROBOTS (default "robot1 robot2") names the robot identities;
+# FUZZYNAV_BIND_ROBOTS (default 1) grants each robot its own DDS partition only (and the daemon
+# every partition); 0 writes the topic-level permissions that dds.security.bind_robots: false
+# needs; FUZZYNAV_PKI_TEMPLATES names the folder of governance.xml, permissions.xml.in and
+# rules/ (default: config/security of this source tree, else the installed copy).
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
-repo=$(cd "$here/../.." && pwd)
-templates=$repo/config/security
-out=${1:-$repo/build/pki}
+# Templates: the source tree (deploy/pki/../../config/security), then an installed layout
+# (/usr/share/fuzzynav/pki/ beside /usr/share/fuzzynav/security/), then the system paths.
+find_templates() {
+  local d
+  for d in ${FUZZYNAV_PKI_TEMPLATES:-} "$here/../../config/security" "$here/../security" \
+    /usr/share/fuzzynav/security /etc/fuzzynav/security; do
+    if [[ -f $d/permissions.xml.in && -f $d/governance.xml && -d $d/rules ]]; then
+      (cd "$d" && pwd)
+      return 0
+    fi
+  done
+  echo "make-dev-pki.sh: no templates (governance.xml, permissions.xml.in, rules/) found;" \
+    "set FUZZYNAV_PKI_TEMPLATES" >&2
+  return 66
+}
+templates=$(find_templates) || exit 66
+if [[ -f $here/../../CMakeLists.txt && $templates == "$(cd "$here/../.." && pwd)/config/security" ]]; then
+  out=${1:-$(cd "$here/../.." && pwd)/build/pki}
+else
+  out=${1:-$PWD/pki}
+fi
 prefix=${FUZZYNAV_TOPIC_PREFIX:-fuzzynav}
 rtps_protection=${FUZZYNAV_RTPS_PROTECTION:-SIGN}
+robots=${FUZZYNAV_ROBOTS:-robot1 robot2}
+bind_robots=${FUZZYNAV_BIND_ROBOTS:-1}
 days=3650
 org="/C=DE/O=fuzzynav"
 
@@ -68,13 +94,24 @@ sign() { # in.xml out.p7s ca-dir ca-name
 }
 
 # Permissions of `name` from the role's rules (config/security/rules/<role>.xml).
+# With the binding, a robot's rules name its own partition and the daemon's every partition
+# ("*"); without it, no partition element: the default partition only, as the transport uses.
+partitions_of() { # name role
+  if [[ $bind_robots != 1 ]]; then return; fi
+  case $2 in
+    robot) printf '          <partitions><partition>%s</partition></partitions>' "$1" ;;
+    daemon) printf '          <partitions><partition>*</partition></partitions>' ;;
+  esac
+}
+
 make_permissions() { # name role out.xml
-  local subject not_before not_after rules
+  local subject not_before not_after rules parts
   # RFC 2253 order (CN first): what Fast DDS compares against; Cyclone DDS ignores the order.
   subject=$(openssl x509 -in "$out/$1/cert.pem" -noout -subject -nameopt RFC2253 | sed 's/^subject=//')
   not_before=$(date -u -d '-1 day' +%Y-%m-%dT%H:%M:%S)
   not_after=$(date -u -d "+$days days" +%Y-%m-%dT%H:%M:%S)
-  rules=$(sed "s|@PREFIX@|$prefix|g" "$templates/rules/$2.xml")
+  parts=$(partitions_of "$1" "$2")
+  rules=$(sed -e "s|@PREFIX@|$prefix|g" -e "s|@ROBOT_PARTITIONS@|$parts|g" "$templates/rules/$2.xml")
   awk -v name="$1" -v role="$2" -v subject="$subject" -v nb="$not_before" -v na="$not_after" \
     -v rules="$rules" '{
       gsub(/@NAME@/, name); gsub(/@ROLE@/, role); gsub(/@SUBJECT@/, subject)
@@ -93,7 +130,14 @@ sign "$out/governance.xml" "$out/governance.p7s" "$out" permissions_ca
 # The rogue intruder trusts its own CA, so it needs a governance signed by it too.
 sign "$out/governance.xml" "$out/rogue/governance.p7s" "$out/rogue" permissions_ca
 
-for entry in fuzzynavd:daemon robot1:robot robot2:robot operator:operator intruder:none; do
+for robot in $robots; do
+  case $robot in
+    *[!A-Za-z0-9_.-]* | '') echo "make-dev-pki.sh: bad robot id '$robot' (letters, digits, _ . - only)" >&2; exit 64 ;;
+  esac
+done
+entries="fuzzynavd:daemon operator:operator intruder:none"
+for robot in $robots; do entries+=" $robot:robot"; done
+for entry in $entries; do
   name=${entry%%:*} role=${entry##*:}
   make_identity "$name"
   make_permissions "$name" "$role" "$out/$name/permissions.xml"

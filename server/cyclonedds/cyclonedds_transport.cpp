@@ -13,9 +13,11 @@
 #include <cstring>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "fuzzynav_msgs.h"
 #include "server/cyclonedds/cyclone_config.hpp"
@@ -185,7 +187,10 @@ void attach(dds_sequence_fuzzynav_msg_RangeReading& seq,
 
 }  // namespace
 
-class CycloneDdsTransport final : public transport::Transport {
+// With the per-robot binding (SecurityOptions::bind_robots), the service reads sonar and pose
+// and writes commands through one publisher and one subscriber per robot, in the partition
+// named after it; the robot role puts all its endpoints in its own partition.
+class CycloneDdsTransport final : public transport::Transport, public transport::RobotBinding {
  public:
   explicit CycloneDdsTransport(const transport::TransportOptions& options) : Transport(options) {
     // Sonar sequences lend fixed buffers of the IDL bound: Cyclone deserialises into them in
@@ -212,20 +217,49 @@ class CycloneDdsTransport final : public transport::Transport {
   bool write(const transport::StatusSample& s) override;
 
  private:
-  // The listener argument of one endpoint.
+  struct RobotEndpoints;
+  // The listener argument of one endpoint; `robot` is set on a robot partition's endpoints.
   struct Endpoint {
     CycloneDdsTransport* owner = nullptr;
     Topic topic = Topic::kSonar;
+    RobotEndpoints* robot = nullptr;
+  };
+  using ReadingBuffer = std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings>;
+  // The endpoints of one robot's partition (service role with the binding), with receive
+  // scratch of their own: Cyclone may run two readers' listeners at once.
+  struct RobotEndpoints {
+    std::string id;
+    dds_entity_t command_writer = 0;
+    Endpoint command{};
+    Endpoint sonar{};
+    Endpoint pose{};
+    fuzzynav_msg_SonarScan sonar_in{};
+    ReadingBuffer sonar_in_buffer{};
+    fuzzynav_msg_Pose2D pose_in{};
   };
 
+  // Topics read or written per robot partition by the service when the binding is on.
+  [[nodiscard]] bool per_robot(Topic topic) const noexcept {
+    return options().role == transport::Role::kService &&
+           transport::robot_binding(options().security) &&
+           (topic == Topic::kSonar || topic == Topic::kPose || topic == Topic::kCommand);
+  }
+  void refuse(Topic topic, std::string_view partition, std::string_view robot_id) noexcept {
+    refuse_sample(backend_name(), transport::to_string(topic), partition, robot_id);
+  }
+  void create_robot_endpoints();
+  [[nodiscard]] dds_entity_t command_writer(std::string_view robot_id) const noexcept;
+  static void count_matched(const Endpoint& e, std::uint32_t current, std::int32_t change) noexcept;
+
   void create_endpoints(Topic topic, const dds_topic_descriptor_t& descriptor);
-  dds_listener_t* make_listener(Topic topic, bool writer);
+  static dds_listener_t* make_listener(Endpoint& e, bool writer);
   void tear_down() noexcept;
   void take_all(Topic topic, dds_entity_t reader);
   bool write_msg(Topic topic, const void* msg) const;
 
-  void on_sonar(dds_entity_t reader);
-  void on_pose(dds_entity_t reader);
+  // `robot` not empty: the reader of that robot's partition, which takes only its samples.
+  void on_sonar(dds_entity_t reader, fuzzynav_msg_SonarScan& scratch, std::string_view robot);
+  void on_pose(dds_entity_t reader, fuzzynav_msg_Pose2D& scratch, std::string_view robot);
   void on_goal(dds_entity_t reader);
   void on_command(dds_entity_t reader);
   void on_status(dds_entity_t reader);
@@ -249,6 +283,11 @@ class CycloneDdsTransport final : public transport::Transport {
   std::array<dds_entity_t, transport::kTopicCount> readers_{};
   std::array<Endpoint, transport::kTopicCount> endpoints_{};
   std::array<std::atomic<std::size_t>, transport::kTopicCount> matched_{};
+  std::array<dds_entity_t, transport::kTopicCount> topics_{};
+  // Parents of the default endpoints: the participant, or the robot role's partition.
+  dds_entity_t publisher_ = 0;
+  dds_entity_t subscriber_ = 0;
+  std::vector<std::unique_ptr<RobotEndpoints>> robots_;
 
   // Receive scratch, one per topic: only that topic's listener thread touches it.
   fuzzynav_msg_SonarScan sonar_in_{};
@@ -262,7 +301,6 @@ class CycloneDdsTransport final : public transport::Transport {
   fuzzynav_msg_Goal goal_out_{};
   fuzzynav_msg_SteeringCommand command_out_{};
   fuzzynav_msg_PlannerStatus status_out_{};
-  using ReadingBuffer = std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings>;
   ReadingBuffer sonar_in_buffer_{};
   ReadingBuffer sonar_out_buffer_{};
   bool started_ = false;
@@ -309,11 +347,29 @@ void CycloneDdsTransport::start() {
                      security.permissions + "); the Cyclone log above says which"
                : ""));
     }
+    publisher_ = participant_;
+    subscriber_ = participant_;
+    if (options().role == transport::Role::kRobot && transport::robot_binding(security)) {
+      const std::string problem = transport::robot_partition_problem(security.partition);
+      if (!problem.empty()) {
+        throw TransportError("cyclonedds: DDS Security robot binding: " + problem);
+      }
+      dds_qos_t* qos = dds_create_qos();
+      dds_qset_partition1(qos, security.partition.c_str());
+      publisher_ = dds_create_publisher(participant_, qos, nullptr);
+      subscriber_ = dds_create_subscriber(participant_, qos, nullptr);
+      dds_delete_qos(qos);
+      if (publisher_ < 0 || subscriber_ < 0) {
+        throw TransportError("cyclonedds: cannot create the publisher/subscriber of partition " +
+                             security.partition);
+      }
+    }
     create_endpoints(Topic::kSonar, fuzzynav_msg_SonarScan_desc);
     create_endpoints(Topic::kPose, fuzzynav_msg_Pose2D_desc);
     create_endpoints(Topic::kGoal, fuzzynav_msg_Goal_desc);
     create_endpoints(Topic::kCommand, fuzzynav_msg_SteeringCommand_desc);
     create_endpoints(Topic::kStatus, fuzzynav_msg_PlannerStatus_desc);
+    create_robot_endpoints();
   } catch (...) {
     tear_down();
     throw;
@@ -322,9 +378,7 @@ void CycloneDdsTransport::start() {
   started_ = true;
 }
 
-dds_listener_t* CycloneDdsTransport::make_listener(Topic topic, bool writer) {
-  Endpoint& e = endpoints_[kIndex(topic)];
-  e = {this, topic};
+dds_listener_t* CycloneDdsTransport::make_listener(Endpoint& e, bool writer) {
   dds_listener_t* l = dds_create_listener(&e);
   if (writer) {
     dds_lset_publication_matched(l, &on_publication_matched);
@@ -370,12 +424,17 @@ void CycloneDdsTransport::create_endpoints(Topic topic, const dds_topic_descript
                          ")");
   }
   const auto t = kIndex(topic);
+  topics_[t] = dds_topic;
+  if (per_robot(topic)) {
+    return;  // create_robot_endpoints()
+  }
   auto create = [&](bool writer) {
     const EndpointQos& q = writer ? config_.writer(topic) : config_.reader(topic);
     dds_qos_t* qos = make_qos(q, writer);
-    dds_listener_t* listener = make_listener(topic, writer);
-    const dds_entity_t entity = writer ? dds_create_writer(participant_, dds_topic, qos, listener)
-                                       : dds_create_reader(participant_, dds_topic, qos, listener);
+    endpoints_[t] = {this, topic, nullptr};
+    dds_listener_t* listener = make_listener(endpoints_[t], writer);
+    const dds_entity_t entity = writer ? dds_create_writer(publisher_, dds_topic, qos, listener)
+                                       : dds_create_reader(subscriber_, dds_topic, qos, listener);
     dds_delete_listener(listener);
     dds_delete_qos(qos);
     if (entity == DDS_RETCODE_NOT_ALLOWED_BY_SECURITY) {
@@ -397,6 +456,75 @@ void CycloneDdsTransport::create_endpoints(Topic topic, const dds_topic_descript
   }
 }
 
+void CycloneDdsTransport::create_robot_endpoints() {
+  if (!per_robot(Topic::kSonar)) {
+    return;
+  }
+  const std::string& permissions = options().security.permissions;
+  for (const std::string& id : options().security.robots) {
+    const std::string problem = transport::robot_partition_problem(id);
+    if (!problem.empty()) {
+      throw TransportError("cyclonedds: DDS Security robot binding: " + problem);
+    }
+    auto& r = *robots_.emplace_back(std::make_unique<RobotEndpoints>());
+    r.id = id;
+    attach(r.sonar_in.readings, r.sonar_in_buffer);
+    r.command = {this, Topic::kCommand, &r};
+    r.sonar = {this, Topic::kSonar, &r};
+    r.pose = {this, Topic::kPose, &r};
+    dds_qos_t* pqos = dds_create_qos();
+    dds_qset_partition1(pqos, id.c_str());
+    const dds_entity_t pub = dds_create_publisher(participant_, pqos, nullptr);
+    const dds_entity_t sub = dds_create_subscriber(participant_, pqos, nullptr);
+    dds_delete_qos(pqos);
+    if (pub < 0 || sub < 0) {
+      throw TransportError("cyclonedds: cannot create the publisher/subscriber of partition " + id);
+    }
+    auto create = [&](Endpoint& e, bool writer) {
+      const EndpointQos& q = writer ? config_.writer(e.topic) : config_.reader(e.topic);
+      dds_qos_t* qos = make_qos(q, writer);
+      dds_listener_t* listener = make_listener(e, writer);
+      const dds_entity_t dds_topic = topics_[kIndex(e.topic)];
+      const dds_entity_t entity = writer ? dds_create_writer(pub, dds_topic, qos, listener)
+                                         : dds_create_reader(sub, dds_topic, qos, listener);
+      dds_delete_listener(listener);
+      dds_delete_qos(qos);
+      if (entity < 0) {
+        throw TransportError("cyclonedds: cannot create the " + topic_name(e.topic) + " " +
+                             (writer ? "writer" : "reader") + " of robot " + id + " (" +
+                             error_text(entity) + "); do the permissions " + permissions +
+                             " allow partition '" + id + "' for it?");
+      }
+      return entity;
+    };
+    r.command_writer = create(r.command, true);
+    (void)create(r.sonar, false);
+    (void)create(r.pose, false);
+  }
+}
+
+dds_entity_t CycloneDdsTransport::command_writer(std::string_view robot_id) const noexcept {
+  if (!per_robot(Topic::kCommand)) {
+    return writers_[kIndex(Topic::kCommand)];
+  }
+  for (const auto& r : robots_) {
+    if (r->id == robot_id) {
+      return r->command_writer;
+    }
+  }
+  return 0;  // a robot the binding does not serve: counted as a failed write
+}
+
+void CycloneDdsTransport::count_matched(const Endpoint& e, std::uint32_t current,
+                                        std::int32_t change) noexcept {
+  auto& m = e.owner->matched_[kIndex(e.topic)];
+  if (e.robot != nullptr) {
+    m.fetch_add(static_cast<std::size_t>(change), std::memory_order_relaxed);  // wraps down
+  } else {
+    m.store(current, std::memory_order_relaxed);
+  }
+}
+
 void CycloneDdsTransport::stop() noexcept {
   if (!started_) {
     return;
@@ -409,6 +537,11 @@ void CycloneDdsTransport::stop() noexcept {
       (void)dds_wait_for_acks(w, kAckTimeout);
     }
   }
+  for (const auto& r : robots_) {
+    if (r->command_writer > 0) {
+      (void)dds_wait_for_acks(r->command_writer, DDS_MSECS(100));
+    }
+  }
   tear_down();
 }
 
@@ -418,8 +551,12 @@ void CycloneDdsTransport::tear_down() noexcept {
     (void)dds_delete(participant_);
   }
   participant_ = 0;
+  publisher_ = 0;
+  subscriber_ = 0;
   writers_.fill(0);
   readers_.fill(0);
+  topics_.fill(0);
+  robots_.clear();  // after the entities: no listener of theirs runs any more
   for (auto& m : matched_) {
     m.store(0, std::memory_order_relaxed);
   }
@@ -437,10 +574,18 @@ void CycloneDdsTransport::on_data_available(dds_entity_t reader, void* arg) {
   const auto& e = *static_cast<const Endpoint*>(arg);
   switch (e.topic) {
     case Topic::kSonar:
-      e.owner->on_sonar(reader);
+      if (e.robot != nullptr) {
+        e.owner->on_sonar(reader, e.robot->sonar_in, e.robot->id);
+      } else {
+        e.owner->on_sonar(reader, e.owner->sonar_in_, {});
+      }
       break;
     case Topic::kPose:
-      e.owner->on_pose(reader);
+      if (e.robot != nullptr) {
+        e.owner->on_pose(reader, e.robot->pose_in, e.robot->id);
+      } else {
+        e.owner->on_pose(reader, e.owner->pose_in_, {});
+      }
       break;
     case Topic::kGoal:
       e.owner->on_goal(reader);
@@ -456,14 +601,12 @@ void CycloneDdsTransport::on_data_available(dds_entity_t reader, void* arg) {
 
 void CycloneDdsTransport::on_subscription_matched(dds_entity_t /*reader*/,
                                                   dds_subscription_matched_status_t s, void* arg) {
-  const auto& e = *static_cast<const Endpoint*>(arg);
-  e.owner->matched_[kIndex(e.topic)].store(s.current_count, std::memory_order_relaxed);
+  count_matched(*static_cast<const Endpoint*>(arg), s.current_count, s.current_count_change);
 }
 
 void CycloneDdsTransport::on_publication_matched(dds_entity_t /*writer*/,
                                                  dds_publication_matched_status_t s, void* arg) {
-  const auto& e = *static_cast<const Endpoint*>(arg);
-  e.owner->matched_[kIndex(e.topic)].store(s.current_count, std::memory_order_relaxed);
+  count_matched(*static_cast<const Endpoint*>(arg), s.current_count, s.current_count_change);
 }
 
 void CycloneDdsTransport::on_requested_deadline_missed(dds_entity_t /*reader*/,
@@ -514,8 +657,13 @@ void take_each(dds_entity_t reader, Msg& scratch, Deliver&& deliver) {
 }
 }  // namespace
 
-void CycloneDdsTransport::on_sonar(dds_entity_t reader) {
-  take_each(reader, sonar_in_, [&](const fuzzynav_msg_SonarScan& m) {
+void CycloneDdsTransport::on_sonar(dds_entity_t reader, fuzzynav_msg_SonarScan& scratch,
+                                   std::string_view robot) {
+  take_each(reader, scratch, [&](const fuzzynav_msg_SonarScan& m) {
+    if (!robot.empty() && view(m.robot_id) != robot) {
+      refuse(Topic::kSonar, robot, view(m.robot_id));
+      return;
+    }
     deliver_sonar(view(m.robot_id), [&](transport::SonarSample& s) {
       s.seq = m.seq;
       s.stamp_ns = m.stamp_ns;
@@ -531,8 +679,13 @@ void CycloneDdsTransport::on_sonar(dds_entity_t reader) {
   });
 }
 
-void CycloneDdsTransport::on_pose(dds_entity_t reader) {
-  take_each(reader, pose_in_, [&](const fuzzynav_msg_Pose2D& m) {
+void CycloneDdsTransport::on_pose(dds_entity_t reader, fuzzynav_msg_Pose2D& scratch,
+                                  std::string_view robot) {
+  take_each(reader, scratch, [&](const fuzzynav_msg_Pose2D& m) {
+    if (!robot.empty() && view(m.robot_id) != robot) {
+      refuse(Topic::kPose, robot, view(m.robot_id));
+      return;
+    }
     deliver_pose(view(m.robot_id), [&](transport::PoseSample& s) {
       s.seq = m.seq;
       s.stamp_ns = m.stamp_ns;
@@ -663,7 +816,8 @@ bool CycloneDdsTransport::write(const transport::CommandSample& s) {
   m.planner_status = static_cast<std::uint8_t>(s.planner_status);
   m.robot_state = static_cast<std::uint8_t>(s.state);
   m.safe_stop = s.safe_stop;
-  return write_msg(Topic::kCommand, &m);
+  const dds_entity_t w = command_writer(s.robot_id.view());
+  return w > 0 && dds_write(w, &m) == DDS_RETCODE_OK;
 }
 
 bool CycloneDdsTransport::write(const transport::StatusSample& s) {

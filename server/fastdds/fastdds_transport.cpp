@@ -23,6 +23,8 @@
 #include <filesystem>
 #include <mutex>
 #include <string>
+#include <string_view>
+#include <vector>
 
 #include "fuzzynav_msgs.h"
 #include "fuzzynav_msgsPubSubTypes.h"
@@ -76,7 +78,10 @@ void add_security_properties(dds::DomainParticipantQos& qos, const transport::Se
 
 }  // namespace
 
-class FastDdsTransport final : public transport::Transport {
+// With the per-robot binding (SecurityOptions::bind_robots), the service reads sonar and pose
+// and writes commands through one publisher and one subscriber per robot, in the partition
+// named after it; the robot role puts all its endpoints in its own partition.
+class FastDdsTransport final : public transport::Transport, public transport::RobotBinding {
  public:
   explicit FastDdsTransport(const transport::TransportOptions& options) : Transport(options) {}
   ~FastDdsTransport() override { FastDdsTransport::stop(); }
@@ -104,22 +109,29 @@ class FastDdsTransport final : public transport::Transport {
   class ReaderListener final : public dds::DataReaderListener {
    public:
     using Handler = void (FastDdsTransport::*)(const Msg&);
-    ReaderListener(FastDdsTransport& owner, Topic topic, Handler handler)
-        : owner_(owner), topic_(topic), handler_(handler) {}
+    // `robot` not empty: the reader of that robot's partition, which takes only its samples.
+    ReaderListener(FastDdsTransport& owner, Topic topic, Handler handler, std::string robot = {})
+        : owner_(owner), topic_(topic), handler_(handler), robot_(std::move(robot)) {}
 
     void on_data_available(dds::DataReader* reader) override {
       dds::SampleInfo info;
       // Bounded: a flood cannot pin the listener thread here forever.
       for (int i = 0;
            i < 1024 && reader->take_next_sample(&msg_, &info) == ReturnCode_t::RETCODE_OK; ++i) {
-        if (info.valid_data) {
-          (owner_.*handler_)(msg_);
+        if (!info.valid_data) {
+          continue;
         }
+        if (!robot_.empty() && view(msg_.robot_id()) != robot_) {
+          owner_.refuse(topic_, robot_, view(msg_.robot_id()));
+          continue;
+        }
+        (owner_.*handler_)(msg_);
       }
     }
     void on_subscription_matched(dds::DataReader* /*reader*/,
                                  const dds::SubscriptionMatchedStatus& status) override {
-      owner_.matched_[kIndex(topic_)].store(static_cast<std::size_t>(status.current_count));
+      owner_.count_matched(topic_, !robot_.empty(), status.current_count,
+                           status.current_count_change);
     }
     void on_requested_deadline_missed(dds::DataReader* /*reader*/,
                                       const dds::RequestedDeadlineMissedStatus& status) override {
@@ -139,15 +151,18 @@ class FastDdsTransport final : public transport::Transport {
     FastDdsTransport& owner_;
     Topic topic_;
     Handler handler_;
+    std::string robot_;
     Msg msg_;
   };
 
   class WriterListener final : public dds::DataWriterListener {
    public:
-    WriterListener(FastDdsTransport& owner, Topic topic) : owner_(owner), topic_(topic) {}
+    // `per_robot`: one of several writers of the topic (counts add up).
+    WriterListener(FastDdsTransport& owner, Topic topic, bool per_robot = false)
+        : owner_(owner), topic_(topic), per_robot_(per_robot) {}
     void on_publication_matched(dds::DataWriter* /*writer*/,
                                 const dds::PublicationMatchedStatus& status) override {
-      owner_.matched_[kIndex(topic_)].store(static_cast<std::size_t>(status.current_count));
+      owner_.count_matched(topic_, per_robot_, status.current_count, status.current_count_change);
     }
     void on_offered_deadline_missed(dds::DataWriter* /*writer*/,
                                     const dds::OfferedDeadlineMissedStatus& status) override {
@@ -161,7 +176,43 @@ class FastDdsTransport final : public transport::Transport {
    private:
     FastDdsTransport& owner_;
     Topic topic_;
+    bool per_robot_;
   };
+
+  // The endpoints of one robot's partition (service role with the binding).
+  struct RobotEndpoints {
+    RobotEndpoints(FastDdsTransport& owner, const std::string& robot_id)
+        : id(robot_id),
+          command_listener(owner, Topic::kCommand, true),
+          sonar_listener(owner, Topic::kSonar, &FastDdsTransport::on_sonar, robot_id),
+          pose_listener(owner, Topic::kPose, &FastDdsTransport::on_pose, robot_id) {}
+    std::string id;
+    dds::Publisher* publisher = nullptr;
+    dds::Subscriber* subscriber = nullptr;
+    dds::DataWriter* command_writer = nullptr;
+    WriterListener command_listener;
+    ReaderListener<fuzzynav::msg::SonarScan> sonar_listener;
+    ReaderListener<fuzzynav::msg::Pose2D> pose_listener;
+  };
+
+  // Topics read or written per robot partition by the service when the binding is on.
+  [[nodiscard]] bool per_robot(Topic topic) const noexcept {
+    return options().role == transport::Role::kService &&
+           transport::robot_binding(options().security) &&
+           (topic == Topic::kSonar || topic == Topic::kPose || topic == Topic::kCommand);
+  }
+  void count_matched(Topic topic, bool add, int current, int change) noexcept {
+    auto& m = matched_[kIndex(topic)];
+    if (add) {
+      m.fetch_add(static_cast<std::size_t>(change), std::memory_order_relaxed);  // wraps down
+    } else {
+      m.store(static_cast<std::size_t>(current), std::memory_order_relaxed);
+    }
+  }
+  void refuse(Topic topic, std::string_view partition, std::string_view robot_id) noexcept {
+    refuse_sample(backend_name(), transport::to_string(topic), partition, robot_id);
+  }
+  void create_robot_endpoints();
 
   void on_sonar(const fuzzynav::msg::SonarScan& m);
   void on_pose(const fuzzynav::msg::Pose2D& m);
@@ -172,12 +223,15 @@ class FastDdsTransport final : public transport::Transport {
   template <class PubSubType, class Msg>
   void create_endpoints(Topic topic, ReaderListener<Msg>* listener);
   void tear_down() noexcept;
+  [[nodiscard]] dds::DataWriter* command_writer(std::string_view robot_id) const noexcept;
 
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
   std::array<dds::DataWriter*, transport::kTopicCount> writers_{};
   std::array<dds::DataReader*, transport::kTopicCount> readers_{};
+  std::array<dds::Topic*, transport::kTopicCount> topics_{};
+  std::vector<std::unique_ptr<RobotEndpoints>> robots_;
   std::array<std::unique_ptr<WriterListener>, transport::kTopicCount> writer_listeners_{};
   std::array<std::atomic<std::size_t>, transport::kTopicCount> matched_{};
 
@@ -238,8 +292,19 @@ void FastDdsTransport::start() {
                    security.permissions + "); the Fast DDS log above says which"
              : ""));
   }
-  publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+  if (options().role == transport::Role::kRobot && transport::robot_binding(security)) {
+    const std::string problem = transport::robot_partition_problem(security.partition);
+    if (!problem.empty()) {
+      tear_down();
+      throw transport::TransportError("fastdds: DDS Security robot binding: " + problem);
+    }
+    pub_qos.partition().push_back(security.partition.c_str());
+    sub_qos.partition().push_back(security.partition.c_str());
+  }
+  publisher_ = participant_->create_publisher(pub_qos);
+  subscriber_ = participant_->create_subscriber(sub_qos);
   if (publisher_ == nullptr || subscriber_ == nullptr) {
     tear_down();
     throw transport::TransportError("fastdds: cannot create publisher/subscriber");
@@ -250,6 +315,7 @@ void FastDdsTransport::start() {
     create_endpoints<fuzzynav::msg::GoalPubSubType>(Topic::kGoal, &goal_listener_);
     create_endpoints<fuzzynav::msg::SteeringCommandPubSubType>(Topic::kCommand, &command_listener_);
     create_endpoints<fuzzynav::msg::PlannerStatusPubSubType>(Topic::kStatus, &status_listener_);
+    create_robot_endpoints();
   } catch (...) {
     tear_down();
     throw;
@@ -276,6 +342,10 @@ void FastDdsTransport::create_endpoints(Topic topic, ReaderListener<Msg>* listen
   }
   const std::string where = options().qos_file.empty() ? "(no QoS file)" : options().qos_file;
   const auto t = kIndex(topic);
+  topics_[t] = dds_topic;
+  if (per_robot(topic)) {
+    return;  // create_robot_endpoints()
+  }
   if (transport::publishes(role, topic)) {
     const std::string profile = std::string(transport::to_string(topic)) + "_writer";
     writer_listeners_[t] = std::make_unique<WriterListener>(*this, topic);
@@ -307,6 +377,58 @@ void FastDdsTransport::create_endpoints(Topic topic, ReaderListener<Msg>* listen
   }
 }
 
+void FastDdsTransport::create_robot_endpoints() {
+  if (!per_robot(Topic::kSonar)) {
+    return;
+  }
+  const std::string where = options().qos_file.empty() ? "(no QoS file)" : options().qos_file;
+  const std::string& permissions = options().security.permissions;
+  for (const std::string& id : options().security.robots) {
+    const std::string problem = transport::robot_partition_problem(id);
+    if (!problem.empty()) {
+      throw transport::TransportError("fastdds: DDS Security robot binding: " + problem);
+    }
+    auto& r = *robots_.emplace_back(std::make_unique<RobotEndpoints>(*this, id));
+    dds::PublisherQos pub_qos = dds::PUBLISHER_QOS_DEFAULT;
+    pub_qos.partition().push_back(id.c_str());
+    dds::SubscriberQos sub_qos = dds::SUBSCRIBER_QOS_DEFAULT;
+    sub_qos.partition().push_back(id.c_str());
+    r.publisher = participant_->create_publisher(pub_qos);
+    r.subscriber = participant_->create_subscriber(sub_qos);
+    if (r.publisher == nullptr || r.subscriber == nullptr) {
+      throw transport::TransportError(
+          "fastdds: cannot create the publisher/subscriber of "
+          "partition " +
+          id);
+    }
+    r.command_writer =
+        r.publisher->create_datawriter_with_profile(topics_[kIndex(Topic::kCommand)], "cmd_writer",
+                                                    &r.command_listener, dds::StatusMask::all());
+    dds::DataReader* sonar = r.subscriber->create_datareader_with_profile(
+        topics_[kIndex(Topic::kSonar)], "sonar_reader", &r.sonar_listener, dds::StatusMask::all());
+    dds::DataReader* pose = r.subscriber->create_datareader_with_profile(
+        topics_[kIndex(Topic::kPose)], "pose_reader", &r.pose_listener, dds::StatusMask::all());
+    if (r.command_writer == nullptr || sonar == nullptr || pose == nullptr) {
+      throw transport::TransportError(
+          where + ": cannot create the command writer or the sonar/pose readers of robot " + id +
+          " (its partition); do the permissions " + permissions + " allow partition '" + id +
+          "' for them?");
+    }
+  }
+}
+
+dds::DataWriter* FastDdsTransport::command_writer(std::string_view robot_id) const noexcept {
+  if (!per_robot(Topic::kCommand)) {
+    return writers_[kIndex(Topic::kCommand)];
+  }
+  for (const auto& r : robots_) {
+    if (r->id == robot_id) {
+      return r->command_writer;
+    }
+  }
+  return nullptr;  // a robot the binding does not serve: counted as a failed write
+}
+
 void FastDdsTransport::stop() noexcept {
   if (!started_) {
     return;
@@ -317,6 +439,12 @@ void FastDdsTransport::stop() noexcept {
   for (dds::DataWriter* w : writers_) {
     if (w != nullptr) {
       (void)w->wait_for_acknowledgments(eprosima::fastrtps::Duration_t{0, 500'000'000});
+    }
+  }
+  for (const auto& r : robots_) {
+    if (r->command_writer != nullptr) {
+      (void)r->command_writer->wait_for_acknowledgments(
+          eprosima::fastrtps::Duration_t{0, 100'000'000});
     }
   }
   tear_down();
@@ -333,6 +461,8 @@ void FastDdsTransport::tear_down() noexcept {
   subscriber_ = nullptr;
   writers_.fill(nullptr);
   readers_.fill(nullptr);
+  topics_.fill(nullptr);
+  robots_.clear();  // after the entities: no listener of theirs runs any more
 }
 
 // --- receiving: wire message -> plain sample, on the listener thread ---
@@ -474,7 +604,7 @@ bool FastDdsTransport::write(const transport::GoalSample& s) {
 }
 
 bool FastDdsTransport::write(const transport::CommandSample& s) {
-  dds::DataWriter* w = writers_[kIndex(Topic::kCommand)];
+  dds::DataWriter* w = command_writer(s.robot_id.view());
   auto& m = command_msg_;
   m.robot_id(s.robot_id.c_str());
   m.seq(s.seq);

@@ -7,6 +7,9 @@
 #include <string>
 #include <string_view>
 #include <utility>
+#include <vector>
+
+#include "server/transport/fixed_string.hpp"
 
 namespace fuzzynav::server::transport {
 
@@ -23,7 +26,37 @@ struct SecurityOptions {
   // their writes count as failed) instead of failing start(). Readers never are. For
   // fuzzynav-sim --no-goal on a robot identity, whose permissions rightly forbid goals.
   bool skip_denied_writers = false;
+
+  // Per-robot binding (with `enabled` only): every robot's sonar, pose and commands travel in
+  // a DDS partition named after its robot id, which its permissions alone grant. The service
+  // reads each listed robot's partition with readers of its own and drops samples keyed with
+  // another id; it writes each robot's commands in that robot's partition. Goals and status
+  // stay in the default partition. Off: topic-level permissions only (round-2 behaviour).
+  bool bind_robots = true;
+  std::vector<std::string> robots;  // service role: the robot ids served (one partition each)
+  std::string partition;            // robot role: this robot's id
 };
+
+// Whether the per-robot binding applies to a participant with these options.
+inline bool robot_binding(const SecurityOptions& s) noexcept {
+  return s.enabled && s.bind_robots;
+}
+
+// Empty when `id` can name a robot's partition, else why not. DDS partition names are
+// fnmatch patterns, so wildcard characters would widen the partition to other robots.
+inline std::string robot_partition_problem(std::string_view id) {
+  if (id.empty()) {
+    return "a robot id must not be empty";
+  }
+  if (id.size() > kMaxRobotIdLength) {
+    return "robot id '" + std::string(id) + "' is longer than " +
+           std::to_string(kMaxRobotIdLength) + " characters";
+  }
+  if (id.find_first_of("*?[]\\") != std::string_view::npos) {
+    return "robot id '" + std::string(id) + "' contains a partition wildcard (* ? [ ] \\)";
+  }
+  return {};
+}
 
 // The six documents with their config key names, for checks and messages.
 inline std::array<std::pair<std::string_view, const std::string*>, 6> security_files(

@@ -2,7 +2,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "core/params/config_error.hpp"
 #include "server/transport/config_search.hpp"
@@ -38,11 +40,42 @@ void add_transport_params(params::Schema& schema) {
                           "governance document, S/MIME-signed by the permissions CA"));
   schema.add(params::path("dds.security.permissions", "pki/fuzzynavd/permissions.p7s",
                           "this participant's permissions, S/MIME-signed by the permissions CA"));
+  schema.add(params::boolean("dds.security.bind_robots", true,
+                             "per-robot DDS partitions: a robot identity reaches only its own "
+                             "sonar, pose and commands (needs permissions that grant them)"));
+  schema.add(params::section("dds.security.robots",
+                             "fuzzynavd with bind_robots: the list of robot ids it serves"));
 }
 
 namespace {
 
-SecurityOptions security_options_from(const params::ParamValues& values) {
+// dds.security.robots: a YAML list of distinct robot ids, each a valid partition name.
+std::vector<std::string> robot_list(const params::ParamValues& values) {
+  const char* key = "dds.security.robots";
+  const YAML::Node node = values.section(key);
+  std::vector<std::string> ids;
+  if (!node || node.IsNull()) {
+    return ids;
+  }
+  if (!node.IsSequence()) {
+    values.fail(key, "must be a list of robot ids, e.g. [robot1, robot2]");
+  }
+  std::set<std::string> seen;
+  for (const YAML::Node& item : node) {
+    const std::string id = item.IsScalar() ? item.Scalar() : std::string();
+    std::string problem = item.IsScalar() ? robot_partition_problem(id) : "not a robot id";
+    if (problem.empty() && !seen.insert(id).second) {
+      problem = "robot id '" + id + "' is listed twice";
+    }
+    if (!problem.empty()) {
+      throw params::ConfigError(values.file(), params::line_of(item), key, problem);
+    }
+    ids.push_back(id);
+  }
+  return ids;
+}
+
+SecurityOptions security_options_from(const params::ParamValues& values, Role role) {
   SecurityOptions s;
   s.enabled = values.boolean("dds.security.enabled");
   s.identity_ca = values.text("dds.security.identity_ca");
@@ -51,6 +84,13 @@ SecurityOptions security_options_from(const params::ParamValues& values) {
   s.permissions_ca = values.text("dds.security.permissions_ca");
   s.governance = values.text("dds.security.governance");
   s.permissions = values.text("dds.security.permissions");
+  s.bind_robots = values.boolean("dds.security.bind_robots");
+  s.robots = robot_list(values);
+  if (robot_binding(s) && role == Role::kService && s.robots.empty()) {
+    values.fail("dds.security.robots",
+                "list the robot ids this daemon serves (each gets its own DDS partition), or "
+                "set dds.security.bind_robots: false");
+  }
   if (s.enabled) {
     // Checked here, where the key's file and line are known; the backends check again.
     for (const auto& [name, path] : security_files(s)) {
@@ -86,7 +126,7 @@ TransportOptions transport_options_from(const params::ParamValues& values, Role 
   if (role != Role::kService) {
     o.participant_name = std::string("fuzzynav_") + std::string(to_string(role));
   }
-  o.security = security_options_from(values);
+  o.security = security_options_from(values, role);
   return o;
 }
 

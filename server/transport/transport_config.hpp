@@ -11,12 +11,14 @@ namespace fuzzynav::server::transport {
 
 // Adds dds.backend, dds.domain_id, dds.fastdds_profiles, dds.cyclonedds_config,
 // dds.topic_prefix, dds.participant_name and dds.security.* (enabled, identity_ca,
-// identity_certificate, private_key, permissions_ca, governance, permissions).
+// identity_certificate, private_key, permissions_ca, governance, permissions, bind_robots,
+// robots).
 void add_transport_params(core::params::Schema& schema);
 
 // Options for `role` from validated values; the QoS file of the chosen backend must exist
 // (ConfigError naming file, line and key otherwise); with dds.security.enabled, so must every
-// security document. `backend_override` replaces dds.backend
+// security document, and the service role with bind_robots needs a robots list.
+// `backend_override` replaces dds.backend
 // when not empty (the --backend flag).
 TransportOptions transport_options_from(const core::params::ParamValues& values, Role role,
                                         const std::string& backend_override = "");

@@ -55,6 +55,9 @@ void DdsLink::start(const EpisodeSetup& setup) {
     // A robot identity may not publish goals: with --no-goal the goal writer it would be
     // refused is left out rather than failing the link.
     o.security.skip_denied_writers = !options_.publish_goal;
+    // With DDS Security the robot's endpoints live in its own partition, which only its
+    // identity's permissions grant (SecurityOptions::bind_robots).
+    o.security.partition = options_.robot_id;
     o.max_robots = 4;  // we only read our own commands
     transport_ = transport::make_transport(o);
     transport_->start();

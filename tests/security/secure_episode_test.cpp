@@ -1,16 +1,19 @@
 // A secured closed loop with the real programs, each with its own identity: fuzzynavd
-// (fuzzynavd), fuzzynav-ctl goal (operator) and fuzzynav-sim --no-goal (robot1, whose
-// permissions forbid goals). Meanwhile two intruders in this process (no security; a genuine
-// certificate with self-signed permissions) publish a goal for robot1 far behind it and sonar
-// for a robot "victim": the episode still reaches the world's goal (no intruder goal reached
-// the planner) and the daemon never hears of "victim".
+// (fuzzynavd, serving robot1 and robot2 with the per-robot binding), fuzzynav-ctl goal
+// (operator) and two fuzzynav-sim --no-goal at once (robot1 and robot2, whose permissions forbid
+// goals and grant each only its own partition). Meanwhile two intruders in this process (no
+// security; a genuine certificate with self-signed permissions) publish a goal for robot1 far
+// behind it and sonar for a robot "victim": the episode still reaches the world's goal (no intruder
+// goal reached the planner) and the daemon never hears of "victim".
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
 #include <fstream>
+#include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "tests/integration/process.hpp"
 #include "tests/security/secure_fixture.hpp"
@@ -22,7 +25,8 @@ using namespace std::chrono_literals;
 using server::transport::Role;
 
 // A dds section for `backend` with the identity `name` of the test PKI (absolute paths).
-std::string dds_section(const std::string& backend, const std::string& name) {
+std::string dds_section(const std::string& backend, const std::string& name,
+                        const std::string& extra = "") {
   return "dds:\n  backend: " + backend + "\n  domain_id: " + std::to_string(kEpisodeDomain) +
          "\n  fastdds_profiles: " + src("config/qos/fastdds_profiles.xml") +
          "\n  cyclonedds_config: " + src("config/qos/cyclonedds.xml") +
@@ -31,7 +35,7 @@ std::string dds_section(const std::string& backend, const std::string& name) {
          "\n    private_key: " + pki(name + "/key.pem") +
          "\n    permissions_ca: " + pki("permissions_ca.pem") +
          "\n    governance: " + pki("governance.p7s") +
-         "\n    permissions: " + pki(name + "/permissions.p7s") + "\n";
+         "\n    permissions: " + pki(name + "/permissions.p7s") + "\n" + extra;
 }
 
 std::string write_file(const TempDir& dir, const std::string& name, const std::string& text) {
@@ -55,8 +59,8 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
   const std::string daemon_config =
       write_file(dir, "fuzzynavd.yaml",
                  "planner:\n  config: " + src("config/planner.yaml") + "\n" +
-                     dds_section(GetParam().daemon, "fuzzynavd"));
-  const std::string robot_config = write_file(dir, "robot1.yaml", dds_section(clients, "robot1"));
+                     dds_section(GetParam().daemon, "fuzzynavd", "    robots: [robot1, robot2]\n"));
+  const std::vector<std::string> robots = {"robot1", "robot2"};
   const std::string operator_config =
       write_file(dir, "operator.yaml", dds_section(clients, "operator"));
   auto daemon = start_daemon(dir, daemon_config);
@@ -94,24 +98,40 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
                      }
                    })};
 
-  ChildProcess ctl({bin("fuzzynav-ctl"), "--config", operator_config, "goal", "robot1", "10", "0",
-                    "--tolerance", "0.5", "--timeout", "30"},
-                   dir.file("ctl"));
-  const auto ctl_rc = ctl.wait_exit(40s);
-  ASSERT_TRUE(ctl_rc.has_value()) << "fuzzynav-ctl goal hung";
-  ASSERT_EQ(*ctl_rc, 0) << ctl.err() << "\ndaemon:\n" << daemon->err();
+  for (const std::string& robot : robots) {
+    ChildProcess ctl({bin("fuzzynav-ctl"), "--config", operator_config, "goal", robot, "10", "0",
+                      "--tolerance", "0.5", "--timeout", "30"},
+                     dir.file("ctl_" + robot));
+    const auto ctl_rc = ctl.wait_exit(40s);
+    ASSERT_TRUE(ctl_rc.has_value()) << "fuzzynav-ctl goal hung";
+    ASSERT_EQ(*ctl_rc, 0) << ctl.err() << "\ndaemon:\n" << daemon->err();
+  }
 
-  ChildProcess sim({bin("fuzzynav-sim"), "run", "--world", src("config/worlds/open_field.txt"),
-                    "--link", "dds", "--robot-id", "robot1", "--no-goal", "--dds-config",
-                    robot_config, "--json", dir.file("robot1.json")},
-                   dir.file("sim"));
-  const auto sim_rc = sim.wait_exit(90s);
-  ASSERT_TRUE(sim_rc.has_value()) << "the episode did not end";
-  EXPECT_EQ(*sim_rc, 0) << sim.err();
-  EXPECT_NE(sim.out().find("reached"), std::string::npos) << sim.out() << sim.err() << "\ndaemon:\n"
-                                                          << daemon->err();
+  // Both robots at once, each with its own identity and partition.
+  std::vector<std::unique_ptr<ChildProcess>> sims;
+  for (const std::string& robot : robots) {
+    const std::string config = write_file(dir, robot + ".yaml", dds_section(clients, robot));
+    sims.push_back(std::make_unique<ChildProcess>(
+        std::vector<std::string>{bin("fuzzynav-sim"), "run", "--world",
+                                 src("config/worlds/open_field.txt"), "--link", "dds", "--robot-id",
+                                 robot, "--no-goal", "--dds-config", config, "--json",
+                                 dir.file(robot + ".json")},
+        dir.file("sim_" + robot)));
+  }
+  for (std::size_t i = 0; i < sims.size(); ++i) {
+    ChildProcess& sim = *sims[i];
+    const auto sim_rc = sim.wait_exit(90s);
+    ASSERT_TRUE(sim_rc.has_value()) << robots[i] << ": the episode did not end";
+    EXPECT_EQ(*sim_rc, 0) << sim.err();
+    EXPECT_NE(sim.out().find("reached"), std::string::npos)
+        << robots[i] << ": " << sim.out() << sim.err() << "\ndaemon:\n"
+        << daemon->err();
+  }
   const std::string log = daemon->err() + daemon->out();
   EXPECT_NE(log.find("robot1"), std::string::npos) << log;
+  EXPECT_NE(log.find("robot2"), std::string::npos) << log;
+  EXPECT_EQ(log.find("identity mismatch"), std::string::npos) << "legit robots were refused:\n"
+                                                              << log;
   EXPECT_EQ(log.find("victim"), std::string::npos) << "intruder sonar reached the daemon:\n" << log;
   EXPECT_EQ(
       plain->counters().received[static_cast<std::size_t>(server::transport::Topic::kCommand)], 0U);

@@ -56,8 +56,27 @@ inline server::transport::TransportOptions secure_options(
   o.max_robots = 8;
   if (security) {
     o.security = *security;
+    // The per-robot binding (on by default): the service serves robot1 and robot2, a robot
+    // lives in the partition of its name unless the test says otherwise.
+    if (role == server::transport::Role::kService && o.security.robots.empty()) {
+      o.security.robots = {"robot1", "robot2"};
+    }
+    if (role == server::transport::Role::kRobot && o.security.partition.empty()) {
+      o.security.partition = name;
+    }
   }
   return o;
+}
+
+// A one-reading sonar scan of `robot`.
+inline server::transport::SonarSample sonar_of(const std::string& robot, std::uint64_t seq) {
+  server::transport::SonarSample s;
+  s.robot_id.assign(robot);
+  s.seq = seq;
+  s.reading_count = 1;
+  s.received_count = 1;
+  s.readings[0] = {0.0, 0.0, 0.0, 1.0, 0.05, 5.0, 0.3, true};
+  return s;
 }
 
 inline std::unique_ptr<server::transport::Transport> start_transport(

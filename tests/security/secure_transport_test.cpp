@@ -21,16 +21,6 @@ using server::transport::Transport;
 
 constexpr auto kIdx = [](Topic t) { return static_cast<std::size_t>(t); };
 
-server::transport::SonarSample sonar_of(const std::string& robot, std::uint64_t seq) {
-  server::transport::SonarSample s;
-  s.robot_id.assign(robot);
-  s.seq = seq;
-  s.reading_count = 1;
-  s.received_count = 1;
-  s.readings[0] = {0.0, 0.0, 0.0, 1.0, 0.05, 5.0, 0.3, true};
-  return s;
-}
-
 server::transport::GoalSample goal_of(const std::string& robot, std::uint64_t seq, double x_m) {
   server::transport::GoalSample g;
   g.robot_id.assign(robot);
@@ -66,7 +56,10 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
                             kTransportDomain);
   auto plain = start_transport(Role::kRobot, pairing.plain, "plain_intruder", std::nullopt,
                                kTransportDomain);
-  auto rogue = start_transport(Role::kRobot, pairing.rogue, "rogue_intruder", rogue_identity(),
+  // The rogue claims robot1's partition (its self-signed permissions allow every partition).
+  auto rogue_security = rogue_identity();
+  rogue_security.partition = "robot1";
+  auto rogue = start_transport(Role::kRobot, pairing.rogue, "rogue_intruder", rogue_security,
                                kTransportDomain);
 
   // The permitted endpoints find each other through authentication and access control.

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "core/params/config_error.hpp"
 #include "server/transport/transport_config.hpp"
@@ -75,6 +76,67 @@ TEST(SecurityConfig, OffByDefault) {
   std::ofstream(path) << "dds:\n  fastdds_profiles: " << src("config/qos/fastdds_profiles.xml")
                       << "\n";
   EXPECT_FALSE(server::transport::load_transport_options(path, Role::kService).security.enabled);
+}
+
+// A daemon config (fuzzynavd's identity) whose dds.security section ends with `tail`.
+std::string write_daemon_config(const TempDir& dir, const std::string& tail) {
+  std::filesystem::create_directory_symlink(FUZZYNAV_TEST_PKI_DIR, dir.path() / "pki");
+  const std::string path = dir.file("fuzzynavd.yaml");
+  std::ofstream(path) << "dds:\n"
+                      << "  fastdds_profiles: " << src("config/qos/fastdds_profiles.xml") << "\n"
+                      << "  security:\n"
+                      << "    enabled: true\n"
+                      << "    identity_ca: pki/identity_ca.pem\n"
+                      << "    identity_certificate: pki/fuzzynavd/cert.pem\n"
+                      << "    private_key: pki/fuzzynavd/key.pem\n"
+                      << "    permissions_ca: pki/permissions_ca.pem\n"
+                      << "    governance: pki/governance.p7s\n"
+                      << "    permissions: pki/fuzzynavd/permissions.p7s\n"
+                      << tail;  // from line 11
+  return path;
+}
+
+core::params::ConfigError daemon_config_error(const std::string& path) {
+  try {
+    (void)server::transport::load_transport_options(path, Role::kService);
+  } catch (const core::params::ConfigError& e) {
+    return e;
+  }
+  ADD_FAILURE() << path << " was accepted";
+  return {path, 0, "", "accepted"};
+}
+
+TEST(SecurityConfig, RobotBindingListsTheRobots) {
+  TempDir dir("sec_cfg_robots");
+  const auto o = server::transport::load_transport_options(
+      write_daemon_config(dir, "    robots: [robot1, robot2]\n"), Role::kService);
+  EXPECT_TRUE(o.security.bind_robots) << "the binding is on by default";
+  EXPECT_EQ(o.security.robots, (std::vector<std::string>{"robot1", "robot2"}));
+}
+
+TEST(SecurityConfig, RobotBindingWithoutRobotsIsRefused) {
+  TempDir dir("sec_cfg_no_robots");
+  const auto e = daemon_config_error(write_daemon_config(dir, ""));
+  EXPECT_EQ(e.key(), "dds.security.robots");
+  EXPECT_NE(e.reason().find("bind_robots: false"), std::string::npos) << e.what();
+}
+
+TEST(SecurityConfig, RobotIdsMustNamePlainPartitions) {
+  for (const char* bad : {"[robot1, 'robot*']", "[robot1, robot1]", "[robot1, '']", "robot1"}) {
+    TempDir dir("sec_cfg_bad_robot");
+    const auto e =
+        daemon_config_error(write_daemon_config(dir, std::string("    robots: ") + bad + "\n"));
+    EXPECT_EQ(e.key(), "dds.security.robots") << bad << ": " << e.what();
+    EXPECT_EQ(e.line(), 11) << bad << ": " << e.what();
+  }
+}
+
+TEST(SecurityConfig, RobotBindingOffNeedsNoRobots) {
+  TempDir dir("sec_cfg_unbound");
+  const auto o = server::transport::load_transport_options(
+      write_daemon_config(dir, "    bind_robots: false\n"), Role::kService);
+  EXPECT_FALSE(o.security.bind_robots);
+  EXPECT_TRUE(o.security.robots.empty());
 }
 
 }  // namespace

@@ -1,11 +1,23 @@
-      <!-- fuzzynavd: reads every robot's sonar and pose and the operators' goals; commands the
-           robots and reports status -->
+      <!-- fuzzynavd: reads every robot's sonar and pose and commands every robot, in any robot
+           partition (the pattern "*" with the per-robot binding) -->
       <allow_rule>
         <domains><id_range><min>0</min><max>230</max></id_range></domains>
         <publish>
-          <topics><topic>@PREFIX@/cmd</topic><topic>@PREFIX@/status</topic></topics>
+          <topics><topic>@PREFIX@/cmd</topic></topics>
+@ROBOT_PARTITIONS@
         </publish>
         <subscribe>
-          <topics><topic>@PREFIX@/sonar</topic><topic>@PREFIX@/pose</topic><topic>@PREFIX@/goal</topic></topics>
+          <topics><topic>@PREFIX@/sonar</topic><topic>@PREFIX@/pose</topic></topics>
+@ROBOT_PARTITIONS@
+        </subscribe>
+      </allow_rule>
+      <!-- ... and the operators' goals, and reports status, in the default partition -->
+      <allow_rule>
+        <domains><id_range><min>0</min><max>230</max></id_range></domains>
+        <publish>
+          <topics><topic>@PREFIX@/status</topic></topics>
+        </publish>
+        <subscribe>
+          <topics><topic>@PREFIX@/goal</topic></topics>
         </subscribe>
       </allow_rule>
