@@ -1,6 +1,7 @@
 #include "server/config/daemon_config.hpp"
 
 #include <cmath>
+#include <filesystem>
 
 #include "core/params/config_error.hpp"
 #include "core/params/yaml_loader.hpp"
@@ -13,6 +14,9 @@ namespace fuzzynav::server::config {
 namespace params = core::params;
 
 namespace {
+
+// Every per-robot table is sized once at start (tens of kB per robot: server/README.md).
+constexpr std::int64_t kMaxRobotsBound = 4096;
 
 std::int64_t to_ns(double seconds) {
   return static_cast<std::int64_t>(std::llround(seconds * 1e9));
@@ -33,12 +37,17 @@ params::Schema build_schema() {
   s.add(real("loop.status_rate_hz", "Hz", 0.1, 100.0, 2.0, "fuzzynav/status per robot"));
   s.add(real("loop.test_stall_s", "s", 0.0, 60.0, 0.0,
              "testing only: after 1 s the control loop stalls once for this long"));
+  s.add(text("loop.timing_report", "\"\"",  // YAML for the empty string: no report
+             "at a clean exit, write the loop's timing histograms (lateness, compute, slack, "
+             "reaction: every bucket, p50/p99/p99.9/max) and counters here as JSON (relative to "
+             "this file's folder); empty: none"));
   s.add(real("inputs.sonar_stale_timeout_s", "s", 0.01, 60.0, 0.5,
              "sonar older than this (service receive clock) => safe stop, status stale"));
   s.add(real("inputs.pose_stale_timeout_s", "s", 0.01, 60.0, 0.5, "same for pose"));
   s.add(real("inputs.max_range_m", "m", 0.1, 1000.0, 100.0,
              "a reading whose range or max_range exceeds this is invalid"));
-  s.add(integer("robots.max_robots", "", 1, 1024, 16, "robots served at once (fixed tables)"));
+  s.add(integer("robots.max_robots", "", 1, kMaxRobotsBound, 16,
+                "robots served at once (fixed tables)"));
   s.add(real("robots.expire_timeout_s", "s", 0.1, 3600.0, 10.0,
              "a robot with no input for this long is forgotten (its state reset)"));
   s.add(real("robot.radius_m", "m", 0.01, 10.0, 0.3,
@@ -95,6 +104,13 @@ DaemonConfig load_daemon_config(const std::string& path, const std::string& back
       static_cast<std::uint32_t>(v.integer("loop.max_consecutive_misses"));
   c.loop.status_period_ns = to_ns(1.0 / v.real("loop.status_rate_hz"));
   c.loop.watchdog_stall_ns = to_ns(v.real("loop.test_stall_s"));
+  if (const std::string& report = v.text("loop.timing_report"); !report.empty()) {
+    std::filesystem::path p(report);
+    if (p.is_relative()) {
+      p = std::filesystem::path(path).parent_path() / p;
+    }
+    c.loop.timing_report = p.lexically_normal().string();
+  }
   c.inputs.sonar_stale_ns = to_ns(v.real("inputs.sonar_stale_timeout_s"));
   c.inputs.pose_stale_ns = to_ns(v.real("inputs.pose_stale_timeout_s"));
   c.inputs.max_range_m = v.real("inputs.max_range_m");

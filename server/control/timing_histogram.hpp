@@ -29,6 +29,10 @@ class TimingHistogram {
 
   [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
   [[nodiscard]] std::int64_t max_ns() const noexcept { return max_ns_; }
+  // Samples in bucket b (values up to upper_edge(b)); 0 for b out of range.
+  [[nodiscard]] std::uint64_t bucket(std::size_t b) const noexcept {
+    return b < kBucketCount ? buckets_[b] : 0;
+  }
   // Smallest bucket edge at or below which a fraction q in [0, 1] of the samples lie.
   [[nodiscard]] std::int64_t percentile_ns(double q) const noexcept {
     if (count_ == 0) {

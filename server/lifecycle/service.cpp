@@ -1,5 +1,6 @@
 #include "server/lifecycle/service.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 
 #include "server/config/daemon_config.hpp"
 #include "server/control/control_loop.hpp"
+#include "server/control/timing_report.hpp"
 #include "server/lifecycle/event_logger.hpp"
 #include "server/lifecycle/realtime.hpp"
 #include "server/lifecycle/signal_watch.hpp"
@@ -103,6 +105,7 @@ class Service {
  private:
   void reload();
   std::string status_line() const;
+  void write_timing_report_if_asked() const;
 
   ServiceOptions options_;
   std::shared_ptr<spdlog::logger> log_;
@@ -136,6 +139,8 @@ int Service::run() {
   EventLogger events(*loop_, log_, cfg.logging.rate_limit_ns);
 
   std::thread control([this, rt = cfg.realtime] {
+    // Named, so that per-thread CPU (top -H, /proc/<pid>/task) tells it from the DDS threads.
+    (void)pthread_setname_np(pthread_self(), "fuzzynav-ctrl");
     apply_thread_settings(rt, *log_);
     control::SystemClock clock;
     loop_->run(stop_, clock);
@@ -180,6 +185,7 @@ int Service::run() {
   notifier_.stopping();
   stop_.store(true, std::memory_order_release);
   control.join();  // the loop sends its final stop commands before returning
+  write_timing_report_if_asked();
   if (reload_thread_.joinable()) {
     reload_thread_.join();
   }
@@ -188,6 +194,19 @@ int Service::run() {
   log_->info("stopped after {} cycles", loop_->stats().cycles);
   log_->flush();
   return kExitOk;
+}
+
+void Service::write_timing_report_if_asked() const {
+  const std::string& path = configs_.current().config.loop.timing_report;
+  if (path.empty()) {
+    return;
+  }
+  try {
+    control::write_timing_report(path, *loop_);
+    log_->info("timing report written to {}", path);
+  } catch (const std::exception& e) {
+    log_->error("{}", e.what());  // the stop itself stays clean: the robots were stopped
+  }
 }
 
 void Service::reload() {

@@ -11,6 +11,9 @@ fuzzynav_add_gtest(NAME test_server_control LABEL unit
 fuzzynav_add_gtest(NAME test_server_timing LABEL unit
   SOURCES timing_histogram_test.cpp
   LIBS fuzzynav::server_control fuzzynav::alloc_counter)
+fuzzynav_add_gtest(NAME test_server_timing_report LABEL unit
+  SOURCES timing_report_test.cpp
+  LIBS fuzzynav::server_control)
 fuzzynav_add_gtest(NAME test_server_config LABEL unit
   SOURCES daemon_config_test.cpp
   LIBS fuzzynav::server_config)

@@ -100,6 +100,24 @@ TEST(DaemonConfig, RobotOverridesAndRelativePaths) {
             std::filesystem::path(cfg.path()).parent_path());
 }
 
+TEST(DaemonConfig, TimingReportIsOffByDefaultAndRelativeToTheFile) {
+  EXPECT_EQ(load_daemon_config(source_path("config/fuzzynavd.yaml")).loop.timing_report, "");
+  const TempConfig cfg("loop:\n  timing_report: out/timing.json\n");
+  const DaemonConfig c = load_daemon_config(cfg.path());
+  EXPECT_EQ(c.loop.timing_report,
+            (std::filesystem::path(cfg.path()).parent_path() / "out/timing.json").string());
+  const TempConfig absolute("loop:\n  timing_report: /tmp/fuzzynav_timing.json\n");
+  EXPECT_EQ(load_daemon_config(absolute.path()).loop.timing_report, "/tmp/fuzzynav_timing.json");
+}
+
+TEST(DaemonConfig, MaxRobotsGoesTo4096) {
+  const TempConfig cfg("robots:\n  max_robots: 4096\n");
+  const DaemonConfig c = load_daemon_config(cfg.path());
+  EXPECT_EQ(c.robots.max_robots, 4096U);
+  EXPECT_EQ(c.transport.max_robots, 4096U);
+  expect_error("robots:\n  max_robots: 4097\n", 2, "robots.max_robots", "");
+}
+
 TEST(TransportConfig, OtherToolsReadOnlyTheDdsSection) {
   const TempConfig cfg("loop:\n  period_s: 0.02\ndds:\n  domain_id: 17\n  topic_prefix: fleet\n");
   const transport::TransportOptions o =
