@@ -28,6 +28,7 @@
 
 #include "fuzzynav_msgs.h"
 #include "fuzzynav_msgsPubSubTypes.h"
+#include "server/fastdds/security_properties.hpp"
 #include "server/transport/backends.hpp"
 
 namespace fuzzynav::server::fastdds {
@@ -52,8 +53,8 @@ std::mutex& factory_mutex() {
   return m;
 }
 
-// DDS Security by participant properties: the builtin plugins of Fast DDS 2.9, with every
-// document as a file:// URI of an absolute path.
+}  // namespace
+
 void add_security_properties(dds::DomainParticipantQos& qos, const transport::SecurityOptions& s) {
   const std::string problem = transport::security_files_problem(s);
   if (!problem.empty()) {
@@ -75,8 +76,6 @@ void add_security_properties(dds::DomainParticipantQos& qos, const transport::Se
   p.emplace_back(access + "permissions", uri(s.permissions));
   p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
-
-}  // namespace
 
 // With the per-robot binding (SecurityOptions::bind_robots), the service reads sonar and pose
 // and writes commands through one publisher and one subscriber per robot, in the partition

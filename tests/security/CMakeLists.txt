@@ -42,3 +42,7 @@ if(TARGET fuzzynavd AND TARGET fuzzynav-sim AND TARGET fuzzynav-ctl)
   fuzzynav_security_test(test_security_episode 197 120 secure_episode_test.cpp)
   add_dependencies(test_security_episode fuzzynavd fuzzynav-sim fuzzynav-ctl)
 endif()
+# A robot identity moving its writer into another robot's partition at run time (raw Fast DDS
+# API), against a Fast DDS and a Cyclone DDS service.
+fuzzynav_security_test(test_security_partition_switch 196 60 partition_switch_test.cpp)
+target_link_libraries(test_security_partition_switch PRIVATE fuzzynav::idl_fastdds)

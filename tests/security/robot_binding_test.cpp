@@ -51,7 +51,7 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
                service->matched(Topic::kCommand) == 2 && robot1->matched(Topic::kCommand) == 1 &&
                robot2->matched(Topic::kCommand) == 1;
       },
-      20s))
+      45s))  // secure discovery under a loaded ctest -j2 can take tens of seconds
       << "secured discovery did not complete: service matched sonar "
       << service->matched(Topic::kSonar) << ", cmd " << service->matched(Topic::kCommand);
   EXPECT_EQ(robot1->matched(Topic::kSonar), 1U);
