@@ -162,16 +162,14 @@ CentroidSums fused_centroid_kernel(const double* const* row, const double* degre
       ar[j] = vadd(ar[j], y[j]);
     }
   }
-  alignas(32) double acc_xc[16];
-  alignas(32) double acc_ar[16];
-  for (int j = 0; j < kN16; ++j) {
-    vstore(acc_xc + j * kWidth, xc[j]);
-    vstore(acc_ar + j * kWidth, ar[j]);
-  }
+  // Partial sum l (0..3) of the result gathers lane l of the four groups: (g0 + g1) + (g2 +
+  // g3), lane-wise in vectors (vector q + g kN4 holds lanes q kWidth.. of group g).
   CentroidSums s;
-  for (int l = 0; l < 4; ++l) {
-    s.xc[l] = (acc_xc[l] + acc_xc[4 + l]) + (acc_xc[8 + l] + acc_xc[12 + l]);
-    s.ar[l] = (acc_ar[l] + acc_ar[4 + l]) + (acc_ar[8 + l] + acc_ar[12 + l]);
+  for (int q = 0; q < kN4; ++q) {
+    vstoreu(s.xc + q * kWidth,
+            vadd(vadd(xc[q], xc[kN4 + q]), vadd(xc[2 * kN4 + q], xc[3 * kN4 + q])));
+    vstoreu(s.ar + q * kWidth,
+            vadd(vadd(ar[q], ar[kN4 + q]), vadd(ar[2 * kN4 + q], ar[3 * kN4 + q])));
   }
   // The last < 4 samples in scalar, fuzzylite's own fold (the same values without NaN).
   for (std::uint32_t l = 0; i < hi; ++i, ++l) {

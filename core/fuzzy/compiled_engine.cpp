@@ -29,8 +29,8 @@ LoadError::LoadError(std::string file, std::size_t line, std::string message, st
 namespace {
 
 struct CentroidSums {
-  alignas(32) double xc[4];
-  alignas(32) double ar[4];
+  double xc[4];
+  double ar[4];
 };
 
 // The SIMD kernels, compiled twice from one source: for SSE2 (every x86-64) and for AVX2
@@ -49,6 +49,9 @@ inline V vload(const double* p) {
 }
 inline void vstore(double* p, V v) {
   _mm_store_pd(p, v);
+}
+inline void vstoreu(double* p, V v) {
+  _mm_storeu_pd(p, v);
 }
 inline V vmin(V a, V b) {
   return _mm_min_pd(a, b);
@@ -125,6 +128,9 @@ inline V vload(const double* p) {
 }
 inline void vstore(double* p, V v) {
   _mm256_store_pd(p, v);
+}
+inline void vstoreu(double* p, V v) {
+  _mm256_storeu_pd(p, v);
 }
 inline V vmin(V a, V b) {
   return _mm256_min_pd(a, b);
