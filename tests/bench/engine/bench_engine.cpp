@@ -248,14 +248,15 @@ int main(int argc, char** argv) {
 
   std::printf(
       "\nCPU ns per evaluation; ratio = fuzzylite / fuzzynav. fuzzynav: default engine "
-      "(fused SIMD Centroid); exact: CompileOptions::bit_exact. identical: outputs "
+      "(fused SIMD Centroid; path: fast = CompiledEngine::fast_path(), the rules grouped per "
+      "output term at compile time); exact: CompileOptions::bit_exact. identical: outputs "
       "bit-identical to fuzzylite on the %zu benchmark inputs; max diff: of the output range; "
       "interleaved: fastest of alternating %zu-evaluation batches (robust on a loaded machine), "
-      "the column the target is judged on.\n",
+      "the column the target is judged on (the verdict needs both ratios >= 20x).\n",
       kRows, kRows);
-  std::printf("%-40s %10s %9s %7s %9s %7s %9s %9s %9s %11s %s\n", "engine", "fuzzylite", "fuzzynav",
-              "ratio", "exact", "ratio", "identical", "id.exact", "max diff", "interleaved",
-              "Mamdani+Centroid>=20x");
+  std::printf("%-40s %10s %9s %7s %9s %7s %9s %9s %9s %11s %-7s %s\n", "engine", "fuzzylite",
+              "fuzzynav", "ratio", "exact", "ratio", "identical", "id.exact", "max diff",
+              "interleaved", "path", "Mamdani+Centroid>=20x");
   for (const auto& c : cases) {
     const double a = reporter.ns("fuzzylite/" + c->name);
     const double b = reporter.ns("fuzzynav/" + c->name);
@@ -263,10 +264,12 @@ int main(int argc, char** argv) {
     if (std::isnan(a) || std::isnan(b)) continue;  // filtered out
     const Interleaved il = interleaved(*c, interleave_s);
     const double ratio = il.fuzzylite_ns / il.fuzzynav_ns;
-    std::printf("%-40s %10.1f %9.1f %6.1fx %9.1f %6.1fx %4zu/%-4zu %4zu/%-4zu %9.1e %10.1fx %s\n",
-                c->name.c_str(), a, b, a / b, x, a / x, c->identical, c->compared,
-                c->identical_exact, c->compared, c->worst, ratio,
-                c->mamdani_centroid ? (ratio >= 20.0 ? "yes" : "NO") : "-");
+    const bool met = ratio >= 20.0 && a / b >= 20.0;
+    std::printf(
+        "%-40s %10.1f %9.1f %6.1fx %9.1f %6.1fx %4zu/%-4zu %4zu/%-4zu %9.1e %10.1fx %-7s %s\n",
+        c->name.c_str(), a, b, a / b, x, a / x, c->identical, c->compared, c->identical_exact,
+        c->compared, c->worst, ratio, c->compiled->fast_path() ? "fast" : "general",
+        c->mamdani_centroid ? (met ? "yes" : "NO") : "-");
   }
   benchmark::Shutdown();
   return 0;
