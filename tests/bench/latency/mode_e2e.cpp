@@ -7,6 +7,8 @@
 //  - periodic: fuzzynavd with loop.trigger periodic (the reaction waits for the next slot: a
 //    random delay before each scan spreads the phase);
 //  - event: fuzzynavd with loop.trigger event (a cycle starts when a scan arrives).
+// The raw echo and the event-triggered daemon run side by side and are probed alternately, scan
+// by scan, so that both see the same machine load; the periodic daemon runs after them.
 // Target: event p99 <= raw p99 + 30 us.
 #include <pthread.h>
 #include <sched.h>
@@ -37,7 +39,10 @@ namespace {
 constexpr double kTargetMarginUs = 30.0;
 constexpr std::size_t kWarmup = 100;            // at most; a short run warms up on a fifth
 constexpr std::int64_t kPeriodNs = 10'000'000;  // the daemon's period (event: its watchdog)
-constexpr int kDdsPriority = 70;  // below a soak's 75: a soak beside it keeps its inputs flowing
+constexpr int kDdsPriority = 70;
+// The raw echo's topics (<prefix>/sonar, <prefix>/cmd): beside the daemon's on one domain.
+constexpr const char* kRawPrefix =
+    "fuzzynav_raw";  // below a soak's 75: a soak beside it keeps its inputs flowing
 
 // Affinity policy, the same for the raw echo and fuzzynavd: the responder process (pong or
 // daemon, every thread of it) on the last CPU, this client (its DDS threads and the measuring
@@ -102,9 +107,11 @@ struct PathResult {
   std::string error;
 };
 
-transport::TransportOptions client_options(const Setup& s, int domain) {
+// `forget`: drop Fast DDS' loaded profiles first (only while no participant of ours is alive).
+transport::TransportOptions client_options(const Setup& s, int domain, bool forget = true,
+                                           const std::string& prefix = "fuzzynav") {
 #ifdef FUZZYNAV_BENCH_HAVE_FASTDDS
-  if (s.backend == "fastdds") {
+  if (s.backend == "fastdds" && forget) {
     forget_fastdds_profiles();  // this setup's profile file must be the one in effect
   }
 #endif
@@ -114,86 +121,115 @@ transport::TransportOptions client_options(const Setup& s, int domain) {
   o.qos_file = s.qos_file;
   o.role = transport::Role::kRobot;
   o.participant_name = "fuzzynav_bench_e2e_robot";
+  o.topic_prefix = prefix;
   o.max_robots = 4;
   return o;
 }
 
-// One scan at a time: publish, wait for the command that echoes it. `spread_ns` > 0 adds a
-// uniform random delay before each scan (periodic mode: the scan's phase within the period).
-PathResult measure(transport::Transport& t, const std::string& name, std::size_t samples,
-                   std::uint32_t readings, std::int64_t spread_ns, bool daemon) {
-  PathResult r;
-  r.name = name;
-  const std::string robot = "bench_e2e";
-  transport::SonarSample scan;
-  scan.robot_id.assign(robot);
-  const std::uint32_t n = std::min<std::uint32_t>(readings, core::kMaxReadings);
-  for (std::uint32_t k = 0; k < n; ++k) {
-    scan.readings[k] = {
-        -3.14159 + 6.28318 * (k + 0.5) / n, 0.0, 0.0, 1.5 + 0.5 * (k % 3), 0.05, 5.0, 0.26, true};
-  }
-  scan.reading_count = n;
-  scan.received_count = n;
-  transport::PoseSample pose;
-  pose.robot_id.assign(robot);
-  std::mt19937_64 rng(42);
-  std::uniform_int_distribution<std::int64_t> phase(0, std::max<std::int64_t>(spread_ns, 1) - 1);
-  auto publish_pose = [&] {
-    ++pose.seq;
-    pose.stamp_ns = monotonic_ns();
-    (void)t.publish(pose);
-    for (int i = 0; i < 200 && !t.outbox_empty(); ++i) {
-      std::this_thread::sleep_for(std::chrono::microseconds(20));
+// One path's client side, one scan at a time: publish, wait for the command that echoes it.
+// `spread_ns` > 0 adds a uniform random delay before each scan (periodic mode: the scan's
+// phase within the period).
+class Prober {
+ public:
+  Prober(transport::Transport& t, std::string name, std::uint32_t readings, std::int64_t spread_ns,
+         bool daemon)
+      : t_(t),
+        spread_ns_(spread_ns),
+        daemon_(daemon),
+        rng_(42),
+        phase_(0, std::max<std::int64_t>(spread_ns, 1) - 1) {
+    r_.name = std::move(name);
+    scan_.robot_id.assign(kRobot);
+    const std::uint32_t n = std::min<std::uint32_t>(readings, core::kMaxReadings);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      scan_.readings[k] = {
+          -3.14159 + 6.28318 * (k + 0.5) / n, 0.0, 0.0, 1.5 + 0.5 * (k % 3), 0.05, 5.0, 0.26, true};
     }
-  };
-  if (daemon) {
-    transport::GoalSample g;
-    g.robot_id.assign(robot);
-    g.seq = 1;
-    g.goal = {1000.0, 5.0, 0.5, true};
-    (void)t.publish(g);
-    publish_pose();
+    scan_.reading_count = n;
+    scan_.received_count = n;
+    pose_.robot_id.assign(kRobot);
+    if (daemon_) {
+      transport::GoalSample g;
+      g.robot_id.assign(kRobot);
+      g.seq = 1;
+      g.goal = {1000.0, 5.0, 0.5, true};
+      (void)t_.publish(g);
+      publish_pose();
+    }
   }
-  const std::size_t warmup = std::min(kWarmup, samples / 5);
-  std::optional<std::size_t> slot;
-  const std::int64_t echo_timeout_ns = 4 * kPeriodNs + 200'000'000;
-  for (std::size_t k = 0; k < samples + warmup && !g_stop_requested.load(); ++k) {
-    if (daemon && k % 10 == 0) {
+
+  // Scan number k (from 0); `record` false: warm-up.
+  void probe(std::size_t k, bool record) {
+    if (daemon_ && k % 10 == 0) {
       publish_pose();  // the pose stays fresh; never in the outbox with a measured scan
     }
-    if (spread_ns > 0) {
-      sleep_until_ns(monotonic_ns() + phase(rng));
+    if (spread_ns_ > 0) {
+      sleep_until_ns(monotonic_ns() + phase_(rng_));
     }
-    scan.seq = k + 1;
+    scan_.seq = k + 1;
     const std::int64_t sent = monotonic_ns();
-    scan.stamp_ns = sent;
-    if (!t.publish(scan)) {
-      ++r.lost;
-      continue;
+    scan_.stamp_ns = sent;
+    if (!t_.publish(scan_)) {
+      r_.lost += record ? 1 : 0;
+      return;
     }
-    const std::int64_t give_up = sent + echo_timeout_ns;
-    bool echoed = false;
+    const std::int64_t give_up = sent + kEchoTimeoutNs;
     while (monotonic_ns() < give_up && !g_stop_requested.load()) {
-      if (!slot) {
-        slot = t.robots().find(robot);
+      if (!slot_) {
+        slot_ = t_.robots().find(kRobot);
       }
-      const transport::CommandSample* c = slot ? t.latest_command(*slot) : nullptr;
-      if (c != nullptr && c->sonar_seq >= scan.seq) {
-        if (c->sonar_seq == scan.seq && k >= warmup) {
-          r.latency.add(c->receive_ns - sent);
-          r.forward.add(c->stamp_ns - sent);
-          r.back.add(c->receive_ns - c->stamp_ns);
+      const transport::CommandSample* c = slot_ ? t_.latest_command(*slot_) : nullptr;
+      if (c != nullptr && c->sonar_seq >= scan_.seq) {
+        if (c->sonar_seq == scan_.seq && record) {
+          r_.latency.add(c->receive_ns - sent);
+          r_.forward.add(c->stamp_ns - sent);
+          r_.back.add(c->receive_ns - c->stamp_ns);
         }
-        echoed = true;
-        break;
+        return;
       }
       std::this_thread::sleep_for(std::chrono::microseconds(10));
     }
-    if (!echoed && k >= warmup) {
-      ++r.lost;
+    r_.lost += record ? 1 : 0;
+  }
+
+  [[nodiscard]] PathResult& result() noexcept { return r_; }
+
+ private:
+  static constexpr const char* kRobot = "bench_e2e";
+  static constexpr std::int64_t kEchoTimeoutNs = 4 * kPeriodNs + 200'000'000;
+
+  void publish_pose() {
+    ++pose_.seq;
+    pose_.stamp_ns = monotonic_ns();
+    (void)t_.publish(pose_);
+    for (int i = 0; i < 200 && !t_.outbox_empty(); ++i) {
+      std::this_thread::sleep_for(std::chrono::microseconds(20));
     }
   }
-  return r;
+
+  transport::Transport& t_;
+  std::int64_t spread_ns_;
+  bool daemon_;
+  PathResult r_;
+  transport::SonarSample scan_;
+  transport::PoseSample pose_;
+  std::optional<std::size_t> slot_;
+  std::mt19937_64 rng_;
+  std::uniform_int_distribution<std::int64_t> phase_;
+};
+
+std::size_t warmup_of(std::size_t samples) {
+  return std::min(kWarmup, samples / 5);
+}
+
+PathResult measure(transport::Transport& t, const std::string& name, std::size_t samples,
+                   std::uint32_t readings, std::int64_t spread_ns, bool daemon) {
+  Prober p(t, name, readings, spread_ns, daemon);
+  const std::size_t warmup = warmup_of(samples);
+  for (std::size_t k = 0; k < samples + warmup && !g_stop_requested.load(); ++k) {
+    p.probe(k, k >= warmup);
+  }
+  return std::move(p.result());
 }
 
 bool wait_matched(transport::Transport& t, double timeout_s) {
@@ -207,35 +243,14 @@ bool wait_matched(transport::Transport& t, double timeout_s) {
   return false;
 }
 
-PathResult run_raw(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
-                   const CpuPlan& cpus) {
-  cpus.for_responder();
-  testing::ChildProcess pong({self_dir() + "/fuzzynav-bench", "pong", "--backend", s.backend,
-                              "--qos", s.qos_file, "--domain", std::to_string(domain)},
-                             dir.file("pong_" + s.backend + "_" + s.transport));
-  cpus.for_client();
-  auto t = transport::make_transport(client_options(s, domain));
-  t->start();
-  PathResult r;
-  if (!wait_matched(*t, 20.0)) {
-    r.name = "raw DDS echo";
-    r.error = "the pong process was not discovered (log: " + dir.file("pong_*") + ")";
-    t->stop();
-    return r;
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both directions matched
-  r = measure(*t, "raw DDS echo", options.samples, options.readings, 0, false);
-  t->stop();
-  pong.kill_group();
-  cpus.restore();
-  return r;
-}
+// Puts the calling thread back on its original CPUs on every way out.
+struct AffinityRestore {
+  const CpuPlan& cpus;
+  ~AffinityRestore() { cpus.restore(); }
+};
 
-PathResult run_daemon(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
-                      const std::string& trigger, const CpuPlan& cpus) {
-  BenchOptions o = options;
-  o.backend = s.backend;
-  o.domain_id = domain;
+DaemonSettings daemon_settings(const BenchOptions& options, const Setup& s,
+                               const std::string& trigger) {
   DaemonSettings ds;
   ds.period_s = static_cast<double>(kPeriodNs) / 1e9;
   ds.budget_s = 0.8 * ds.period_s;
@@ -247,28 +262,92 @@ PathResult run_daemon(const BenchOptions& options, const Setup& s, const WorkDir
   if (trigger == "event") {
     ds.trigger = "event";
   }
-  const std::string tag = "e2e_" + s.backend + "_" + s.transport + "_" + trigger;
+  return ds;
+}
+
+std::string daemon_error(DaemonRun& daemon, const std::string& trigger) {
+  return !daemon.running() ? "fuzzynavd exited at start (" + trigger +
+                                 " mode unsupported by this build?): " + daemon.log().substr(0, 300)
+                           : "fuzzynavd not discovered within 20 s";
+}
+
+// The raw echo and the event-triggered daemon at once, on one domain (the pong on topics
+// fuzzynav_raw/*), probed alternately scan by scan (the order flips every scan): whatever
+// load the machine has meanwhile hits both paths alike.
+std::pair<PathResult, PathResult> run_raw_and_event(const BenchOptions& options, const Setup& s,
+                                                    const WorkDir& dir, int domain,
+                                                    const CpuPlan& cpus) {
+  const AffinityRestore restore{cpus};
+  std::pair<PathResult, PathResult> out;
+  out.first.name = "raw DDS echo";
+  out.second.name = "fuzzynavd event";
+  BenchOptions o = options;
+  o.backend = s.backend;
+  o.domain_id = domain;
   cpus.for_responder();
-  DaemonRun daemon(o, ds, dir, tag);
+  testing::ChildProcess pong(
+      {self_dir() + "/fuzzynav-bench", "pong", "--backend", s.backend, "--qos", s.qos_file,
+       "--domain", std::to_string(domain), "--prefix", kRawPrefix},
+      dir.file("pong_" + s.backend + "_" + s.transport));
+  DaemonRun daemon(o, daemon_settings(options, s, "event"), dir,
+                   "e2e_" + s.backend + "_" + s.transport + "_event");
+  cpus.for_client();
+  auto to_daemon = transport::make_transport(client_options(s, domain));
+  auto to_pong = transport::make_transport(client_options(s, domain, false, kRawPrefix));
+  to_daemon->start();
+  to_pong->start();
+  const bool daemon_ok = wait_matched(*to_daemon, 20.0);
+  const bool pong_ok = wait_matched(*to_pong, 20.0);
+  if (daemon_ok && pong_ok) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // both directions matched
+    Prober raw(*to_pong, out.first.name, options.readings, 0, false);
+    Prober event(*to_daemon, out.second.name, options.readings, 0, true);
+    const std::size_t warmup = warmup_of(options.samples);
+    for (std::size_t k = 0; k < options.samples + warmup && !g_stop_requested.load(); ++k) {
+      Prober& first = k % 2 == 0 ? raw : event;
+      Prober& second = k % 2 == 0 ? event : raw;
+      first.probe(k, k >= warmup);
+      second.probe(k, k >= warmup);
+    }
+    out.first = std::move(raw.result());
+    out.second = std::move(event.result());
+  }
+  if (!pong_ok) {
+    out.first.error = "the pong process was not discovered (log: " + dir.file("pong_*") + ")";
+  }
+  if (!daemon_ok) {
+    out.second.error = daemon_error(daemon, "event");
+  }
+  to_pong->stop();
+  to_daemon->stop();
+  pong.kill_group();
+  (void)daemon.stop();
+  return out;
+}
+
+PathResult run_periodic(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
+                        const CpuPlan& cpus) {
+  const AffinityRestore restore{cpus};
+  BenchOptions o = options;
+  o.backend = s.backend;
+  o.domain_id = domain;
+  cpus.for_responder();
+  DaemonRun daemon(o, daemon_settings(options, s, "periodic"), dir,
+                   "e2e_" + s.backend + "_" + s.transport + "_periodic");
   cpus.for_client();
   auto t = transport::make_transport(client_options(s, domain));
   t->start();
   PathResult r;
-  r.name = "fuzzynavd " + trigger;
+  r.name = "fuzzynavd periodic";
   if (!wait_matched(*t, 20.0)) {
-    const bool exited = !daemon.running();
-    r.error = exited ? "fuzzynavd exited at start (" + trigger +
-                           " mode unsupported by this build?): " + daemon.log().substr(0, 300)
-                     : "fuzzynavd not discovered within 20 s";
+    r.error = daemon_error(daemon, "periodic");
     t->stop();
     return r;
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  r = measure(*t, "fuzzynavd " + trigger, options.samples, options.readings,
-              trigger == "periodic" ? kPeriodNs : 0, true);
+  r = measure(*t, r.name, options.samples, options.readings, kPeriodNs, true);
   t->stop();
   (void)daemon.stop();
-  cpus.restore();
   return r;
 }
 
@@ -356,9 +435,10 @@ Report run_e2e(const BenchOptions& options) {
     std::fflush(stdout);
     // A fresh domain per path: no endpoint of an earlier run lingers in discovery.
     std::vector<PathResult> paths;
-    paths.push_back(run_raw(options, s, dir, base_domain + run++, cpus));
-    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "periodic", cpus));
-    paths.push_back(run_daemon(options, s, dir, base_domain + run++, "event", cpus));
+    auto [raw, event] = run_raw_and_event(options, s, dir, base_domain + run++, cpus);
+    paths.push_back(std::move(raw));
+    paths.push_back(run_periodic(options, s, dir, base_domain + run++, cpus));
+    paths.push_back(std::move(event));
     double raw_p99 = std::nan("");
     double event_p99 = std::nan("");
     for (const PathResult& p : paths) {
