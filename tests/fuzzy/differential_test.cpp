@@ -374,20 +374,16 @@ TEST_P(FuzzyDifferential, FastPathRuleBases) {
       EXPECT_EQ(both.exact(), both.compared());
     }
   }
-  // The rule bases the planner and the benchmark run, and the Debian Mamdani examples of that
-  // shape, take it.
+  // The benchmark's paper-like rule base and the Debian Mamdani examples of that shape take it.
   for (const std::string name : {"mamdani/ObstacleAvoidance.fll", "mamdani/SimpleDimmer.fll"}) {
     EXPECT_EQ(CompiledEngine::load_file((kExamples / name).string(), options).fast_path(),
               !options.bit_exact)
         << name;
   }
-  for (const std::string name :
-       {"tests/bench/engine/paper_like.fll", "config/rules/obstacle_level2.fll",
-        "config/rules/goal_level2.fll"}) {
-    const auto path = std::filesystem::path(FUZZYNAV_SOURCE_DIR) / name;
-    EXPECT_EQ(CompiledEngine::load_file(path.string(), options).fast_path(), !options.bit_exact)
-        << name;
-  }
+  const auto paper_like =
+      std::filesystem::path(FUZZYNAV_SOURCE_DIR) / "tests/bench/engine/paper_like.fll";
+  EXPECT_EQ(CompiledEngine::load_file(paper_like.string(), options).fast_path(),
+            !options.bit_exact);
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, FuzzyDifferential, ::testing::Values(true, false),

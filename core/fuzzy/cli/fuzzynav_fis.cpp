@@ -31,7 +31,8 @@ int run_check(const std::string& file) {
   const CompiledEngine engine = CompiledEngine::load_file(file);
   std::cout << file << ": engine <" << engine.name() << ">: " << engine.input_count() << " inputs, "
             << engine.output_count() << " outputs, " << engine.rule_count() << " rules in "
-            << engine.rule_block_count() << " rule blocks\n";
+            << engine.rule_block_count() << " rule blocks; evaluation path: "
+            << (engine.fast_path() ? "fast (rules grouped per output term)" : "general") << "\n";
   return 0;
 }
 
