@@ -6,6 +6,7 @@ loop:
   deadline_budget_s: 0.04        # a cycle ending later than this after its slot is an overrun
   max_consecutive_misses: 3      # K overruns in a row => safe stop to every robot
   status_rate_hz: 2.0            # fuzzynav/status per robot
+  # timing_report: timing.json   # at a clean exit: every lateness/compute bucket as JSON (p99.9)
 
 inputs:
   sonar_stale_timeout_s: 0.5     # judged by the service's own receive clock
@@ -13,7 +14,7 @@ inputs:
   max_range_m: 100.0
 
 robots:
-  max_robots: 16
+  max_robots: 16                 # fixed tables, ~95 kB per robot; at most 4096
   expire_timeout_s: 10.0
 
 planner:

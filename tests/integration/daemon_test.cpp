@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/socket.h>
 #include <sys/un.h>
+#include <yaml-cpp/yaml.h>
 
 #include <atomic>
 #include <chrono>
@@ -140,10 +141,11 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
   EXPECT_TRUE(daemon->running());
 }
 
-TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZero) {
+TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZeroAndWritesTheTimingReport) {
   constexpr int kDomain = 163;
   TempDir dir("sigterm");
-  auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
+  auto daemon =
+      start_daemon(dir, write_daemon_config(dir, kDomain, "loop:\n  timing_report: timing.json\n"));
   FakeRobot robot(kDomain, "term_bot");
   ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
   robot.send_goal(5.0, 0.0);
@@ -163,6 +165,20 @@ TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZero) {
   EXPECT_EQ(last->command.linear_mps, 0.0);
   EXPECT_EQ(last->command.angular_radps, 0.0);
   EXPECT_NE(daemon->err().find("stop requested"), std::string::npos);
+  // loop.timing_report (relative to the config): every cycle's lateness and compute.
+  const YAML::Node report = YAML::LoadFile(dir.file("timing.json"));
+  const auto cycles = report["cycles"].as<std::uint64_t>();
+  EXPECT_GT(cycles, 0U);  // the robot was driven to active: at least one cycle
+  for (const char* h : {"lateness", "compute"}) {
+    EXPECT_EQ(report[h]["count"].as<std::uint64_t>(), cycles) << h;
+    std::uint64_t sum = 0;
+    for (const YAML::Node& b : report[h]["buckets"]) {
+      sum += b[1].as<std::uint64_t>();
+    }
+    EXPECT_EQ(sum, cycles) << h;
+    EXPECT_LE(report[h]["p999_ns"].as<std::int64_t>(), report[h]["max_ns"].as<std::int64_t>());
+  }
+  EXPECT_GT(report["reaction"]["count"].as<std::uint64_t>(), 0U);
 }
 
 TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {

@@ -25,13 +25,13 @@ if(TARGET fuzzynav::idl_cyclonedds)
 endif()
 
 add_executable(fuzzynav-bench
-  main.cpp distribution.cpp report.cpp bench_env.cpp cyclictest.cpp
+  main.cpp distribution.cpp report.cpp bench_env.cpp cyclictest.cpp daemon_timing.cpp
   mode_loop.cpp mode_e2e.cpp mode_scale.cpp mode_soak.cpp)
 target_include_directories(fuzzynav-bench PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
 target_compile_definitions(fuzzynav-bench PRIVATE FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ${_pong_defs})
 target_link_libraries(fuzzynav-bench PRIVATE ${_pong_libs} fuzzynav::transport fuzzynav::util
-  CLI11::CLI11 fuzzynav::options)
+  CLI11::CLI11 yaml-cpp fuzzynav::options)
 add_dependencies(fuzzynav-bench fuzzynavd)
 
 # The tool's own arithmetic (percentiles, cyclictest parse, JSON, SVG).

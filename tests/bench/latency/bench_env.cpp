@@ -182,7 +182,8 @@ std::string WorkDir::file(const std::string& name) const {
   return (std::filesystem::path(path_) / name).string();
 }
 
-std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only, std::size_t max_instances) {
+std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only, std::size_t max_instances,
+                                     bool without_deadline) {
   const std::string source = source_path("config/qos/fastdds_profiles.xml");
   std::ifstream in(source);
   std::stringstream text;
@@ -226,7 +227,21 @@ std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only, std::siz
       throw std::runtime_error(source + ": no historyQos to add resource limits to");
     }
   }
+  if (without_deadline) {
+    const std::string open = "<deadline>";
+    const std::string close = "</deadline>";
+    for (auto at = xml.find(open); at != std::string::npos; at = xml.find(open, at)) {
+      const auto end = xml.find(close, at);
+      if (end == std::string::npos) {
+        throw std::runtime_error(source + ": unterminated deadline");
+      }
+      xml.erase(at, end + close.size() - at);
+    }
+  }
   std::string name = "fastdds_profiles";
+  if (without_deadline) {
+    name += "_nodeadline";
+  }
   if (udp_only) {
     name += "_udp";
   }
@@ -257,6 +272,9 @@ DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings
       << "  status_rate_hz: " << settings.status_rate_hz << "\n";
   if (!settings.trigger.empty()) {
     cfg << "  trigger: " << settings.trigger << "\n";
+  }
+  if (!settings.timing_report.empty()) {
+    cfg << "  timing_report: " << settings.timing_report << "\n";
   }
   cfg << "inputs:\n"
       << "  sonar_stale_timeout_s: " << settings.stale_timeout_s << "\n"
@@ -301,30 +319,45 @@ std::string DaemonRun::log() const {
 }
 
 Fleet::Fleet(const std::string& daemon_config, const std::string& backend, std::size_t robots,
-             std::uint32_t readings, const std::string& tag)
-    : seq_(robots, 0), status_slot_(robots), command_slot_(robots) {
+             std::uint32_t readings, const std::string& tag, std::size_t robots_per_shard)
+    : seq_(robots, 0),
+      status_slot_(robots),
+      command_slot_(robots),
+      per_shard_(std::max<std::size_t>(1, robots_per_shard == 0 ? robots : robots_per_shard)) {
   for (std::size_t i = 0; i < robots; ++i) {
     char id[32];
     std::snprintf(id, sizeof id, "bench_r%04zu", i);
     ids_.emplace_back(id);
   }
-  transport::TransportOptions ro =
-      transport::load_transport_options(daemon_config, transport::Role::kRobot, backend);
-  ro.participant_name = "fuzzynav_bench_" + tag + "_robots";
-  ro.max_robots = robots;
+  const std::size_t shards = std::max<std::size_t>(1, (robots + per_shard_ - 1) / per_shard_);
+  for (std::size_t k = 0; k < shards; ++k) {
+    transport::TransportOptions ro =
+        transport::load_transport_options(daemon_config, transport::Role::kRobot, backend);
+    ro.participant_name = "fuzzynav_bench_" + tag + "_robots";
+    if (shards > 1) {
+      ro.participant_name += '_';
+      ro.participant_name += std::to_string(k);
+    }
+    // Every robot-role reader takes every robot's commands (one keyed topic): a shard's table
+    // holds the whole fleet, or it would claim its slots for other shards' robots.
+    ro.max_robots = std::max<std::size_t>(1, robots);
+    auto shard = std::make_unique<Shard>();
+    shard->robot = transport::make_transport(ro);
+    shard->robot->start();
+    shards_.push_back(std::move(shard));
+  }
   transport::TransportOptions oo =
       transport::load_transport_options(daemon_config, transport::Role::kOperator, backend);
   oo.participant_name = "fuzzynav_bench_" + tag + "_operator";
-  oo.max_robots = robots;
-  robot_ = transport::make_transport(ro);
+  oo.max_robots = std::max<std::size_t>(1, robots);
   operator_ = transport::make_transport(oo);
-  robot_->start();
   operator_->start();
 
   // A ring of sonars around the robot with obstacles at 1.2 .. 3.6 m: the planner has work.
   const std::uint32_t n = std::min<std::uint32_t>(readings, core::kMaxReadings);
+  transport::SonarSample& scan = shards_.front()->scan;
   for (std::uint32_t k = 0; k < n; ++k) {
-    core::RangeReading& r = scan_.readings[k];
+    core::RangeReading& r = scan.readings[k];
     double bearing = 2.0 * std::numbers::pi * k / n;
     if (bearing > std::numbers::pi) {
       bearing -= 2.0 * std::numbers::pi;
@@ -338,13 +371,16 @@ Fleet::Fleet(const std::string& daemon_config, const std::string& backend, std::
     r.cone_width_rad = 0.26;
     r.valid = true;
   }
-  scan_.reading_count = n;
-  scan_.received_count = n;
+  scan.reading_count = n;
+  scan.received_count = n;
+  for (auto& shard : shards_) {
+    shard->scan = scan;
+  }
 }
 
 Fleet::~Fleet() {
-  if (robot_) {
-    robot_->stop();
+  for (auto& shard : shards_) {
+    shard->robot->stop();
   }
   if (operator_) {
     operator_->stop();
@@ -354,9 +390,14 @@ Fleet::~Fleet() {
 bool Fleet::wait_discovery(double timeout_s) {
   const std::int64_t end = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
   auto found = [&] {
-    return robot_->matched(Topic::kSonar) > 0 && robot_->matched(Topic::kPose) > 0 &&
-           robot_->matched(Topic::kGoal) > 0 && robot_->matched(Topic::kCommand) > 0 &&
-           operator_->matched(Topic::kStatus) > 0;
+    for (const auto& shard : shards_) {
+      transport::Transport& r = *shard->robot;
+      if (r.matched(Topic::kSonar) == 0 || r.matched(Topic::kPose) == 0 ||
+          r.matched(Topic::kGoal) == 0 || r.matched(Topic::kCommand) == 0) {
+        return false;
+      }
+    }
+    return operator_->matched(Topic::kStatus) > 0;
   };
   while (!found() && monotonic_ns() < end && !g_stop_requested.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -376,32 +417,34 @@ void Fleet::publish_goals(std::size_t begin, std::size_t end) {
     g.goal.tolerance_m = 0.5;
     g.goal.active = true;
     const std::int64_t give_up = monotonic_ns() + 2'000'000'000;
-    while (!robot_->publish(g) && monotonic_ns() < give_up) {
+    transport::Transport& robot = *shards_[shard_of(i)]->robot;
+    while (!robot.publish(g) && monotonic_ns() < give_up) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   }
 }
 
 std::uint64_t Fleet::publish_inputs(std::size_t i, std::int64_t give_up_ns) {
+  Shard& shard = *shards_[shard_of(i)];
   const std::int64_t now = monotonic_ns();
   const std::uint64_t seq = ++seq_[i];
   transport::PoseSample pose;
   pose.robot_id.assign(ids_[i]);
   pose.seq = seq;
   pose.stamp_ns = now;
-  scan_.robot_id.assign(ids_[i]);
-  scan_.seq = seq;
-  scan_.stamp_ns = now;
+  shard.scan.robot_id.assign(ids_[i]);
+  shard.scan.seq = seq;
+  shard.scan.stamp_ns = now;
   // The outbox holds a few samples per topic: a full one is retried, briefly.
-  while (!robot_->publish(pose)) {
-    ++outbox_retries_;
+  while (!shard.robot->publish(pose)) {
+    shard.outbox_retries.fetch_add(1, std::memory_order_relaxed);
     if (monotonic_ns() >= give_up_ns) {
       return 0;
     }
     std::this_thread::sleep_for(std::chrono::microseconds(20));
   }
-  while (!robot_->publish(scan_)) {
-    ++outbox_retries_;
+  while (!shard.robot->publish(shard.scan)) {
+    shard.outbox_retries.fetch_add(1, std::memory_order_relaxed);
     if (monotonic_ns() >= give_up_ns) {
       return 0;
     }
@@ -420,6 +463,19 @@ std::size_t Fleet::publish_all(std::int64_t give_up_ns) {
   return failed;
 }
 
+std::uint64_t Fleet::commands_received() const noexcept {
+  // Each shard receives the whole fleet's commands: count one shard's.
+  return shards_.front()->robot->counters().received[static_cast<std::size_t>(Topic::kCommand)];
+}
+
+std::uint64_t Fleet::outbox_retries() const noexcept {
+  std::uint64_t n = 0;
+  for (const auto& shard : shards_) {
+    n += shard->outbox_retries.load(std::memory_order_relaxed);
+  }
+  return n;
+}
+
 const transport::StatusSample* Fleet::status(std::size_t i) {
   if (!status_slot_[i]) {
     status_slot_[i] = operator_->robots().find(ids_[i]);
@@ -431,13 +487,14 @@ const transport::StatusSample* Fleet::status(std::size_t i) {
 }
 
 const transport::CommandSample* Fleet::command(std::size_t i) {
+  transport::Transport& robot = *shards_[shard_of(i)]->robot;
   if (!command_slot_[i]) {
-    command_slot_[i] = robot_->robots().find(ids_[i]);
+    command_slot_[i] = robot.robots().find(ids_[i]);
     if (!command_slot_[i]) {
       return nullptr;
     }
   }
-  return robot_->latest_command(*command_slot_[i]);
+  return robot.latest_command(*command_slot_[i]);
 }
 
 void require_discovery(Fleet& fleet, DaemonRun& daemon, WorkDir& dir, const std::string& what) {

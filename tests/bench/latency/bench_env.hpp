@@ -5,6 +5,7 @@
 // operator-role transport reading their statuses).
 #include <sys/types.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstdint>
 #include <memory>
@@ -40,8 +41,12 @@ struct BenchOptions {
   int dds_priority = -1;          // e2e, soak: SCHED_FIFO of every thread of every process; 0: off
   std::size_t start_robots = 16;  // scale
   std::size_t max_robots = 1024;  // scale: the daemon's robots.max_robots bound
-  int attempts = 2;               // scale: windows per step before it counts as failed
-  bool shipped_qos = false;       // scale, memory: Fast DDS profiles exactly as shipped
+  std::size_t linear_from = 512;  // scale: N doubles up to here, then grows by step_robots
+  std::size_t step_robots = 256;  // scale: 0 keeps doubling
+  std::size_t robots_per_shard = 0;     // scale, memory: robots per robot-role participant; 0: one
+  int attempts = 2;                     // scale: windows per step before it counts as failed
+  bool shipped_qos = false;             // scale, memory: Fast DDS profiles exactly as shipped
+  bool no_dds_deadline = false;         // scale, memory: Fast DDS profiles without DEADLINE QoS
   std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
   std::vector<double> periods_ms;       // loop: (empty: 10 and 1)
 };
@@ -58,6 +63,7 @@ struct DaemonSettings {
   std::string fastdds_profiles;  // empty: the source tree's
   double stale_timeout_s = 0.5;
   std::string log_level = "info";
+  std::string timing_report;  // loop.timing_report (written at the daemon's clean exit)
 };
 
 // A DDS domain id for `mode` when --domain is not given: a range per mode (so that modes run
@@ -100,8 +106,11 @@ class WorkDir;
 //    and data then goes over SHM between processes of one host);
 //  - max_instances > 0: every endpoint may hold that many keyed instances (robots); Fast DDS'
 //    default resource limits stop at 10.
+//  - without_deadline: no DEADLINE QoS on any endpoint (Fast DDS 2.9 walks every instance
+//    to find the next deadline on each sample: O(robots) per sample).
 [[nodiscard]] std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only,
-                                                   std::size_t max_instances);
+                                                   std::size_t max_instances,
+                                                   bool without_deadline = false);
 
 class WorkDir {
  public:
@@ -138,11 +147,16 @@ class DaemonRun {
   std::unique_ptr<testing::ChildProcess> process_;
 };
 
-// Robots bench_r0000.. published from one robot-role transport; statuses read by an operator.
+// Robots bench_r0000.. published from robot-role transports (shards of `robots_per_shard`
+// robots each, 0: one shard for all): each shard is its own DDS participant with its own
+// outbox and publisher thread, so a large fleet is not bound to one publisher thread and one
+// 8-deep outbox. But every shard's command reader takes the whole fleet's commands (one keyed
+// topic, no filter): K shards cost K times the command traffic on both sides. Statuses are
+// read by one operator transport.
 class Fleet {
  public:
   Fleet(const std::string& daemon_config, const std::string& backend, std::size_t robots,
-        std::uint32_t readings, const std::string& tag);
+        std::uint32_t readings, const std::string& tag, std::size_t robots_per_shard = 0);
   ~Fleet();
   Fleet(const Fleet&) = delete;
   Fleet& operator=(const Fleet&) = delete;
@@ -153,28 +167,45 @@ class Fleet {
   // local. A goal makes the daemon take a robot in, so only robots about to publish get one.
   void publish_goals(std::size_t begin = 0, std::size_t end = 0);
   // Pose then sonar of robot i, stamped now; retries a full outbox until `give_up_ns`.
-  // Returns the sonar seq, 0 if it could not be queued.
+  // Returns the sonar seq, 0 if it could not be queued. Robots of different shards may be
+  // published from different threads at once; one shard's robots from one thread only.
   std::uint64_t publish_inputs(std::size_t i, std::int64_t give_up_ns);
   // Pose and sonar for every robot (one tick); returns how many could not be queued.
   std::size_t publish_all(std::int64_t give_up_ns);
 
   [[nodiscard]] std::size_t size() const noexcept { return ids_.size(); }
   [[nodiscard]] const std::string& id(std::size_t i) const { return ids_[i]; }
+  [[nodiscard]] std::size_t shard_count() const noexcept { return shards_.size(); }
+  [[nodiscard]] std::size_t shard_of(std::size_t i) const noexcept { return i / per_shard_; }
+  // Robots [first, end) of shard k.
+  [[nodiscard]] std::size_t shard_first(std::size_t k) const noexcept { return k * per_shard_; }
+  [[nodiscard]] std::size_t shard_end(std::size_t k) const noexcept {
+    return std::min(ids_.size(), (k + 1) * per_shard_);
+  }
   [[nodiscard]] const server::transport::StatusSample* status(std::size_t i);
   [[nodiscard]] const server::transport::CommandSample* command(std::size_t i);
-  [[nodiscard]] server::transport::Transport& robot_transport() noexcept { return *robot_; }
+  // Shard 0's transport (the only one unless robots_per_shard was given).
+  [[nodiscard]] server::transport::Transport& robot_transport() noexcept {
+    return *shards_.front()->robot;
+  }
   [[nodiscard]] server::transport::Transport& operator_transport() noexcept { return *operator_; }
-  [[nodiscard]] std::uint64_t outbox_retries() const noexcept { return outbox_retries_; }
+  // Commands received (every shard receives all of them: shard 0's count).
+  [[nodiscard]] std::uint64_t commands_received() const noexcept;
+  [[nodiscard]] std::uint64_t outbox_retries() const noexcept;
 
  private:
+  struct Shard {
+    std::unique_ptr<server::transport::Transport> robot;
+    server::transport::SonarSample scan;  // 16 kB: reused by the shard's publishing thread
+    std::atomic<std::uint64_t> outbox_retries{0};
+  };
   std::vector<std::string> ids_;
   std::vector<std::uint64_t> seq_;
   std::vector<std::optional<std::size_t>> status_slot_;
   std::vector<std::optional<std::size_t>> command_slot_;
-  std::unique_ptr<server::transport::Transport> robot_;
+  std::size_t per_shard_ = 1;
+  std::vector<std::unique_ptr<Shard>> shards_;
   std::unique_ptr<server::transport::Transport> operator_;
-  server::transport::SonarSample scan_;  // 16 kB: reused
-  std::uint64_t outbox_retries_ = 0;
 };
 
 // Waits up to 30 s for the daemon's endpoints; throws (naming `what`, keeping the logs in

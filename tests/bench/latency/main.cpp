@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   modes["e2e"] = fuzzynav::bench::run_e2e;
 
   auto* scale = app.add_subcommand("scale",
-                                   "robots at 20 Hz, doubling until a deadline miss or "
+                                   "robots at 20 Hz, growing until a deadline miss or "
                                    "a stale input");
   add_common(*scale, o);
   scale->add_option("--start-robots", o.start_robots, "first N")->check(CLI::Range(1, 100000));
@@ -98,6 +98,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 10));
   scale->add_flag("--shipped-qos", o.shipped_qos,
                   "Fast DDS profiles as shipped (default resource limits: 10 instances)");
+  scale->add_flag("--no-dds-deadline", o.no_dds_deadline,
+                  "Fast DDS profiles without DEADLINE QoS (its cost grows with the robots)");
+  scale->add_option("--linear-from", o.linear_from, "N doubles up to here, then --step-robots")
+      ->check(CLI::Range(1, 100000));
+  scale
+      ->add_option("--step-robots", o.step_robots, "N grows by this past --linear-from; 0: doubles")
+      ->check(CLI::Range(0, 100000));
+  scale
+      ->add_option("--robots-per-shard", o.robots_per_shard,
+                   "robots per robot-role participant (own outbox, publisher thread and clock); "
+                   "0: one participant")
+      ->check(CLI::Range(0, 100000));
   modes["scale"] = fuzzynav::bench::run_scale;
 
   auto* memory = app.add_subcommand("memory", "daemon VmRSS idle and with N robots");
@@ -109,6 +121,10 @@ int main(int argc, char** argv) {
                    "SCHED_FIFO priority of every other thread (default 70; 0: SCHED_OTHER)")
       ->check(CLI::Range(0, 97));
   memory->add_flag("--shipped-qos", o.shipped_qos, "Fast DDS profiles as shipped");
+  memory->add_flag("--no-dds-deadline", o.no_dds_deadline,
+                   "Fast DDS profiles without DEADLINE QoS");
+  memory->add_option("--robots-per-shard", o.robots_per_shard,
+                     "robots per robot-role participant; 0: one participant");
   modes["memory"] = fuzzynav::bench::run_memory;
 
   // The raw DDS echo peer of e2e: a second process of the tool, not for direct use.

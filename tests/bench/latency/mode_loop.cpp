@@ -1,12 +1,15 @@
 // loop: fuzzynavd's wake-up lateness and cycle compute time at each period (10 ms and 1 ms by
 // default) for S seconds, next to cyclictest run at the same time with the same SCHED_FIFO
 // priority, period and duration. One robot keeps the loop busy (sonar and pose at 100 Hz).
-// The daemon's figures come from its status topic (TimingSummary, whole run since start).
+// The daemon's figures come from its loop.timing_report, written at its clean exit: every
+// bucket of its lateness and compute histograms over its whole run (p99.9 and the SVG); the
+// status topic's p50/p99/max are the fallback if the report is missing.
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
 #include "tests/bench/latency/cyclictest.hpp"
+#include "tests/bench/latency/daemon_timing.hpp"
 #include "tests/bench/latency/modes.hpp"
 #include "tests/bench/latency/ticker.hpp"
 
@@ -16,14 +19,19 @@ namespace {
 
 constexpr double kTargetRatio = 1.2;
 
-// p99.9 when the daemon reports it (a later TimingSummary field), else NaN.
-template <class Summary>
-double p999_of(const Summary& s) {
-  if constexpr (requires { s.p999_us; }) {
-    return s.p999_us;
-  } else {
-    return std::numeric_limits<double>::quiet_NaN();
-  }
+struct DaemonFigures {
+  Percentiles lateness;
+  Percentiles compute;
+  std::string source;
+};
+
+Percentiles from_summary(const server::transport::TimingSummary& t) {
+  Percentiles p;
+  p.p50_us = t.p50_us;
+  p.p99_us = t.p99_us;
+  p.p999_us = std::numeric_limits<double>::quiet_NaN();
+  p.max_us = t.max_us;
+  return p;
 }
 
 }  // namespace
@@ -49,7 +57,8 @@ Report run_loop(const BenchOptions& options) {
               "max (us)", "samples", "p99 ratio", "target <= 1.2"};
   Table c;
   c.title = "daemon cycle compute time (1 robot, 16 sonars)";
-  c.header = {"period", "p50 (us)", "p99 (us)", "max (us)", "overruns", "skipped slots"};
+  c.header = {"period",   "p50 (us)", "p99 (us)",     "p99.9 (us)",
+              "max (us)", "overruns", "skipped slots"};
   Json runs = Json::array();
   for (const double period_ms : periods) {
     if (g_stop_requested.load()) {
@@ -63,6 +72,7 @@ Report run_loop(const BenchOptions& options) {
     ds.status_rate_hz = 2.0;
     ds.fifo_priority = fifo ? options.priority : 0;
     ds.mlockall = fifo;  // as cyclictest -m
+    ds.timing_report = dir.file(tag + "_timing_report.json");
     DaemonRun daemon(options, ds, dir, tag);
     Fleet fleet(daemon.config_path(), options.backend, 1, options.readings, "loop_" + tag);
     require_discovery(fleet, daemon, dir, "loop");
@@ -83,33 +93,49 @@ Report run_loop(const BenchOptions& options) {
     const CyclictestResult ct = cyclic.finish(15.0);
     sleep_interruptible(0.7);  // one more status (2 Hz) after the window
     const FleetCounters after = fleet_counters(fleet);
-    server::transport::TimingSummary lateness;
-    server::transport::TimingSummary compute;
+    DaemonFigures daemon_fig;
     const server::transport::StatusSample* s = fleet.status(0);
     if (s != nullptr) {
-      lateness = s->lateness;
-      compute = s->compute;
+      daemon_fig.lateness = from_summary(s->lateness);
+      daemon_fig.compute = from_summary(s->compute);
+      daemon_fig.source = "status topic (no p99.9)";
     }
     robot.stop();
     (void)daemon.stop();
-    if (s == nullptr) {
+    const std::optional<DaemonTiming> timing = read_timing_report(ds.timing_report);
+    if (timing) {
+      daemon_fig.lateness = percentiles(timing->lateness);
+      daemon_fig.compute = percentiles(timing->compute);
+      daemon_fig.source = "timing report";
+      report.histograms.emplace_back("fuzzynavd_lateness_" + tag, timing->lateness);
+      report.histograms.emplace_back("fuzzynavd_compute_" + tag, timing->compute);
+    } else if (s == nullptr) {
       dir.keep();
-      throw std::runtime_error("loop: no status from the daemon (logs in " + dir.path() + ")");
+      throw std::runtime_error(
+          "loop: neither a status nor a timing report from the daemon (logs in " + dir.path() +
+          ")");
+    } else {
+      report.notes.push_back("WARNING: no timing report from the daemon (" + ds.timing_report +
+                             "): p50/p99/max from its status, p99.9 n/a");
     }
+    const Percentiles& lateness = daemon_fig.lateness;
+    const Percentiles& compute = daemon_fig.compute;
     const Percentiles cp = percentiles(ct.latency);
     const double ratio = cp.p99_us > 0 ? lateness.p99_us / cp.p99_us : std::nan("");
     const bool met = std::isfinite(ratio) && ratio <= kTargetRatio;
     report.targets_met = report.targets_met && met;
     const std::string period_label = fmt_num(period_ms, period_ms < 1 ? 2 : 0) + " ms";
     t.rows.push_back({period_label, "fuzzynavd", fmt_num(lateness.p50_us), fmt_num(lateness.p99_us),
-                      fmt_num(p999_of(lateness)), fmt_num(lateness.max_us),
-                      std::to_string(after.cycles), fmt_num(ratio, 2), met ? "met" : "NOT met"});
+                      fmt_num(lateness.p999_us), fmt_num(lateness.max_us),
+                      std::to_string(timing ? timing->cycles : after.cycles), fmt_num(ratio, 2),
+                      met ? "met" : "NOT met"});
     t.rows.push_back({period_label, "cyclictest", fmt_num(cp.p50_us), fmt_num(cp.p99_us),
                       fmt_num(cp.p999_us), fmt_num(cp.max_us), std::to_string(cp.count), "1.00",
                       ""});
     c.rows.push_back({period_label, fmt_num(compute.p50_us), fmt_num(compute.p99_us),
-                      fmt_num(compute.max_us), std::to_string(after.overruns),
-                      std::to_string(after.skipped_slots)});
+                      fmt_num(compute.p999_us), fmt_num(compute.max_us),
+                      std::to_string(timing ? timing->overruns : after.overruns),
+                      std::to_string(timing ? timing->skipped_slots : after.skipped_slots)});
     if (!ct.error.empty()) {
       report.notes.push_back(period_label + ": " + ct.error);
       report.targets_met = false;
@@ -122,16 +148,12 @@ Report run_loop(const BenchOptions& options) {
     Json run = Json::object();
     run["period_ms"] = period_ms;
     run["seconds"] = seconds;
-    run["daemon_lateness_us"]["p50"] = lateness.p50_us;
-    run["daemon_lateness_us"]["p99"] = lateness.p99_us;
-    run["daemon_lateness_us"]["p999"] = p999_of(lateness);
-    run["daemon_lateness_us"]["max"] = lateness.max_us;
-    run["daemon_compute_us"]["p50"] = compute.p50_us;
-    run["daemon_compute_us"]["p99"] = compute.p99_us;
-    run["daemon_compute_us"]["max"] = compute.max_us;
-    run["daemon_cycles"] = after.cycles;
-    run["daemon_overruns"] = after.overruns;
-    run["daemon_skipped_slots"] = after.skipped_slots;
+    run["daemon_lateness_us"] = to_json(lateness);
+    run["daemon_compute_us"] = to_json(compute);
+    run["daemon_figures_from"] = daemon_fig.source;
+    run["daemon_cycles"] = timing ? timing->cycles : after.cycles;
+    run["daemon_overruns"] = timing ? timing->overruns : after.overruns;
+    run["daemon_skipped_slots"] = timing ? timing->skipped_slots : after.skipped_slots;
     run["cycles_before_window"] = before.cycles;
     run["cyclictest_us"] = to_json(cp);
     run["cyclictest_overflows"] = ct.overflows;
@@ -142,11 +164,9 @@ Report run_loop(const BenchOptions& options) {
   report.tables.push_back(t);
   report.tables.push_back(c);
   report.notes.push_back(
-      "daemon figures are its TimingHistogram over its whole run (discovery included; buckets "
-      "of <= 25 % width, upper edges reported); cyclictest's are 1 us buckets over the window");
-  if (std::isnan(p999_of(server::transport::TimingSummary{}))) {
-    report.notes.push_back("daemon p99.9: n/a (its status carries p50, p99 and max only)");
-  }
+      "daemon figures are its TimingHistogram over its whole run, from its loop.timing_report "
+      "(discovery included; buckets of <= 25 % width, upper edges reported, capped by the exact "
+      "max); cyclictest's are 1 us buckets over the window");
   Json& j = report.json;
   j["mode"] = "loop";
   j["backend"] = options.backend;

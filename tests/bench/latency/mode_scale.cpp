@@ -1,11 +1,18 @@
-// scale: N robots (keyed instances from one robot-role transport) at 20 Hz against one daemon
-// at 20 Hz; N doubles from start_robots until a deadline miss or a stale input appears in a
-// window of S seconds (30 s in the full run). The largest N with none, and the daemon's CPU
-// per robot (utime + stime over the window / N).
+// scale: N robots (keyed instances from robot-role transports) at 20 Hz against one daemon
+// at 20 Hz; N doubles from start_robots up to --linear-from, then grows by --step-robots,
+// until a deadline miss or a stale input appears in a window of S seconds (30 s in the full
+// run). The largest N with none, the daemon's CPU per robot (utime + stime over the window /
+// N), the load generator's own CPU and lateness, and where the CPU went per thread.
 // memory: the daemon's VmRSS idle, and with N robots (the largest the scale run allows).
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <memory>
 
+#include "tests/bench/latency/daemon_timing.hpp"
 #include "tests/bench/latency/modes.hpp"
 #include "tests/bench/latency/ticker.hpp"
 
@@ -23,13 +30,15 @@ DaemonSettings fleet_daemon(const BenchOptions& options, const WorkDir& dir, std
                             Report& report) {
   DaemonSettings ds;
   if (options.backend == "fastdds" && !options.shipped_qos) {
-    ds.fastdds_profiles = derived_fastdds_profiles(dir, false, max_robots);
+    ds.fastdds_profiles = derived_fastdds_profiles(dir, false, max_robots, options.no_dds_deadline);
     report.notes.push_back(
-        "Fast DDS profiles: the shipped config/qos/fastdds_profiles.xml plus resourceLimitsQos "
+        "Fast DDS profiles: the shipped config/qos/fastdds_profiles.xml with resourceLimitsQos "
         "max_instances = " +
-        std::to_string(max_robots) +
-        " on every endpoint (the shipped file keeps Fast DDS' default of 10 instances: "
-        "--shipped-qos shows that ceiling)");
+        std::to_string(max_robots) + " on every endpoint" +
+        (options.no_dds_deadline
+             ? std::string(", DEADLINE QoS removed (--no-dds-deadline: Fast DDS 2.9 walks "
+                           "every instance for the next deadline on each sample)")
+             : std::string()));
   }
   ds.period_s = 1.0 / kRobotRateHz;
   ds.budget_s = 0.8 * ds.period_s;
@@ -82,6 +91,9 @@ struct Window {
   std::uint64_t late_ticks = 0;
   std::uint64_t unqueued = 0;
   std::uint64_t commands = 0;
+  double bench_cpu_s = 0.0;
+  std::map<std::string, double> daemon_threads_s;  // CPU seconds per thread name in the window
+  std::map<std::string, double> bench_threads_s;
   [[nodiscard]] bool clean() const {
     return overruns == 0 && skipped == 0 && stale_events == 0 && active_at_start == robots;
   }
@@ -89,6 +101,40 @@ struct Window {
     return robots == 0 ? 0.0 : 100.0 * cpu_s / seconds / static_cast<double>(robots);
   }
 };
+
+std::map<std::string, double> thread_cpu_delta(const std::map<std::string, double>& before,
+                                               const std::map<std::string, double>& after) {
+  std::map<std::string, double> d;
+  for (const auto& [name, s] : after) {
+    const auto it = before.find(name);
+    d[name] = s - (it == before.end() ? 0.0 : it->second);
+  }
+  return d;
+}
+
+// "name 41.2 %, name 12.0 %, ..." (largest first, those >= 0.5 % of a core).
+std::string thread_split(const std::map<std::string, double>& threads, double seconds) {
+  std::vector<std::pair<double, std::string>> v;
+  for (const auto& [name, s] : threads) {
+    v.emplace_back(s, name);
+  }
+  std::sort(v.rbegin(), v.rend());
+  std::string out;
+  for (const auto& [s, name] : v) {
+    const double pct = 100.0 * s / std::max(seconds, 1e-9);
+    if (pct < 0.5) {
+      continue;
+    }
+    if (!out.empty()) {
+      out += ", ";
+    }
+    out += name;
+    out += ' ';
+    out += fmt_num(pct, 1);
+    out += " %";
+  }
+  return out.empty() ? "(all below 0.5 %)" : out;
+}
 
 // The first n robots of `fleet` publish at 20 Hz; after all are active, counters are taken
 // over `seconds`.
@@ -100,13 +146,31 @@ Window run_window(DaemonRun& daemon, Fleet& fleet, std::size_t first_new, std::s
   fleet.publish_goals(first_new, n);
   std::atomic<std::uint64_t> unqueued{0};
   const auto period_ns = static_cast<std::int64_t>(1e9 / kRobotRateHz);
-  Ticker ticker(kRobotRateHz, 0, [&](std::int64_t slot_ns) {
-    for (std::size_t i = 0; i < n; ++i) {
-      if (fleet.publish_inputs(i, slot_ns + period_ns) == 0) {
-        unqueued.fetch_add(1);
-      }
+  // One clock per shard, their slots spread over the period: shard k publishes its robots
+  // at k / K of the period, so the daemon sees a steady stream rather than one burst.
+  std::vector<std::unique_ptr<Ticker>> tickers;
+  const std::size_t shards = std::min(fleet.shard_count(), fleet.shard_of(n - 1) + 1);
+  for (std::size_t k = 0; k < shards; ++k) {
+    const std::size_t first = fleet.shard_first(k);
+    const std::size_t end = std::min(n, fleet.shard_end(k));
+    tickers.push_back(std::make_unique<Ticker>(
+        kRobotRateHz, 0,
+        [&fleet, &unqueued, first, end, period_ns](std::int64_t slot_ns) {
+          for (std::size_t i = first; i < end; ++i) {
+            if (fleet.publish_inputs(i, slot_ns + period_ns) == 0) {
+              unqueued.fetch_add(1);
+            }
+          }
+        },
+        static_cast<std::int64_t>(k) * period_ns / static_cast<std::int64_t>(shards)));
+  }
+  const auto late_ticks = [&] {
+    std::uint64_t late = 0;
+    for (const auto& t : tickers) {
+      late += t->late_ticks();
     }
-  });
+    return late;
+  };
   const std::int64_t active_by = monotonic_ns() + 20'000'000'000;
   FleetCounters c = fleet_counters(fleet);
   while (monotonic_ns() < active_by && !g_stop_requested.load()) {
@@ -125,24 +189,28 @@ Window run_window(DaemonRun& daemon, Fleet& fleet, std::size_t first_new, std::s
   sleep_interruptible(2.5);  // statuses at 0.5 Hz: one full round after activation
   const FleetCounters before = fleet_counters(fleet);
   const ProcSample p0 = proc_sample(daemon.pid());
-  const std::uint64_t late0 = ticker.late_ticks();
+  const ProcSample b0 = proc_sample(getpid());
+  const auto dt0 = thread_cpu_s(daemon.pid());
+  const auto bt0 = thread_cpu_s(getpid());
+  const std::uint64_t late0 = late_ticks();
   const std::uint64_t unq0 = unqueued.load();
-  const auto commands = [&] {
-    return fleet.robot_transport()
-        .counters()
-        .received[static_cast<std::size_t>(server::transport::Topic::kCommand)];
-  };
-  const std::uint64_t cmd0 = commands();
+  const std::uint64_t cmd0 = fleet.commands_received();
   const std::int64_t t0 = monotonic_ns();
   sleep_interruptible(seconds);
   const ProcSample p1 = proc_sample(daemon.pid());
+  const ProcSample b1 = proc_sample(getpid());
+  w.daemon_threads_s = thread_cpu_delta(dt0, thread_cpu_s(daemon.pid()));
+  w.bench_threads_s = thread_cpu_delta(bt0, thread_cpu_s(getpid()));
   w.seconds = static_cast<double>(monotonic_ns() - t0) / 1e9;
-  w.commands = commands() - cmd0;
-  w.late_ticks = ticker.late_ticks() - late0;
+  w.commands = fleet.commands_received() - cmd0;
+  w.late_ticks = late_ticks() - late0;
   w.unqueued = unqueued.load() - unq0;
+  w.bench_cpu_s = b1.cpu_s - b0.cpu_s;
   sleep_interruptible(2.5);  // the statuses that cover the window's end
   const FleetCounters after = fleet_counters(fleet);
-  ticker.stop();
+  for (auto& t : tickers) {
+    t->stop();
+  }
   w.overruns = after.overruns - before.overruns;
   w.skipped = after.skipped_slots - before.skipped_slots;
   w.stale_events = after.stale_events - before.stale_events;
@@ -166,21 +234,17 @@ std::vector<std::string> window_row(const Window& w) {
           std::to_string(w.rss_kb),
           std::to_string(w.commands) + " / " +
               fmt_num(w.seconds * kRobotRateHz * static_cast<double>(w.robots), 0),
+          fmt_num(100.0 * w.bench_cpu_s / std::max(w.seconds, 1e-9), 1),
           std::to_string(w.late_ticks) + " / " + std::to_string(w.unqueued),
           w.clean() ? "clean" : "miss/stale"};
 }
 
-const std::vector<std::string> kWindowHeader = {"robots",
-                                                "active",
-                                                "overruns",
-                                                "skipped",
-                                                "stale",
-                                                "DDS deadline",
-                                                "daemon CPU %",
-                                                "CPU % per robot",
-                                                "RSS (kB)",
-                                                "commands recv / expected",
-                                                "bench late ticks / unqueued",
+const std::vector<std::string> kWindowHeader = {"robots",       "active",
+                                                "overruns",     "skipped",
+                                                "stale",        "DDS deadline",
+                                                "daemon CPU %", "CPU % per robot",
+                                                "RSS (kB)",     "commands recv / expected",
+                                                "bench CPU %",  "bench late ticks / unqueued",
                                                 "verdict"};
 
 Json window_json(const Window& w) {
@@ -198,6 +262,17 @@ Json window_json(const Window& w) {
   j["rss_kb"] = w.rss_kb;
   j["hwm_kb"] = w.hwm_kb;
   j["commands_received"] = w.commands;
+  j["bench_cpu_s"] = w.bench_cpu_s;
+  Json dt = Json::object();
+  for (const auto& [name, sec] : w.daemon_threads_s) {
+    dt[name] = sec;
+  }
+  j["daemon_thread_cpu_s"] = dt;
+  Json bt = Json::object();
+  for (const auto& [name, sec] : w.bench_threads_s) {
+    bt[name] = sec;
+  }
+  j["bench_thread_cpu_s"] = bt;
   j["bench_late_ticks"] = w.late_ticks;
   j["bench_unqueued"] = w.unqueued;
   j["clean"] = w.clean();
@@ -213,7 +288,8 @@ Report run_scale(const BenchOptions& options) {
   const FifoTree fifo(options, report);
   const std::size_t max_n = options.max_robots;
   DaemonRun daemon(options, fleet_daemon(options, dir, max_n, report), dir, "scale");
-  Fleet fleet(daemon.config_path(), options.backend, max_n, options.readings, "scale");
+  Fleet fleet(daemon.config_path(), options.backend, max_n, options.readings, "scale",
+              options.robots_per_shard);
   require_discovery(fleet, daemon, dir, "scale");
   Table t;
   t.title = "scale: robots at 20 Hz, daemon at 20 Hz, " + options.backend + ", " +
@@ -224,8 +300,15 @@ Report run_scale(const BenchOptions& options) {
   double cpu_per_robot = std::nan("");
   bool limited_by_bench = false;
   std::size_t previous = 0;
+  // Doubling up to linear_from, then steps of step_robots, the last step max_n itself.
+  const auto next_n = [&](std::size_t n) {
+    const std::size_t grown =
+        (n >= options.linear_from && options.step_robots > 0) ? n + options.step_robots : n * 2;
+    return grown > max_n && n < max_n ? max_n : grown;
+  };
+  Window last_clean;
   for (std::size_t n = std::min(options.start_robots, max_n); n <= max_n && !g_stop_requested;
-       n = n * 2 > max_n && n < max_n ? max_n : n * 2) {
+       n = next_n(n)) {
     std::printf("scale: %zu robots ...\n", n);
     std::fflush(stdout);
     Window w = run_window(daemon, fleet, previous, n, options.seconds);
@@ -245,9 +328,15 @@ Report run_scale(const BenchOptions& options) {
     }
     if (!w.clean()) {
       limited_by_bench = w.late_ticks > 0 || w.unqueued > 0;
+      report.notes.push_back("failing step (" + std::to_string(n) +
+                             " robots), CPU per thread, "
+                             "fuzzynavd: " +
+                             thread_split(w.daemon_threads_s, w.seconds) +
+                             "; bench: " + thread_split(w.bench_threads_s, w.seconds));
       break;
     }
     largest_clean = n;
+    last_clean = w;
     cpu_per_robot = w.cpu_percent_per_robot();
     if (n == max_n) {
       report.notes.push_back("reached robots.max_robots (" + std::to_string(max_n) +
@@ -257,6 +346,17 @@ Report run_scale(const BenchOptions& options) {
   }
   (void)daemon.stop();
   report.tables.push_back(t);
+  if (largest_clean > 0) {
+    report.notes.push_back(
+        "largest clean step (" + std::to_string(largest_clean) +
+        " robots), CPU per thread, fuzzynavd: " +
+        thread_split(last_clean.daemon_threads_s, last_clean.seconds) +
+        "; bench: " + thread_split(last_clean.bench_threads_s, last_clean.seconds));
+  }
+  report.notes.push_back("load generator: " + std::to_string(fleet.shard_count()) +
+                         " robot-role participant(s) of " +
+                         std::to_string(fleet.shard_end(0) - fleet.shard_first(0)) +
+                         " robots, one publishing clock each, phases spread over the period");
   const bool met = largest_clean >= kTargetRobots;
   report.targets_met = met;
   report.notes.push_back(
@@ -288,7 +388,8 @@ Report run_memory(const BenchOptions& options) {
   const FifoTree fifo(options, report);
   const std::size_t n = options.max_robots;
   DaemonRun daemon(options, fleet_daemon(options, dir, n, report), dir, "memory");
-  Fleet fleet(daemon.config_path(), options.backend, n, options.readings, "memory");
+  Fleet fleet(daemon.config_path(), options.backend, n, options.readings, "memory",
+              options.robots_per_shard);
   require_discovery(fleet, daemon, dir, "memory");
   sleep_interruptible(2.0);  // idle: discovered, no robot yet
   const ProcSample idle = proc_sample(daemon.pid());

@@ -13,12 +13,18 @@ namespace fuzzynav::bench {
 
 class Ticker {
  public:
-  // fn(slot_ns): called once per slot; slot_ns is the slot's nominal time.
-  Ticker(double rate_hz, int fifo_priority, std::function<void(std::int64_t)> fn)
+  // fn(slot_ns): called once per slot; slot_ns is the slot's nominal time. phase_ns >= 0: the
+  // slots lie on the absolute grid k * period + phase_ns (tickers with spread phases take
+  // turns instead of all firing at once); < 0: the first slot is one period from now.
+  Ticker(double rate_hz, int fifo_priority, std::function<void(std::int64_t)> fn,
+         std::int64_t phase_ns = -1)
       : period_ns_(static_cast<std::int64_t>(1e9 / rate_hz)), fn_(std::move(fn)) {
-    thread_ = std::thread([this, fifo_priority] {
+    thread_ = std::thread([this, fifo_priority, phase_ns] {
       fifo_ = set_thread_fifo(fifo_priority);
-      std::int64_t slot = monotonic_ns() + period_ns_;
+      const std::int64_t start = monotonic_ns();
+      std::int64_t slot = phase_ns < 0
+                              ? start + period_ns_
+                              : (start / period_ns_ + 1) * period_ns_ + phase_ns % period_ns_;
       while (!stop_.load(std::memory_order_relaxed) && !g_stop_requested.load()) {
         sleep_until_ns(slot);
         fn_(slot);
