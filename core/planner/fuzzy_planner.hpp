@@ -30,8 +30,10 @@ class FuzzyPlanner final : public LocalPlanner {
  public:
   struct Options {
     // Reuse a rule base's result for inputs that give every one of its input terms the same
-    // membership as an earlier evaluation (see FlatRegions): same output to the last bit,
-    // fewer evaluations. false: every point is evaluated (the reference for tests).
+    // membership as an earlier evaluation (see FlatRegions), across readings within a step
+    // and per reading across steps (PlannerState::memo: a fixed sensor repeats its bearing,
+    // a far point stays in "very_far", a stopped robot repeats its scan): same output to the
+    // last bit, fewer evaluations. false: every point is evaluated (the reference for tests).
     bool reuse_results = true;
   };
 
