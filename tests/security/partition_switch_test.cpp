@@ -39,6 +39,9 @@ TEST_P(PartitionSwitch, MovedWriterNeverFeedsAnotherRobot) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
   ASSERT_EQ(factory->load_XML_profiles_file(src("config/qos/fastdds_profiles.xml")),
             ReturnCode_t::RETCODE_OK);
+  // Applies the file's default participant profile (its initial peers: loopback discovery
+  // with Cyclone DDS), as the Fast DDS transport does.
+  ASSERT_EQ(factory->load_profiles(), ReturnCode_t::RETCODE_OK);
   dds::DomainParticipantQos pqos = factory->get_default_participant_qos();
   server::fastdds::add_security_properties(pqos, identity("robot1"));
   dds::DomainParticipant* participant = factory->create_participant(kTransportDomain, pqos);
