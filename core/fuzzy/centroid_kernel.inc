@@ -119,6 +119,18 @@ inline void fold_vec(const double* const* row, const double* degree, int terms,
       }
     }
     for (int j = 0; j < kN; ++j) y[j] = vdiv(num[j], den[j]);
+  } else if constexpr (K > 0) {
+    // Only max_centroid() fixes K, for Maximum over Minimum / AlgebraicProduct, and only
+    // when every row sample and degree is non-negative: then T(m, d) >= 0 (or -0), and
+    // S(0, v) = max(0, v) selects v itself, so the fold starts from the first term.
+    static_assert(S == SNorm::kMaximum);
+    const V d0 = vset1(degree[0]);
+    for (int j = 0; j < kN; ++j) y[j] = t_vec<T>(vload(row[0] + offset + j * kWidth), d0, eps);
+    for (int k = 1; k < count; ++k) {
+      const V d = vset1(degree[k]);
+      const double* r = row[k] + offset;
+      for (int j = 0; j < kN; ++j) y[j] = vmax(y[j], t_vec<T>(vload(r + j * kWidth), d, eps));
+    }
   } else {
     for (int j = 0; j < kN; ++j) y[j] = vzero();
     for (int k = 0; k < count; ++k) {

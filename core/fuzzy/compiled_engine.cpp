@@ -206,12 +206,13 @@ CentroidSums fused_centroid_kernel(const double* const* row, const double* degre
 }
 
 // Max-Min or Max-Product over `count` grouped terms, the count fixed at compile time for the
-// common small ones.
+// common small ones when every row sample and degree is non-negative (see fold_vec).
 template <TNorm T>
 CentroidSums max_centroid(const double* const* row, const double* degree, int count,
-                          const double* xs, std::uint32_t lo, std::uint32_t hi,
-                          double eps) noexcept {
+                          const double* xs, std::uint32_t lo, std::uint32_t hi, double eps,
+                          bool non_negative) noexcept {
   constexpr SNorm kMax = SNorm::kMaximum;
+  if (!non_negative) return fused_centroid_kernel<T, kMax>(row, degree, count, xs, lo, hi, eps);
   switch (count) {
     case 1:
       return fused_centroid_kernel<T, kMax, 1>(row, degree, count, xs, lo, hi, eps);
@@ -717,8 +718,10 @@ bool CompiledEngine::process_fast(std::span<double> outputs, Workspace& ws) cons
       const double* xs = grid_x_.data() + fo.x_begin;
       const CentroidSums sums =
           fo.implication == TNorm::kMinimum
-              ? max_centroid<TNorm::kMinimum>(row, row_degree, count, xs, lo, hi, eps_)
-              : max_centroid<TNorm::kAlgebraicProduct>(row, row_degree, count, xs, lo, hi, eps_);
+              ? max_centroid<TNorm::kMinimum>(row, row_degree, count, xs, lo, hi, eps_,
+                                              fo.non_negative)
+              : max_centroid<TNorm::kAlgebraicProduct>(row, row_degree, count, xs, lo, hi, eps_,
+                                                       fo.non_negative);
       result = centroid_of(sums);
     }
     store_output(o, count > 0, result, ws);
@@ -834,17 +837,20 @@ double CompiledEngine::centroid_grouped(const Output& out, TNorm implication, in
   const double* xs = grid_x_.data() + out.x_begin;
   const double** row = ws.row_pointers_.data();
   double* degree = ws.row_degrees_.data();
+  bool non_negative = true;
   for (int k = 0; k < touched; ++k) {
     const std::uint32_t t = ws.touched_[static_cast<std::size_t>(k)];
     row[k] = rows + (t - out.term_begin) * resolution;
     degree[k] = ws.term_degree_[t];
     ws.term_degree_[t] = kNaN;
+    non_negative = non_negative & row_info_[t].non_negative & (degree[k] >= 0.0);
   }
   // Grouped, at most one term per output term: the fused Max-Min / Max-Product pass.
   const CentroidSums sums =
       implication == TNorm::kMinimum
-          ? max_centroid<TNorm::kMinimum>(row, degree, touched, xs, lo, hi, eps_)
-          : max_centroid<TNorm::kAlgebraicProduct>(row, degree, touched, xs, lo, hi, eps_);
+          ? max_centroid<TNorm::kMinimum>(row, degree, touched, xs, lo, hi, eps_, non_negative)
+          : max_centroid<TNorm::kAlgebraicProduct>(row, degree, touched, xs, lo, hi, eps_,
+                                                   non_negative);
   return centroid_of(sums);
 }
 

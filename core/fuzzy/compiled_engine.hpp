@@ -297,6 +297,7 @@ class CompiledEngine {
     std::uint32_t resolution = 0;
     std::uint32_t x_begin = 0;
     TNorm implication = TNorm::kMinimum;
+    bool non_negative = true;  // every row sample of its terms (degrees here are >= macheps)
   };
   bool fast_ = false;
   std::uint32_t fast_arity_ = 0;           // loads per rule entry (short chains padded)

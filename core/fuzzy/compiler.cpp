@@ -597,6 +597,7 @@ class EngineCompiler {
         CompiledEngine::FastTarget target;
         target.row = out.grid_begin +
                      (t - out.term_begin) * static_cast<std::uint32_t>(std::max(0, out.resolution));
+        fo.non_negative = fo.non_negative && e_.row_info_[t].non_negative;
         target.lo = e_.row_info_[t].lo;
         target.hi = e_.row_info_[t].hi;
         target.rule_begin = static_cast<std::uint32_t>(e_.fast_weight_.size());
