@@ -104,7 +104,8 @@ class TableReporter : public benchmark::ConsoleReporter {
         "\n| readings | fuzzy [us/step] | APF [us/step] | VFH+ [us/step] | fuzzy [ns/reading] | "
         "fuzzy, every point evaluated [us/step] | fuzzy, every point near [us/step] |\n");
     std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
-    for (const auto& [readings, by_planner] : times_us_) {
+    for (const auto& [readings, times] : times_us_) {
+      const auto& by_planner = times;  // clang (C++20) cannot capture a structured binding
       auto get = [&](const char* k) {
         const auto it = by_planner.find(k);
         return it == by_planner.end() ? std::nan("") : it->second;
