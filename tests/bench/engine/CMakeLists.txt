@@ -8,3 +8,7 @@ target_compile_definitions(fuzzynav-bench-engine PRIVATE
 add_test(NAME bench_smoke_engine
   COMMAND fuzzynav-bench-engine --benchmark_min_time=0.002 --interleave_s=0.01)
 set_tests_properties(bench_smoke_engine PROPERTIES LABELS bench-smoke TIMEOUT 120)
+
+# fuzzynav-engine-calls: N evaluations of one rule base, for callgrind instruction counts.
+add_executable(fuzzynav-engine-calls engine_calls.cpp)
+target_link_libraries(fuzzynav-engine-calls PRIVATE fuzzynav::fuzzy fuzzynav::options)
