@@ -51,6 +51,12 @@ prefix=${FUZZYNAV_TOPIC_PREFIX:-fuzzynav}
 rtps_protection=${FUZZYNAV_RTPS_PROTECTION:-SIGN}
 robots=${FUZZYNAV_ROBOTS:-robot1 robot2}
 bind_robots=${FUZZYNAV_BIND_ROBOTS:-1}
+# Robot ids name DDS partitions: no wildcards (and nothing a shell or XML would mangle).
+for robot in $robots; do
+  case $robot in
+    *[!A-Za-z0-9_.-]* | '') echo "make-dev-pki.sh: bad robot id '$robot' (letters, digits, _ . - only)" >&2; exit 64 ;;
+  esac
+done
 days=3650
 org="/C=DE/O=fuzzynav"
 
@@ -130,11 +136,6 @@ sign "$out/governance.xml" "$out/governance.p7s" "$out" permissions_ca
 # The rogue intruder trusts its own CA, so it needs a governance signed by it too.
 sign "$out/governance.xml" "$out/rogue/governance.p7s" "$out/rogue" permissions_ca
 
-for robot in $robots; do
-  case $robot in
-    *[!A-Za-z0-9_.-]* | '') echo "make-dev-pki.sh: bad robot id '$robot' (letters, digits, _ . - only)" >&2; exit 64 ;;
-  esac
-done
 entries="fuzzynavd:daemon operator:operator intruder:none"
 for robot in $robots; do entries+=" $robot:robot"; done
 for entry in $entries; do

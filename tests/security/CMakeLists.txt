@@ -17,7 +17,14 @@ add_custom_command(OUTPUT ${_pki}/governance.p7s ${_pki}/intruder/permissions_ro
   COMMAND bash ${_script} ${_pki}
   DEPENDS ${_script} ${_templates}
   COMMENT "Development PKI for the DDS Security tests (${_pki})")
-add_custom_target(fuzzynav_test_pki DEPENDS ${_pki}/governance.p7s ${_pki}/intruder/permissions_rogue.p7s)
+# The same with topic-level permissions only, for dds.security.bind_robots: false.
+set(_pki_unbound ${CMAKE_CURRENT_BINARY_DIR}/pki_unbound)
+add_custom_command(OUTPUT ${_pki_unbound}/governance.p7s
+  COMMAND ${CMAKE_COMMAND} -E env FUZZYNAV_BIND_ROBOTS=0 bash ${_script} ${_pki_unbound}
+  DEPENDS ${_script} ${_templates}
+  COMMENT "Development PKI without per-robot partitions (${_pki_unbound})")
+add_custom_target(fuzzynav_test_pki DEPENDS ${_pki}/governance.p7s ${_pki}/intruder/permissions_rogue.p7s
+  ${_pki_unbound}/governance.p7s)
 
 function(fuzzynav_security_test name domain timeout)
   add_executable(${name} ${ARGN})
@@ -26,7 +33,7 @@ function(fuzzynav_security_test name domain timeout)
   target_include_directories(${name} PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
   target_compile_definitions(${name} PRIVATE
     FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FUZZYNAV_BINARY_DIR="${PROJECT_BINARY_DIR}"
-    FUZZYNAV_TEST_PKI_DIR="${_pki}")
+    FUZZYNAV_TEST_PKI_DIR="${_pki}" FUZZYNAV_TEST_PKI_UNBOUND_DIR="${_pki_unbound}")
   add_dependencies(${name} fuzzynav_test_pki)
   gtest_discover_tests(${name}
     PROPERTIES LABELS integration TIMEOUT ${timeout} RESOURCE_LOCK fuzzynav_dds_domain_${domain}

@@ -7,6 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -37,13 +39,38 @@ struct Pairing {
 
 class RobotBinding : public ::testing::TestWithParam<Pairing> {};
 
+// A robot of `backend` whose endpoints matched the service's. Across vendors the PKI-DH
+// handshake fails whenever Fast DDS initiates it against Cyclone DDS (README "Security"),
+// which depends on the participants' GUIDs; a robot whose handshake failed is replaced by a
+// fresh participant (new GUID), at most three times, and the attempts are reported.
+std::unique_ptr<server::transport::Transport> matched_robot(const std::string& backend,
+                                                            const std::string& name, bool mixed) {
+  for (int attempt = 1;; ++attempt) {
+    auto robot =
+        start_transport(Role::kRobot, backend, name, robot_identity(name), kTransportDomain);
+    // Secure discovery under a loaded ctest -j2 can take tens of seconds.
+    const bool up = eventually(
+        [&] {
+          return robot->matched(Topic::kCommand) == 1 && robot->matched(Topic::kSonar) == 1 &&
+                 robot->matched(Topic::kPose) == 1;
+        },
+        mixed ? 15s : 45s);
+    if (up || !mixed || attempt == 3) {
+      if (attempt > 1) {
+        std::printf("%s: matched on attempt %d (mixed-vendor handshake)\n", name.c_str(), attempt);
+      }
+      return robot;
+    }
+    robot->stop();
+  }
+}
+
 TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
   auto service = start_transport(Role::kService, GetParam().service, "svc", identity("fuzzynavd"),
                                  kTransportDomain);
-  auto robot1 = start_transport(Role::kRobot, GetParam().robots, "robot1", robot_identity("robot1"),
-                                kTransportDomain);
-  auto robot2 = start_transport(Role::kRobot, GetParam().robots, "robot2", robot_identity("robot2"),
-                                kTransportDomain);
+  const bool mixed = std::string(GetParam().service) != GetParam().robots;
+  auto robot1 = matched_robot(GetParam().robots, "robot1", mixed);
+  auto robot2 = matched_robot(GetParam().robots, "robot2", mixed);
   // Each robot's writers match only its own partition's readers, and the reverse.
   ASSERT_TRUE(eventually(
       [&] {
@@ -51,7 +78,7 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
                service->matched(Topic::kCommand) == 2 && robot1->matched(Topic::kCommand) == 1 &&
                robot2->matched(Topic::kCommand) == 1;
       },
-      45s))  // secure discovery under a loaded ctest -j2 can take tens of seconds
+      10s))
       << "secured discovery did not complete: service matched sonar "
       << service->matched(Topic::kSonar) << ", cmd " << service->matched(Topic::kCommand);
   EXPECT_EQ(robot1->matched(Topic::kSonar), 1U);
@@ -118,6 +145,43 @@ INSTANTIATE_TEST_SUITE_P(Pairings, RobotBinding,
                            return std::string(p.param.service) + "_service_" + p.param.robots +
                                   "_robots";
                          });
+
+// dds.security.bind_robots: false with topic-level permissions (FUZZYNAV_BIND_ROBOTS=0
+// make-dev-pki.sh): everything in the default partition, and robot1's identity may again
+// publish sonar keyed robot2, which the service then takes as robot2's (the documented cost
+// of turning the binding off).
+TEST(RobotBindingOff, TopicLevelPermissionsOnly) {
+  auto unbound = [](const std::string& name) {
+    auto s = identity(name);
+    const std::string dir = FUZZYNAV_TEST_PKI_UNBOUND_DIR;
+    s.identity_ca = dir + "/identity_ca.pem";
+    s.identity_certificate = dir + "/" + name + "/cert.pem";
+    s.private_key = dir + "/" + name + "/key.pem";
+    s.permissions_ca = dir + "/permissions_ca.pem";
+    s.governance = dir + "/governance.p7s";
+    s.permissions = dir + "/" + name + "/permissions.p7s";
+    s.bind_robots = false;
+    s.skip_denied_writers = name != "fuzzynavd";
+    return s;
+  };
+  auto service =
+      start_transport(Role::kService, "fastdds", "svc", unbound("fuzzynavd"), kTransportDomain);
+  auto robot1 =
+      start_transport(Role::kRobot, "fastdds", "robot1", unbound("robot1"), kTransportDomain);
+  ASSERT_TRUE(eventually(
+      [&] { return service->matched(Topic::kSonar) == 1 && robot1->matched(Topic::kCommand) == 1; },
+      45s));
+  EXPECT_TRUE(eventually(
+      [&] {
+        (void)robot1->publish(sonar_of("robot2", 1));
+        return service->robots().find("robot2").has_value();
+      },
+      5s))
+      << "without the binding the service takes any robot id from a robot identity";
+  EXPECT_EQ(server::transport::identity_mismatches(*service), 0U);
+  robot1->stop();
+  service->stop();
+}
 
 class RobotPartitionRefusal : public ::testing::TestWithParam<const char*> {};
 
