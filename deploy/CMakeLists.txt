@@ -28,6 +28,10 @@ endforeach()
 # The shipped configuration, laid out as in the source tree (relative paths inside stay valid).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/config/ DESTINATION ${FUZZYNAV_CONFDIR} COMPONENT service)
 install(FILES ${PROJECT_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR} COMPONENT service)
+# The development PKI script (README, Security): installed it finds its templates in
+# /etc/fuzzynav/security (the shipped config above) and writes ./pki.
+install(PROGRAMS ${PROJECT_SOURCE_DIR}/deploy/pki/make-dev-pki.sh
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/fuzzynav/pki COMPONENT service)
 
 # --- Debian package ---------------------------------------------------------------------------
 configure_file(debian/postinst.in ${CMAKE_CURRENT_BINARY_DIR}/debian/postinst @ONLY)

@@ -42,6 +42,17 @@ for tool in fuzzynavd fuzzynav-ctl fuzzynav-sim fuzzynav-fis; do
 done
 echo "unit: ExecStart=$binary --config $config, User=$user: consistent with the package"
 
+# The development PKI script ships too, and works from the installed layout (templates from
+# the installed config, output to the folder given).
+pki_script=$fs/usr/share/fuzzynav/pki/make-dev-pki.sh
+[[ -x $pki_script ]] || fail "make-dev-pki.sh missing from the package"
+FUZZYNAV_PKI_TEMPLATES=$fs/etc/fuzzynav/security "$pki_script" "$root/pki" >"$root/pki.log" 2>&1 ||
+  { cat "$root/pki.log"; fail "installed make-dev-pki.sh failed"; }
+for f in identity_ca.pem fuzzynavd/cert.pem fuzzynavd/permissions.p7s robot1/key.pem governance.p7s; do
+  [[ -s $root/pki/$f ]] || { ls -R "$root/pki"; fail "installed make-dev-pki.sh did not write $f"; }
+done
+echo "pki: installed make-dev-pki.sh wrote a development PKI"
+
 # systemd's own verdicts on the units as packaged. `verify` resolves ExecStart on the host, so
 # it checks a copy whose package paths point into the extracted root.
 mkdir -p "$root/verify"
