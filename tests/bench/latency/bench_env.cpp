@@ -25,6 +25,8 @@ using transport::Topic;
 
 std::atomic<bool> g_stop_requested{false};
 
+constexpr auto kOutboxRetryPause = std::chrono::microseconds(100);
+
 namespace {
 
 void on_stop_signal(int /*sig*/) {
@@ -435,20 +437,22 @@ std::uint64_t Fleet::publish_inputs(std::size_t i, std::int64_t give_up_ns) {
   shard.scan.robot_id.assign(ids_[i]);
   shard.scan.seq = seq;
   shard.scan.stamp_ns = now;
-  // The outbox holds a few samples per topic: a full one is retried, briefly.
+  // The outbox holds a few samples per topic (8): a full one is retried after a pause long
+  // enough for the publisher thread to drain it (~10 us per write), not after every sample
+  // it takes: fewer wake-ups and context switches on both threads.
   while (!shard.robot->publish(pose)) {
     shard.outbox_retries.fetch_add(1, std::memory_order_relaxed);
     if (monotonic_ns() >= give_up_ns) {
       return 0;
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(20));
+    std::this_thread::sleep_for(kOutboxRetryPause);
   }
   while (!shard.robot->publish(shard.scan)) {
     shard.outbox_retries.fetch_add(1, std::memory_order_relaxed);
     if (monotonic_ns() >= give_up_ns) {
       return 0;
     }
-    std::this_thread::sleep_for(std::chrono::microseconds(20));
+    std::this_thread::sleep_for(kOutboxRetryPause);
   }
   return seq;
 }
