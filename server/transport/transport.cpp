@@ -361,7 +361,10 @@ bool Transport::drain_outbox() {
         popped_ns = monotonic_now_ns();
         const std::int64_t handoff_ns = handoff_ns_.load(std::memory_order_relaxed);
         if constexpr (std::is_same_v<std::decay_t<decltype(sample)>, CommandSample>) {
-          hops_.record(HopTrace::kRingToWake, sample.stamp_ns - sonar_bell_.last_ring_ns());
+          // Not before the first ring; watchdog cycles (no ring) still count, at a period.
+          if (const std::int64_t ring_ns = sonar_bell_.last_ring_ns(); ring_ns > 0) {
+            hops_.record(HopTrace::kRingToWake, sample.stamp_ns - ring_ns);
+          }
           hops_.record(HopTrace::kWakeToHandoff, handoff_ns - sample.stamp_ns);
         }
         hops_.record(HopTrace::kHandoffToWriter, popped_ns - handoff_ns);
