@@ -2,6 +2,7 @@
 // The scans: bench_scan.hpp.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -83,7 +84,8 @@ BENCHMARK(bm_fuzzy_near)->Name("fuzzy_near")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_apf)->Name("apf")->Arg(16)->Arg(64)->Arg(180);
 BENCHMARK(bm_vfh)->Name("vfh")->Arg(16)->Arg(64)->Arg(180);
 
-// Collects per-run times for the summary table.
+// Collects per-run times for the summary table: the median over --benchmark_repetitions
+// (a shared machine slows single runs down at random).
 class TableReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
@@ -95,8 +97,8 @@ class TableReporter : public benchmark::ConsoleReporter {
       if (name.starts_with("rulebase/")) continue;
       const int readings = std::stoi(name.substr(slash + 1));
       // CPU time: the machine is shared, wall time would include other processes' slices.
-      times_us_[readings][name.substr(0, slash)] =
-          r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e6;
+      runs_us_[readings][name.substr(0, slash)].push_back(
+          r.GetAdjustedCPUTime() / benchmark::GetTimeUnitMultiplier(r.time_unit) * 1e6);
     }
   }
   void print_table() const {
@@ -104,11 +106,14 @@ class TableReporter : public benchmark::ConsoleReporter {
         "\n| readings | fuzzy [us/step] | APF [us/step] | VFH+ [us/step] | fuzzy [ns/reading] | "
         "fuzzy, every point evaluated [us/step] | fuzzy, every point near [us/step] |\n");
     std::printf("|---:|---:|---:|---:|---:|---:|---:|\n");
-    for (const auto& [readings, times] : times_us_) {
-      const auto& by_planner = times;  // clang (C++20) cannot capture a structured binding
+    for (const auto& [readings, runs] : runs_us_) {
+      const auto& by_planner = runs;  // clang (C++20) cannot capture a structured binding
       auto get = [&](const char* k) {
         const auto it = by_planner.find(k);
-        return it == by_planner.end() ? std::nan("") : it->second;
+        if (it == by_planner.end()) return std::nan("");
+        std::vector<double> v = it->second;
+        std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+        return v[v.size() / 2];
       };
       std::printf("| %d | %.2f | %.2f | %.2f | %.0f | %.2f | %.2f |\n", readings, get("fuzzy"),
                   get("apf"), get("vfh"), 1e3 * get("fuzzy") / readings, get("fuzzy_every_point"),
@@ -117,7 +122,7 @@ class TableReporter : public benchmark::ConsoleReporter {
   }
 
  private:
-  std::map<int, std::map<std::string, double>> times_us_;
+  std::map<int, std::map<std::string, std::vector<double>>> runs_us_;
 };
 
 }  // namespace
