@@ -415,7 +415,8 @@ void CompiledEngine::process(std::span<const double> inputs, std::span<double> o
                              Workspace& ws) const noexcept {
   if (inputs.size() != inputs_.size() || outputs.size() != outputs_.size() ||
       ws.input_values_.size() != inputs_.size() || ws.output_values_.size() != outputs_.size() ||
-      ws.term_memberships_.size() != terms_.size() + 1) {
+      ws.term_memberships_.size() != terms_.size() + 1 ||
+      ws.fast_degree_.size() != fast_targets_.size()) {
     std::fill(outputs.begin(), outputs.end(), kNaN);
     return;
   }
