@@ -1,7 +1,8 @@
 // The Cyclone DDS backend of the transport (C API, idlc types): the same topics, keys, QoS and
 // events as server/fastdds/, with QoS and network settings from config/qos/cyclonedds.xml.
 // Listener callbacks run on Cyclone's receive threads and deliver into the lock-free tables;
-// the publisher thread of the base class makes every dds_write.
+// the base class's publisher thread, or in event mode the listener whose scan woke the control
+// thread (one at a time), makes every dds_write.
 
 #include <dds/dds.h>
 

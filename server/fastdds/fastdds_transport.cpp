@@ -245,7 +245,8 @@ class FastDdsTransport final : public transport::Transport, public transport::Ro
   ReaderListener<fuzzynav::msg::PlannerStatus> status_listener_{*this, Topic::kStatus,
                                                                 &FastDdsTransport::on_status};
 
-  // Scratch messages of the publisher thread (the only writer caller).
+  // Scratch messages of whichever thread holds the outbox (the publisher thread or a replying
+  // listener, one at a time: Transport hands the outbox to one drainer).
   fuzzynav::msg::SonarScan sonar_msg_;
   fuzzynav::msg::Pose2D pose_msg_;
   fuzzynav::msg::Goal goal_msg_;
