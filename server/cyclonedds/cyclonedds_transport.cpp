@@ -191,7 +191,7 @@ void attach(dds_sequence_fuzzynav_msg_RangeReading& seq,
 // With the per-robot binding (SecurityOptions::bind_robots), the service reads sonar and pose
 // and writes commands through one publisher and one subscriber per robot, in the partition
 // named after it; the robot role puts all its endpoints in its own partition.
-class CycloneDdsTransport final : public transport::Transport, public transport::RobotBinding {
+class CycloneDdsTransport final : public transport::Transport {
  public:
   explicit CycloneDdsTransport(const transport::TransportOptions& options) : Transport(options) {
     // Sonar sequences lend fixed buffers of the IDL bound: Cyclone deserialises into them in
@@ -246,7 +246,8 @@ class CycloneDdsTransport final : public transport::Transport, public transport:
            (topic == Topic::kSonar || topic == Topic::kPose || topic == Topic::kCommand);
   }
   void refuse(Topic topic, std::string_view partition, std::string_view robot_id) noexcept {
-    refuse_sample(backend_name(), transport::to_string(topic), partition, robot_id);
+    transport::log_refused_sample(backend_name(), transport::to_string(topic), partition, robot_id,
+                                  count_identity_mismatch());
   }
   void create_robot_endpoints();
   [[nodiscard]] dds_entity_t command_writer(std::string_view robot_id) const noexcept;

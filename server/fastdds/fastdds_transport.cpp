@@ -80,7 +80,7 @@ void add_security_properties(dds::DomainParticipantQos& qos, const transport::Se
 // With the per-robot binding (SecurityOptions::bind_robots), the service reads sonar and pose
 // and writes commands through one publisher and one subscriber per robot, in the partition
 // named after it; the robot role puts all its endpoints in its own partition.
-class FastDdsTransport final : public transport::Transport, public transport::RobotBinding {
+class FastDdsTransport final : public transport::Transport {
  public:
   explicit FastDdsTransport(const transport::TransportOptions& options) : Transport(options) {}
   ~FastDdsTransport() override { FastDdsTransport::stop(); }
@@ -209,7 +209,8 @@ class FastDdsTransport final : public transport::Transport, public transport::Ro
     }
   }
   void refuse(Topic topic, std::string_view partition, std::string_view robot_id) noexcept {
-    refuse_sample(backend_name(), transport::to_string(topic), partition, robot_id);
+    transport::log_refused_sample(backend_name(), transport::to_string(topic), partition, robot_id,
+                                  count_identity_mismatch());
   }
   void create_robot_endpoints();
 

@@ -238,6 +238,7 @@ EventCounters Transport::counters() const noexcept {
   c.samples_lost = counters_.samples_lost.load(std::memory_order_relaxed);
   c.robots_rejected = counters_.robots_rejected.load(std::memory_order_relaxed);
   c.invalid_wire = counters_.invalid_wire.load(std::memory_order_relaxed);
+  c.identity_mismatches = counters_.identity_mismatches.load(std::memory_order_relaxed);
   return c;
 }
 

@@ -140,6 +140,9 @@ struct EventCounters {
   std::uint64_t samples_lost = 0;
   std::uint64_t robots_rejected = 0;  // samples of robots with no free slot or a bad id
   std::uint64_t invalid_wire = 0;     // samples the backend could not convert
+  // Samples that a robot's partition carried under another robot's id, refused before any table
+  // saw them (DDS Security with dds.security.bind_robots).
+  std::uint64_t identity_mismatches = 0;
 };
 
 class Transport {
@@ -242,6 +245,10 @@ class Transport {
   void count_liveliness_changed(std::uint64_t n = 1) noexcept;
   void count_samples_lost(std::uint64_t n = 1) noexcept;
   void count_invalid_wire() noexcept;
+  // A sample refused by the robot binding; returns the count so far, for rate-limited logging.
+  std::uint64_t count_identity_mismatch() noexcept {
+    return counters_.identity_mismatches.fetch_add(1, std::memory_order_relaxed) + 1;
+  }
 
   // CLOCK_MONOTONIC in ns: the receive time stamped on every delivered sample.
   [[nodiscard]] static std::int64_t monotonic_now_ns() noexcept;
@@ -277,6 +284,7 @@ class Transport {
     std::atomic<std::uint64_t> samples_lost{0};
     std::atomic<std::uint64_t> robots_rejected{0};
     std::atomic<std::uint64_t> invalid_wire{0};
+    std::atomic<std::uint64_t> identity_mismatches{0};
   };
 
   TransportOptions options_;

@@ -19,11 +19,6 @@ std::vector<std::string> available_backends() {
   return names;
 }
 
-std::uint64_t identity_mismatches(const Transport& t) noexcept {
-  const auto* binding = dynamic_cast<const RobotBinding*>(&t);
-  return binding != nullptr ? binding->identity_mismatches() : 0;
-}
-
 std::unique_ptr<Transport> make_transport(const TransportOptions& options) {
 #ifdef FUZZYNAV_HAVE_FASTDDS
   if (options.backend == "fastdds") {
