@@ -25,7 +25,7 @@ using transport::Topic;
 
 std::atomic<bool> g_stop_requested{false};
 
-constexpr auto kOutboxRetryPause = std::chrono::microseconds(100);
+constexpr auto kOutboxRetryPause = std::chrono::microseconds(50);
 
 namespace {
 
@@ -437,9 +437,9 @@ std::uint64_t Fleet::publish_inputs(std::size_t i, std::int64_t give_up_ns) {
   shard.scan.robot_id.assign(ids_[i]);
   shard.scan.seq = seq;
   shard.scan.stamp_ns = now;
-  // The outbox holds a few samples per topic (8): a full one is retried after a pause long
-  // enough for the publisher thread to drain it (~10 us per write), not after every sample
-  // it takes: fewer wake-ups and context switches on both threads.
+  // The outbox holds a few samples per topic (8): a full one is retried after a pause in
+  // which the publisher thread drains several (~10 us per write), not after each one: fewer
+  // wake-ups. Longer pauses cap the fleet: 2 N / 8 pauses must fit in one 50 ms tick.
   while (!shard.robot->publish(pose)) {
     shard.outbox_retries.fetch_add(1, std::memory_order_relaxed);
     if (monotonic_ns() >= give_up_ns) {
