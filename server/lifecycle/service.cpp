@@ -239,11 +239,12 @@ void Service::reload() {
 
 std::string Service::status_line() const {
   const control::LoopStats s = loop_->stats();
+  const transport::EventCounters t = transport_->counters();
   return fmt::format(
       "cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}, robots expired {}, "
-      "evicted {}, refused {}",
+      "evicted {}, refused {}, identity mismatches {}",
       s.cycles, s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples, s.robots_expired,
-      s.robots_evicted, s.robots_refused);
+      s.robots_evicted, s.robots_refused, t.identity_mismatches);
 }
 
 }  // namespace

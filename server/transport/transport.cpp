@@ -16,11 +16,17 @@
 namespace fuzzynav::server::transport {
 
 namespace {
-// Outbox depths per topic: commands and statuses scale with the fleet; inputs are per robot
-// process and a few in flight suffice (sonar samples are 16 kB each).
+// Outbox depths per topic: commands and statuses scale with the fleet; inputs scale with the
+// robots one process publishes for (sonar samples are 16 kB each).
 constexpr std::size_t kInputOutboxDepth = 8;
 std::size_t fleet_depth(const TransportOptions& o) {
   return 2 * o.max_robots + 16;
+}
+// A robot-role process may publish for several robots (a fleet gateway, the scale bench): one
+// sample per robot in flight, so one tick of the whole fleet fits without retries.
+std::size_t input_depth(const TransportOptions& o) {
+  return o.role == Role::kRobot ? std::max<std::size_t>(kInputOutboxDepth, o.max_robots + 8)
+                                : kInputOutboxDepth;
 }
 
 // How long a listener that woke the control thread waits for that cycle's command before it
@@ -205,8 +211,8 @@ Transport::Transport(const TransportOptions& options)
       goal_(options.max_robots),
       command_(options.max_robots),
       status_(options.max_robots),
-      sonar_out_(kInputOutboxDepth),
-      pose_out_(kInputOutboxDepth),
+      sonar_out_(input_depth(options)),
+      pose_out_(input_depth(options)),
       goal_out_(kInputOutboxDepth),
       command_out_(fleet_depth(options)),
       status_out_(fleet_depth(options)) {

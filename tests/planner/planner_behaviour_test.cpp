@@ -104,7 +104,8 @@ TEST_P(EveryPlanner, BadPoseLimitsStaleAndNoGoalStop) {
   const Row rows[] = {
       {"pose nan", [](PlannerInput& in) { in.pose.x_m = std::nan(""); },
        PlannerStatus::kInvalidInput},
-      {"heading inf", [](PlannerInput& in) { in.pose.theta_rad = INFINITY; },
+      {"heading inf",
+       [](PlannerInput& in) { in.pose.theta_rad = std::numeric_limits<double>::infinity(); },
        PlannerStatus::kInvalidInput},
       {"goal nan", [](PlannerInput& in) { in.goal.y_m = std::nan(""); },
        PlannerStatus::kInvalidInput},

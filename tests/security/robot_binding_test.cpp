@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <thread>
 
@@ -36,6 +37,10 @@ struct Pairing {
   const char* service;
   const char* robots;
 };
+// Keeps gtest's "GetParam() = ..." (and so the ctest name) free of pointer values.
+void PrintTo(const Pairing& p, std::ostream* os) {
+  *os << p.service << " service, " << p.robots << " robots";
+}
 
 class RobotBinding : public ::testing::TestWithParam<Pairing> {};
 

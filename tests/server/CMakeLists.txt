@@ -20,3 +20,6 @@ fuzzynav_add_gtest(NAME test_server_config LABEL unit
 fuzzynav_add_gtest(NAME test_server_control_alloc LABEL unit
   SOURCES control_alloc_test.cpp
   LIBS fuzzynav::server_control fuzzynav::sim_sensor fuzzynav::alloc_counter)
+fuzzynav_add_gtest(NAME test_server_reply_on_receive LABEL unit
+  SOURCES reply_on_receive_test.cpp
+  LIBS fuzzynav::transport fuzzynav::alloc_counter)

@@ -1,0 +1,198 @@
+// The listener reply of the transport (transport.hpp, reply_on_receive): when a sonar delivery
+// wakes a parked event-triggered control thread, the delivering (listener) thread writes that
+// cycle's command itself; a control thread that never parks (periodic loop) leaves every write
+// to the publisher thread. Every command is written exactly once either way, and nothing is
+// written after stop.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <cstdlib>
+#include <thread>
+
+#include "server/transport/transport.hpp"
+#include "tests/support/alloc_counter.hpp"
+
+namespace fuzzynav::server::transport {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr int kScans = 50;
+
+// A Transport with the real publisher thread and a write() that records the writing thread.
+class ThreadedFake final : public Transport {
+ public:
+  ThreadedFake() : Transport(options()) {}
+  ~ThreadedFake() override { ThreadedFake::stop(); }
+  ThreadedFake(const ThreadedFake&) = delete;
+  ThreadedFake& operator=(const ThreadedFake&) = delete;
+
+  void start() override { start_publisher_thread(); }
+  void stop() noexcept override { stop_publisher_thread(1'000'000'000); }
+  [[nodiscard]] std::string_view backend_name() const noexcept override { return "threaded"; }
+  [[nodiscard]] std::size_t matched(Topic /*topic*/) const noexcept override { return 1; }
+
+  // As a DDS listener delivers a scan.
+  void send_scan(std::uint64_t seq) {
+    deliver_sonar("r1", [seq](SonarSample& s) {
+      s.seq = seq;
+      return true;
+    });
+  }
+
+  std::atomic<int> by_listener{0};
+  std::atomic<int> by_other{0};
+  std::atomic<std::uint64_t> last_seq{0};
+  std::atomic<int> duplicates{0};
+  std::thread::id listener_id;
+
+ protected:
+  bool write(const SonarSample& /*s*/) override { return true; }
+  bool write(const PoseSample& /*s*/) override { return true; }
+  bool write(const GoalSample& /*s*/) override { return true; }
+  bool write(const StatusSample& /*s*/) override { return true; }
+  bool write(const CommandSample& s) override {
+    (std::this_thread::get_id() == listener_id ? by_listener : by_other).fetch_add(1);
+    if (s.sonar_seq <= last_seq.exchange(s.sonar_seq)) {
+      duplicates.fetch_add(1);
+    }
+    return true;
+  }
+
+ private:
+  static TransportOptions options() {
+    TransportOptions o;
+    o.backend = "threaded";
+    o.role = Role::kService;
+    o.max_robots = 4;
+    return o;
+  }
+};
+
+std::int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+// The control thread of an event-triggered loop: park, answer the newest scan, park again.
+// `park` false: a periodic loop, which polls and never parks on the doorbell.
+void control_thread(ThreadedFake& t, const std::atomic<bool>& stop, bool park,
+                    std::atomic<int>& handoffs, std::atomic<std::uint64_t>& allocations) {
+  SonarDoorbell& bell = t.sonar_doorbell();
+  std::uint32_t served = bell.rings();
+  std::uint64_t answered = 0;
+  while (!stop.load()) {
+    if (park) {
+      (void)bell.wait(served, now_ns() + 5'000'000);
+    } else {
+      std::this_thread::sleep_for(100us);
+    }
+    served = bell.rings();
+    (void)bell.take(0);
+    const SonarSample* s = t.latest_sonar(0);
+    if (s == nullptr || s->seq == answered) {
+      continue;
+    }
+    answered = s->seq;
+    CommandSample c;
+    c.robot_id.assign("r1");
+    c.sonar_seq = s->seq;
+    fuzzynav::testing::AllocationScope scope;  // the control thread's hand-off never allocates
+    if (t.publish(c)) {
+      handoffs.fetch_add(1);
+    }
+    allocations.fetch_add(scope.allocations());
+  }
+}
+
+struct RunResult {
+  int by_listener = 0;
+  int by_other = 0;
+  int handoffs = 0;
+  int duplicates = 0;
+  std::uint64_t allocations = 0;
+};
+
+RunResult run_scans(bool park) {
+  ThreadedFake t;
+  t.listener_id = std::this_thread::get_id();  // this test thread plays the DDS listener
+  t.start();
+  std::atomic<bool> stop{false};
+  std::atomic<int> handoffs{0};
+  std::atomic<std::uint64_t> allocations{0};
+  std::thread control([&] { control_thread(t, stop, park, handoffs, allocations); });
+  for (int k = 1; k <= kScans; ++k) {
+    // The previous answer is out and the control thread is idle again.
+    for (int i = 0; i < 2000 && t.last_seq.load() != static_cast<std::uint64_t>(k - 1); ++i) {
+      std::this_thread::sleep_for(100us);
+    }
+    std::this_thread::sleep_for(500us);
+    t.send_scan(static_cast<std::uint64_t>(k));
+  }
+  for (int i = 0; i < 2000 && t.last_seq.load() != kScans; ++i) {
+    std::this_thread::sleep_for(100us);
+  }
+  stop.store(true);
+  control.join();
+  t.stop();
+  return {t.by_listener.load(), t.by_other.load(), handoffs.load(), t.duplicates.load(),
+          allocations.load()};
+}
+
+TEST(ReplyOnReceive, ParkedControlThreadsCommandIsWrittenByTheWakingListener) {
+  const RunResult r = run_scans(true);
+  EXPECT_EQ(r.handoffs, kScans);
+  EXPECT_EQ(r.by_listener + r.by_other, kScans);  // each exactly once
+  EXPECT_EQ(r.duplicates, 0);
+  EXPECT_EQ(r.allocations, 0U);
+  // The listener waits up to 500 us for the cycle; on a loaded machine a few cycles take
+  // longer and go through the publisher thread, but most are the listener's.
+  EXPECT_GE(r.by_listener, kScans / 2) << "publisher thread wrote " << r.by_other;
+}
+
+TEST(ReplyOnReceive, PeriodicLoopNeverParksSoThePublisherThreadWritesEverything) {
+  const RunResult r = run_scans(false);
+  EXPECT_EQ(r.handoffs, kScans);
+  EXPECT_EQ(r.by_other, kScans);
+  EXPECT_EQ(r.by_listener, 0);
+  EXPECT_EQ(r.duplicates, 0);
+}
+
+TEST(ReplyOnReceive, SwitchedOffByTheEnvironmentEveryWriteIsThePublisherThreads) {
+  ::setenv("FUZZYNAV_REPLY_ON_RECEIVE", "0", 1);
+  const RunResult r = run_scans(true);
+  ::unsetenv("FUZZYNAV_REPLY_ON_RECEIVE");
+  EXPECT_EQ(r.by_other, kScans);
+  EXPECT_EQ(r.by_listener, 0);
+}
+
+TEST(ReplyOnReceive, NothingIsWrittenAfterStop) {
+  ThreadedFake t;
+  t.listener_id = std::this_thread::get_id();
+  t.start();
+  std::atomic<bool> parked_forever{false};
+  SonarDoorbell& bell = t.sonar_doorbell();
+  std::thread control([&] {
+    const std::uint32_t seen = bell.rings();
+    parked_forever.store(true);
+    (void)bell.wait(seen, now_ns() + 200'000'000);
+  });
+  while (!parked_forever.load()) {
+    std::this_thread::sleep_for(100us);
+  }
+  std::this_thread::sleep_for(2ms);
+  t.stop();
+  CommandSample c;
+  c.robot_id.assign("r1");
+  c.sonar_seq = 1;
+  (void)t.publish(c);  // queued, but the writer side is gone
+  t.send_scan(1);      // wakes the parked thread; the listener must not write after stop
+  control.join();
+  EXPECT_EQ(t.by_listener.load() + t.by_other.load(), 0);
+}
+
+}  // namespace
+}  // namespace fuzzynav::server::transport
