@@ -4,10 +4,12 @@
 // The daemon's figures come from its loop.timing_report, written at its clean exit: every
 // bucket of its lateness and compute histograms over its whole run (p99.9 and the SVG); the
 // status topic's p50/p99/max are the fallback if the report is missing.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
 
+#include "server/control/timing_histogram.hpp"
 #include "tests/bench/latency/cyclictest.hpp"
 #include "tests/bench/latency/daemon_timing.hpp"
 #include "tests/bench/latency/modes.hpp"
@@ -16,6 +18,20 @@
 namespace fuzzynav::bench {
 
 namespace {
+// cyclictest's distribution at the daemon's resolution: each value moved to the upper edge of
+// its TimingHistogram bucket, capped by the maximum, exactly as the daemon reports its own
+// percentiles. The p99 ratio compares like with like (the daemon's buckets are up to 25 %
+// wide, cyclictest's 1 us).
+Distribution at_daemon_resolution(const Distribution& d) {
+  using server::control::TimingHistogram;
+  Distribution q;
+  const std::int64_t max = d.max_ns();
+  for (const auto& [v, n] : d.values()) {
+    const std::uint64_t u = v < 1 ? 1 : static_cast<std::uint64_t>(v);
+    q.add(std::min(TimingHistogram::upper_edge(TimingHistogram::bucket_of(u)), max), n);
+  }
+  return q;
+}
 
 constexpr double kTargetRatio = 1.2;
 
@@ -121,7 +137,8 @@ Report run_loop(const BenchOptions& options) {
     const Percentiles& lateness = daemon_fig.lateness;
     const Percentiles& compute = daemon_fig.compute;
     const Percentiles cp = percentiles(ct.latency);
-    const double ratio = cp.p99_us > 0 ? lateness.p99_us / cp.p99_us : std::nan("");
+    const Percentiles cq = percentiles(at_daemon_resolution(ct.latency));
+    const double ratio = cq.p99_us > 0 ? lateness.p99_us / cq.p99_us : std::nan("");
     const bool met = std::isfinite(ratio) && ratio <= kTargetRatio;
     report.targets_met = report.targets_met && met;
     const std::string period_label = fmt_num(period_ms, period_ms < 1 ? 2 : 0) + " ms";
@@ -130,8 +147,10 @@ Report run_loop(const BenchOptions& options) {
                       std::to_string(timing ? timing->cycles : after.cycles), fmt_num(ratio, 2),
                       met ? "met" : "NOT met"});
     t.rows.push_back({period_label, "cyclictest", fmt_num(cp.p50_us), fmt_num(cp.p99_us),
-                      fmt_num(cp.p999_us), fmt_num(cp.max_us), std::to_string(cp.count), "1.00",
-                      ""});
+                      fmt_num(cp.p999_us), fmt_num(cp.max_us), std::to_string(cp.count), "", ""});
+    t.rows.push_back({period_label, "cyclictest, daemon buckets", fmt_num(cq.p50_us),
+                      fmt_num(cq.p99_us), fmt_num(cq.p999_us), fmt_num(cq.max_us),
+                      std::to_string(cq.count), "1.00", ""});
     c.rows.push_back({period_label, fmt_num(compute.p50_us), fmt_num(compute.p99_us),
                       fmt_num(compute.p999_us), fmt_num(compute.max_us),
                       std::to_string(timing ? timing->overruns : after.overruns),
@@ -156,6 +175,7 @@ Report run_loop(const BenchOptions& options) {
     run["daemon_skipped_slots"] = timing ? timing->skipped_slots : after.skipped_slots;
     run["cycles_before_window"] = before.cycles;
     run["cyclictest_us"] = to_json(cp);
+    run["cyclictest_daemon_buckets_us"] = to_json(cq);
     run["cyclictest_overflows"] = ct.overflows;
     run["p99_ratio"] = ratio;
     run["target_met"] = met;
@@ -166,7 +186,9 @@ Report run_loop(const BenchOptions& options) {
   report.notes.push_back(
       "daemon figures are its TimingHistogram over its whole run, from its loop.timing_report "
       "(discovery included; buckets of <= 25 % width, upper edges reported, capped by the exact "
-      "max); cyclictest's are 1 us buckets over the window");
+      "max); cyclictest's are 1 us buckets over the window; the p99 ratio uses cyclictest's "
+      "samples "
+      "put in the daemon's buckets (same resolution on both sides)");
   Json& j = report.json;
   j["mode"] = "loop";
   j["backend"] = options.backend;
