@@ -314,7 +314,7 @@ void Transport::reply_on_receive(std::size_t slot) noexcept {
     }
   }
   replying_.store(false, std::memory_order_seq_cst);
-  std::atomic_thread_fence(std::memory_order_seq_cst);  // pairs with enqueue()'s fence
+  handoff_sync_.fetch_add(1, std::memory_order_acq_rel);  // pairs with enqueue()'s
   if (!command_out_.empty() || !status_out_.empty()) {
     if (!try_drain_exclusive()) {
       wake_publisher();  // the publisher thread holds the outbox: it drains again

@@ -308,6 +308,12 @@ class Transport {
   // A listener is waiting to write the coming command itself: enqueue() leaves the publisher
   // thread asleep.
   std::atomic<bool> replying_{false};
+  // The hand-off between enqueue() and a replying listener is store-buffering (each side
+  // stores, then loads what the other stored). Both sides do an acq_rel read-modify-write of
+  // this word in between: the RMWs are totally ordered, so the later one sees everything before
+  // the earlier one. Standalone fences would do the same, but ThreadSanitizer does not model
+  // them (GCC refuses them under -fsanitize=thread).
+  std::atomic<std::uint32_t> handoff_sync_{0};
   // FUZZYNAV_REPLY_ON_RECEIVE=0 in the environment turns the listener reply off (A/B
   // measurements; every command then goes through the publisher thread).
   bool reply_enabled_ = true;
@@ -327,9 +333,9 @@ bool Transport::enqueue(Topic topic, SpscQueue<Sample>& queue, const Sample& sam
   if (hops_.enabled() && topic == Topic::kCommand) {
     handoff_ns_.store(monotonic_now_ns(), std::memory_order_relaxed);
   }
-  // Pairs with the fence in reply_on_receive(): either we see the replying listener, or it
-  // sees this sample after it stopped waiting (store-buffering, so fences on both sides).
-  std::atomic_thread_fence(std::memory_order_seq_cst);
+  // Pairs with reply_on_receive(): either we see the replying listener, or it sees this sample
+  // after it stopped waiting (handoff_sync_ above). One lock-free RMW, no lock.
+  handoff_sync_.fetch_add(1, std::memory_order_acq_rel);
   if (!replying_.load(std::memory_order_relaxed)) {
     wake_publisher();
   }
