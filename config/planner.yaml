@@ -2,8 +2,9 @@
 # optional and defaults as listed there). Units are SI; angles in radians.
 # Relative paths are relative to this file's folder.
 kind: fuzzy          # fuzzy | apf | vfh
-mode: paper          # paper (as published) | escape (trap detection + escape, see trap:);
-                     # paper is the default, as published (BARN: escape within noise of it)
+mode: navigator      # navigator (obstacle memory + searched subgoal, see navigator:) | paper
+                     # (as published, no trap handling) | escape (trap detection + escape,
+                     # see trap:); navigator is the default: it beats both on BARN (README)
 
 robot:               # BARN's Clearpath Jackal (circumscribed radius of its collision model)
   radius_m: 0.309
@@ -51,3 +52,26 @@ trap:
   escape_timeout_s: 15.0   # then back to the planner; the next trap takes the other side
   leave_margin_m: 0.2
   leave_lookahead_m: 1.5
+
+navigator:                 # mode: navigator (core/planner/navigator.hpp)
+  map_size_m: 8.0          # rolling obstacle memory centred on the robot
+  resolution_m: 0.1
+  hit_log_odds: 0.85       # a return's arc (weighted towards the cone's axis)
+  miss_log_odds: 0.4       # the inside of a cone / a beam's ray
+  occupied_log_odds: 1.0
+  decay_time_s: 30.0       # an obstacle unseen this long fades (moving things go)
+  clear_range_m: 3.0
+  mark_range_m: 4.0
+  memory_sectors: 32       # remembered obstacle points for the fuzzy obstacle unit
+  memory_range_m: 1.5
+  footprint_margin_m: 0.05 # search: lethal nearer than radius - this
+  clearance_band_m: 0.4
+  clearance_weight: 4.0
+  visit_weight: 2.0        # places already driven through cost more (no looping)
+  expansions_per_step: 1500
+  replan_period_s: 0.5
+  switch_hysteresis: 0.15
+  subgoal_lookahead_m: 1.5
+  blocked_check_m: 2.0
+  speed_clearance_m: 0.6
+  side_margin_m: 0.035     # braking governor in this mode

@@ -56,5 +56,5 @@ beams:
 sensor: ring16                 # default of `fuzzynav-sim run`
 bench:
   sensors: ring16,lidar72
-  planners: fuzzy/paper,fuzzy/escape,apf,vfh
+  planners: fuzzy/navigator,fuzzy/paper,fuzzy/escape,apf,vfh
 seed: 1

@@ -1,10 +1,13 @@
 # fuzzynav::planner — the planner interface, the paper's fuzzy planner, Khatib's APF, VFH+,
-# the shared command mapping and trap escape, and the YAML configuration + factory.
+# the shared command mapping, trap escape, the navigator (obstacle memory, subgoal search), and the YAML configuration + factory.
 add_library(fuzzynav_planner STATIC
   perception.cpp
   command_mapping.cpp
   local_planner.cpp
   trap_escape.cpp
+  obstacle_memory.cpp
+  subgoal_search.cpp
+  navigator.cpp
   apf_planner.cpp
   fuzzy_planner.cpp
   vfh_planner.cpp

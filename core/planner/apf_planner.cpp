@@ -30,7 +30,8 @@ PlanResult ApfPlanner::plan(const Perception& perception, const PlannerInput& /*
     force -= magnitude * (o.position_m / o.distance_m);
     // Diagnostic analogue of dangerousness: 1 at contact, 0 at rho0.
     const double danger = 1.0 - rho / p.influence_distance_m;
-    diag.point_danger[o.reading] = static_cast<float>(danger);
+    if (o.reading < diag.point_danger.size())
+      diag.point_danger[o.reading] = static_cast<float>(danger);
     diag.max_danger = std::max(diag.max_danger, danger);
   }
   diag.goal_danger = 0.0;

@@ -16,6 +16,36 @@ double rate_limit(double target, double previous, double max_rate, double dt_s) 
   return std::clamp(target, previous - step, previous + step);
 }
 
+// Stopping distance from full speed plus the stop margin: free travel beyond it does not limit
+// the speed.
+double stopping_horizon_m(const RobotLimits& limits, const CommandParams& params) noexcept {
+  return limits.max_linear_mps * limits.max_linear_mps / (2.0 * limits.max_linear_accel_mps2) +
+         params.stop_margin_m;
+}
+
+// The largest speed fraction that stops within free_m less the stop margin (1e300: no limit).
+double fraction_for_free_travel(double free_m, const RobotLimits& limits,
+                                const CommandParams& params) noexcept {
+  if (free_m > 1e299) return 1.0;
+  const double room_m = std::max(0.0, free_m - params.stop_margin_m);
+  return std::min(1.0,
+                  std::sqrt(2.0 * limits.max_linear_accel_mps2 * room_m) / limits.max_linear_mps);
+}
+
+// reach(q) for every obstacle point that skip(o) keeps: the perceived point and, for a cone,
+// both edges (the return may come from anywhere across it: assume the worst of the three).
+template <typename Skip, typename Reach>
+void for_each_return(const Perception& perception, Skip skip, Reach reach) noexcept {
+  for (const ObstaclePoint& o : perception.obstacles()) {
+    if (skip(o)) continue;
+    reach(o.position_m);
+    if (o.half_cone_rad == 0.0) continue;
+    for (const double side : {-1.0, 1.0}) {
+      reach(geometry::reading_point(o.mount_m, o.bearing_rad + side * o.half_cone_rad, o.range_m));
+    }
+  }
+}
+
 }  // namespace
 
 double step_dt_s(const PlannerState& state, std::int64_t now_ns,
@@ -34,30 +64,48 @@ double braking_speed_fraction(const Perception& perception, const RobotLimits& l
                               const CommandParams& params) noexcept {
   const double band_m = limits.radius_m + params.side_margin_m;
   double free_m = 1e300;  // travel before the disc (plus side margin) touches a point
-  // Free travel beyond this does not limit the speed; points that cannot be closer are skipped
-  // (a point of the band is at least sqrt(|q|^2 - band^2) ahead, |q| >= range - |mount|).
-  const double enough_m =
-      limits.max_linear_mps * limits.max_linear_mps / (2.0 * limits.max_linear_accel_mps2) +
-      params.stop_margin_m;
-  for (const ObstaclePoint& o : perception.obstacles()) {
-    const double reach_m = std::max(0.0, o.range_m - o.mount_m.norm());
-    if (reach_m * reach_m - band_m * band_m >= (enough_m + band_m) * (enough_m + band_m)) continue;
-    // The return may come from the cone's axis or either edge: assume the worst of the three
-    // (a narrow beam's edges are its axis, and the axis point is the perceived point).
-    const auto reach = [&](const geometry::Vec2& q) {
-      if (q.x() <= 0.0 || std::abs(q.y()) >= band_m) return;
-      free_m = std::min(free_m, q.x() - std::sqrt(band_m * band_m - q.y() * q.y()));
-    };
-    reach(o.position_m);
-    if (o.half_cone_rad == 0.0) continue;
-    for (const double side : {-1.0, 1.0}) {
-      reach(geometry::reading_point(o.mount_m, o.bearing_rad + side * o.half_cone_rad, o.range_m));
-    }
+  const double enough_m = stopping_horizon_m(limits, params);
+  // Points that cannot be closer are skipped (a point of the band is at least
+  // sqrt(|q|^2 - band^2) ahead, |q| >= range - |mount|); a narrow beam's edges are its axis.
+  for_each_return(
+      perception,
+      [&](const ObstaclePoint& o) {
+        const double reach_m = std::max(0.0, o.range_m - o.mount_m.norm());
+        return reach_m * reach_m - band_m * band_m >= (enough_m + band_m) * (enough_m + band_m);
+      },
+      [&](const geometry::Vec2& q) {
+        if (q.x() <= 0.0 || std::abs(q.y()) >= band_m) return;
+        free_m = std::min(free_m, q.x() - std::sqrt(band_m * band_m - q.y() * q.y()));
+      });
+  return fraction_for_free_travel(free_m, limits, params);
+}
+
+double arc_braking_speed_fraction(const Perception& perception, const RobotLimits& limits,
+                                  const CommandParams& params, double curvature) noexcept {
+  if (!std::isfinite(curvature) || std::abs(curvature) < 1e-3) {
+    return braking_speed_fraction(perception, limits, params);
   }
-  if (free_m > 1e299) return 1.0;
-  const double room_m = std::max(0.0, free_m - params.stop_margin_m);
-  return std::min(1.0,
-                  std::sqrt(2.0 * limits.max_linear_accel_mps2 * room_m) / limits.max_linear_mps);
+  const double band_m = limits.radius_m + params.side_margin_m;
+  const double radius_of_arc = 1.0 / curvature;  // signed: centre at (0, R)
+  const double r_abs = std::abs(radius_of_arc);
+  const double enough_m = stopping_horizon_m(limits, params);
+  double free_m = 1e300;  // arc length before the disc touches a point
+  const auto reach = [&](const geometry::Vec2& q) {
+    // Lateral distance from the arc the centre follows, and the arc length to the point.
+    const geometry::Vec2 d{q.x(), q.y() - radius_of_arc};
+    const double lateral = std::abs(d.norm() - r_abs);
+    if (lateral >= band_m) return;
+    // Angle swept from the start (centre at (0, R), start at the origin) to the point.
+    double phi = std::atan2(q.x(), curvature > 0.0 ? radius_of_arc - q.y() : q.y() - radius_of_arc);
+    if (phi < 0.0) phi += 2.0 * M_PI;
+    const double s = r_abs * phi - std::sqrt(band_m * band_m - lateral * lateral);
+    if (s > enough_m + band_m) return;
+    free_m = std::min(free_m, std::max(0.0, s));
+  };
+  for_each_return(
+      perception, [&](const ObstaclePoint& o) { return o.distance_m - band_m > enough_m + band_m; },
+      reach);
+  return fraction_for_free_travel(free_m, limits, params);
 }
 
 Command map_command(const MotionRequest& request, const PlannerInput& input,
@@ -99,6 +147,10 @@ Command map_command(const MotionRequest& request, const PlannerInput& input,
                                    -lim.max_angular_radps, lim.max_angular_radps);
   }
   if (!std::isfinite(cmd.linear_mps) || !std::isfinite(cmd.angular_radps)) return Command{};
+  // Exact limits whatever the rounding above (Ackermann: max_angular / |curvature| * curvature
+  // may land one ulp beyond the limit); the curvature changes by at most that ulp.
+  cmd.linear_mps = std::clamp(cmd.linear_mps, 0.0, lim.max_linear_mps);
+  cmd.angular_radps = std::clamp(cmd.angular_radps, -lim.max_angular_radps, lim.max_angular_radps);
   return cmd;
 }
 

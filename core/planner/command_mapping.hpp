@@ -31,6 +31,13 @@ double heading_to_steering(double heading_error_rad, const CommandParams& params
 double braking_speed_fraction(const Perception& perception, const RobotLimits& limits,
                               const CommandParams& params) noexcept;
 
+// The same governor along a circular arc of the given curvature (1/m, positive = left; 0 is
+// the straight band above): the largest speed fraction from which the robot stops before its
+// disc, following that arc, touches an obstacle point (a cone's axis point and its edges).
+// Used on the final command in mode navigator, where the robot turns through tight gaps.
+double arc_braking_speed_fraction(const Perception& perception, const RobotLimits& limits,
+                                  const CommandParams& params, double curvature) noexcept;
+
 // The request is clamped (NaN -> 0); the result is always finite.
 Command map_command(const MotionRequest& request, const PlannerInput& input,
                     const PlannerState& state, const CommandParams& params, double goal_distance_m,

@@ -423,7 +423,8 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
       fired = false;
       break;
     }
-    diag.point_danger[o.reading] = static_cast<float>(danger);
+    if (o.reading < diag.point_danger.size())
+      diag.point_danger[o.reading] = static_cast<float>(danger);
     max_danger = std::max(max_danger, danger);
     const double w = weight_power(danger, p.danger_weight_exponent);
     sum_w += w;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/geometry/angle.hpp"
+#include "core/planner/navigator.hpp"
 #include "core/planner/trap_escape.hpp"
 
 namespace fuzzynav::core {
@@ -24,6 +25,8 @@ std::string_view to_string(PlannerStatus s) noexcept {
       return "no_rule_fired";
     case PlannerStatus::kTrapped:
       return "trapped";
+    case PlannerStatus::kNoPath:
+      return "no_path";
   }
   return "unknown";
 }
@@ -43,18 +46,6 @@ std::string_view to_string(PlannerMode m) noexcept {
 }
 
 namespace {
-
-bool finite_positive(double v) noexcept {
-  return std::isfinite(v) && v > 0.0;
-}
-
-bool limits_valid(const RobotLimits& l) noexcept {
-  return std::isfinite(l.radius_m) && l.radius_m >= 0.0 && finite_positive(l.max_linear_mps) &&
-         finite_positive(l.max_angular_radps) && finite_positive(l.max_linear_accel_mps2) &&
-         finite_positive(l.max_angular_accel_radps2) &&
-         (l.drive == DriveType::kDifferential ||
-          (finite_positive(l.wheelbase_m) && finite_positive(l.max_steer_rad)));
-}
 
 bool pose_valid(const Pose2D& p) noexcept {
   return std::isfinite(p.x_m) && std::isfinite(p.y_m) && std::isfinite(p.theta_rad);
@@ -147,8 +138,45 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
   }
 
   const double dt_s = step_dt_s(state, now_ns, config_.command);
+  const double goal_distance_m = perception.goal_distance_m;  // the real goal's, for slow-down
+  NavigationResult navigation;
+  if (config_.mode == TrapMode::kNavigator) {
+    if (state.navigation == nullptr) return stop(out, PlannerStatus::kInvalidInput, state, now_ns);
+    const std::size_t scan_points = perception.point_count;
+    navigation = navigate(config_.navigator, input, perception, *state.navigation, now_ns,
+                          state.last_step_ns < 0 ? 0.0 : dt_s);
+    out.diag.memory_points = static_cast<std::uint16_t>(perception.point_count - scan_points);
+    out.diag.searches = state.navigation->searches;
+    if (navigation.no_path) {
+      if (!navigation.look_around) return stop(out, PlannerStatus::kNoPath, state, now_ns);
+      out.status = PlannerStatus::kNoPath;
+      out.command = map_command(MotionRequest{0.5, 0.0}, input, state, config_.command,
+                                goal_distance_m, dt_s);
+      out.diag.mode = PlannerMode::kStopped;
+      state.last_command = out.command;
+      state.last_step_ns = now_ns;
+      return out;
+    }
+    if (navigation.have_subgoal) {  // the goal unit seeks the subgoal
+      const geometry::Pose pose{{input.pose.x_m, input.pose.y_m}, input.pose.theta_rad};
+      perception.goal_m = geometry::world_to_robot(pose, navigation.subgoal_m);
+      perception.goal_distance_m = perception.goal_m.norm();
+      perception.goal_angle_rad = geometry::bearing_of(perception.goal_m);
+      out.diag.has_subgoal = true;
+      out.diag.subgoal_x_m = navigation.subgoal_m.x();
+      out.diag.subgoal_y_m = navigation.subgoal_m.y();
+    }
+  }
   PlanResult plan_result = plan(perception, input, state, out.diag);
   if (!plan_result.fired) return stop(out, PlannerStatus::kNoRuleFired, state, now_ns);
+  if (config_.mode == TrapMode::kNavigator && navigation.have_subgoal) {
+    // Speed from the clearance along the way to the subgoal (the memory sees to the sides and
+    // behind, where the scan's danger alone does not): full speed with speed_clearance_m to
+    // spare, never below the fuzzy rule's own speed.
+    const double way =
+        std::clamp(navigation.way_clearance_m / config_.navigator.speed_clearance_m, 0.0, 1.0);
+    plan_result.request.speed_fraction = std::max(plan_result.request.speed_fraction, way);
+  }
 
   out.status = PlannerStatus::kOk;
   if (config_.mode == TrapMode::kEscape &&
@@ -158,13 +186,26 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
     plan_result.mode = PlannerMode::kEscaping;
     out.status = PlannerStatus::kTrapped;
   }
-  const double braking = braking_speed_fraction(perception, input.limits, config_.command);
+  CommandParams braking_params = config_.command;
+  if (config_.mode == TrapMode::kNavigator) {
+    braking_params.side_margin_m = config_.navigator.side_margin_m;
+  }
+  const double braking = braking_speed_fraction(perception, input.limits, braking_params);
   plan_result.request.speed_fraction = std::min(plan_result.request.speed_fraction, braking);
   if (braking < kBlockedSpeedFraction) {
     plan_result.request.steering = blocked_turn(plan_result.request.steering, perception, state);
   }
-  out.command = map_command(plan_result.request, input, state, config_.command,
-                            perception.goal_distance_m, dt_s);
+  out.command =
+      map_command(plan_result.request, input, state, config_.command, goal_distance_m, dt_s);
+  if (config_.mode == TrapMode::kNavigator && out.command.linear_mps > 0.0) {
+    // The disc sweeps an arc, not the straight band: cap the speed along the arc it turns on
+    // (the turn rate stays, so the robot can still turn away; a disc turning in place is safe).
+    const double fraction =
+        arc_braking_speed_fraction(perception, input.limits, braking_params,
+                                   out.command.angular_radps / out.command.linear_mps);
+    out.command.linear_mps =
+        std::min(out.command.linear_mps, fraction * input.limits.max_linear_mps);
+  }
   out.diag.mode = plan_result.mode;
   out.diag.trap_events = state.trap_events;
   state.last_command = out.command;

@@ -57,6 +57,38 @@ struct RobotLimits {
   double max_steer_rad = 0.6;  // Ackermann only
 };
 
+// The physically meaningful range of each limit: what a planner accepts (outside it a step
+// refuses with kInvalidInput) and what every configuration schema accepts for the same key
+// (planner.yaml, fuzzynavd.yaml overrides). A turn rate of 1e-300 rad/s is no robot's limit but
+// a config error; within these bounds the command mapping meets every limit exactly.
+struct LimitRange {
+  double min;
+  double max;
+  constexpr bool contains(double v) const noexcept { return v >= min && v <= max; }  // NaN: no
+};
+struct RobotLimitBounds {
+  LimitRange radius_m{0.01, 5.0};
+  LimitRange max_linear_mps{0.01, 5.0};
+  LimitRange max_angular_radps{0.05, 10.0};
+  LimitRange max_linear_accel_mps2{0.05, 20.0};
+  LimitRange max_angular_accel_radps2{0.1, 50.0};
+  LimitRange wheelbase_m{0.05, 5.0};
+  LimitRange max_steer_rad{0.05, 1.5};
+};
+inline constexpr RobotLimitBounds kRobotLimitBounds{};
+
+// Every limit within kRobotLimitBounds (the Ackermann ones only for an Ackermann drive).
+constexpr bool limits_valid(const RobotLimits& l) noexcept {
+  const RobotLimitBounds& b = kRobotLimitBounds;
+  return b.radius_m.contains(l.radius_m) && b.max_linear_mps.contains(l.max_linear_mps) &&
+         b.max_angular_radps.contains(l.max_angular_radps) &&
+         b.max_linear_accel_mps2.contains(l.max_linear_accel_mps2) &&
+         b.max_angular_accel_radps2.contains(l.max_angular_accel_radps2) &&
+         (l.drive == DriveType::kDifferential ||
+          (l.drive == DriveType::kAckermann && b.wheelbase_m.contains(l.wheelbase_m) &&
+           b.max_steer_rad.contains(l.max_steer_rad)));
+}
+
 struct PlannerInput {
   std::span<const RangeReading> readings;  // at most kMaxReadings are used, extra are ignored
   Pose2D pose;
@@ -75,6 +107,7 @@ enum class PlannerStatus : std::uint8_t {
   kStaleInput,
   kNoRuleFired,  // the fuzzy engine produced no output: the default (stop) was used
   kTrapped,      // trap detected; with escape enabled the command is the escape behaviour
+  kNoPath,       // mode navigator: the search over what was sensed found no way to the goal
 };
 
 std::string_view to_string(PlannerStatus s) noexcept;
@@ -99,6 +132,12 @@ struct Diagnostics {
   double goal_distance_m = 0.0;
   PlannerMode mode = PlannerMode::kStopped;
   std::uint32_t trap_events = 0;
+  // mode navigator: the subgoal the goal unit seeks (world frame), points from the memory.
+  bool has_subgoal = false;
+  double subgoal_x_m = 0.0;
+  double subgoal_y_m = 0.0;
+  std::uint16_t memory_points = 0;
+  std::uint32_t searches = 0;
 };
 
 struct PlannerOutput {
@@ -127,9 +166,15 @@ struct ReadingMemo {
   std::array<Evaluation, 2> fuzzy{};  // levels 1 and 2
 };
 
+struct NavigationState;  // navigator.hpp
+
 // All memory a planner keeps between steps, owned by the caller (one per robot).
 // Planners may only read and write the fields documented for them.
 struct PlannerState {
+  // mode navigator: the obstacle memory and way search of this robot, allocated by the caller
+  // (make_navigation_state()) and only pointed at here; a navigator step without one refuses
+  // with kInvalidInput. The navigator resets it itself on a new goal.
+  NavigationState* navigation = nullptr;
   Command last_command;            // for acceleration limits
   std::int64_t last_step_ns = -1;  // -1: first step
   // Trap detection (progress to the goal stalls, or oscillation) and escape.

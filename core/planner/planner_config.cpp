@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "core/params/yaml_loader.hpp"
+#include "core/planner/obstacle_memory.hpp"
 #include "core/planner/planner_factory.hpp"
 
 namespace fuzzynav::core {
@@ -25,6 +26,8 @@ std::string_view to_string(TrapMode m) noexcept {
       return "paper";
     case TrapMode::kEscape:
       return "escape";
+    case TrapMode::kNavigator:
+      return "navigator";
   }
   return "?";
 }
@@ -58,6 +61,12 @@ Field real(const char* key, const char* unit, double min, double max, const char
   const PlannerConfig d;
   return {params::real(key, unit, min, max, (d.*Group).*Member, doc), &apply_real<Group, Member>};
 }
+// A robot limit: its bounds are the planner's own (kRobotLimitBounds).
+template <auto Member, auto Bound>
+Field limit(const char* key, const char* unit, const char* doc) {
+  const LimitRange& b = kRobotLimitBounds.*Bound;
+  return real<&PlannerConfig::limits, Member>(key, unit, b.min, b.max, doc);
+}
 template <auto Group, auto Member>
 Field integer(const char* key, int min, int max, const char* doc) {
   const PlannerConfig d;
@@ -76,21 +85,21 @@ constexpr double kPi = std::numbers::pi;
 // Every key of planner.yaml except the three choices (kind, mode, robot.drive).
 std::vector<Field> fields() {
   return {
-      // Robot
-      real<&C::limits, &RobotLimits::radius_m>("robot.radius_m", "m", 0.01, 5.0,
-                                               "disc radius; clearance = range - radius"),
-      real<&C::limits, &RobotLimits::max_linear_mps>("robot.max_linear_mps", "m/s", 0.01, 5.0,
-                                                     "forward speed limit"),
-      real<&C::limits, &RobotLimits::max_angular_radps>("robot.max_angular_radps", "rad/s", 0.05,
-                                                        10.0, "turn rate limit"),
-      real<&C::limits, &RobotLimits::max_linear_accel_mps2>(
-          "robot.max_linear_accel_mps2", "m/s^2", 0.05, 20.0, "linear acceleration limit"),
-      real<&C::limits, &RobotLimits::max_angular_accel_radps2>(
-          "robot.max_angular_accel_radps2", "rad/s^2", 0.1, 50.0, "angular acceleration limit"),
-      real<&C::limits, &RobotLimits::wheelbase_m>("robot.wheelbase_m", "m", 0.05, 5.0,
-                                                  "Ackermann wheelbase"),
-      real<&C::limits, &RobotLimits::max_steer_rad>("robot.max_steer_rad", "rad", 0.05, 1.5,
-                                                    "Ackermann steering-angle limit"),
+      // Robot (bounds: kRobotLimitBounds, the same the planner checks at every step)
+      limit<&RobotLimits::radius_m, &RobotLimitBounds::radius_m>(
+          "robot.radius_m", "m", "disc radius; clearance = range - radius"),
+      limit<&RobotLimits::max_linear_mps, &RobotLimitBounds::max_linear_mps>(
+          "robot.max_linear_mps", "m/s", "forward speed limit"),
+      limit<&RobotLimits::max_angular_radps, &RobotLimitBounds::max_angular_radps>(
+          "robot.max_angular_radps", "rad/s", "turn rate limit"),
+      limit<&RobotLimits::max_linear_accel_mps2, &RobotLimitBounds::max_linear_accel_mps2>(
+          "robot.max_linear_accel_mps2", "m/s^2", "linear acceleration limit"),
+      limit<&RobotLimits::max_angular_accel_radps2, &RobotLimitBounds::max_angular_accel_radps2>(
+          "robot.max_angular_accel_radps2", "rad/s^2", "angular acceleration limit"),
+      limit<&RobotLimits::wheelbase_m, &RobotLimitBounds::wheelbase_m>("robot.wheelbase_m", "m",
+                                                                       "Ackermann wheelbase"),
+      limit<&RobotLimits::max_steer_rad, &RobotLimitBounds::max_steer_rad>(
+          "robot.max_steer_rad", "rad", "Ackermann steering-angle limit"),
       // Command mapping (all planners)
       real<&C::command, &CommandParams::turn_slowdown>(
           "command.turn_slowdown", "", 0.0, 1.0, "speed factor 1 - turn_slowdown * |steering|"),
@@ -186,6 +195,67 @@ std::vector<Field> fields() {
       real<&C::trap, &TrapParams::side_goal_angle_rad>(
           "trap.side_goal_angle_rad", "rad", 0.1, kPi,
           "side_goal escape: the goal's bearing turned by this towards the escape side"),
+      // Navigator (mode: navigator): obstacle memory
+      real<&C::navigator, &NavigatorParams::map_size_m>(
+          "navigator.map_size_m", "m", 2.0, 25.6,
+          "side of the rolling obstacle memory centred on the robot (at most 128 cells)"),
+      real<&C::navigator, &NavigatorParams::resolution_m>("navigator.resolution_m", "m", 0.05, 0.5,
+                                                          "cell side of the obstacle memory"),
+      real<&C::navigator, &NavigatorParams::hit_log_odds>(
+          "navigator.hit_log_odds", "", 0.05, 6.0,
+          "log-odds added where a reading ends (a sonar cone: its whole arc)"),
+      real<&C::navigator, &NavigatorParams::miss_log_odds>(
+          "navigator.miss_log_odds", "", 0.05, 6.0,
+          "log-odds taken where a reading passes (the inside of a cone, a beam's ray)"),
+      real<&C::navigator, &NavigatorParams::occupied_log_odds>(
+          "navigator.occupied_log_odds", "", 0.05, 6.0, "a cell at or above is an obstacle"),
+      real<&C::navigator, &NavigatorParams::decay_time_s>(
+          "navigator.decay_time_s", "s", 0.5, 3600.0,
+          "an obstacle just seen stays one this long unseen, then fades (moving things go)"),
+      real<&C::navigator, &NavigatorParams::clear_range_m>(
+          "navigator.clear_range_m", "m", 0.1, 20.0,
+          "free space is traced this far along a reading (max-range readings clear)"),
+      real<&C::navigator, &NavigatorParams::mark_range_m>(
+          "navigator.mark_range_m", "m", 0.1, 20.0, "returns farther than this are not marked"),
+      integer<&C::navigator, &NavigatorParams::memory_sectors>(
+          "navigator.memory_sectors", 0, 64,
+          "points from memory for the obstacle unit: the nearest obstacle per sector (0: none)"),
+      real<&C::navigator, &NavigatorParams::memory_range_m>(
+          "navigator.memory_range_m", "m", 0.0, 5.0, "... within this distance of the robot"),
+      // Navigator: subgoal search
+      real<&C::navigator, &NavigatorParams::footprint_margin_m>(
+          "navigator.footprint_margin_m", "m", 0.0, 0.5,
+          "search: cells nearer than radius - this to an obstacle are lethal"),
+      real<&C::navigator, &NavigatorParams::clearance_band_m>(
+          "navigator.clearance_band_m", "m", 0.01, 5.0,
+          "search: cells nearer than radius + this cost more (the way keeps to gap middles)"),
+      real<&C::navigator, &NavigatorParams::clearance_weight>(
+          "navigator.clearance_weight", "", 0.0, 100.0,
+          "search: extra cost per metre at zero extra clearance"),
+      real<&C::navigator, &NavigatorParams::visit_weight>(
+          "navigator.visit_weight", "", 0.0, 10.0,
+          "search: extra cost per metre per control step already spent in a cell (anti-loop)"),
+      integer<&C::navigator, &NavigatorParams::expansions_per_step>(
+          "navigator.expansions_per_step", 10, 16384,
+          "search: cells expanded per step at most (a search may span steps)"),
+      real<&C::navigator, &NavigatorParams::replan_period_s>(
+          "navigator.replan_period_s", "s", 0.05, 60.0,
+          "a new search this often, and at once when the way ahead is blocked"),
+      real<&C::navigator, &NavigatorParams::switch_hysteresis>(
+          "navigator.switch_hysteresis", "", 0.0, 0.9,
+          "a new way replaces the current one only when cheaper by this fraction"),
+      real<&C::navigator, &NavigatorParams::subgoal_lookahead_m>(
+          "navigator.subgoal_lookahead_m", "m", 0.2, 10.0,
+          "the subgoal: this far along the way, backed off into line of sight"),
+      real<&C::navigator, &NavigatorParams::blocked_check_m>(
+          "navigator.blocked_check_m", "m", 0.0, 10.0,
+          "the way this far ahead is checked against the memory every step"),
+      real<&C::navigator, &NavigatorParams::speed_clearance_m>(
+          "navigator.speed_clearance_m", "m", 0.01, 5.0,
+          "speed: full with this much clearance beyond the radius along the way to the subgoal"),
+      real<&C::navigator, &NavigatorParams::side_margin_m>(
+          "navigator.side_margin_m", "m", 0.0, 2.0,
+          "braking governor's side margin in this mode (command.side_margin_m in the others)"),
   };
 }
 
@@ -198,8 +268,9 @@ params::Schema build_schema() {
   params::Schema s;
   s.add(params::choice("kind", {"fuzzy", "apf", "vfh"}, "fuzzy",
                        "planner: the paper's fuzzy planner, Khatib's APF or VFH+"));
-  s.add(params::choice("mode", {"paper", "escape"}, "paper",
-                       "paper: as published; escape: trap detection and escape (trap.behaviour)"));
+  s.add(params::choice("mode", {"paper", "escape", "navigator"}, "paper",
+                       "paper: as published; escape: trap detection and escape (trap.behaviour); "
+                       "navigator: obstacle memory and a searched subgoal (navigator.*)"));
   s.add(params::choice("trap.behaviour", {"side_goal", "boundary"}, "side_goal",
                        "escape: the planner towards a goal turned to the escape side, or "
                        "boundary following"));
@@ -224,7 +295,9 @@ PlannerConfig parse_planner_config(const YAML::Node& node, const std::string& fi
   const std::string& kind = v.text("kind");
   c.kind =
       kind == "apf" ? PlannerKind::kApf : (kind == "vfh" ? PlannerKind::kVfh : PlannerKind::kFuzzy);
-  c.mode = v.text("mode") == "paper" ? TrapMode::kPaper : TrapMode::kEscape;
+  const std::string& mode = v.text("mode");
+  c.mode = mode == "paper" ? TrapMode::kPaper
+                           : (mode == "escape" ? TrapMode::kEscape : TrapMode::kNavigator);
   c.trap.behaviour = v.text("trap.behaviour") == "boundary" ? EscapeBehaviour::kBoundary
                                                             : EscapeBehaviour::kSideGoal;
   c.limits.drive =
@@ -237,6 +310,11 @@ PlannerConfig parse_planner_config(const YAML::Node& node, const std::string& fi
   }
   if (h.wide_valley_sectors > h.sector_count) {
     v.fail("vfh.wide_valley_sectors", "must not exceed vfh.sector_count");
+  }
+  const NavigatorParams& n = c.navigator;
+  if (n.map_size_m / n.resolution_m > kMaxMapSide + 1e-9) {
+    v.fail("navigator.map_size_m",
+           "more than " + std::to_string(kMaxMapSide) + " cells of navigator.resolution_m");
   }
   return c;
 }

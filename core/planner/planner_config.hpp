@@ -9,8 +9,10 @@
 namespace fuzzynav::core {
 
 enum class PlannerKind : std::uint8_t { kFuzzy, kApf, kVfh };
-// paper: the method as published (no trap handling); escape: trap detection + escape.
-enum class TrapMode : std::uint8_t { kPaper, kEscape };
+// paper: the method as published (no trap handling); escape: trap detection + escape;
+// navigator: obstacle memory, memory points for the obstacle unit and a searched subgoal for
+// the goal unit (see navigator.hpp).
+enum class TrapMode : std::uint8_t { kPaper, kEscape, kNavigator };
 // How the escape drives: the planner itself towards a goal turned away to the escape side
 // (side_goal), or Bug-like boundary following (boundary).
 enum class EscapeBehaviour : std::uint8_t { kSideGoal, kBoundary };
@@ -76,6 +78,37 @@ struct TrapParams {
   double side_goal_angle_rad = 2.2;  // side_goal: the goal's bearing turned by this
 };
 
+// mode: navigator (obstacle_memory.hpp, subgoal_search.hpp, navigator.hpp).
+struct NavigatorParams {
+  // Obstacle memory: a rolling log-odds grid centred on the robot.
+  double map_size_m = 8.0;         // side of the window
+  double resolution_m = 0.1;       // cell side
+  double hit_log_odds = 0.85;      // added where a reading ends (sonar: its arc)
+  double miss_log_odds = 0.4;      // taken where a reading passes (the inside of a cone)
+  double occupied_log_odds = 1.0;  // a cell at or above is an obstacle
+  double decay_time_s = 30.0;      // an obstacle just seen stays one this long unseen
+  double clear_range_m = 3.0;      // free space is traced this far along a reading
+  double mark_range_m = 4.0;       // returns farther than this are not marked
+  // Points from memory for the fuzzy obstacle unit: the nearest occupied cell per sector.
+  int memory_sectors = 32;
+  double memory_range_m = 1.5;
+  // Subgoal search (A* over the window, unknown counted as free).
+  double footprint_margin_m = 0.05;  // cells closer than radius - this to an obstacle: lethal
+  double clearance_band_m = 0.4;     // cells closer than radius + this cost more
+  double clearance_weight = 4.0;     // extra cost per metre at zero extra clearance
+  double visit_weight = 2.0;         // extra cost per metre per step driven in a cell
+  int expansions_per_step = 1500;    // bounded work per step; a search may span steps
+  double replan_period_s = 0.5;      // a new search this often (and when the way is blocked)
+  double switch_hysteresis = 0.15;   // a new way must be this much cheaper to replace the old
+  double subgoal_lookahead_m = 1.5;  // the subgoal: this far along the way, in line of sight
+  double blocked_check_m = 2.0;      // the way ahead is checked against memory every step
+  double speed_clearance_m = 0.6;    // full speed with this much extra clearance along the way
+  // Braking governor's side margin in this mode (command.side_margin_m otherwise): the way
+  // already keeps to the middle of gaps, so the governor need not refuse a gap the search
+  // found passable.
+  double side_margin_m = 0.035;
+};
+
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.
 inline RobotLimits jackal_limits() noexcept {
   RobotLimits r;
@@ -96,6 +129,7 @@ struct PlannerConfig {
   ApfParams apf;
   VfhParams vfh;
   TrapParams trap;
+  NavigatorParams navigator;
   std::string source_file;  // the YAML it came from ("" for built-in defaults)
 };
 

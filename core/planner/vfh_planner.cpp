@@ -63,7 +63,7 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
   for (const ObstaclePoint& o : perception.obstacles()) {
     if (o.distance_m >= p.window_m) continue;
     const double m = 1.0 - o.distance_m * o.distance_m / d_max2;
-    diag.point_danger[o.reading] = static_cast<float>(m);
+    if (o.reading < diag.point_danger.size()) diag.point_danger[o.reading] = static_cast<float>(m);
     diag.max_danger = std::max(diag.max_danger, m);
     const double gamma =
         o.distance_m > enlarge_m ? std::asin(enlarge_m / o.distance_m) : geometry::kPi / 2.0;

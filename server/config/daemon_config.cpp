@@ -50,11 +50,14 @@ params::Schema build_schema() {
                 "robots served at once (fixed tables)"));
   s.add(real("robots.expire_timeout_s", "s", 0.1, 3600.0, 10.0,
              "a robot with no input for this long is forgotten (its state reset)"));
-  s.add(real("robot.radius_m", "m", 0.01, 10.0, 0.3,
+  // Bounds: the planner's own (core::kRobotLimitBounds).
+  const core::RobotLimitBounds& b = core::kRobotLimitBounds;
+  s.add(real("robot.radius_m", "m", b.radius_m.min, b.radius_m.max, 0.3,
              "overrides planner.yaml robot.radius_m when set"));
-  s.add(real("robot.max_linear_mps", "m/s", 0.01, 20.0, 0.5, "overrides planner.yaml when set"));
-  s.add(
-      real("robot.max_angular_radps", "rad/s", 0.01, 20.0, 1.5, "overrides planner.yaml when set"));
+  s.add(real("robot.max_linear_mps", "m/s", b.max_linear_mps.min, b.max_linear_mps.max, 0.5,
+             "overrides planner.yaml when set"));
+  s.add(real("robot.max_angular_radps", "rad/s", b.max_angular_radps.min, b.max_angular_radps.max,
+             1.5, "overrides planner.yaml when set"));
   s.add(path("planner.config", "planner.yaml", "planner YAML (kind, mode, rule bases, gains)"));
   s.add(choice("planner.kind", {"as_configured", "fuzzy", "apf", "vfh"}, "as_configured",
                "overrides the planner YAML's kind"));

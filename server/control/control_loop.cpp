@@ -94,7 +94,19 @@ ControlLoop::ControlLoop(const config::LoadedConfig& initial, transport::Transpo
     : active_(&initial),
       transport_(transport),
       robots_(transport.robots().capacity()),
-      events_(kEventQueueDepth) {}
+      events_(kEventQueueDepth) {
+  navigation_.reserve(robots_.size());
+  for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
+    navigation_.push_back(std::make_unique<core::NavigationState>());
+    robots_[slot].planner_state.navigation = navigation_[slot].get();
+  }
+}
+
+void ControlLoop::reset_planner_state(std::size_t slot, RobotContext& r) noexcept {
+  r.planner_state = core::PlannerState{};
+  navigation_[slot]->reset();
+  r.planner_state.navigation = navigation_[slot].get();
+}
 
 bool ControlLoop::offer_config(const config::LoadedConfig* next) noexcept {
   const config::LoadedConfig* expected = nullptr;
@@ -152,8 +164,8 @@ void ControlLoop::adopt_offered_config() noexcept {
   active_ = next;
   offered_.store(nullptr, std::memory_order_release);
   // Planner state belongs to a planner: a different planner starts from scratch.
-  for (RobotContext& r : robots_) {
-    r.planner_state = core::PlannerState{};
+  for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
+    reset_planner_state(slot, robots_[slot]);
   }
   config_swaps_.fetch_add(1, std::memory_order_relaxed);
   emit(LoopEventKind::kConfigSwapped, robots_.size(), 0);
@@ -162,6 +174,7 @@ void ControlLoop::adopt_offered_config() noexcept {
 void ControlLoop::adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
                              std::int64_t now_ns) noexcept {
   r = RobotContext{};
+  reset_planner_state(slot, r);
   r.slot_state = state;
   r.id = transport_.robots().id(slot);  // stable: the slot is live and only we release it
   r.adopted_ns = now_ns;

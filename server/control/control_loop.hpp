@@ -14,6 +14,7 @@
 #include <memory>
 #include <vector>
 
+#include "core/planner/navigator.hpp"
 #include "core/planner/planner.hpp"
 #include "server/config/daemon_config.hpp"
 #include "server/control/cycle_clock.hpp"
@@ -180,6 +181,8 @@ class ControlLoop {
   void publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
                        transport::RobotState state, bool safe_stop, std::int64_t now_ns) noexcept;
   void publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
+  // A fresh planner state for the slot, pointing at the slot's navigation state (reset).
+  void reset_planner_state(std::size_t slot, RobotContext& r) noexcept;
   void adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
                   std::int64_t now_ns) noexcept;
   void forget_robot(std::size_t slot, RobotContext& r) noexcept;
@@ -194,6 +197,9 @@ class ControlLoop {
   std::atomic<const config::LoadedConfig*> retired_{nullptr};
   transport::Transport& transport_;
   std::vector<RobotContext> robots_;  // sized once: max_robots
+  // mode navigator: each slot's obstacle memory and way search (core/planner/navigator.hpp),
+  // allocated once whatever the configured mode, so a reload to navigator needs no allocation.
+  std::vector<std::unique_ptr<core::NavigationState>> navigation_;
   transport::SpscQueue<LoopEvent> events_;
 
   TimingHistogram compute_;

@@ -1,5 +1,5 @@
 // fuzzynav-sim: run one episode, or bench many, against the planners of core/.
-//   fuzzynav-sim run --world FILE [--planner fuzzy|apf|vfh] [--mode paper|escape]
+//   fuzzynav-sim run --world FILE [--planner fuzzy|apf|vfh] [--mode paper|escape|navigator]
 //                    [--sensor ring16|lidarN] [--link inproc|dds] [--seed N] [--json OUT] [--svg
 //                    OUT]
 //   fuzzynav-sim bench --worlds DIR|FILE... [--planners fuzzy,apf,vfh] [--sensors ...]
@@ -151,12 +151,14 @@ int bench_command(const Common& common, const BenchOptions& o) {
   const Loaded cfg = load_configs(common);
   BenchPlan plan;
   plan.worlds = load_worlds(o.worlds);
-  // A bare "fuzzy" in the list means both of its modes: the paper's method and the escape.
+  // A bare "fuzzy" in the list means all of its modes: the paper's method, the escape and the
+  // navigator.
   for (const std::string& label :
        o.planners.empty() ? cfg.sim.bench_planners : split_list(o.planners)) {
     if (label == "fuzzy") {
       plan.planners.push_back(parse_planner_choice("fuzzy/paper"));
       plan.planners.push_back(parse_planner_choice("fuzzy/escape"));
+      plan.planners.push_back(parse_planner_choice("fuzzy/navigator"));
     } else {
       plan.planners.push_back(parse_planner_choice(label));
     }
@@ -247,9 +249,9 @@ int main(int argc, char** argv) {
   run->add_option("--planner", ro.planner, "fuzzy | apf | vfh (default: planner.yaml's kind)")
       ->check(CLI::IsMember({"fuzzy", "apf", "vfh"}));
   run->add_option("--mode", ro.mode,
-                  "paper | escape (default: planner.yaml's mode for fuzzy, "
+                  "paper | escape | navigator (default: planner.yaml's mode for fuzzy, "
                   "paper for apf and vfh)")
-      ->check(CLI::IsMember({"paper", "escape"}));
+      ->check(CLI::IsMember({"paper", "escape", "navigator"}));
   run->add_option("--sensor", ro.sensor, "ring16 | lidarN (default: sim.yaml's sensor)");
   run->add_option("--link", ro.link, "inproc | dds")->check(CLI::IsMember({"inproc", "dds"}));
   run->add_option("--backend", ro.backend, "DDS backend: fastdds | cyclonedds")
@@ -273,7 +275,8 @@ int main(int argc, char** argv) {
       app.add_subcommand("bench", "many episodes in parallel; Markdown table, CSV, JSON");
   bench->add_option("--worlds", bo.worlds, "world folders (every *.txt) or files")->required();
   bench->add_option("--planners", bo.planners,
-                    "comma list of fuzzy[/paper|/escape], apf, vfh; bare fuzzy = both modes "
+                    "comma list of fuzzy[/paper|/escape|/navigator], apf, vfh; bare fuzzy = "
+                    "paper, escape and navigator "
                     "(default: sim.yaml's bench.planners)");
   bench->add_option("--sensors", bo.sensors, "comma list of ring16, lidarN (default: sim.yaml)");
   bench->add_option("--jobs", bo.jobs, "parallel episodes")->check(CLI::Range(1, 256));

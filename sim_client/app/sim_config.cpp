@@ -68,7 +68,7 @@ core::params::Schema build_schema() {
   add_range_keys(s, "beams", {0.05, 5.0, {0.01, 0.0, 0.0}});
   s.add(text("sensor", "ring16", "sensor layout of `run`: ring<N> or lidar<N>"));
   s.add(text("bench.sensors", "ring16,lidar72", "sensor layouts of `bench`"));
-  s.add(text("bench.planners", "fuzzy/paper,fuzzy/escape,apf,vfh",
+  s.add(text("bench.planners", "fuzzy/navigator,fuzzy/paper,fuzzy/escape,apf,vfh",
              "planner configurations of `bench`"));
   s.add(integer("seed", "", 0, 1'000'000'000, 1, "base seed of the sensor noise"));
   return s;
@@ -242,7 +242,7 @@ PlannerChoice parse_planner_choice(const std::string& label, core::TrapMode fuzz
   } else {
     throw std::invalid_argument("unknown planner '" + label +
                                 "': use fuzzy, apf or vfh, "
-                                "optionally with /paper or /escape");
+                                "optionally with /paper, /escape or /navigator");
   }
   if (mode.empty()) {
     c.mode = c.kind == core::PlannerKind::kFuzzy ? fuzzy_default : core::TrapMode::kPaper;
@@ -250,13 +250,15 @@ PlannerChoice parse_planner_choice(const std::string& label, core::TrapMode fuzz
     c.mode = core::TrapMode::kPaper;
   } else if (mode == "escape") {
     c.mode = core::TrapMode::kEscape;
+  } else if (mode == "navigator") {
+    c.mode = core::TrapMode::kNavigator;
   } else {
-    throw std::invalid_argument("unknown mode in '" + label + "': use paper or escape");
+    throw std::invalid_argument("unknown mode in '" + label + "': use paper, escape or navigator");
   }
   // The label names the mode whenever it is not the published method of a baseline.
   c.label = kind;
-  if (c.kind == core::PlannerKind::kFuzzy || c.mode == core::TrapMode::kEscape) {
-    c.label.append(c.mode == core::TrapMode::kPaper ? "/paper" : "/escape");
+  if (c.kind == core::PlannerKind::kFuzzy || c.mode != core::TrapMode::kPaper) {
+    c.label.append("/").append(core::to_string(c.mode));
   }
   return c;
 }

@@ -2,6 +2,7 @@
 #include <array>
 #include <memory>
 
+#include "core/planner/navigator.hpp"
 #include "sim_client/link/link.hpp"
 
 namespace fuzzynav::sim {
@@ -9,10 +10,13 @@ namespace {
 
 class InprocLink final : public PlannerLink {
  public:
-  explicit InprocLink(const core::Planner& planner) : planner_(planner) {}
+  explicit InprocLink(const core::Planner& planner)
+      : planner_(planner), navigation_(std::make_unique<core::NavigationState>()) {}
 
   void start(const EpisodeSetup& setup) override {
     state_ = core::PlannerState{};
+    navigation_->reset();
+    state_.navigation = navigation_.get();
     limits_ = setup.limits;
   }
 
@@ -42,6 +46,7 @@ class InprocLink final : public PlannerLink {
  private:
   const core::Planner& planner_;
   core::PlannerState state_;
+  std::unique_ptr<core::NavigationState> navigation_;  // mode navigator's memory and search
   core::RobotLimits limits_;
 };
 

@@ -18,6 +18,7 @@
 #include "core/fuzzy/load_error.hpp"
 #include "core/params/config_error.hpp"
 #include "core/params/yaml_loader.hpp"
+#include "core/planner/navigator.hpp"
 #include "core/planner/planner_factory.hpp"
 #include "server/config/daemon_config.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -90,15 +91,18 @@ void drive_planner(const fuzzynav::core::PlannerConfig& config) {
   input.readings = readings;
   input.goal = Goal{.x_m = 6.0, .y_m = 0.5, .tolerance_m = 0.3, .active = true};
   input.limits = config.limits;
+  static NavigationState navigation;  // mode navigator's memory
+  navigation.reset();
   PlannerState state;
+  state.navigation = &navigation;
   for (int k = 0; k < 3; ++k) {
     const PlannerOutput out = planner->step(input, state, std::int64_t{k} * 50'000'000);
     const Command& c = out.command;
     FUZZ_CHECK(
         std::isfinite(c.linear_mps) && std::isfinite(c.angular_radps) && std::isfinite(c.steering),
         "non-finite command from a loaded configuration");
-    FUZZ_CHECK(std::abs(c.linear_mps) <= config.limits.max_linear_mps * (1 + 1e-9) &&
-                   std::abs(c.angular_radps) <= config.limits.max_angular_radps * (1 + 1e-9),
+    FUZZ_CHECK(std::abs(c.linear_mps) <= config.limits.max_linear_mps &&
+                   std::abs(c.angular_radps) <= config.limits.max_angular_radps,
                "command " + number(c.linear_mps) + " m/s, " + number(c.angular_radps) +
                    " rad/s beyond the configured limits");
     input.linear_mps = c.linear_mps;

@@ -2,7 +2,7 @@
 // receives: sonar scans (counts beyond the wire bound, NaN/inf/negative ranges, bearings, cone
 // widths), poses and goals, over several steps with fuzzer-chosen clock steps (backwards too).
 //
-// A header byte picks the planner (fuzzy/APF/VFH+ x paper/escape, built once from
+// A header byte picks the planner (fuzzy/APF/VFH+ x paper/escape/navigator, built once from
 // config/planner.yaml), the robot limits (three valid sets or fuzzed values) and whether the
 // samples pass through server/control/input_validation.cpp first, as in the daemon, or reach
 // the planner raw (the planner promises a finite command for any input).
@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "core/planner/navigator.hpp"
 #include "core/planner/planner_factory.hpp"
 #include "server/control/input_validation.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -47,7 +48,7 @@ const Fixture& fixture() {
     const PlannerConfig base =
         load_planner_config(std::string(FUZZYNAV_SOURCE_DIR) + "/config/planner.yaml");
     for (const PlannerKind kind : {PlannerKind::kFuzzy, PlannerKind::kApf, PlannerKind::kVfh}) {
-      for (const TrapMode mode : {TrapMode::kPaper, TrapMode::kEscape}) {
+      for (const TrapMode mode : {TrapMode::kPaper, TrapMode::kEscape, TrapMode::kNavigator}) {
         PlannerConfig c = base;
         c.kind = kind;
         c.mode = mode;
@@ -55,8 +56,8 @@ const Fixture& fixture() {
       }
     }
     fx.limits[0] = base.limits;
-    fx.limits[1] = RobotLimits{};  // a point-sized, slow robot
-    fx.limits[1].radius_m = 0.0;
+    fx.limits[1] = RobotLimits{};  // the smallest accepted robot, slow
+    fx.limits[1].radius_m = kRobotLimitBounds.radius_m.min;
     fx.limits[2] = base.limits;
     fx.limits[2].drive = DriveType::kAckermann;
     return fx;
@@ -84,15 +85,6 @@ RobotLimits fuzzed_limits(FuzzedDataProvider& fdp) {
   l.wheelbase_m = value(fdp, 0.0, 2.0);
   l.max_steer_rad = value(fdp, 0.0, 1.5);
   return l;
-}
-
-// The planner's own rule (local_planner.cpp): anything else is refused with kInvalidInput.
-bool limits_valid(const RobotLimits& l) {
-  const auto pos = [](double v) { return std::isfinite(v) && v > 0.0; };
-  return std::isfinite(l.radius_m) && l.radius_m >= 0.0 && pos(l.max_linear_mps) &&
-         pos(l.max_angular_radps) && pos(l.max_linear_accel_mps2) &&
-         pos(l.max_angular_accel_radps2) &&
-         (l.drive == DriveType::kDifferential || (pos(l.wheelbase_m) && pos(l.max_steer_rad)));
 }
 
 RangeReading reading(FuzzedDataProvider& fdp) {
@@ -135,12 +127,13 @@ void check(const PlannerOutput& out, const PlannerInput& input, bool valid_limit
       std::isfinite(c.linear_mps) && std::isfinite(c.angular_radps) && std::isfinite(c.steering),
       "non-finite command: " + what);
   FUZZ_CHECK(std::abs(c.steering) <= 1.0, "steering outside [-1, 1]: " + what);
-  FUZZ_CHECK(static_cast<unsigned>(out.status) <= static_cast<unsigned>(PlannerStatus::kTrapped),
+  FUZZ_CHECK(static_cast<unsigned>(out.status) <= static_cast<unsigned>(PlannerStatus::kNoPath),
              "status out of its enum");
   if (valid_limits) {
-    FUZZ_CHECK(std::abs(c.linear_mps) <= input.limits.max_linear_mps * (1 + 1e-9),
+    // Exact: within the accepted bounds (kRobotLimitBounds) the mapping meets every limit.
+    FUZZ_CHECK(std::abs(c.linear_mps) <= input.limits.max_linear_mps,
                "speed beyond max_linear_mps " + number(input.limits.max_linear_mps) + ": " + what);
-    FUZZ_CHECK(std::abs(c.angular_radps) <= input.limits.max_angular_radps * (1 + 1e-9),
+    FUZZ_CHECK(std::abs(c.angular_radps) <= input.limits.max_angular_radps,
                "turn rate beyond max_angular_radps " + number(input.limits.max_angular_radps) +
                    ": " + what);
   } else if (!input.inputs_stale) {
@@ -148,6 +141,9 @@ void check(const PlannerOutput& out, const PlannerInput& input, bool valid_limit
   }
   if (is_stop(out.status)) {
     FUZZ_CHECK(c.linear_mps == 0.0 && c.angular_radps == 0.0, "stop status, moving: " + what);
+  }
+  if (out.status == PlannerStatus::kNoPath) {  // looks around in place, or stands still
+    FUZZ_CHECK(c.linear_mps == 0.0, "no_path, driving: " + what);
   }
   if (input.inputs_stale) {
     FUZZ_CHECK(out.status == PlannerStatus::kStaleInput, "stale input not refused: " + what);
@@ -218,7 +214,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   static Cycle cycle;  // 30 KiB: not on the stack
   static std::array<RangeReading, kMaxReadings> validated{};
+  static NavigationState navigation;  // mode navigator's memory, reset per input
+  navigation.reset();
   PlannerState state;
+  state.navigation = &navigation;
   for (int k = 0; k < steps && fdp.remaining_bytes() > 0; ++k) {
     cycle = Cycle{};
     decode(fdp, cycle);

@@ -74,5 +74,60 @@ TEST_P(ExtremeInput, StampsAtTheInt64ExtremesGiveABoundedCommand) {
   }
 }
 
+// Finding fuzz_planner_step-crash-8cfbe593 (regressions/fuzz_planner_step/
+// subnormal_max_angular_radps): a subnormal turn-rate limit was accepted and the command
+// exceeded it. Limits outside kRobotLimitBounds are refused; at the bounds' edges every limit
+// holds exactly (no tolerance), for both drive types.
+TEST_P(ExtremeInput, LimitsOutsideTheirBoundsAreRefused) {
+  const PlannerConfig config = shipped_config(GetParam().kind, GetParam().mode);
+  const auto planner = make_planner(config);
+  auto ring = empty_ring(16);
+  see(ring, 0.3, 0.9);
+  const double subnormal = std::numeric_limits<double>::denorm_min();
+  for (double RobotLimits::*field :
+       {&RobotLimits::max_angular_radps, &RobotLimits::max_linear_mps,
+        &RobotLimits::max_linear_accel_mps2, &RobotLimits::max_angular_accel_radps2,
+        &RobotLimits::radius_m}) {
+    for (const double bad : {subnormal, 1e-6, 1e9}) {
+      PlannerInput in = make_input(ring, 5.0, 1.0, config);
+      in.limits.*field = bad;
+      PlannerState state;
+      const PlannerOutput out = planner->step(in, state, 0);
+      EXPECT_EQ(out.status, PlannerStatus::kInvalidInput) << bad;
+      EXPECT_EQ(out.command.linear_mps, 0.0);
+      EXPECT_EQ(out.command.angular_radps, 0.0);
+    }
+  }
+}
+
+TEST_P(ExtremeInput, LimitsAtTheirLowerBoundsHoldExactly) {
+  const PlannerConfig config = shipped_config(GetParam().kind, GetParam().mode);
+  const auto planner = make_planner(config);
+  const RobotLimitBounds& b = kRobotLimitBounds;
+  for (const DriveType drive : {DriveType::kDifferential, DriveType::kAckermann}) {
+    RobotLimits lim;
+    lim.radius_m = b.radius_m.min;
+    lim.max_linear_mps = b.max_linear_mps.min;
+    lim.max_angular_radps = b.max_angular_radps.min;
+    lim.max_linear_accel_mps2 = b.max_linear_accel_mps2.max;  // reach the limits at once
+    lim.max_angular_accel_radps2 = b.max_angular_accel_radps2.max;
+    lim.drive = drive;
+    lim.wheelbase_m = b.wheelbase_m.min;
+    lim.max_steer_rad = b.max_steer_rad.max;
+    ASSERT_TRUE(limits_valid(lim));
+    for (const double gy : {-3.0, -0.2, 0.0, 0.3, 4.0}) {
+      auto ring = empty_ring(16);
+      PlannerInput in = make_input(ring, 2.0, gy, config);
+      in.limits = lim;
+      PlannerState state;
+      for (int i = 0; i < 20; ++i) {
+        const PlannerOutput out = planner->step(in, state, i * testing::kStepNs);
+        EXPECT_LE(std::abs(out.command.linear_mps), lim.max_linear_mps) << i;
+        EXPECT_LE(std::abs(out.command.angular_radps), lim.max_angular_radps) << i;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace fuzzynav::core

@@ -37,8 +37,12 @@ TEST(PlannerConfig, RefusesWithFileLineKey) {
       {"kind: fuzzy\nrobot:\n  radius_m: 0\n", "p.yaml:3: robot.radius_m: 0 m is out of range"},
       {"vfh:\n  threshold_low: 2\n  threshold_high: 1\n",
        "p.yaml:2: vfh.threshold_low: must not exceed vfh.threshold_high"},
-      {"mode: clever\n", "p.yaml:1: mode: 'clever' is not one of paper|escape"},
+      {"mode: clever\n", "p.yaml:1: mode: 'clever' is not one of paper|escape|navigator"},
       {"apf:\n  rho0: 1\n", "p.yaml:2: apf.rho0: unknown key"},
+      // a subnormal limit (fuzz finding 8cfbe593) is a config error, not a robot
+      {"robot:\n  max_angular_radps: 4.9406564584124654e-324\n",
+       "p.yaml:2: robot.max_angular_radps: "},
+      {"robot:\n  max_linear_mps: 1e-9\n", "p.yaml:2: robot.max_linear_mps: "},
   };
   for (const auto& [yaml, expected] : cases) {
     try {
