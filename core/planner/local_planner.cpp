@@ -150,8 +150,10 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
     if (navigation.no_path) {
       if (!navigation.look_around) return stop(out, PlannerStatus::kNoPath, state, now_ns);
       out.status = PlannerStatus::kNoPath;
+      // Turning in place; the stop of the forward motion is immediate, as for any stop.
       out.command = map_command(MotionRequest{0.5, 0.0}, input, state, config_.command,
                                 goal_distance_m, dt_s);
+      out.command.linear_mps = 0.0;
       out.diag.mode = PlannerMode::kStopped;
       state.last_command = out.command;
       state.last_step_ns = now_ns;

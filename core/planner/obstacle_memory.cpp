@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "core/geometry/angle.hpp"
 #include "core/planner/planner_config.hpp"
 
 namespace fuzzynav::core {
@@ -190,8 +191,9 @@ void ObstacleMemory::update(std::span<const RangeReading> readings, const Pose2D
     std::memset(stamp_.get(), 0, kMaxMapCells * sizeof(std::uint16_t));
     scan_ = 1;
   }
-  const double c = std::cos(pose.theta_rad);
-  const double s = std::sin(pose.theta_rad);
+  const double heading = geometry::normalize_angle(pose.theta_rad);  // huge but finite: fine
+  const double c = std::cos(heading);
+  const double s = std::sin(heading);
   const double res = resolution_m_;
   const std::size_t n = std::min(readings.size(), kMaxReadings);
   // Misses first, then hits, so that a hit of this scan wins over any miss of it.
@@ -213,7 +215,7 @@ void ObstacleMemory::update(std::span<const RangeReading> readings, const Pose2D
       const double my = pose.y_m + s * r.mount_x_m + c * r.mount_y_m;
       for (int q = 0; q < rays; ++q) {
         const double off = rays == 1 ? 0.0 : -half + 2.0 * half * q / (rays - 1);
-        const double a = pose.theta_rad + r.bearing_rad + off;
+        const double a = heading + geometry::normalize_angle(r.bearing_rad) + off;
         const double ux = std::cos(a);
         const double uy = std::sin(a);
         if (hits) {

@@ -45,7 +45,7 @@ double SubgoalSearch::cost_per_m(std::size_t k) const noexcept {
 }
 
 bool SubgoalSearch::lethal(std::size_t k) const noexcept {
-  const double c = clearance_[k];
+  const double c = static_cast<double>(clearance_[k]);
   if (c <= 0.0) return true;  // an obstacle cell itself
   if (c >= lethal_m_) return false;
   const auto s = static_cast<std::size_t>(side_);
@@ -165,7 +165,7 @@ SubgoalSearch::Result SubgoalSearch::run(int budget) noexcept {
     const std::size_t k = heap_pop();
     closed_[k] = 1;
     ++expansions_;
-    const double g = g_[k];
+    const double g = static_cast<double>(g_[k]);
     const double end = g + end_cost(k);
     if (end < best_cost_) {
       best_cost_ = end;
@@ -278,8 +278,9 @@ double SubgoalSearch::clearance_at(const geometry::Vec2& p) const noexcept {
   const double x = std::floor(p.x() / res_) - origin_.i;
   const double y = std::floor(p.y() / res_) - origin_.j;
   if (!(x >= 0 && y >= 0 && x < side_ && y < side_)) return kInf;
-  return clearance_[static_cast<std::size_t>(y) * static_cast<std::size_t>(side_) +
-                    static_cast<std::size_t>(x)];
+  return static_cast<double>(
+      clearance_[static_cast<std::size_t>(y) * static_cast<std::size_t>(side_) +
+                 static_cast<std::size_t>(x)]);
 }
 
 bool SubgoalSearch::lethal_at(const geometry::Vec2& p) const noexcept {

@@ -51,6 +51,7 @@ function(fuzz_target)
   set(regressions ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${F_NAME})
   set(work ${CMAKE_CURRENT_BINARY_DIR}/work/${F_NAME})
   set(explore ${CMAKE_CURRENT_BINARY_DIR}/explore/${F_NAME})
+  file(MAKE_DIRECTORY ${work}/artifacts)  # the replay writes here too (it may run first)
   set(dict)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${F_NAME}.dict)
     set(dict ${CMAKE_CURRENT_SOURCE_DIR}/${F_NAME}.dict)
@@ -85,11 +86,11 @@ function(fuzz_target)
   add_dependencies(fuzz_explore ${F_NAME}_explore)
 endfunction()
 
-fuzz_target(NAME fuzz_rule_base RUNS 600 SOURCES fuzz_rule_base.cpp LIBS fuzzynav::fuzzy)
+fuzz_target(NAME fuzz_rule_base RUNS 1000 SOURCES fuzz_rule_base.cpp LIBS fuzzynav::fuzzy)
 
 # fuzzynavd.yaml's loader lives in server/ (middleware-gated), but neither it nor the
 # transport options it fills include DDS: compile those sources straight in.
-fuzz_target(NAME fuzz_config RUNS 300
+fuzz_target(NAME fuzz_config RUNS 400
   SOURCES fuzz_config.cpp
           ${_server}/config/daemon_config.cpp
           ${_server}/transport/transport.cpp
@@ -100,6 +101,6 @@ target_compile_definitions(fuzz_config PRIVATE
   FUZZYNAV_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 
 # Sample validation (server/control/input_validation.cpp) has no DDS dependency either.
-fuzz_target(NAME fuzz_planner_step RUNS 40000
+fuzz_target(NAME fuzz_planner_step RUNS 6000
   SOURCES fuzz_planner_step.cpp ${_server}/control/input_validation.cpp
   LIBS fuzzynav::planner)

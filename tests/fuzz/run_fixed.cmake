@@ -14,8 +14,16 @@ if(DICT)
   set(dict -dict=${DICT})
 endif()
 # -timeout is a hang detector only (10 s for one input); it does not bound the run.
+# Address-space randomisation off (setarch -R): libFuzzer's mutations take values from the
+# comparisons it traces, pointer comparisons included, so with ASLR the same seed explores
+# other inputs from the first few hundred on.
+find_program(SETARCH setarch)
+set(norandom)
+if(SETARCH)
+  set(norandom ${SETARCH} -R)
+endif()
 execute_process(
-  COMMAND ${FUZZER} -seed=${SEED} -runs=${RUNS} -timeout=10 -rss_limit_mb=2048 -reload=0 ${dict}
+  COMMAND ${norandom} ${FUZZER} -seed=${SEED} -runs=${RUNS} -timeout=10 -rss_limit_mb=2048 -reload=0 ${dict}
           -print_final_stats=1 -artifact_prefix=${WORK}/artifacts/ ${WORK}/corpus ${SEEDS}
   RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0)
