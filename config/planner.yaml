@@ -62,16 +62,16 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   decay_time_s: 30.0       # an obstacle unseen this long fades (moving things go)
   clear_range_m: 3.0
   mark_range_m: 4.0
-  memory_sectors: 32       # remembered obstacle points for the fuzzy obstacle unit
-  memory_range_m: 1.5
+  memory_sectors: 0        # remembered obstacle points for the fuzzy obstacle unit (0: off)
+  memory_range_m: 2.0
   footprint_margin_m: 0.05 # search: lethal nearer than radius - this
   clearance_band_m: 0.4
-  clearance_weight: 4.0
-  visit_weight: 2.0        # places already driven through cost more (no looping)
-  expansions_per_step: 1500
-  replan_period_s: 0.5
+  clearance_weight: 2.0
+  visit_weight: 3.0        # places already driven through cost more (no looping)
+  expansions_per_step: 600
+  replan_period_s: 0.3
   switch_hysteresis: 0.15
-  subgoal_lookahead_m: 1.5
+  subgoal_lookahead_m: 1.0
   blocked_check_m: 2.0
   speed_clearance_m: 0.6
-  side_margin_m: 0.035     # braking governor in this mode
+  side_margin_m: 0.04      # braking governor in this mode

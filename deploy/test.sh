@@ -4,7 +4,8 @@
 #   - the unit tests again under AddressSanitizer + UBSan,
 #   - the threaded tests (mailboxes, control loop, both DDS backends in one process) under
 #     ThreadSanitizer, with the suppressions of tests/tsan.supp (library-internal reports only),
-#   - the libFuzzer targets (clang, ASan + UBSan; tests/fuzz): each fuzzes for 60 s and replays
+#   - the libFuzzer targets (clang, ASan + UBSan; tests/fuzz): each runs a fixed number of
+#     inputs from a fixed seed on a fresh corpus (the same verdict on every machine) and replays
 #     its seed corpus and regression inputs (ctest label fuzz).
 # GCC 12's TSan needs vm.mmap_rnd_bits <= 30: on kernels defaulting to 32, set it to 28 or run
 # this script under `setarch -R`.

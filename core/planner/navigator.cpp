@@ -170,6 +170,7 @@ NavigationResult navigate(const NavigatorParams& params, const PlannerInput& inp
   }
 
   // Searches: when there is no way yet, when it is blocked, and every replan period.
+  bool started_now = false;  // a step either takes the snapshot or expands: never both
   if (!nav.searching) {
     const double since_s =
         (static_cast<double>(now_ns) - static_cast<double>(nav.last_search_ns)) * 1e-9;
@@ -179,9 +180,10 @@ NavigationResult navigate(const NavigatorParams& params, const PlannerInput& inp
       nav.searching = true;
       nav.last_search_ns = now_ns;
       ++nav.searches;
+      started_now = true;
     }
   }
-  if (nav.searching) {
+  if (nav.searching && !started_now) {
     const SubgoalSearch::Result r = nav.search.run(params.expansions_per_step);
     if (r == SubgoalSearch::Result::kFound) {
       nav.searching = false;

@@ -5,7 +5,8 @@
 //   2. the obstacle unit gets, beside the scan's points, the nearest remembered obstacle of
 //      each sector around the robot (navigator.memory_sectors, within memory_range_m): the
 //      points on the C-obstacle boundary that the robot saw a moment ago;
-//   3. a bounded A* over the memory (subgoal_search.hpp) finds the way to the goal; the goal
+//   3. a bounded A* over the memory (subgoal_search.hpp) finds the way to the goal (a step
+//      either takes the search's snapshot or expands at most expansions_per_step cells); the goal
 //      unit seeks a subgoal on it (subgoal_lookahead_m along the way, in line of sight). A new
 //      search runs every replan_period_s, and at once when remembered obstacles block the way
 //      ahead; a new way replaces the old only when it is cheaper by switch_hysteresis (or the

@@ -79,10 +79,6 @@ class ObstacleMemory {
     if (in_window(c) && visits_[slot(c)] < 255) ++visits_[slot(c)];
   }
 
-  // Marks (positive) or clears (negative) one cell directly, for tests and tools.
-  void set_log_odds(CellIndex c, double log_odds) noexcept;
-
- private:
   // Toroidal storage of kMaxMapSide^2 slots (a power of two: a mask, no division); the
   // window (side_ <= kMaxMapSide cells) maps its cells to distinct slots.
   static std::size_t slot(CellIndex c) noexcept {
@@ -90,6 +86,14 @@ class ObstacleMemory {
     return (static_cast<std::size_t>(static_cast<std::uint32_t>(c.j) & kMask) << kMapShift) |
            (static_cast<std::uint32_t>(c.i) & kMask);
   }
+  // Raw storage by slot (window cells only are meaningful), for the search's snapshot.
+  std::int8_t raw_at(std::size_t slot_index) const noexcept { return cells_[slot_index]; }
+  std::uint8_t visits_at(std::size_t slot_index) const noexcept { return visits_[slot_index]; }
+
+  // Marks (positive) or clears (negative) one cell directly, for tests and tools.
+  void set_log_odds(CellIndex c, double log_odds) noexcept;
+
+ private:
   void roll_to(const Pose2D& pose) noexcept;
   void clear_column(std::int32_t i) noexcept;
   void clear_row(std::int32_t j) noexcept;

@@ -24,8 +24,9 @@ constexpr int kOpposite[8] = {1, 0, 3, 2, 7, 6, 5, 4};
 
 SubgoalSearch::SubgoalSearch()
     : clearance_(std::make_unique<float[]>(kMaxMapCells)),
-      extra_(std::make_unique<float[]>(kMaxMapCells)),
-      g_(std::make_unique<float[]>(kMaxMapCells)),
+      cell_cost_(std::make_unique<float[]>(kMaxMapCells)),
+      lethal_(std::make_unique<std::uint8_t[]>(kMaxMapCells)),
+      g_(std::make_unique<float[]>((kMaxMapSide + 2) * (kMaxMapSide + 2))),  // + scratch
       f_(std::make_unique<float[]>(kMaxMapCells)),
       heap_(std::make_unique<std::int32_t[]>(kMaxMapCells)),
       heap_pos_(std::make_unique<std::int32_t[]>(kMaxMapCells)),
@@ -39,23 +40,17 @@ geometry::Vec2 SubgoalSearch::centre(std::size_t k) const noexcept {
           (origin_.j + static_cast<double>(k / s) + 0.5) * res_};
 }
 
-double SubgoalSearch::cost_per_m(std::size_t k) const noexcept {
-  const double extra = std::max(0.0, static_cast<double>(clearance_[k]) - radius_m_);
-  return 1.0 + weight_ * std::max(0.0, 1.0 - extra / band_m_) + static_cast<double>(extra_[k]);
-}
-
-bool SubgoalSearch::lethal(std::size_t k) const noexcept {
-  const double c = static_cast<double>(clearance_[k]);
-  if (c <= 0.0) return true;  // an obstacle cell itself
-  if (c >= lethal_m_) return false;
-  const auto s = static_cast<std::size_t>(side_);
-  const int x = static_cast<int>(k % s);
-  const int y = static_cast<int>(k / s);
-  return std::max(std::abs(x - start_x_), std::abs(y - start_y_)) > start_exempt_cells_;
-}
-
 double SubgoalSearch::heuristic(std::size_t k) const noexcept {
   return std::max(0.0, (centre(k) - goal_m_).norm() - goal_radius_m_);
+}
+
+double SubgoalSearch::heuristic(int x, int y) const noexcept {
+  return std::max(0.0, (centre(x, y) - goal_m_).norm() - goal_radius_m_);
+}
+
+geometry::Vec2 SubgoalSearch::centre(int x, int y) const noexcept {
+  return {(origin_.i + static_cast<double>(x) + 0.5) * res_,
+          (origin_.j + static_cast<double>(y) + 0.5) * res_};
 }
 
 double SubgoalSearch::end_cost(std::size_t k) const noexcept {
@@ -95,39 +90,41 @@ void SubgoalSearch::begin(const ObstacleMemory& memory, const NavigatorParams& p
     return;
   }
 
-  // Chamfer distance transform (1, sqrt 2) from the occupied cells, in metres.
+  // Chamfer distance transform (1, sqrt 2) from the occupied cells, in cells, on a grid with a
+  // one-cell border (g_ is free until the search starts: the scratch), then in metres.
   const std::int8_t occupied = memory.occupied_threshold_raw();
+  const std::size_t w = s + 2;
+  float* d = g_.get();
+  std::fill(d, d + w * w, kFarM);
   for (std::size_t y = 0; y < s; ++y) {
+    const CellIndex row{origin_.i, origin_.j + static_cast<std::int32_t>(y)};
     for (std::size_t x = 0; x < s; ++x) {
-      const CellIndex c{origin_.i + static_cast<std::int32_t>(x),
-                        origin_.j + static_cast<std::int32_t>(y)};
-      clearance_[y * s + x] = memory.raw(c) >= occupied ? 0.0F : kFarM;
-      extra_[y * s + x] = static_cast<float>(p.visit_weight * std::min<int>(memory.visits(c), 100));
+      const std::size_t slot = ObstacleMemory::slot({row.i + static_cast<std::int32_t>(x), row.j});
+      if (memory.raw_at(slot) >= occupied) d[(y + 1) * w + x + 1] = 0.0F;
+      cell_cost_[y * s + x] =
+          static_cast<float>(p.visit_weight * std::min<int>(memory.visits_at(slot), 100));
     }
   }
-  const auto r = static_cast<float>(res_);
-  const auto rd = static_cast<float>(res_ * kSqrt2);
-  for (std::size_t y = 0; y < s; ++y) {
-    for (std::size_t x = 0; x < s; ++x) {
-      float& d = clearance_[y * s + x];
-      if (x > 0) d = std::min(d, clearance_[y * s + x - 1] + r);
-      if (y > 0) {
-        d = std::min(d, clearance_[(y - 1) * s + x] + r);
-        if (x > 0) d = std::min(d, clearance_[(y - 1) * s + x - 1] + rd);
-        if (x + 1 < s) d = std::min(d, clearance_[(y - 1) * s + x + 1] + rd);
-      }
+  constexpr float kOne = 1.0F;
+  constexpr auto kDiag = static_cast<float>(kSqrt2);
+  for (std::size_t y = 1; y <= s; ++y) {
+    float* c = d + y * w;
+    const float* up = c - w;
+    for (std::size_t x = 1; x <= s; ++x) {
+      c[x] = std::min({c[x], c[x - 1] + kOne, up[x] + kOne, up[x - 1] + kDiag, up[x + 1] + kDiag});
     }
   }
-  for (std::size_t y = s; y-- > 0;) {
-    for (std::size_t x = s; x-- > 0;) {
-      float& d = clearance_[y * s + x];
-      if (x + 1 < s) d = std::min(d, clearance_[y * s + x + 1] + r);
-      if (y + 1 < s) {
-        d = std::min(d, clearance_[(y + 1) * s + x] + r);
-        if (x + 1 < s) d = std::min(d, clearance_[(y + 1) * s + x + 1] + rd);
-        if (x > 0) d = std::min(d, clearance_[(y + 1) * s + x - 1] + rd);
-      }
+  for (std::size_t y = s; y >= 1; --y) {
+    float* c = d + y * w;
+    const float* down = c + w;
+    for (std::size_t x = s; x >= 1; --x) {
+      c[x] = std::min(
+          {c[x], c[x + 1] + kOne, down[x] + kOne, down[x + 1] + kDiag, down[x - 1] + kDiag});
     }
+  }
+  const auto res = static_cast<float>(res_);
+  for (std::size_t y = 0; y < s; ++y) {
+    for (std::size_t x = 0; x < s; ++x) clearance_[y * s + x] = d[(y + 1) * w + x + 1] * res;
   }
 
   std::memset(closed_.get(), 0, n);
@@ -140,6 +137,25 @@ void SubgoalSearch::begin(const ObstacleMemory& memory, const NavigatorParams& p
   }
   start_x_ = static_cast<std::int32_t>(sx);
   start_y_ = static_cast<std::int32_t>(sy);
+  // Per cell once: cost per metre (clearance and visits) and whether it may be entered (an
+  // obstacle cell never; a cell too near one only within the start's exemption).
+  const auto radius = static_cast<float>(radius_m_);
+  const auto lethal_m = static_cast<float>(lethal_m_);
+  const auto per_band = static_cast<float>(weight_ / band_m_);
+  const auto weight = static_cast<float>(weight_);
+  for (std::size_t k = 0; k < n; ++k) {
+    const float c = clearance_[k];
+    const float extra = std::max(0.0F, c - radius);
+    cell_cost_[k] += 1.0F + std::max(0.0F, weight - extra * per_band);
+    lethal_[k] = c < lethal_m ? 1 : 0;
+  }
+  const int e = start_exempt_cells_;
+  for (int y = std::max(0, start_y_ - e); y <= std::min(side_ - 1, start_y_ + e); ++y) {
+    for (int x = std::max(0, start_x_ - e); x <= std::min(side_ - 1, start_x_ + e); ++x) {
+      const std::size_t k = static_cast<std::size_t>(y) * s + static_cast<std::size_t>(x);
+      lethal_[k] = clearance_[k] <= 0.0F ? 1 : 0;
+    }
+  }
   const std::size_t k0 =
       static_cast<std::size_t>(start_y_) * s + static_cast<std::size_t>(start_x_);
   g_[k0] = 0.0F;
@@ -188,7 +204,7 @@ SubgoalSearch::Result SubgoalSearch::run(int budget) noexcept {
       const double ng = g + kLen[d] * res_ * 0.5 * (here + cost_per_m(m));
       if (heap_pos_[m] >= 0 && static_cast<double>(g_[m]) <= ng) continue;
       g_[m] = static_cast<float>(ng);
-      f_[m] = static_cast<float>(ng + heuristic(m));
+      f_[m] = static_cast<float>(ng + heuristic(nx, ny));
       parent_[m] = static_cast<std::int8_t>(kOpposite[d]);
       heap_push_or_decrease(m);
     }
@@ -303,11 +319,13 @@ bool SubgoalSearch::line_clear(const geometry::Vec2& a, const geometry::Vec2& b)
 
 double SubgoalSearch::cost_of(std::span<const geometry::Vec2> way) const noexcept {
   if (way.empty() || side_ <= 0) return kInf;
+  // Cost per metre of the cell under p, as the search counts it (1 outside the window).
   const auto per_m = [&](const geometry::Vec2& p) {
-    const double c = clearance_at(p);
-    if (!std::isfinite(c)) return 1.0;
-    const double extra = std::max(0.0, c - radius_m_);
-    return 1.0 + weight_ * std::max(0.0, 1.0 - extra / band_m_);
+    const double x = std::floor(p.x() / res_) - origin_.i;
+    const double y = std::floor(p.y() / res_) - origin_.j;
+    if (!(x >= 0 && y >= 0 && x < side_ && y < side_)) return 1.0;
+    return cost_per_m(static_cast<std::size_t>(y) * static_cast<std::size_t>(side_) +
+                      static_cast<std::size_t>(x));
   };
   double total = 0.0;
   for (std::size_t i = 0; i < way.size(); ++i) {

@@ -53,19 +53,22 @@ class SubgoalSearch {
   double cost_of(std::span<const geometry::Vec2> way) const noexcept;
 
  private:
-  double cost_per_m(std::size_t k) const noexcept;
-  bool lethal(std::size_t k) const noexcept;
+  double cost_per_m(std::size_t k) const noexcept { return static_cast<double>(cell_cost_[k]); }
+  bool lethal(std::size_t k) const noexcept { return lethal_[k] != 0; }
   double end_cost(std::size_t k) const noexcept;  // straight on to the goal from cell k
   double heuristic(std::size_t k) const noexcept;
+  double heuristic(int x, int y) const noexcept;
   geometry::Vec2 centre(std::size_t k) const noexcept;
+  geometry::Vec2 centre(int x, int y) const noexcept;
   void heap_push_or_decrease(std::size_t k) noexcept;
   std::size_t heap_pop() noexcept;
   void sift_up(std::size_t h) noexcept;
   void sift_down(std::size_t h) noexcept;
   void build_path(std::size_t end) noexcept;
 
-  std::unique_ptr<float[]> clearance_;  // m, capped
-  std::unique_ptr<float[]> extra_;      // visit cost per metre
+  std::unique_ptr<float[]> clearance_;      // m, capped
+  std::unique_ptr<float[]> cell_cost_;      // cost per metre of each cell (begin())
+  std::unique_ptr<std::uint8_t[]> lethal_;  // 1: not to be entered (begin())
   std::unique_ptr<float[]> g_;
   std::unique_ptr<float[]> f_;
   std::unique_ptr<std::int32_t[]> heap_;

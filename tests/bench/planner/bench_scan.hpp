@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/planner/fuzzy_planner.hpp"
+#include "core/planner/navigator.hpp"
 #include "core/planner/planner_factory.hpp"
 
 namespace fuzzynav::core::bench {
@@ -36,29 +37,39 @@ inline std::vector<RangeReading> cluttered_ring(std::size_t n, bool near = false
   return ring;
 }
 
-// The planner under test: `kind`, or (every_point) the fuzzy planner evaluating every point
-// without its shortcuts (the reference).
+// The planner under test: `kind` in `mode`, or (every_point) the fuzzy planner evaluating every
+// point without its shortcuts (the reference).
 inline std::unique_ptr<const Planner> make_bench_planner(PlannerConfig config, PlannerKind kind,
-                                                         bool every_point) {
+                                                         bool every_point,
+                                                         TrapMode mode = TrapMode::kPaper) {
   config.kind = kind;
+  config.mode = mode;
   if (every_point)
     return std::make_unique<const FuzzyPlanner>(config, FuzzyPlanner::Options{false});
   return make_planner(config);
 }
 
 // Steps at 10 Hz towards a fixed goal on the ring re-noised every step, with a small pose
-// change that keeps the trap detector in its normal (progressing) branch.
+// change that keeps the trap detector in its normal (progressing) branch. drive: the robot
+// moves 5 cm per step instead (mode navigator: the memory rolls, searches meet new cells),
+// back to the start every 10 m.
 class BenchScenario {
  public:
-  BenchScenario(std::size_t readings, bool near, const RobotLimits& limits)
-      : clean_(cluttered_ring(readings, near)), ring_(clean_) {
+  BenchScenario(std::size_t readings, bool near, const RobotLimits& limits, bool drive = false)
+      : clean_(cluttered_ring(readings, near)),
+        ring_(clean_),
+        navigation_(std::make_unique<NavigationState>()),
+        drive_(drive) {
     in_.readings = ring_;
-    in_.goal = Goal{6.0, 2.0, 0.5, true};
+    in_.goal = Goal{drive ? 30.0 : 6.0, 2.0, 0.5, true};
     in_.limits = limits;
+    state_.navigation = navigation_.get();
   }
   PlannerOutput step(const Planner& planner) {
     now_ns_ += 100'000'000;
-    in_.pose.x_m = 1e-3 * static_cast<double>(now_ns_ % 1'000'000'000 / 100'000'000);
+    const std::int64_t k = now_ns_ / 100'000'000;
+    in_.pose.x_m = drive_ ? 0.05 * static_cast<double>(k % 200)
+                          : 1e-3 * static_cast<double>(now_ns_ % 1'000'000'000 / 100'000'000);
     for (std::size_t i = 0; i < ring_.size(); ++i) {
       noise_ = noise_ * 6364136223846793005ULL + 1442695040888963407ULL;
       ring_[i].range_m =
@@ -72,6 +83,8 @@ class BenchScenario {
   std::vector<RangeReading> ring_;
   PlannerInput in_;
   PlannerState state_;
+  std::unique_ptr<NavigationState> navigation_;  // mode navigator's memory and search
+  bool drive_ = false;
   std::int64_t now_ns_ = 0;
   std::uint64_t noise_ = 1;  // LCG state
 };

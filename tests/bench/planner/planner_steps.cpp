@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
   app.add_option("--readings", readings, "readings per scan")->check(CLI::Range(1, 256));
   app.add_option("--steps", steps, "steps to run")->check(CLI::PositiveNumber);
   app.add_option("--config", config_path, "planner YAML");
+  std::string mode = "paper";
+  app.add_option("--mode", mode, "paper | escape | navigator")
+      ->check(CLI::IsMember({"paper", "escape", "navigator"}));
   bool near = false;
   app.add_flag("--near", near, "every point near (no flat region: the fuzzy worst case)");
   CLI11_PARSE(app, argc, argv);
@@ -37,8 +40,11 @@ int main(int argc, char** argv) {
   const PlannerKind kind = planner_name == "apf"   ? PlannerKind::kApf
                            : planner_name == "vfh" ? PlannerKind::kVfh
                                                    : PlannerKind::kFuzzy;
-  const auto planner = bench::make_bench_planner(config, kind, every_point);
-  bench::BenchScenario scenario(readings, near, config.limits);
+  const TrapMode trap_mode = mode == "paper"    ? TrapMode::kPaper
+                             : mode == "escape" ? TrapMode::kEscape
+                                                : TrapMode::kNavigator;
+  const auto planner = bench::make_bench_planner(config, kind, every_point, trap_mode);
+  bench::BenchScenario scenario(readings, near, config.limits, trap_mode == TrapMode::kNavigator);
   std::uint64_t sum = 0;  // FNV-1a over the outputs' bits
   auto mix = [&sum](std::uint64_t v) { sum = (sum ^ v) * 1099511628211ULL; };
   for (std::int64_t k = 1; k <= steps; ++k) {
