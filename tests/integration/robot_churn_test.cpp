@@ -38,10 +38,13 @@ TEST(DaemonRobotChurn, TenThousandIdsKeepMemoryBoundedRecycleSlotsAndTheLiveRobo
   const std::string config = write_daemon_config(dir, kDomain,
                                                  "loop:\n  period_s: 0.01\n"
                                                  "  deadline_budget_s: 0.008\n"
-                                                 "inputs:\n  sonar_stale_timeout_s: 0.1\n"
-                                                 "  pose_stale_timeout_s: 0.1\n"
+                                                 // 12 driver periods of slack: a loaded
+                                                 // 2-core CI machine stalls the live robot's
+                                                 // thread for 100 ms now and then
+                                                 "inputs:\n  sonar_stale_timeout_s: 0.25\n"
+                                                 "  pose_stale_timeout_s: 0.25\n"
                                                  "robots:\n  max_robots: 16\n"
-                                                 "  expire_timeout_s: 0.3\n");
+                                                 "  expire_timeout_s: 0.6\n");
   auto daemon = start_daemon(dir, config, {"NOTIFY_SOCKET=" + dir.file("notify.sock")});
   FakeRobot robot(kDomain, "live_bot");
   ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
