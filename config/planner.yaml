@@ -68,7 +68,7 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   clearance_band_m: 0.4
   clearance_weight: 2.0
   visit_weight: 3.0        # places already driven through cost more (no looping)
-  expansions_per_step: 600
+  expansions_per_step: 250
   replan_period_s: 0.3
   switch_hysteresis: 0.15
   subgoal_lookahead_m: 1.0
