@@ -18,6 +18,8 @@ packages=(
   # below answers wireshark-common/install-setuid with its default, no; rt-tests: cyclictest,
   # the wake-up lateness reference of fuzzynav-bench loop)
   libgtest-dev libgmock-dev googletest libbenchmark-dev tshark rt-tests
+  # the system test (tests/deploy/system_test.sh): boots systemd in a container
+  systemd-container
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The test command of README.md (and of CI): installs what is missing, builds, runs every test
-# on the release build, then
+# on the release build but the system test, then
+#   - the system test (ctest label system): fuzzynavd.service under systemd in a container,
 #   - the unit tests again under AddressSanitizer + UBSan,
 #   - the threaded tests (mailboxes, control loop, both DDS backends in one process) under
 #     ThreadSanitizer, with the suppressions of tests/tsan.supp (library-internal reports only),
@@ -15,7 +16,11 @@ bash deploy/install-deps.sh
 jobs=$(nproc)
 cmake --preset release
 cmake --build --preset release -j "$jobs"
-ctest --preset release -j "$jobs"
+ctest --preset release -j "$jobs" -LE system
+# The system test alone (label system, tests/deploy/system_test.sh): the .deb installed in a
+# container booted with systemd, the units run for real; a few minutes; skips (and says why)
+# only where no container can boot.
+ctest --preset release -L system
 cmake --preset asan
 cmake --build --preset asan -j "$jobs"
 ctest --preset asan -j "$jobs"

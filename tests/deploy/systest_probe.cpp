@@ -1,0 +1,153 @@
+// fuzzynav-systest-probe — the system test's eyes on fuzzynav/cmd (tests/deploy/system_test.sh).
+//   fuzzynav-systest-probe now
+//       prints CLOCK_MONOTONIC in ns (the clock of the probe's log and of journald's
+//       monotonic timestamps: one clock for the test, the container and the service).
+//   fuzzynav-systest-probe watch --config FILE --robot ID --out LOG [--duration S]
+//       [--drive X Y]
+//       appends one line per new command for robot ID to LOG until SIGTERM/SIGINT or S seconds:
+//         <monotonic_ns> <seq> <state> <safe_stop 0|1> <linear_mps> <angular_radps>
+//       With --drive it is that robot too: at 10 Hz it publishes a pose at the origin (heading
+//       0), a free 16-sonar ring (nothing within reach) and a goal at (X, Y), so the service's
+//       command depends only on the goal rules.
+// It is a robot-role DDS client on the dds: section of FILE, exactly as fuzzynav-sim is.
+#include <CLI/CLI.hpp>
+#include <time.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <iostream>
+#include <string>
+#include <thread>
+
+#include "server/transport/samples.hpp"
+#include "server/transport/transport.hpp"
+#include "server/transport/transport_config.hpp"
+
+namespace {
+
+using namespace fuzzynav::server::transport;  // NOLINT: a small test tool
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int /*sig*/) {
+  g_stop.store(true);
+}
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+SonarSample free_ring(const std::string& id, std::uint64_t seq) {
+  SonarSample s;
+  s.robot_id.assign(id);
+  s.seq = seq;
+  s.stamp_ns = monotonic_ns();
+  s.reading_count = 16;
+  s.received_count = 16;
+  for (std::size_t i = 0; i < 16; ++i) {
+    auto& r = s.readings[i];
+    r.bearing_rad = -M_PI + M_PI / 8.0 * static_cast<double>(i);
+    r.range_m = 5.0;  // at max_range_m: nothing seen within reach
+    r.min_range_m = 0.1;
+    r.max_range_m = 5.0;
+    r.cone_width_rad = 0.44;
+    r.valid = true;
+  }
+  return s;
+}
+
+int watch(const std::string& config, const std::string& robot, const std::string& out,
+          double duration_s, bool drive, double goal_x, double goal_y) {
+  TransportOptions options = load_transport_options(config, Role::kRobot);
+  options.participant_name = "fuzzynav-systest-probe";
+  auto transport = make_transport(options);
+  transport->start();
+  std::FILE* log = std::fopen(out.c_str(), "a");
+  if (log == nullptr) {
+    std::cerr << "fuzzynav-systest-probe: cannot open " << out << "\n";
+    return 1;
+  }
+  const std::int64_t end_ns =
+      duration_s > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration_s * 1e9) : INT64_MAX;
+  std::uint64_t last_seq = 0;
+  std::uint64_t seq = 0;
+  std::int64_t next_send_ns = 0;
+  std::int64_t next_goal_ns = 0;
+  while (!g_stop.load() && monotonic_ns() < end_ns) {
+    const std::int64_t now = monotonic_ns();
+    if (drive && now >= next_send_ns) {
+      ++seq;
+      PoseSample p;
+      p.robot_id.assign(robot);
+      p.seq = seq;
+      p.stamp_ns = now;
+      (void)transport->publish(p);
+      (void)transport->publish(free_ring(robot, seq));
+      next_send_ns = now + 100'000'000;
+    }
+    // The goal is reliable and transient local: re-sent every 2 s, so a restarted service that
+    // has not matched the writer yet still gets it.
+    if (drive && now >= next_goal_ns && transport->matched(Topic::kGoal) > 0) {
+      GoalSample g;
+      g.robot_id.assign(robot);
+      g.seq = 1;
+      g.stamp_ns = now;
+      g.goal = {goal_x, goal_y, 0.3, true};
+      (void)transport->publish(g);
+      next_goal_ns = now + 2'000'000'000;
+    }
+    if (const auto slot = transport->robots().find(robot)) {
+      if (const CommandSample* c = transport->latest_command(*slot); c != nullptr && c->seq != last_seq) {
+        last_seq = c->seq;
+        std::fprintf(log, "%lld %llu %s %d %.4f %.4f\n", static_cast<long long>(monotonic_ns()),
+                     static_cast<unsigned long long>(c->seq), std::string(to_string(c->state)).c_str(),
+                     c->safe_stop ? 1 : 0, c->command.linear_mps, c->command.angular_radps);
+        std::fflush(log);
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  std::fclose(log);
+  transport->stop();
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fuzzynav system test probe"};
+  app.require_subcommand(1);
+  app.add_subcommand("now", "print CLOCK_MONOTONIC in ns");
+  auto* w = app.add_subcommand("watch", "log the commands of one robot");
+  std::string config;
+  std::string robot;
+  std::string out;
+  double duration_s = 0.0;
+  std::vector<double> drive;
+  w->add_option("--config", config, "fuzzynavd.yaml whose dds section to use")->required();
+  w->add_option("--robot", robot, "robot id")->required();
+  w->add_option("--out", out, "log file (appended)")->required();
+  w->add_option("--duration", duration_s, "seconds (0: until SIGTERM)");
+  w->add_option("--drive", drive, "be the robot, at the origin, with a goal at X Y")
+      ->expected(2);
+  CLI11_PARSE(app, argc, argv);
+  if (app.got_subcommand("now")) {
+    std::printf("%lld\n", static_cast<long long>(monotonic_ns()));
+    return 0;
+  }
+  ::signal(SIGTERM, on_signal);
+  ::signal(SIGINT, on_signal);
+  try {
+    const bool driving = drive.size() == 2;
+    return watch(config, robot, out, duration_s, driving, driving ? drive[0] : 0.0,
+                 driving ? drive[1] : 0.0);
+  } catch (const std::exception& e) {
+    std::cerr << "fuzzynav-systest-probe: " << e.what() << "\n";
+    return 78;
+  }
+}
