@@ -7,7 +7,7 @@
 # system_test_inner.sh there, which checks the unit for real (see its header).
 # Exit 0 pass, 1 fail, 77 skip: only where a container cannot boot (not root, no
 # systemd-nspawn, no overlayfs, or the boot itself fails), with the reason.
-# Usage: system_test.sh BUILD_DIR PROBE_BINARY
+# Usage: system_test.sh BUILD_DIR PROBE_BINARY   (FUZZYNAV_SYSTEST_DEB=FILE: that package, no cpack)
 set -euo pipefail
 build=$(cd "$1" && pwd)
 probe=$2
@@ -57,7 +57,8 @@ command -v systemd-nspawn >/dev/null ||
 # container, by the pid it recorded, and release its mounts.
 if [[ -f $work/nspawn.pid ]]; then
   old=$(cat "$work/nspawn.pid")
-  if [[ $old =~ ^[0-9]+$ ]] && tr '\0' ' ' <"/proc/$old/cmdline" 2>/dev/null | grep -q "systemd-nspawn --directory=$root"; then
+  if [[ $old =~ ^[0-9]+$ && -r /proc/$old/cmdline ]] &&
+    tr '\0' ' ' <"/proc/$old/cmdline" | grep -q "systemd-nspawn --directory=$root"; then
     echo "stopping the container of a previous run (pid $old)"
     kill -KILL "$old" || true
     sleep 1
@@ -73,8 +74,12 @@ share=$work/share
 
 # --- packages: the build's, and a newer one (same files, version +systest1, sim.yaml edited
 # by the "maintainer", fuzzynavd.yaml not) ---
-(cd "$build" && cpack -G DEB -B "$work/pkg") >"$work/cpack.log" 2>&1 || { cat "$work/cpack.log"; fail "cpack"; }
-deb=$(ls "$work"/pkg/fuzzynav_*.deb)
+if [[ -n ${FUZZYNAV_SYSTEST_DEB:-} ]]; then  # debugging: test this package, skip cpack
+  deb=$FUZZYNAV_SYSTEST_DEB
+else
+  (cd "$build" && cpack -G DEB -B "$work/pkg") >"$work/cpack.log" 2>&1 || { cat "$work/cpack.log"; fail "cpack"; }
+  deb=$(ls "$work"/pkg/fuzzynav_*.deb)
+fi
 version=$(dpkg-deb -f "$deb" Version)
 newer_version="${version}+systest1"
 dpkg --compare-versions "$newer_version" gt "$version" || fail "$newer_version is not newer than $version"
@@ -85,8 +90,9 @@ if [[ -f $work/newer/DEBIAN/md5sums ]]; then
   (cd "$work/newer" && find . -path ./DEBIAN -prune -o -type f -printf '%P\n' | LC_ALL=C sort |
     xargs md5sum) >"$work/newer/DEBIAN/md5sums"
 fi
-dpkg-deb -b "$work/newer" "$share/fuzzynav_${newer_version}_amd64.deb" >/dev/null
-cp "$deb" "$share/"
+mkdir -p "$share/old" "$share/new"
+dpkg-deb -b "$work/newer" "$share/new/fuzzynav_${newer_version}_amd64.deb" >/dev/null
+cp "$deb" "$share/old/"
 cp "$probe" "$share/fuzzynav-systest-probe"
 cp "$here/system_test_inner.sh" "$share/"
 echo "packages: $(basename "$deb"), fuzzynav_${newer_version}_amd64.deb"
@@ -111,8 +117,10 @@ EOF
 # The host's own fuzzynav (if any) must not be what is tested.
 rm -f "$root"/etc/systemd/system/*.wants/fuzzynavd*.service
 
+# CAP_IPC_LOCK: without it nspawn's own seccomp filter refuses mlock*/mlockall to the whole
+# container (EPERM), which would hide what the unit's filter does.
 systemd-nspawn --directory="$root" --machine=fuzzynav-systest --register=no --keep-unit \
-  --private-network --console=passive --bind="$share:/systest" \
+  --private-network --capability=CAP_IPC_LOCK --console=passive --bind="$share:/systest" \
   --boot -- systemd.unit=fuzzynav-systest.target systemd.firstboot=off systemd.mask=timers.target \
   </dev/null >"$work/nspawn.log" 2>&1 &
 nspawn_pid=$!
@@ -133,6 +141,12 @@ in_container() {
   nsenter --target "$leader" --all -- /usr/bin/env -i PATH=/usr/sbin:/usr/bin:/sbin:/bin \
     LANG=C.UTF-8 HOME=/root "$@"
 }
+# PID 1's private bus socket first (systemctl cannot even wait before it exists), then boot-up.
+for _ in $(seq 150); do
+  in_container test -S /run/systemd/private 2>/dev/null && break
+  kill -0 "$nspawn_pid" 2>/dev/null || break
+  sleep 0.2
+done
 state=$(in_container timeout 60 systemctl is-system-running --wait 2>&1 || true)
 case $state in
   running) ;;

@@ -2,6 +2,13 @@
 //   fuzzynav-systest-probe now
 //       prints CLOCK_MONOTONIC in ns (the clock of the probe's log and of journald's
 //       monotonic timestamps: one clock for the test, the container and the service).
+//   fuzzynav-systest-probe syscheck [--priority P]
+//       run under a copy of the unit's sandbox: prints what the kernel answers to the calls the
+//       daemon's real-time setup makes, one `name result` line each (result `ok` or an errno
+//       name): sched_setscheduler and mlockall with invalid arguments (EINVAL: the system-call
+//       filter let them through; its own answer is EPERM), SCHED_FIFO at P and mlockall for
+//       real, the RLIMIT_RTPRIO / RLIMIT_MEMLOCK the process got, socket() per address family
+//       and a writable+executable mapping.
 //   fuzzynav-systest-probe watch --config FILE --robot ID --out LOG [--duration S]
 //       [--drive X Y]
 //       appends one line per new command for robot ID to LOG until SIGTERM/SIGINT or S seconds:
@@ -11,7 +18,15 @@
 //       command depends only on the goal rules.
 // It is a robot-role DDS client on the dds: section of FILE, exactly as fuzzynav-sim is.
 #include <CLI/CLI.hpp>
+#include <sched.h>
+#include <sys/mman.h>
+#include <sys/resource.h>
+#include <sys/socket.h>
 #include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <atomic>
 #include <chrono>
@@ -22,6 +37,8 @@
 #include <iostream>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include "server/transport/samples.hpp"
 #include "server/transport/transport.hpp"
@@ -59,6 +76,62 @@ SonarSample free_ring(const std::string& id, std::uint64_t seq) {
     r.valid = true;
   }
   return s;
+}
+
+const char* errno_name(int e) {
+  switch (e) {
+    case EPERM: return "EPERM";
+    case EINVAL: return "EINVAL";
+    case EACCES: return "EACCES";
+    case ENOMEM: return "ENOMEM";
+    case EAFNOSUPPORT: return "EAFNOSUPPORT";
+    case ENOSYS: return "ENOSYS";
+    default: return "other";
+  }
+}
+
+void report(const char* name, int rc) {
+  std::printf("%s %s\n", name, rc == 0 ? "ok" : errno_name(errno));
+}
+
+std::string limit_text(int resource) {
+  rlimit r{};
+  getrlimit(resource, &r);
+  auto one = [](rlim_t v) { return v == RLIM_INFINITY ? std::string("infinity") : std::to_string(v); };
+  return one(r.rlim_cur) + " " + one(r.rlim_max);
+}
+
+int syscheck(int priority) {
+  sched_param zero{};
+  zero.sched_priority = 0;  // invalid for SCHED_FIFO: EINVAL once past the filter
+  report("filter.sched_setscheduler", sched_setscheduler(0, SCHED_FIFO, &zero));
+  report("filter.mlockall", mlockall(0));  // no flags: EINVAL once past the filter
+  rlimit r{};
+  getrlimit(RLIMIT_RTPRIO, &r);
+  report("filter.setrlimit", setrlimit(RLIMIT_RTPRIO, &r));
+  std::printf("rlimit.rtprio %s\n", limit_text(RLIMIT_RTPRIO).c_str());
+  std::printf("rlimit.memlock %s\n", limit_text(RLIMIT_MEMLOCK).c_str());
+  sched_param p{};
+  p.sched_priority = priority;
+  report("sched_fifo", sched_setscheduler(0, SCHED_FIFO, &p));
+  report("mlockall", mlockall(MCL_CURRENT | MCL_FUTURE));
+  const std::pair<const char*, int> families[] = {{"socket.inet", AF_INET},
+                                                 {"socket.inet6", AF_INET6},
+                                                 {"socket.unix", AF_UNIX},
+                                                 {"socket.netlink", AF_NETLINK},
+                                                 {"socket.packet", AF_PACKET}};
+  for (const auto& [name, family] : families) {
+    const int type = family == AF_PACKET || family == AF_NETLINK ? SOCK_RAW : SOCK_DGRAM;
+    const int fd = socket(family, type, 0);
+    report(name, fd >= 0 ? 0 : -1);
+    if (fd >= 0) {
+      close(fd);
+    }
+  }
+  void* m = mmap(nullptr, 4096, PROT_READ | PROT_WRITE | PROT_EXEC, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  report("mmap.wx", m == MAP_FAILED ? -1 : 0);
+  std::fflush(stdout);
+  return 0;
 }
 
 int watch(const std::string& config, const std::string& robot, const std::string& out,
@@ -123,6 +196,9 @@ int main(int argc, char** argv) {
   CLI::App app{"fuzzynav system test probe"};
   app.require_subcommand(1);
   app.add_subcommand("now", "print CLOCK_MONOTONIC in ns");
+  auto* sc = app.add_subcommand("syscheck", "the real-time and sandbox calls, as the kernel answers them");
+  int priority = 50;
+  sc->add_option("--priority", priority, "SCHED_FIFO priority to ask for")->check(CLI::Range(1, 99));
   auto* w = app.add_subcommand("watch", "log the commands of one robot");
   std::string config;
   std::string robot;
@@ -139,6 +215,9 @@ int main(int argc, char** argv) {
   if (app.got_subcommand("now")) {
     std::printf("%lld\n", static_cast<long long>(monotonic_ns()));
     return 0;
+  }
+  if (app.got_subcommand("syscheck")) {
+    return syscheck(priority);
   }
   ::signal(SIGTERM, on_signal);
   ::signal(SIGINT, on_signal);
