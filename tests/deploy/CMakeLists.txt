@@ -13,7 +13,8 @@ set_tests_properties(deploy.package_closed_loop PROPERTIES
 
 # The system test's DDS observer (and stand-in robot); not packaged.
 add_executable(fuzzynav-systest-probe systest_probe.cpp)
-target_link_libraries(fuzzynav-systest-probe PRIVATE fuzzynav::transport CLI11::CLI11 fuzzynav::options)
+target_link_libraries(fuzzynav-systest-probe PRIVATE fuzzynav::transport fuzzynav::sim_sensor CLI11::CLI11
+                      fuzzynav::options)
 add_test(NAME deploy.system_systemd
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/system_test.sh ${PROJECT_BINARY_DIR}
           $<TARGET_FILE:fuzzynav-systest-probe>

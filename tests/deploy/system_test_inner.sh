@@ -5,10 +5,13 @@
 #   start      Type=notify: `systemctl start` returns once READY=1 came; STATUS= in status
 #   sandbox    the running process: no capabilities, NoNewPrivs, seccomp filter, read-only
 #              file system, private users, hidden /proc, the sysusers user, mlockall and the
-#              control thread at SCHED_FIFO 50 (configured) through LimitRTPRIO=90
-#   loop       fuzzynav-sim drives a robot over DDS (Fast DDS) to the goal of open_field
-#   watchdog   during that episode SIGSTOP: killed after WatchdogSec, restarted after
-#              RestartSec; the robot stops on stale commands meanwhile, drives on after, arrives
+#              control thread at SCHED_FIFO 50 (configured) through LimitRTPRIO=90 (where PID 1
+#              can raise rlimits; else NOT CHECKED, with the reason); a copy of the unit runs
+#              the probe's syscheck (filter, address families, W+X)
+#   loop       fuzzynav-sim drives a robot over DDS (Fast DDS, shared memory) to the goal
+#   watchdog   SIGSTOP during a second episode (UDP robot): killed after WatchdogSec,
+#              restarted after RestartSec; the robot stops on stale commands meanwhile, drives
+#              on after, arrives (a shared-memory stand-in robot: KNOWN ISSUE when it is not)
 #   reload     `systemctl reload`: mirrored goal rules take effect; a broken rule file keeps
 #              the old rules and the journal says why; the restored file applies again
 #   stop       `systemctl stop`: the robot's last command is the shutdown stop; exit 0
@@ -287,6 +290,10 @@ sim_pid=$!
 bg_pids+=("$sim_pid")
 moving() { log_since "$O/cmd-robot.log" 0 | awk '$3 == "active" && $5 > 0.3 { f = 1 } END { exit !f }'; }
 wait_until 30 moving || fail "the robot is not driving 30 s after the simulator started"
+# ... and a stand-in robot on shared memory (the shipped profile), connected through the kill.
+rm -f "$O/cmd-shm.log"
+shm_pid=$(probe_bg "$conf" "$O/cmd-shm.log" shm-robot --drive 5 0)
+wait_until 10 test -s "$O/cmd-shm.log" || fail "no command for the shared-memory stand-in robot"
 sleep 1
 old_pid=$(main_pid fuzzynavd)
 restarts_before=$(prop fuzzynavd NRestarts)
@@ -313,16 +320,15 @@ d_restart=$((t_sched - t_exit))
 [[ $(prop fuzzynavd NRestarts) == $((restarts_before + 1)) ]] || fail "NRestarts $(prop fuzzynavd NRestarts)"
 pass "SIGSTOP: watchdog timeout after $(us_to_s $d_wd) s, SIGABRT, restart $(us_to_s $d_restart) s after the exit, READY again $(us_to_s $((t_back - t_stop))) s after SIGSTOP"
 check_rt fuzzynavd
-# Known issue (reported, not failed): a shared-memory client after the kill.
-rm -f "$O/cmd-shm.log"
-as_client timeout 20 "$probe" watch --config "$conf" --robot shm-probe --out "$O/cmd-shm.log" --drive 5 0 \
-  --duration 6 >>"$O/cmd-shm.log.stderr" 2>&1 || true
-if [[ -s $O/cmd-shm.log ]]; then
-  pass "a shared-memory client gets commands from the restarted service too"
+# Known issue (reported, not failed): shared-memory clients after the kill.
+shm_after() { [[ -n $(log_since "$O/cmd-shm.log" "$t_back") ]]; }
+if wait_until 6 shm_after; then
+  pass "the shared-memory robot gets commands from the restarted service too"
 else
-  echo "  KNOWN ISSUE: a client on shared memory (the shipped Fast DDS profile) gets no command from the"
-  echo "    service restarted after the kill within 6 s (UDP clients do; a clean restart recovers)."
+  echo "  KNOWN ISSUE: the robot on shared memory (shipped Fast DDS profile), connected through the"
+  echo "    kill, gets no command from the restarted service within 6 s (the UDP robot does)."
 fi
+kill -TERM "$shm_pid" 2>/dev/null || true
 timeout 100 tail --pid="$sim_pid" -f /dev/null || fail "the episode did not end within 100 s"
 wait "$sim_pid" || fail "fuzzynav-sim failed: $(cat "$O/sim.log")"
 cat "$O/sim.log"
@@ -390,8 +396,11 @@ t_s1=$(now_us)
 ((t_s1 - t_s0 < 5000000)) || fail "stop took $(us_to_s $((t_s1 - t_s0))) s (TimeoutStopSec=5s)"
 [[ $(prop fuzzynavd ActiveState) == inactive && $(prop fuzzynavd Result) == success ]] ||
   fail "after stop: $(prop fuzzynavd ActiveState), result $(prop fuzzynavd Result)"
-[[ $(prop fuzzynavd ExecMainCode) == 1 && $(prop fuzzynavd ExecMainStatus) == 0 ]] ||
-  fail "exit: code $(prop fuzzynavd ExecMainCode) status $(prop fuzzynavd ExecMainStatus) (expected exited 0)"
+[[ $(prop fuzzynavd ExecMainStatus) == 0 ]] && has_journal fuzzynavd "fuzzynavd.service: Deactivated successfully" "$t_s0" ||
+  fail "exit: status $(prop fuzzynavd ExecMainStatus), no 'Deactivated successfully' (expected exit 0)"
+if has_journal fuzzynavd "timed out" "$t_s0" || has_journal fuzzynavd "Killing process" "$t_s0"; then
+  fail "the stop needed a kill"
+fi
 has_journal fuzzynavd "stopped after" "$t_s0" || fail "no 'stopped after N cycles' from the daemon"
 sleep 0.5
 kill -TERM "$probe_pid"

@@ -14,10 +14,9 @@
 //       appends one line per new command for robot ID to LOG until SIGTERM/SIGINT or S seconds:
 //         <monotonic_ns> <seq> <state> <safe_stop 0|1> <linear_mps> <angular_radps>
 //       With --drive it is that robot too: at 10 Hz it publishes a pose at the origin (heading
-//       0), a free 16-sonar ring (nothing within reach) and a goal at (X, Y), so the service's
+//       0), a free sweep of 16 beams (nothing within reach) and a goal at (X, Y), so the service's
 //       command depends only on the goal rules.
 // It is a robot-role DDS client on the dds: section of FILE, exactly as fuzzynav-sim is.
-#include <CLI/CLI.hpp>
 #include <sched.h>
 #include <sys/mman.h>
 #include <sys/resource.h>
@@ -25,14 +24,14 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <cerrno>
-#include <cstring>
-
+#include <CLI/CLI.hpp>
 #include <atomic>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <iostream>
 #include <string>
@@ -43,6 +42,7 @@
 #include "server/transport/samples.hpp"
 #include "server/transport/transport.hpp"
 #include "server/transport/transport_config.hpp"
+#include "sim_client/sensor/range_sensor.hpp"
 
 namespace {
 
@@ -59,34 +59,41 @@ std::int64_t monotonic_ns() {
   return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
-SonarSample free_ring(const std::string& id, std::uint64_t seq) {
+// A sweep that sees nothing within reach, from the simulator's beam layout (16 beams around).
+SonarSample free_sweep(const std::string& id, std::uint64_t seq) {
+  static const fuzzynav::sim::SensorLayout layout =
+      fuzzynav::sim::make_beam_ring("free16", 16, 2.0 * M_PI);
   SonarSample s;
   s.robot_id.assign(id);
   s.seq = seq;
   s.stamp_ns = monotonic_ns();
-  s.reading_count = 16;
-  s.received_count = 16;
-  for (std::size_t i = 0; i < 16; ++i) {
-    auto& r = s.readings[i];
-    r.bearing_rad = -M_PI + M_PI / 8.0 * static_cast<double>(i);
-    r.range_m = 5.0;  // at max_range_m: nothing seen within reach
-    r.min_range_m = 0.1;
-    r.max_range_m = 5.0;
-    r.cone_width_rad = 0.44;
-    r.valid = true;
+  s.reading_count = static_cast<std::uint32_t>(layout.sensors.size());
+  s.received_count = s.reading_count;
+  for (std::size_t i = 0; i < layout.sensors.size(); ++i) {
+    const fuzzynav::sim::SensorSpec& spec = layout.sensors[i];
+    s.readings[i] = {
+        spec.bearing_rad,   spec.mount_x_m,     spec.mount_y_m,        layout.max_range_m,
+        layout.min_range_m, layout.max_range_m, layout.cone_width_rad, true};
   }
   return s;
 }
 
 const char* errno_name(int e) {
   switch (e) {
-    case EPERM: return "EPERM";
-    case EINVAL: return "EINVAL";
-    case EACCES: return "EACCES";
-    case ENOMEM: return "ENOMEM";
-    case EAFNOSUPPORT: return "EAFNOSUPPORT";
-    case ENOSYS: return "ENOSYS";
-    default: return "other";
+    case EPERM:
+      return "EPERM";
+    case EINVAL:
+      return "EINVAL";
+    case EACCES:
+      return "EACCES";
+    case ENOMEM:
+      return "ENOMEM";
+    case EAFNOSUPPORT:
+      return "EAFNOSUPPORT";
+    case ENOSYS:
+      return "ENOSYS";
+    default:
+      return "other";
   }
 }
 
@@ -97,7 +104,9 @@ void report(const char* name, int rc) {
 std::string limit_text(int resource) {
   rlimit r{};
   getrlimit(resource, &r);
-  auto one = [](rlim_t v) { return v == RLIM_INFINITY ? std::string("infinity") : std::to_string(v); };
+  auto one = [](rlim_t v) {
+    return v == RLIM_INFINITY ? std::string("infinity") : std::to_string(v);
+  };
   return one(r.rlim_cur) + " " + one(r.rlim_max);
 }
 
@@ -116,10 +125,10 @@ int syscheck(int priority) {
   report("sched_fifo", sched_setscheduler(0, SCHED_FIFO, &p));
   report("mlockall", mlockall(MCL_CURRENT | MCL_FUTURE));
   const std::pair<const char*, int> families[] = {{"socket.inet", AF_INET},
-                                                 {"socket.inet6", AF_INET6},
-                                                 {"socket.unix", AF_UNIX},
-                                                 {"socket.netlink", AF_NETLINK},
-                                                 {"socket.packet", AF_PACKET}};
+                                                  {"socket.inet6", AF_INET6},
+                                                  {"socket.unix", AF_UNIX},
+                                                  {"socket.netlink", AF_NETLINK},
+                                                  {"socket.packet", AF_PACKET}};
   for (const auto& [name, family] : families) {
     const int type = family == AF_PACKET || family == AF_NETLINK ? SOCK_RAW : SOCK_DGRAM;
     const int fd = socket(family, type, 0);
@@ -128,7 +137,8 @@ int syscheck(int priority) {
       close(fd);
     }
   }
-  void* m = mmap(nullptr, 4096, PROT_READ | PROT_WRITE | PROT_EXEC, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+  void* m =
+      mmap(nullptr, 4096, PROT_READ | PROT_WRITE | PROT_EXEC, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
   report("mmap.wx", m == MAP_FAILED ? -1 : 0);
   std::fflush(stdout);
   return 0;
@@ -160,7 +170,7 @@ int watch(const std::string& config, const std::string& robot, const std::string
       p.seq = seq;
       p.stamp_ns = now;
       (void)transport->publish(p);
-      (void)transport->publish(free_ring(robot, seq));
+      (void)transport->publish(free_sweep(robot, seq));
       next_send_ns = now + 100'000'000;
     }
     // The goal is reliable and transient local: re-sent every 2 s, so a restarted service that
@@ -175,11 +185,13 @@ int watch(const std::string& config, const std::string& robot, const std::string
       next_goal_ns = now + 2'000'000'000;
     }
     if (const auto slot = transport->robots().find(robot)) {
-      if (const CommandSample* c = transport->latest_command(*slot); c != nullptr && c->seq != last_seq) {
+      if (const CommandSample* c = transport->latest_command(*slot);
+          c != nullptr && c->seq != last_seq) {
         last_seq = c->seq;
         std::fprintf(log, "%lld %llu %s %d %.4f %.4f\n", static_cast<long long>(monotonic_ns()),
-                     static_cast<unsigned long long>(c->seq), std::string(to_string(c->state)).c_str(),
-                     c->safe_stop ? 1 : 0, c->command.linear_mps, c->command.angular_radps);
+                     static_cast<unsigned long long>(c->seq),
+                     std::string(to_string(c->state)).c_str(), c->safe_stop ? 1 : 0,
+                     c->command.linear_mps, c->command.angular_radps);
         std::fflush(log);
       }
     }
@@ -196,9 +208,11 @@ int main(int argc, char** argv) {
   CLI::App app{"fuzzynav system test probe"};
   app.require_subcommand(1);
   app.add_subcommand("now", "print CLOCK_MONOTONIC in ns");
-  auto* sc = app.add_subcommand("syscheck", "the real-time and sandbox calls, as the kernel answers them");
+  auto* sc =
+      app.add_subcommand("syscheck", "the real-time and sandbox calls, as the kernel answers them");
   int priority = 50;
-  sc->add_option("--priority", priority, "SCHED_FIFO priority to ask for")->check(CLI::Range(1, 99));
+  sc->add_option("--priority", priority, "SCHED_FIFO priority to ask for")
+      ->check(CLI::Range(1, 99));
   auto* w = app.add_subcommand("watch", "log the commands of one robot");
   std::string config;
   std::string robot;
@@ -209,8 +223,7 @@ int main(int argc, char** argv) {
   w->add_option("--robot", robot, "robot id")->required();
   w->add_option("--out", out, "log file (appended)")->required();
   w->add_option("--duration", duration_s, "seconds (0: until SIGTERM)");
-  w->add_option("--drive", drive, "be the robot, at the origin, with a goal at X Y")
-      ->expected(2);
+  w->add_option("--drive", drive, "be the robot, at the origin, with a goal at X Y")->expected(2);
   CLI11_PARSE(app, argc, argv);
   if (app.got_subcommand("now")) {
     std::printf("%lld\n", static_cast<long long>(monotonic_ns()));
