@@ -18,7 +18,7 @@ cmake --preset release
 cmake --build --preset release -j "$jobs"
 ctest --preset release -j "$jobs" -LE system
 # The system test alone (label system, tests/deploy/system_test.sh): the .deb installed in a
-# container booted with systemd, the units run for real; a few minutes; skips (and says why)
+# container booted with systemd, the units run for real; about 80 s; skips (and says why)
 # only where no container can boot.
 ctest --preset release -L system
 cmake --preset asan

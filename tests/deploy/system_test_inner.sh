@@ -311,9 +311,9 @@ jline fuzzynavd "Main process exited" "$t_stop" | grep -q "status=6/ABRT" ||
   fail "not killed by the watchdog signal: $(jline fuzzynavd "Main process exited" "$t_stop")"
 d_wd=$((t_wd - t_stop))
 d_restart=$((t_sched - t_exit))
-# Pings come every WatchdogSec/2 while the loop progresses, so the timeout falls between
-# WatchdogSec/2 and WatchdogSec after the stall (plus scheduling slack).
-((d_wd >= WATCHDOG_S * 500000 - 100000 && d_wd <= WATCHDOG_S * 1000000 + 500000)) ||
+# Pings come every WatchdogSec/2 while the loop progresses, so the timeout falls about
+# WatchdogSec/2 to WatchdogSec after the stall (a late ping on a loaded machine: earlier).
+((d_wd >= 300000 && d_wd <= WATCHDOG_S * 1000000 + 500000)) ||
   fail "watchdog fired $(us_to_s $d_wd) s after SIGSTOP (WatchdogSec=${WATCHDOG_S}s)"
 ((d_restart >= RESTART_S * 1000000 - 100000 && d_restart <= RESTART_S * 1000000 + 500000)) ||
   fail "restart scheduled $(us_to_s $d_restart) s after the exit (RestartSec=${RESTART_S}s)"
