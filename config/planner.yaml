@@ -62,8 +62,8 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   decay_time_s: 30.0       # an obstacle unseen this long fades (moving things go)
   clear_range_m: 3.0
   mark_range_m: 4.0
-  memory_sectors: 0        # remembered obstacle points for the fuzzy obstacle unit (0: off)
-  memory_range_m: 2.0
+  memory_sectors: 16       # remembered obstacle points for the fuzzy obstacle unit (0: off)
+  memory_range_m: 0.6
   footprint_margin_m: 0.05 # search: lethal nearer than radius - this
   clearance_band_m: 0.4
   clearance_weight: 2.0
