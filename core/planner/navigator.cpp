@@ -123,12 +123,19 @@ NavigationResult navigate(const NavigatorParams& params, const PlannerInput& inp
                           Perception& perception, NavigationState& nav, std::int64_t now_ns,
                           double dt_s) noexcept {
   NavigationResult result;
-  if (!nav.initialised || !same_goal(nav.goal, input.goal)) {  // a new goal: start afresh
-    nav.reset();
-    nav.memory.reset(params);
-    nav.initialised = true;
+  if (!nav.initialised || !same_goal(nav.goal, input.goal)) {
+    // A new goal starts afresh; one within the old goal's tolerance (an operator re-sending
+    // it, a goal flood) keeps the memory and the way, and is searched for at the next replan.
+    const double moved_m = std::hypot(input.goal.x_m - nav.goal.x_m, input.goal.y_m - nav.goal.y_m);
+    const bool same_place = nav.initialised && nav.goal.active == input.goal.active &&
+                            moved_m <= std::max(nav.goal.tolerance_m, input.goal.tolerance_m);
+    if (!same_place) {
+      nav.reset();
+      nav.memory.reset(params);
+      nav.initialised = true;
+      dt_s = 0.0;
+    }
     nav.goal = input.goal;
-    dt_s = 0.0;
   }
   nav.memory.update(input.readings, input.pose, dt_s);
   const geometry::Pose pose{{input.pose.x_m, input.pose.y_m}, input.pose.theta_rad};

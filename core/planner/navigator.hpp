@@ -46,7 +46,7 @@ struct NavigationState {
   std::uint32_t searches = 0;
   std::uint32_t way_switches = 0;
 
-  // Forget everything (a new goal, another robot): no allocation.
+  // Forget everything (a new goal beyond the old one's tolerance, another robot): no allocation.
   void reset() noexcept;
 };
 

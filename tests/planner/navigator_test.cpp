@@ -229,8 +229,13 @@ TEST_F(NavigatorStep, ANewGoalStartsAfresh) {
   for (int i = 0; i < 5; ++i) (void)planner->step(in, state, i * kStepNs);
   ASSERT_GT(navigation->memory.occupied_count(), 0U);
   ASSERT_GT(navigation->searches, 0U);
-  in.goal.x_m = -4.0;
+  in.goal.x_m = 4.1;  // within the goal's tolerance: the same goal, re-sent
+  const std::uint32_t searches = navigation->searches;
   (void)planner->step(in, state, 5 * kStepNs);
+  EXPECT_GE(navigation->searches, searches) << "memory and way kept";
+  EXPECT_GT(navigation->memory.occupied_count(), 0U);
+  in.goal.x_m = -4.0;
+  (void)planner->step(in, state, 6 * kStepNs);
   EXPECT_EQ(navigation->searches, 1U) << "a new goal: the way and memory of the old are gone";
 }
 
