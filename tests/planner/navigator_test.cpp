@@ -21,6 +21,8 @@ using testing::kStepNs;
 using testing::make_input;
 using testing::shipped_config;
 
+const std::vector<RangeReading> kNoReadings;  // make_input's readings, replaced by each test
+
 NavigatorParams params() {
   return shipped_config(PlannerKind::kFuzzy, TrapMode::kNavigator).navigator;
 }
@@ -184,7 +186,7 @@ TEST_F(NavigatorStep, TheSubgoalLiesInTheGapAcrossTheWay) {
   const std::vector<Segment> world{{{2.0, -3.0}, {2.0, 0.5}}, {{2.0, 1.5}, {2.0, 4.0}}};
   const Pose2D pose;
   const std::vector<RangeReading> scan = scan_at(world, pose);
-  PlannerInput in = make_input(empty_ring(1), 4.0, 0.0, config);
+  PlannerInput in = make_input(kNoReadings, 4.0, 0.0, config);
   in.readings = scan;
   in.pose = pose;
   PlannerOutput out;
@@ -207,7 +209,7 @@ TEST_F(NavigatorStep, AClosedBoxGivesNoPathAndThenAStop) {
                     1.2 * std::sin(a0) - 1.2 * std::sin(a0 + kPi / 2.0)}});
   }
   const std::vector<RangeReading> scan = scan_at(box, Pose2D{});
-  PlannerInput in = make_input(empty_ring(1), 4.0, 0.0, config);
+  PlannerInput in = make_input(kNoReadings, 4.0, 0.0, config);
   in.readings = scan;
   PlannerOutput out;
   int no_path = 0;
@@ -223,7 +225,7 @@ TEST_F(NavigatorStep, AClosedBoxGivesNoPathAndThenAStop) {
 
 TEST_F(NavigatorStep, ANewGoalStartsAfresh) {
   const std::vector<Segment> world{{{2.0, -3.0}, {2.0, 3.0}}};
-  PlannerInput in = make_input(empty_ring(1), 4.0, 0.0, config);
+  PlannerInput in = make_input(kNoReadings, 4.0, 0.0, config);
   const std::vector<RangeReading> scan = scan_at(world, Pose2D{});
   in.readings = scan;
   for (int i = 0; i < 5; ++i) (void)planner->step(in, state, i * kStepNs);
@@ -241,7 +243,8 @@ TEST_F(NavigatorStep, ANewGoalStartsAfresh) {
 
 TEST_F(NavigatorStep, WithoutNavigationStateTheStepRefuses) {
   PlannerState bare;
-  const PlannerInput in = make_input(empty_ring(16), 4.0, 0.0, config);
+  const std::vector<RangeReading> ring = empty_ring(16);
+  const PlannerInput in = make_input(ring, 4.0, 0.0, config);
   const PlannerOutput out = planner->step(in, bare, 0);
   EXPECT_EQ(out.status, PlannerStatus::kInvalidInput);
   EXPECT_EQ(out.command.linear_mps, 0.0);
@@ -254,7 +257,7 @@ TEST_F(NavigatorStep, ZeroAllocationsOver10000Steps) {
   for (double x = 2.0; x < 60.0; x += 3.0) world.push_back({{x, -0.3}, {x + 0.2, 0.3}});
   auto invalid = empty_ring(16);
   for (RangeReading& r : invalid) r.valid = false;
-  PlannerInput in = make_input(empty_ring(1), 55.0, 0.0, config);
+  PlannerInput in = make_input(kNoReadings, 55.0, 0.0, config);
   PlannerInput bad = make_input(invalid, 55.0, 0.0, config);
   std::vector<RangeReading> scan = scan_at(world, Pose2D{});
   in.readings = scan;
