@@ -35,8 +35,6 @@ params::Schema build_schema() {
   s.add(integer("loop.max_consecutive_misses", "", 1, 1000, 3,
                 "K: this many overruns in a row command a safe stop to every robot"));
   s.add(real("loop.status_rate_hz", "Hz", 0.1, 100.0, 2.0, "fuzzynav/status per robot"));
-  s.add(real("loop.test_stall_s", "s", 0.0, 60.0, 0.0,
-             "testing only: after 1 s the control loop stalls once for this long"));
   s.add(text("loop.timing_report", "\"\"",  // YAML for the empty string: no report
              "at a clean exit, write the loop's timing histograms (lateness, compute, slack, "
              "reaction: every bucket, p50/p99/p99.9/max) and counters here as JSON (relative to "
@@ -106,7 +104,6 @@ DaemonConfig load_daemon_config(const std::string& path, const std::string& back
   c.loop.max_consecutive_misses =
       static_cast<std::uint32_t>(v.integer("loop.max_consecutive_misses"));
   c.loop.status_period_ns = to_ns(1.0 / v.real("loop.status_rate_hz"));
-  c.loop.watchdog_stall_ns = to_ns(v.real("loop.test_stall_s"));
   if (const std::string& report = v.text("loop.timing_report"); !report.empty()) {
     std::filesystem::path p(report);
     if (p.is_relative()) {

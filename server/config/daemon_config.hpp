@@ -24,7 +24,6 @@ struct LoopConfig {
   std::int64_t budget_ns = 40'000'000;          // compute budget within the period
   std::uint32_t max_consecutive_misses = 3;     // K: then every robot gets a safe stop
   std::int64_t status_period_ns = 500'000'000;  // fuzzynav/status per robot
-  std::int64_t watchdog_stall_ns = 0;           // test hook: stall the loop once for this long
   std::string timing_report;  // written at a clean exit (full histograms as JSON); empty: none
 };
 

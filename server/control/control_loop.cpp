@@ -13,8 +13,6 @@ namespace {
 
 constexpr std::size_t kEventQueueDepth = 1024;
 constexpr std::int64_t kNsPerS = 1'000'000'000;
-// The test stall hook (loop.test_stall_s) fires this long after the loop starts.
-constexpr std::int64_t kStallAfterNs = kNsPerS;
 
 timespec to_timespec(std::int64_t ns) noexcept {
   timespec ts{};
@@ -73,6 +71,18 @@ std::string_view to_string(LoopEventKind k) noexcept {
   return "unknown";
 }
 
+std::string_view to_string(InputKind k) noexcept {
+  switch (k) {
+    case InputKind::kSonar:
+      return "sonar";
+    case InputKind::kPose:
+      return "pose";
+    case InputKind::kGoal:
+      return "goal";
+  }
+  return "unknown";
+}
+
 std::int64_t SystemClock::now_ns() noexcept {
   timespec ts{};
   clock_gettime(CLOCK_MONOTONIC, &ts);
@@ -85,15 +95,17 @@ void SystemClock::sleep_until_ns(std::int64_t deadline_ns) noexcept {
   (void)clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);
 }
 
-bool SystemClock::wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+bool SystemClock::wait_until_ns(realtime::Doorbell& bell, std::uint32_t seen,
                                 std::int64_t deadline_ns) noexcept {
   return bell.wait(seen, deadline_ns);
 }
 
-ControlLoop::ControlLoop(const config::LoadedConfig& initial, transport::Transport& transport)
+ControlLoop::ControlLoop(const config::LoadedConfig& initial, transport::Inbox& inbox,
+                         transport::Outbox& outbox)
     : active_(&initial),
-      transport_(transport),
-      robots_(transport.robots().capacity()),
+      inbox_(inbox),
+      outbox_(outbox),
+      robots_(inbox.robots().capacity()),
       events_(kEventQueueDepth) {
   navigation_.reserve(robots_.size());
   for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
@@ -121,38 +133,22 @@ bool ControlLoop::offer_pending() const noexcept {
   return offered_.load(std::memory_order_acquire) != nullptr;
 }
 
-LoopStats ControlLoop::stats() const noexcept {
-  LoopStats s;
-  s.cycles = progress_.load(std::memory_order_relaxed);
-  s.event_cycles = event_cycles_.load(std::memory_order_relaxed);
-  s.overruns = overruns_.load(std::memory_order_relaxed);
-  s.skipped_slots = skipped_slots_.load(std::memory_order_relaxed);
-  s.overrun_stops = overrun_stops_.load(std::memory_order_relaxed);
-  s.active_robots = active_robots_.load(std::memory_order_relaxed);
-  s.invalid_samples = invalid_samples_.load(std::memory_order_relaxed);
-  s.events_dropped = events_dropped_.load(std::memory_order_relaxed);
-  s.config_swaps = config_swaps_.load(std::memory_order_relaxed);
-  s.robots_expired = robots_expired_.load(std::memory_order_relaxed);
-  s.robots_evicted = robots_evicted_.load(std::memory_order_relaxed);
-  s.robots_refused = robots_refused_.load(std::memory_order_relaxed);
-  return s;
-}
-
-void ControlLoop::emit(LoopEventKind kind, std::size_t slot, std::int64_t now_ns, std::int64_t a,
-                       std::int64_t b, std::uint8_t detail, InputFault fault) noexcept {
-  LoopEvent e;
-  e.kind = kind;
+void ControlLoop::emit(std::size_t slot, LoopEvent e) noexcept {
   if (slot < robots_.size()) {
     e.robot_id = robots_[slot].id;
   }
-  e.stamp_ns = now_ns;
-  e.value_a = a;
-  e.value_b = b;
-  e.detail = detail;
-  e.fault = fault;
   if (!events_.push(e)) {
-    events_dropped_.fetch_add(1, std::memory_order_relaxed);
+    stats_.add(&LoopStats::events_dropped);
   }
+}
+
+void ControlLoop::invalid_sample(std::size_t slot, RobotContext& r, InputKind input,
+                                 InputFault fault, std::int64_t now_ns) noexcept {
+  ++r.invalid_samples;
+  stats_.add(&LoopStats::invalid_samples);
+  r.last_error.assign(to_string(fault));
+  emit(slot, {.kind = LoopEventKind::kInvalidSample, .stamp_ns = now_ns, .input = input,
+              .fault = fault});
 }
 
 void ControlLoop::adopt_offered_config() noexcept {
@@ -167,8 +163,8 @@ void ControlLoop::adopt_offered_config() noexcept {
   for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
     reset_planner_state(slot, robots_[slot]);
   }
-  config_swaps_.fetch_add(1, std::memory_order_relaxed);
-  emit(LoopEventKind::kConfigSwapped, robots_.size(), 0);
+  stats_.add(&LoopStats::config_swaps);
+  emit(robots_.size(), {.kind = LoopEventKind::kConfigSwapped});
 }
 
 void ControlLoop::adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
@@ -176,21 +172,21 @@ void ControlLoop::adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t st
   r = RobotContext{};
   reset_planner_state(slot, r);
   r.slot_state = state;
-  r.id = transport_.robots().id(slot);  // stable: the slot is live and only we release it
+  r.id = inbox_.robots().id(slot);  // stable: the slot is live and only we release it
   r.adopted_ns = now_ns;
 }
 
 bool ControlLoop::owns(std::size_t slot, const RobotContext& r) const noexcept {
-  return r.slot_state != 0 && transport_.robots().state(slot) == r.slot_state;
+  return r.slot_state != 0 && inbox_.robots().state(slot) == r.slot_state;
 }
 
 void ControlLoop::forget_robot(std::size_t slot, RobotContext& r) noexcept {
-  transport_.release_robot(slot);
+  inbox_.release_robot(slot);
   r = RobotContext{};
 }
 
 void ControlLoop::evict_for_newcomers(std::int64_t now_ns) noexcept {
-  const std::uint64_t refusals = transport_.robots().refusals();
+  const std::uint64_t refusals = inbox_.robots().refusals();
   if (refusals == seen_refusals_) {
     return;
   }
@@ -200,7 +196,7 @@ void ControlLoop::evict_for_newcomers(std::int64_t now_ns) noexcept {
   seen_refusals_ = refusals;
   const config::DaemonConfig& cfg = active_->config;
   const std::int64_t stale_ns = std::max(cfg.inputs.sonar_stale_ns, cfg.inputs.pose_stale_ns);
-  const std::size_t n = std::min(transport_.robots().size(), robots_.size());
+  const std::size_t n = std::min(inbox_.robots().size(), robots_.size());
   for (std::uint64_t k = 0; k < wanted; ++k) {
     std::size_t oldest = n;
     std::int64_t oldest_heard_ns = 0;
@@ -216,16 +212,18 @@ void ControlLoop::evict_for_newcomers(std::int64_t now_ns) noexcept {
       }
     }
     if (oldest == n) {  // every robot is live: never evict one
-      robots_refused_.fetch_add(1, std::memory_order_relaxed);
-      emit(LoopEventKind::kRobotTableFull, robots_.size(), now_ns);
+      stats_.add(&LoopStats::robots_refused);
+      emit(robots_.size(), {.kind = LoopEventKind::kRobotTableFull, .stamp_ns = now_ns});
       return;
     }
     RobotContext& r = robots_[oldest];
-    emit(LoopEventKind::kRobotEvicted, oldest, now_ns, now_ns - oldest_heard_ns);
+    emit(oldest, {.kind = LoopEventKind::kRobotEvicted,
+                  .stamp_ns = now_ns,
+                  .age_ns = now_ns - oldest_heard_ns});
     if (r.active) {
       publish_command(oldest, r, {}, RobotState::kStale, true, now_ns);
     }
-    robots_evicted_.fetch_add(1, std::memory_order_relaxed);
+    stats_.add(&LoopStats::robots_evicted);
     forget_robot(oldest, r);
   }
 }
@@ -235,7 +233,7 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
   bool fresh_input = false;
   // A sample whose id is not the slot owner's was written for the slot's previous robot just
   // before it was recycled: never taken in.
-  if (const transport::SonarSample* s = transport_.latest_sonar(slot);
+  if (const transport::SonarSample* s = inbox_.latest_sonar(slot);
       s != nullptr && s->receive_ns != r.sonar_rx_ns && s->robot_id == r.id) {
     r.sonar_rx_ns = s->receive_ns;
     fresh_input = true;
@@ -249,13 +247,10 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
       r.have_sonar = true;
     } else {
       r.reading_count = 0;
-      ++r.invalid_samples;
-      invalid_samples_.fetch_add(1, std::memory_order_relaxed);
-      r.last_error.assign(to_string(fault));
-      emit(LoopEventKind::kInvalidSample, slot, now_ns, 0, 0, 0, fault);
+      invalid_sample(slot, r, InputKind::kSonar, fault, now_ns);
     }
   }
-  if (const transport::PoseSample* p = transport_.latest_pose(slot);
+  if (const transport::PoseSample* p = inbox_.latest_pose(slot);
       p != nullptr && p->receive_ns != r.pose_rx_ns && p->robot_id == r.id) {
     r.pose_rx_ns = p->receive_ns;
     fresh_input = true;
@@ -269,13 +264,10 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
       r.pose_stamp_ns = p->stamp_ns;
       r.have_pose = true;
     } else {
-      ++r.invalid_samples;
-      invalid_samples_.fetch_add(1, std::memory_order_relaxed);
-      r.last_error.assign(to_string(fault));
-      emit(LoopEventKind::kInvalidSample, slot, now_ns, 0, 0, 1, fault);
+      invalid_sample(slot, r, InputKind::kPose, fault, now_ns);
     }
   }
-  if (const transport::GoalSample* g = transport_.latest_goal(slot);
+  if (const transport::GoalSample* g = inbox_.latest_goal(slot);
       g != nullptr && g->receive_ns != r.goal_rx_ns && g->robot_id == r.id) {
     r.goal_rx_ns = g->receive_ns;
     fresh_input = true;
@@ -284,13 +276,9 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
       r.goal = g->goal;
       r.planner_state.best_goal_distance_m = 1e300;  // progress is measured per goal
       r.planner_state.best_progress_ns = now_ns;
-      emit(LoopEventKind::kGoalSet, slot, now_ns, std::llround(g->goal.x_m * 1000),
-           std::llround(g->goal.y_m * 1000), g->goal.active ? 1 : 0);
+      emit(slot, {.kind = LoopEventKind::kGoalSet, .stamp_ns = now_ns, .goal = g->goal});
     } else {
-      ++r.invalid_samples;
-      invalid_samples_.fetch_add(1, std::memory_order_relaxed);
-      r.last_error.assign(to_string(fault));
-      emit(LoopEventKind::kInvalidSample, slot, now_ns, 0, 0, 2, fault);
+      invalid_sample(slot, r, InputKind::kGoal, fault, now_ns);
     }
   }
   if (fresh_input) {
@@ -306,18 +294,20 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
     // never usable (discarded on conversion, or another robot's) is freed after the timeout.
     if (r.last_input_ns < 0) {
       if (now_ns - r.adopted_ns > cfg.robots.expire_ns) {
-        robots_expired_.fetch_add(1, std::memory_order_relaxed);
+        stats_.add(&LoopStats::robots_expired);
         forget_robot(slot, r);
       }
       return;
     }
     r.active = true;
     r.next_status_ns = now_ns;
-    emit(LoopEventKind::kRobotAppeared, slot, now_ns);
+    emit(slot, {.kind = LoopEventKind::kRobotAppeared, .stamp_ns = now_ns});
   } else if (now_ns - r.last_input_ns > cfg.robots.expire_ns) {
-    emit(LoopEventKind::kRobotExpired, slot, now_ns, now_ns - r.last_input_ns);
+    emit(slot, {.kind = LoopEventKind::kRobotExpired,
+                .stamp_ns = now_ns,
+                .age_ns = now_ns - r.last_input_ns});
     publish_command(slot, r, {}, RobotState::kStale, true, now_ns);
-    robots_expired_.fetch_add(1, std::memory_order_relaxed);
+    stats_.add(&LoopStats::robots_expired);
     forget_robot(slot, r);
     return;
   }
@@ -328,11 +318,13 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
   if ((sonar_stale && !r.sonar_stale && r.have_sonar) ||
       (pose_stale && !r.pose_stale && r.have_pose)) {
     ++r.stale_events;
-    emit(LoopEventKind::kInputStale, slot, now_ns,
-         now_ns - (sonar_stale ? r.sonar_rx_ns : r.pose_rx_ns), 0, sonar_stale ? 0 : 1);
+    emit(slot, {.kind = LoopEventKind::kInputStale,
+                .stamp_ns = now_ns,
+                .input = sonar_stale ? InputKind::kSonar : InputKind::kPose,
+                .age_ns = now_ns - (sonar_stale ? r.sonar_rx_ns : r.pose_rx_ns)});
   } else if (!sonar_stale && !pose_stale && (r.sonar_stale || r.pose_stale) && r.have_sonar &&
              r.have_pose) {
-    emit(LoopEventKind::kInputFresh, slot, now_ns);
+    emit(slot, {.kind = LoopEventKind::kInputFresh, .stamp_ns = now_ns});
   }
   r.sonar_stale = sonar_stale;
   r.pose_stale = pose_stale;
@@ -383,7 +375,7 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
   if (r.last_output.status == core::PlannerStatus::kGoalReached) {
     state = RobotState::kGoalReached;
     if (previous != core::PlannerStatus::kGoalReached) {
-      emit(LoopEventKind::kGoalReached, slot, now_ns);
+      emit(slot, {.kind = LoopEventKind::kGoalReached, .stamp_ns = now_ns});
     }
   }
   publish_command(slot, r, command, state, safe_stop, now_ns);
@@ -404,20 +396,20 @@ void ControlLoop::publish_command(std::size_t slot, RobotContext& r, const core:
   c.state = state;
   c.safe_stop = safe_stop;
   r.state = state;
-  if (transport_.publish(c)) {
+  if (outbox_.publish(c)) {
     ++r.commands;
     if (state == RobotState::kActive || state == RobotState::kGoalReached) {
       r.latency.record(now_ns - r.sonar_rx_ns);
       reaction_.record(now_ns - r.sonar_rx_ns);
     }
   } else {
-    emit(LoopEventKind::kOutboxFull, slot, now_ns);
+    emit(slot, {.kind = LoopEventKind::kOutboxFull, .stamp_ns = now_ns});
   }
 }
 
 void ControlLoop::publish_status(std::size_t /*slot*/, RobotContext& r,
                                  std::int64_t now_ns) noexcept {
-  const transport::EventCounters tc = transport_.counters();
+  const transport::EventCounters tc = inbox_.counters().snapshot();
   transport::StatusSample s;
   s.robot_id = r.id;
   s.seq = ++r.status_seq;
@@ -430,20 +422,20 @@ void ControlLoop::publish_status(std::size_t /*slot*/, RobotContext& r,
       r.goal.active ? std::hypot(r.goal.x_m - r.pose.x_m, r.goal.y_m - r.pose.y_m) : 0.0;
   s.sonar_stale = r.sonar_stale;
   s.pose_stale = r.pose_stale;
-  s.cycles = progress_.load(std::memory_order_relaxed);
-  s.overruns = overruns_.load(std::memory_order_relaxed);
-  s.skipped_slots = skipped_slots_.load(std::memory_order_relaxed);
+  s.cycles = stats_.get(&LoopStats::cycles);
+  s.overruns = stats_.get(&LoopStats::overruns);
+  s.skipped_slots = stats_.get(&LoopStats::skipped_slots);
   s.invalid_samples = r.invalid_samples;
   s.stale_events = r.stale_events;
-  s.deadline_missed = tc.deadline_missed[static_cast<std::size_t>(transport::Topic::kSonar)] +
-                      tc.deadline_missed[static_cast<std::size_t>(transport::Topic::kPose)];
+  s.deadline_missed = tc.deadline_missed[transport::index(transport::Topic::kSonar)] +
+                      tc.deadline_missed[transport::index(transport::Topic::kPose)];
   s.liveliness_lost = tc.liveliness_lost + tc.liveliness_changed;
   s.commands = r.commands;
   s.compute = summary(compute_);
   s.lateness = summary(lateness_);
   s.latency = summary(r.latency);
   s.last_error = r.last_error;
-  (void)transport_.publish(s);
+  (void)outbox_.publish(s);
 }
 
 void ControlLoop::cycle(std::int64_t now_ns) noexcept {
@@ -457,10 +449,10 @@ void ControlLoop::cycle_triggered(std::int64_t now_ns) noexcept {
 void ControlLoop::cycle_robots(std::int64_t now_ns, bool every_robot) noexcept {
   adopt_offered_config();
   evict_for_newcomers(now_ns);
-  const transport::RobotDirectory& directory = transport_.robots();
+  const realtime::RobotDirectory& directory = inbox_.robots();
   const std::size_t n = std::min(directory.size(), robots_.size());
   const std::int64_t period_ns = active_->config.loop.period_ns;
-  transport::SonarDoorbell& bell = transport_.sonar_doorbell();
+  realtime::Doorbell& bell = inbox_.sonar_doorbell();
   std::uint64_t marks = 0;
   std::uint64_t active = 0;
   for (std::size_t slot = 0; slot < n; ++slot) {
@@ -473,7 +465,7 @@ void ControlLoop::cycle_robots(std::int64_t now_ns, bool every_robot) noexcept {
       }
     }
     const std::uint32_t state = directory.state(slot);
-    if (!transport::RobotDirectory::is_live(state)) {
+    if (!realtime::RobotDirectory::is_live(state)) {
       continue;  // free: its context was reset when we released it
     }
     if (state != r.slot_state) {
@@ -496,11 +488,11 @@ void ControlLoop::cycle_robots(std::int64_t now_ns, bool every_robot) noexcept {
       }
     }
   }
-  active_robots_.store(active, std::memory_order_relaxed);
+  stats_.set(&LoopStats::active_robots, active);
 }
 
 void ControlLoop::command_stop_all(std::int64_t now_ns, RobotState state) noexcept {
-  const std::size_t n = transport_.robots().size();
+  const std::size_t n = inbox_.robots().size();
   for (std::size_t slot = 0; slot < n && slot < robots_.size(); ++slot) {
     RobotContext& r = robots_[slot];
     if (owns(slot, r) && r.last_input_ns >= 0) {
@@ -536,37 +528,32 @@ void ControlLoop::record_outcome(const CycleOutcome& o, std::int64_t end_ns) noe
     slack_.record(o.slack_ns);
   }
   if (o.overrun) {
-    overruns_.fetch_add(1, std::memory_order_relaxed);
+    stats_.add(&LoopStats::overruns);
     ++consecutive_misses_;
-    emit(LoopEventKind::kOverrun, robots_.size(), end_ns, o.compute_ns, o.lateness_ns);
+    emit(robots_.size(), {.kind = LoopEventKind::kOverrun,
+                          .stamp_ns = end_ns,
+                          .compute_ns = o.compute_ns,
+                          .lateness_ns = o.lateness_ns});
     if (consecutive_misses_ >= active_->config.loop.max_consecutive_misses && !overrun_stop_) {
       overrun_stop_ = true;
-      overrun_stops_.fetch_add(1, std::memory_order_relaxed);
-      emit(LoopEventKind::kOverrunStop, robots_.size(), end_ns, consecutive_misses_);
+      stats_.add(&LoopStats::overrun_stops);
+      emit(robots_.size(),
+           {.kind = LoopEventKind::kOverrunStop, .stamp_ns = end_ns, .count = consecutive_misses_});
       command_stop_all(end_ns, RobotState::kOverrunStop);
     }
   } else {
     if (overrun_stop_) {
-      emit(LoopEventKind::kOverrunRecovered, robots_.size(), end_ns);
+      emit(robots_.size(), {.kind = LoopEventKind::kOverrunRecovered, .stamp_ns = end_ns});
     }
     consecutive_misses_ = 0;
     overrun_stop_ = false;
   }
   if (o.skipped_slots > 0) {
-    skipped_slots_.fetch_add(o.skipped_slots, std::memory_order_relaxed);
-    emit(LoopEventKind::kSkippedSlots, robots_.size(), end_ns,
-         static_cast<std::int64_t>(o.skipped_slots));
+    stats_.add(&LoopStats::skipped_slots, o.skipped_slots);
+    emit(robots_.size(),
+         {.kind = LoopEventKind::kSkippedSlots, .stamp_ns = end_ns, .count = o.skipped_slots});
   }
-  progress_.fetch_add(1, std::memory_order_release);
-}
-
-void ControlLoop::maybe_stall(MonotonicClock& clock, std::int64_t start_ns,
-                              std::int64_t wake_ns) noexcept {
-  const std::int64_t stall_ns = active_->config.loop.watchdog_stall_ns;
-  if (stall_ns > 0 && !stalled_once_ && wake_ns - start_ns > kStallAfterNs) {
-    stalled_once_ = true;  // test hook: a stuck loop (the watchdog must notice)
-    clock.sleep_until_ns(wake_ns + stall_ns);
-  }
+  stats_.add(&LoopStats::cycles);
 }
 
 void ControlLoop::run(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept {
@@ -588,14 +575,13 @@ void ControlLoop::run_periodic(const std::atomic<bool>& stop, MonotonicClock& cl
       continue;  // woken early by a signal: check the stop flag and sleep again
     }
     cycle(wake_ns);
-    maybe_stall(clock, start_ns, wake_ns);
     complete_cycle(schedule, wake_ns, clock.now_ns());
   }
 }
 
 void ControlLoop::run_event(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept {
   const std::int64_t start_ns = clock.now_ns();
-  transport::SonarDoorbell& bell = transport_.sonar_doorbell();
+  realtime::Doorbell& bell = inbox_.sonar_doorbell();
   std::uint32_t served = bell.rings();
   std::int64_t deadline_ns = start_ns;  // the first cycle runs at once, as in periodic mode
   while (!stop.load(std::memory_order_acquire)) {
@@ -610,10 +596,9 @@ void ControlLoop::run_event(const std::atomic<bool>& stop, MonotonicClock& clock
     if (rung) {
       const std::int64_t ring_ns = bell.last_ring_ns();
       trigger_ns = ring_ns < wake_ns ? ring_ns : wake_ns;
-      event_cycles_.fetch_add(1, std::memory_order_relaxed);
+      stats_.add(&LoopStats::event_cycles);
     }
     cycle_triggered(wake_ns);
-    maybe_stall(clock, start_ns, wake_ns);
     complete_triggered_cycle(trigger_ns, wake_ns, clock.now_ns());
     deadline_ns = wake_ns + active_->config.loop.period_ns;
   }

@@ -3,11 +3,12 @@
 //
 // Data flow, every period at an absolute deadline (loop.trigger periodic), or whenever a sonar
 // scan arrives with the period as the watchdog (loop.trigger event), on the control thread:
-//   transport.latest_{sonar,pose,goal}(slot)  ──validate──▶  RobotContext (per robot)
-//     ──fresh? valid? goal?──▶  planner.step(input, state, now)  ──▶  transport.publish(cmd)
-//   timing (lateness, compute, slack) ──▶ histograms;  events ──▶ lock-free queue ──▶ logger
+//   inbox_.latest_{sonar,pose,goal}(slot) ──validate──▶ robots_[slot] (RobotContext)
+//     ──fresh? valid? goal?──▶ planner.step(input, state, now) ──▶ outbox_.publish(command)
+//   every status period per robot ──▶ outbox_.publish(status)
+//   timing (lateness, compute, slack) ──▶ histograms;  events_ ──▶ lock-free queue ──▶ logger
 // The cycle never allocates, locks, blocks or throws: state lives in fixed tables sized at
-// construction, the transport's reads and publishes are lock-free, and a new configuration
+// construction, the ports' reads and publishes are lock-free, and a new configuration
 // (SIGHUP) is handed over through an atomic pointer.
 #include <atomic>
 #include <cstdint>
@@ -21,8 +22,11 @@
 #include "server/control/input_validation.hpp"
 #include "server/control/loop_events.hpp"
 #include "server/control/timing_histogram.hpp"
-#include "server/transport/spsc_queue.hpp"
-#include "server/transport/transport.hpp"
+#include "server/realtime/counters.hpp"
+#include "server/realtime/doorbell.hpp"
+#include "server/realtime/spsc_queue.hpp"
+#include "server/transport/inbox.hpp"
+#include "server/transport/outbox.hpp"
 
 namespace fuzzynav::server::control {
 
@@ -36,7 +40,7 @@ class MonotonicClock {
   virtual void sleep_until_ns(std::int64_t deadline_ns) noexcept = 0;
   // Event mode: parks until the doorbell's count differs from `seen` or deadline_ns; true when
   // rung. The default (fake clocks) jumps to the deadline unless already rung.
-  virtual bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+  virtual bool wait_until_ns(realtime::Doorbell& bell, std::uint32_t seen,
                              std::int64_t deadline_ns) noexcept {
     if (bell.rings() == seen) {
       sleep_until_ns(deadline_ns);
@@ -51,7 +55,7 @@ class SystemClock final : public MonotonicClock {
   [[nodiscard]] std::int64_t now_ns() noexcept override;
   void sleep_until_ns(std::int64_t deadline_ns) noexcept override;
   // A futex wait on the doorbell with an absolute CLOCK_MONOTONIC timeout.
-  bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+  bool wait_until_ns(realtime::Doorbell& bell, std::uint32_t seen,
                      std::int64_t deadline_ns) noexcept override;
 };
 
@@ -98,7 +102,7 @@ struct RobotContext {
   TimingHistogram latency;  // sonar receive -> command hand-off
 };
 
-// Loop-wide counters, readable from any thread (STATUS= lines, tests).
+// Loop-wide counters, readable from any thread as one snapshot (STATUS= lines, tests).
 struct LoopStats {
   std::uint64_t cycles = 0;
   std::uint64_t event_cycles = 0;  // event mode: cycles started by a scan (the rest: watchdog)
@@ -116,8 +120,10 @@ struct LoopStats {
 
 class ControlLoop {
  public:
-  // `initial` must outlive the loop (or be replaced through offer_config and retired).
-  ControlLoop(const config::LoadedConfig& initial, transport::Transport& transport);
+  // `initial` must outlive the loop (or be replaced through offer_config and retired), and so
+  // must the ports; the loop reads the inbox's robots and is its only reader.
+  ControlLoop(const config::LoadedConfig& initial, transport::Inbox& inbox,
+              transport::Outbox& outbox);
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
 
@@ -125,7 +131,7 @@ class ControlLoop {
   // Runs until `stop` is set, in the configured loop.trigger mode; records timing. On exit
   // every known robot is sent a stop command (state shutdown). Applies no RT settings itself.
   //  periodic: sleeps to each absolute slot, then cycle().
-  //  event: parks on the transport's sonar doorbell with the next watchdog deadline (the last
+  //  event: parks on the inbox's sonar doorbell with the next watchdog deadline (the last
   //         cycle's start + period) as timeout, then cycle_triggered(); the stop flag is seen
   //         within one period.
   void run(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept;
@@ -153,12 +159,11 @@ class ControlLoop {
   const config::LoadedConfig* take_retired() noexcept;
   [[nodiscard]] bool offer_pending() const noexcept;
 
-  [[nodiscard]] std::uint64_t progress() const noexcept {
-    return progress_.load(std::memory_order_acquire);
-  }
-  [[nodiscard]] LoopStats stats() const noexcept;
+  // Cycles completed (the watchdog checks that it moves).
+  [[nodiscard]] std::uint64_t progress() const noexcept { return stats_.get(&LoopStats::cycles); }
+  [[nodiscard]] LoopStats stats() const noexcept { return stats_.snapshot(); }
   // Single consumer: the event logger thread.
-  [[nodiscard]] transport::SpscQueue<LoopEvent>& events() noexcept { return events_; }
+  [[nodiscard]] realtime::SpscQueue<LoopEvent>& events() noexcept { return events_; }
 
   // --- control thread or tests (not thread-safe against a running loop) ---
   [[nodiscard]] const RobotContext& robot(std::size_t slot) const noexcept { return robots_[slot]; }
@@ -174,7 +179,6 @@ class ControlLoop {
   void run_event(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept;
   void cycle_robots(std::int64_t now_ns, bool every_robot) noexcept;
   void record_outcome(const CycleOutcome& o, std::int64_t end_ns) noexcept;
-  void maybe_stall(MonotonicClock& clock, std::int64_t start_ns, std::int64_t wake_ns) noexcept;
   void adopt_offered_config() noexcept;
   void take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
   void step_robot(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
@@ -188,19 +192,21 @@ class ControlLoop {
   void forget_robot(std::size_t slot, RobotContext& r) noexcept;
   void evict_for_newcomers(std::int64_t now_ns) noexcept;
   [[nodiscard]] bool owns(std::size_t slot, const RobotContext& r) const noexcept;
-  void emit(LoopEventKind kind, std::size_t slot, std::int64_t now_ns, std::int64_t a = 0,
-            std::int64_t b = 0, std::uint8_t detail = 0,
-            InputFault fault = InputFault::kNone) noexcept;
+  void invalid_sample(std::size_t slot, RobotContext& r, InputKind input, InputFault fault,
+                      std::int64_t now_ns) noexcept;
+  // Queues `e` for the logger, robot_id set from `slot` (none: slot >= max_robots).
+  void emit(std::size_t slot, LoopEvent e) noexcept;
 
   const config::LoadedConfig* active_;
   std::atomic<const config::LoadedConfig*> offered_{nullptr};
   std::atomic<const config::LoadedConfig*> retired_{nullptr};
-  transport::Transport& transport_;
+  transport::Inbox& inbox_;    // sonar, pose, goal in; the robot directory
+  transport::Outbox& outbox_;  // commands, statuses out
   std::vector<RobotContext> robots_;  // sized once: max_robots
   // mode navigator: each slot's obstacle memory and way search (core/planner/navigator.hpp),
   // allocated once whatever the configured mode, so a reload to navigator needs no allocation.
   std::vector<std::unique_ptr<core::NavigationState>> navigation_;
-  transport::SpscQueue<LoopEvent> events_;
+  realtime::SpscQueue<LoopEvent> events_;
 
   TimingHistogram compute_;
   TimingHistogram lateness_;
@@ -208,20 +214,8 @@ class ControlLoop {
   TimingHistogram reaction_;
   std::uint32_t consecutive_misses_ = 0;
   bool overrun_stop_ = false;
-  bool stalled_once_ = false;
 
-  std::atomic<std::uint64_t> progress_{0};
-  std::atomic<std::uint64_t> event_cycles_{0};
-  std::atomic<std::uint64_t> overruns_{0};
-  std::atomic<std::uint64_t> skipped_slots_{0};
-  std::atomic<std::uint64_t> overrun_stops_{0};
-  std::atomic<std::uint64_t> active_robots_{0};
-  std::atomic<std::uint64_t> invalid_samples_{0};
-  std::atomic<std::uint64_t> events_dropped_{0};
-  std::atomic<std::uint64_t> config_swaps_{0};
-  std::atomic<std::uint64_t> robots_expired_{0};
-  std::atomic<std::uint64_t> robots_evicted_{0};
-  std::atomic<std::uint64_t> robots_refused_{0};
+  realtime::Counters<LoopStats> stats_;
   std::uint64_t seen_refusals_ = 0;
 };
 

@@ -5,39 +5,46 @@
 #include <string_view>
 
 #include "server/control/input_validation.hpp"
-#include "server/transport/fixed_string.hpp"
+#include "server/transport/samples.hpp"
 
 namespace fuzzynav::server::control {
 
 enum class LoopEventKind : std::uint8_t {
   kRobotAppeared,
-  kRobotExpired,  // value_a: ns since last heard; its slot is free again
-  kInputStale,    // detail: 0 sonar, 1 pose; value_a: age ns
+  kRobotExpired,  // age_ns: since last heard; its slot is free again
+  kInputStale,    // input (sonar or pose), age_ns
   kInputFresh,
-  kInvalidSample,  // fault; detail: 0 sonar, 1 pose, 2 goal
-  kGoalSet,        // value_a, value_b: goal x, y in mm; detail: 1 set, 0 cleared
+  kInvalidSample,  // input, fault
+  kGoalSet,        // goal (active false: cleared)
   kGoalReached,
-  kOverrun,       // value_a: compute ns, value_b: lateness ns
-  kSkippedSlots,  // value_a: slots skipped
-  kOverrunStop,   // K consecutive misses: safe stop to every robot
+  kOverrun,       // compute_ns, lateness_ns
+  kSkippedSlots,  // count: slots skipped
+  kOverrunStop,   // count: consecutive misses; a safe stop to every robot
   kOverrunRecovered,
   kOutboxFull,
   kConfigSwapped,
   kRobotTableFull,  // a new robot was refused: every slot live, none stale enough to evict
-  kRobotEvicted,    // value_a: ns since last heard; its slot went to a new robot
+  kRobotEvicted,    // age_ns: since last heard; its slot went to a new robot
 };
 inline constexpr std::size_t kLoopEventKindCount = 15;
 
 std::string_view to_string(LoopEventKind k) noexcept;
 
+enum class InputKind : std::uint8_t { kSonar, kPose, kGoal };
+std::string_view to_string(InputKind k) noexcept;
+
+// Which fields a kind sets is noted at LoopEventKind; the rest stay zero.
 struct LoopEvent {
   LoopEventKind kind = LoopEventKind::kRobotAppeared;
-  transport::RobotId robot_id;
   std::int64_t stamp_ns = 0;
-  std::int64_t value_a = 0;
-  std::int64_t value_b = 0;
-  std::uint8_t detail = 0;
+  InputKind input = InputKind::kSonar;
   InputFault fault = InputFault::kNone;
+  std::int64_t age_ns = 0;
+  std::int64_t compute_ns = 0;
+  std::int64_t lateness_ns = 0;
+  std::uint64_t count = 0;
+  core::Goal goal{};
+  transport::RobotId robot_id{};  // set by the loop from the event's slot
 };
 
 }  // namespace fuzzynav::server::control

@@ -101,7 +101,7 @@ int run_goal(Transport& t, const std::string& robot, double x_m, double y_m, dou
   g.seq = static_cast<std::uint64_t>(Clock::now().time_since_epoch().count());
   g.stamp_ns = static_cast<std::int64_t>(g.seq);
   g.goal = {x_m, y_m, tolerance_m, !clear};
-  if (!t.publish(g)) {
+  if (!t.outbox().publish(g)) {
     std::cerr << "fuzzynav-ctl: could not queue the goal\n";
     return 1;
   }
@@ -117,18 +117,18 @@ int run_goal(Transport& t, const std::string& robot, double x_m, double y_m, dou
 }
 
 int run_status(Transport& t, const std::string& robot, bool json, bool watch, double timeout_s) {
-  std::vector<std::uint64_t> printed_seq(t.robots().capacity(), 0);
+  std::vector<std::uint64_t> printed_seq(t.inbox().robots().capacity(), 0);
   const auto first_deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
   bool any = false;
   bool header = false;
   std::optional<Clock::time_point> any_since;
   while (!g_interrupted.load()) {
     bool round = false;
-    for (std::size_t slot = 0; slot < t.robots().size(); ++slot) {
-      if (!robot.empty() && t.robots().id(slot).view() != robot) {
+    for (std::size_t slot = 0; slot < t.inbox().robots().size(); ++slot) {
+      if (!robot.empty() && t.inbox().robots().id(slot).view() != robot) {
         continue;
       }
-      const StatusSample* s = t.latest_status(slot);
+      const StatusSample* s = t.inbox().latest_status(slot);
       // One-shot mode shows each robot once; --watch shows every new status.
       if (s == nullptr || s->seq == printed_seq[slot] || (!watch && printed_seq[slot] != 0)) {
         continue;

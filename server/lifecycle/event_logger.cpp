@@ -90,42 +90,39 @@ void EventLogger::log(const control::LoopEvent& e, std::uint64_t suppressed) {
       logger_->info("{}{}", what, more);
       break;
     case LoopEventKind::kGoalSet:
-      if (e.detail == 0) {
+      if (!e.goal.active) {
         logger_->info("robot {}: goal cleared{}", id, more);
       } else {
-        logger_->info("robot {}: {} ({:.3f}, {:.3f}) m{}", id, what,
-                      static_cast<double>(e.value_a) / 1000.0,
-                      static_cast<double>(e.value_b) / 1000.0, more);
+        logger_->info("robot {}: {} ({:.3f}, {:.3f}) m{}", id, what, e.goal.x_m, e.goal.y_m,
+                      more);
       }
       break;
     case LoopEventKind::kRobotExpired:
       logger_->warn("robot {}: {} after {:.1f} s without input; slot freed{}", id, what,
-                    static_cast<double>(e.value_a) / 1e9, more);
+                    static_cast<double>(e.age_ns) / 1e9, more);
       break;
     case LoopEventKind::kRobotEvicted:
       logger_->warn("robot {}: {}, last heard {:.1f} s ago{}", id, what,
-                    static_cast<double>(e.value_a) / 1e9, more);
+                    static_cast<double>(e.age_ns) / 1e9, more);
       break;
     case LoopEventKind::kInputStale:
       logger_->warn("robot {}: {} ({}, {:.0f} ms old): safe stop{}", id, what,
-                    e.detail == 0 ? "sonar" : "pose", static_cast<double>(e.value_a) / 1e6, more);
+                    control::to_string(e.input), static_cast<double>(e.age_ns) / 1e6, more);
       break;
-    case LoopEventKind::kInvalidSample: {
-      static constexpr const char* kTopics[] = {"sonar", "pose", "goal"};
-      logger_->warn("robot {}: {} on {}: {}{}", id, what, kTopics[e.detail < 3 ? e.detail : 0],
+    case LoopEventKind::kInvalidSample:
+      logger_->warn("robot {}: {} on {}: {}{}", id, what, control::to_string(e.input),
                     control::to_string(e.fault), more);
       break;
-    }
     case LoopEventKind::kOverrun:
       logger_->warn("{}: compute {:.0f} us, wake-up late {:.0f} us{}", what,
-                    static_cast<double>(e.value_a) / 1e3, static_cast<double>(e.value_b) / 1e3,
-                    more);
+                    static_cast<double>(e.compute_ns) / 1e3,
+                    static_cast<double>(e.lateness_ns) / 1e3, more);
       break;
     case LoopEventKind::kSkippedSlots:
-      logger_->warn("{}: {}{}", what, e.value_a, more);
+      logger_->warn("{}: {}{}", what, e.count, more);
       break;
     case LoopEventKind::kOverrunStop:
-      logger_->error("{} ({} in a row){}", what, e.value_a, more);
+      logger_->error("{} ({} in a row){}", what, e.count, more);
       break;
     case LoopEventKind::kOutboxFull:
       logger_->error("robot {}: {}{}", id, what, more);

@@ -135,7 +135,8 @@ int Service::run() {
       static_cast<double>(cfg.loop.period_ns) / 1e6,
       cfg.loop.trigger == config::LoopTrigger::kEvent ? "event-triggered (period = watchdog)"
                                                       : "periodic");
-  loop_ = std::make_unique<control::ControlLoop>(configs_.current(), *transport_);
+  loop_ = std::make_unique<control::ControlLoop>(configs_.current(), transport_->inbox(),
+                                                 transport_->outbox());
   EventLogger events(*loop_, log_, cfg.logging.rate_limit_ns);
 
   std::thread control([this, rt = cfg.realtime] {

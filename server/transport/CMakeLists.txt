@@ -1,11 +1,14 @@
-# fuzzynav::transport_core — the backend-neutral interface, mailboxes and outbox (backends link it).
+# fuzzynav::transport_core — the backend-neutral participant: inbox and outbox ports, endpoint
+#                            plan, the dds: config section (backends link it).
 # fuzzynav::transport      — transport_core + make_transport() over every backend that is built.
-add_library(fuzzynav_transport_core STATIC transport.cpp config_search.cpp transport_config.cpp)
+add_library(fuzzynav_transport_core STATIC
+  topics.cpp inbox.cpp outbox.cpp hop_trace.cpp endpoint_plan.cpp transport.cpp
+  config_search.cpp transport_config.cpp)
 target_compile_definitions(fuzzynav_transport_core PRIVATE
   FUZZYNAV_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
 add_library(fuzzynav::transport_core ALIAS fuzzynav_transport_core)
 target_include_directories(fuzzynav_transport_core PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
-target_link_libraries(fuzzynav_transport_core PUBLIC fuzzynav::params Threads::Threads PRIVATE fuzzynav::options)
+target_link_libraries(fuzzynav_transport_core PUBLIC fuzzynav::realtime fuzzynav::params Threads::Threads PRIVATE fuzzynav::options)
 set_target_properties(fuzzynav_transport_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # Backend targets are defined in sibling folders processed after this one: generator

@@ -1,5 +1,5 @@
 #pragma once
-// The backend-neutral samples exchanged through a Transport: plain, trivially copyable
+// The backend-neutral samples exchanged through the inbox and outbox: plain, trivially copyable
 // structs with no DDS type in sight, so the control loop and its tests know no middleware.
 // Each mirrors one type of idl/fuzzynav_msgs.idl; `receive_ns` is added by the receiving
 // side from its own monotonic clock (staleness is never judged by the sender's clock).
@@ -9,9 +9,19 @@
 #include <type_traits>
 
 #include "core/planner/planner.hpp"
-#include "server/transport/fixed_string.hpp"
+#include "server/realtime/fixed_string.hpp"
+#include "server/realtime/id_index.hpp"
+#include "server/transport/topics.hpp"
 
 namespace fuzzynav::server::transport {
+
+// Bounds shared with the IDL (string<63>, string<31>, string<127>).
+using realtime::kMaxRobotIdLength;
+using realtime::RobotId;
+inline constexpr std::size_t kMaxLabelLength = 31;
+inline constexpr std::size_t kMaxErrorLength = 127;
+using Label = realtime::FixedString<kMaxLabelLength>;
+using ErrorText = realtime::FixedString<kMaxErrorLength>;
 
 struct SonarSample {
   RobotId robot_id;
@@ -102,6 +112,18 @@ struct StatusSample {
   TimingSummary latency;  // sonar receive -> command hand-off
   ErrorText last_error;
 };
+
+// The topic of each sample type.
+template <class Sample>
+inline constexpr Topic kTopicOf = Topic::kSonar;
+template <>
+inline constexpr Topic kTopicOf<PoseSample> = Topic::kPose;
+template <>
+inline constexpr Topic kTopicOf<GoalSample> = Topic::kGoal;
+template <>
+inline constexpr Topic kTopicOf<CommandSample> = Topic::kCommand;
+template <>
+inline constexpr Topic kTopicOf<StatusSample> = Topic::kStatus;
 
 static_assert(std::is_trivially_copyable_v<SonarSample>);
 static_assert(std::is_trivially_copyable_v<CommandSample>);

@@ -9,9 +9,11 @@
 #include <utility>
 #include <vector>
 
-#include "server/transport/fixed_string.hpp"
+#include "server/realtime/id_index.hpp"
 
 namespace fuzzynav::server::transport {
+
+using realtime::kMaxRobotIdLength;
 
 struct SecurityOptions {
   bool enabled = false;
@@ -31,7 +33,7 @@ struct SecurityOptions {
   // a DDS partition named after its robot id, which its permissions alone grant. The service
   // reads each listed robot's partition with readers of its own and drops samples keyed with
   // another id; it writes each robot's commands in that robot's partition. Goals and status
-  // stay in the default partition. Off: topic-level permissions only (round-2 behaviour).
+  // stay in the default partition. Off: topic-level permissions only.
   bool bind_robots = true;
   std::vector<std::string> robots;  // service role: the robot ids served (one partition each)
   std::string partition;            // robot role: this robot's id
@@ -85,6 +87,16 @@ inline std::string security_files_problem(const SecurityOptions& s) {
     }
   }
   return {};
+}
+
+// Appended to a participant creation error: with security on, the documents that DDS Security
+// may have refused (the vendor's log says which).
+inline std::string security_refusal_text(const SecurityOptions& s) {
+  if (!s.enabled) {
+    return {};
+  }
+  return ": DDS Security refused the identity (" + s.identity_certificate + "), governance (" +
+         s.governance + ") or permissions (" + s.permissions + "); the DDS log above says which";
 }
 
 }  // namespace fuzzynav::server::transport

@@ -24,6 +24,13 @@ void add_transport_params(params::Schema& schema) {
   schema.add(
       params::text("dds.topic_prefix", "fuzzynav", "topics are PREFIX/sonar, PREFIX/cmd, ..."));
   schema.add(params::text("dds.participant_name", "fuzzynavd", "participant name of the service"));
+  schema.add(params::boolean("dds.reply_on_receive", true,
+                             "event mode: the DDS listener whose scan woke the control thread "
+                             "writes that cycle's command (false: the publisher thread writes "
+                             "every sample; for A/B measurements)"));
+  schema.add(params::boolean("dds.hop_trace", false,
+                             "benchmarks: stamp each command's hops (ring, wake-up, hand-off, "
+                             "write) and print their percentiles to stderr at exit"));
   // DDS Security: the defaults are the layout of `deploy/pki/make-dev-pki.sh pki` beside the
   // config file, for the daemon's identity; a robot or operator config names its own.
   schema.add(params::boolean("dds.security.enabled", false,
@@ -123,6 +130,8 @@ TransportOptions transport_options_from(const params::ParamValues& values, Role 
     values.fail("dds.topic_prefix", "must not be empty");
   }
   o.participant_name = values.text("dds.participant_name");
+  o.reply_on_receive = values.boolean("dds.reply_on_receive");
+  o.hop_trace = values.boolean("dds.hop_trace");
   if (role != Role::kService) {
     o.participant_name = std::string("fuzzynav_") + std::string(to_string(role));
   }

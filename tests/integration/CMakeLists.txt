@@ -3,9 +3,6 @@
 if(NOT FUZZYNAV_WITH_MIDDLEWARE)
   return()
 endif()
-fuzzynav_add_gtest(NAME test_transport_loopback LABEL integration TIMEOUT 120
-  SOURCES transport_loopback_test.cpp
-  LIBS fuzzynav::transport fastrtps)
 # The daemon as a process: these need the executables built first.
 fuzzynav_add_gtest(NAME test_integration_daemon LABEL integration TIMEOUT 120
   SOURCES daemon_test.cpp raw_sonar_writer.cpp

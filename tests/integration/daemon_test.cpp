@@ -237,16 +237,16 @@ TEST(Daemon, SighupWithAValidConfigSwapsIt) {
   EXPECT_TRUE(daemon->running());
 }
 
-TEST(Daemon, NotifySocketGetsReadyAndWatchdogsAndAStalledLoopStopsTheWatchdog) {
+// A stuck loop silencing the watchdog is fault_injection_test.cpp's SIGSTOP case.
+TEST(Daemon, NotifySocketGetsReadyPeriodicWatchdogsAndStopping) {
   constexpr int kDomain = 166;
   TempDir dir("notify");
   NotifySocket sock(dir.file("notify.sock"));
-  // The loop stalls once, 1 s after it starts, for 2 s (loop.test_stall_s).
-  const std::string config = write_daemon_config(dir, kDomain, "loop:\n  test_stall_s: 2.0\n");
+  const std::string config = write_daemon_config(dir, kDomain);
   const std::int64_t start = now_ns();
   auto daemon = start_daemon(dir, config,
                              {"NOTIFY_SOCKET=" + dir.file("notify.sock"), "WATCHDOG_USEC=300000"});
-  const auto messages = sock.collect(5s);
+  const auto messages = sock.collect(3s);
   ASSERT_FALSE(messages.empty()) << daemon->err();
   std::vector<std::int64_t> pings;
   bool ready = false;
@@ -262,21 +262,8 @@ TEST(Daemon, NotifySocketGetsReadyAndWatchdogsAndAStalledLoopStopsTheWatchdog) {
   EXPECT_TRUE(ready);
   EXPECT_TRUE(status);
   ASSERT_GE(pings.size(), 6U);
-  // Periodic while the loop runs (every ~150 ms), silent while it is stalled.
-  std::int64_t longest_gap = 0;
-  std::size_t before_stall = 0;
-  for (std::size_t i = 1; i < pings.size(); ++i) {
-    const std::int64_t gap = pings[i] - pings[i - 1];
-    if (gap > longest_gap) {
-      longest_gap = gap;
-      before_stall = i;
-    }
-  }
-  EXPECT_GE(longest_gap, 1'700'000'000) << "the watchdog kept pinging through a 2 s stall";
-  EXPECT_GE(before_stall, 2U) << "too few pings before the stall";
-  EXPECT_GE(pings.size() - before_stall, 2U) << "pings did not resume after the stall";
-  for (std::size_t i = 1; i < before_stall; ++i) {
-    EXPECT_LE(pings[i] - pings[i - 1], 400'000'000) << "pings not periodic before the stall";
+  for (std::size_t i = 1; i < pings.size(); ++i) {  // every ~150 ms
+    EXPECT_LE(pings[i] - pings[i - 1], 400'000'000) << "pings not periodic";
   }
   daemon->signal(SIGTERM);
   const auto tail = sock.collect(2s);

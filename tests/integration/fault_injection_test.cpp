@@ -110,7 +110,7 @@ TEST(FaultInjection, TenKilohertzGoalFloodKeepsTheLoopOnItsDeadlines) {
   int commands = 0;
   std::uint64_t last_seq = 0;
   for (int i = 0; std::chrono::steady_clock::now() - start < 2s; ++i) {
-    (void)flooder->publish(goal("flood_bot", 50.0 + 0.001 * (i % 100), 0.0));
+    (void)flooder->outbox().publish(goal("flood_bot", 50.0 + 0.001 * (i % 100), 0.0));
     ++sent;
     if (i % 500 == 0) {
       robot.send_ring();

@@ -95,20 +95,20 @@ class FakeRobot {
   void send(const SonarSample* scan, bool with_pose = true) {
     ++seq_;
     if (with_pose) {
-      (void)transport_->publish(pose(id_, seq_));
+      (void)transport_->outbox().publish(pose(id_, seq_));
     }
     if (scan != nullptr) {
-      (void)transport_->publish(*scan);
+      (void)transport_->outbox().publish(*scan);
     }
   }
   void send_ring(double range_m = 3.0) {
     const SonarSample s = ring(id_, seq_ + 1, range_m);
     send(&s);
   }
-  void send_goal(double x_m, double y_m) { (void)transport_->publish(goal(id_, x_m, y_m)); }
+  void send_goal(double x_m, double y_m) { (void)transport_->outbox().publish(goal(id_, x_m, y_m)); }
   const CommandSample* command() {
-    const auto slot = transport_->robots().find(id_);
-    return slot ? transport_->latest_command(*slot) : nullptr;
+    const auto slot = transport_->inbox().robots().find(id_);
+    return slot ? transport_->inbox().latest_command(*slot) : nullptr;
   }
   // Publishes valid inputs every 100 ms until a command in `state` arrives (bounded).
   bool drive_until(RobotState state, std::chrono::milliseconds timeout) {
@@ -146,8 +146,8 @@ class Operator {
     std::optional<StatusSample> out;
     eventually(
         [&] {
-          const auto slot = transport_->robots().find(id);
-          const StatusSample* s = slot ? transport_->latest_status(*slot) : nullptr;
+          const auto slot = transport_->inbox().robots().find(id);
+          const StatusSample* s = slot ? transport_->inbox().latest_status(*slot) : nullptr;
           if (s != nullptr && s->seq > after_seq) {
             out = *s;
           }

@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
   for (std::uint64_t seq = 1;; ++seq) {
     scan.seq = seq;
     pose.seq = seq;
-    robot->publish(scan);
-    robot->publish(pose);
+    robot->outbox().publish(scan);
+    robot->outbox().publish(pose);
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 }

@@ -32,9 +32,9 @@ TEST_P(TwoProcesses, KilledRobotLosesLivelinessAtTheService) {
                     testing::TempDir() + "peer_" + std::to_string(::getpid()) + ".log");
   ASSERT_TRUE(wait_until(
       [&] {
-        const auto slot = service->robots().find(id);
-        return slot && service->latest_sonar(*slot) != nullptr &&
-               service->latest_pose(*slot) != nullptr;
+        const auto slot = service->inbox().robots().find(id);
+        return slot && service->inbox().latest_sonar(*slot) != nullptr &&
+               service->inbox().latest_pose(*slot) != nullptr;
       },
       std::chrono::seconds(15)))
       << "no input from the robot process: " << peer.log();

@@ -25,8 +25,8 @@ constexpr auto kDelivery = std::chrono::seconds(10);
 // outpace the publisher thread (TSan, a loaded machine), and a full outbox refuses by design.
 template <class... Samples>
 void publish_when_drained(tr::Transport& t, const Samples&... samples) {
-  if (t.outbox_empty()) {
-    ([&] { EXPECT_TRUE(t.publish(samples)); }(), ...);
+  if (t.outbox().empty()) {
+    ([&] { EXPECT_TRUE(t.outbox().publish(samples)); }(), ...);
   }
 }
 
@@ -66,8 +66,8 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   goal.seq = 3;
   goal.stamp_ns = 77;
   goal.goal = {4.0, -5.5, 0.3, true};
-  ASSERT_TRUE(robot->publish(goal));
-  ASSERT_TRUE(wait_until([&] { return robot->outbox_empty(); }, kDelivery));
+  ASSERT_TRUE(robot->outbox().publish(goal));
+  ASSERT_TRUE(wait_until([&] { return robot->outbox().empty(); }, kDelivery));
 
   auto service = tr::make_transport(options_for(p.service_backend, Role::kService, p.domain));
   service->start();
@@ -99,13 +99,13 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   ASSERT_TRUE(wait_until(
       [&] {
         publish_when_drained(*robot, scan, pose);
-        const auto slot = service->robots().find(id);
+        const auto slot = service->inbox().robots().find(id);
         if (!slot) {
           return false;
         }
-        got_scan = service->latest_sonar(*slot);
-        got_pose = service->latest_pose(*slot);
-        got_goal = service->latest_goal(*slot);
+        got_scan = service->inbox().latest_sonar(*slot);
+        got_pose = service->inbox().latest_pose(*slot);
+        got_goal = service->inbox().latest_goal(*slot);
         return got_scan != nullptr && got_pose != nullptr && got_goal != nullptr;
       },
       kDelivery))
@@ -177,10 +177,10 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   ASSERT_TRUE(wait_until(
       [&] {
         publish_when_drained(*service, cmd, status);
-        const auto rs = robot->robots().find(id);
-        const auto os = op->robots().find(id);
-        got_cmd = rs ? robot->latest_command(*rs) : nullptr;
-        got_status = os ? op->latest_status(*os) : nullptr;
+        const auto rs = robot->inbox().robots().find(id);
+        const auto os = op->inbox().robots().find(id);
+        got_cmd = rs ? robot->inbox().latest_command(*rs) : nullptr;
+        got_status = os ? op->inbox().latest_status(*os) : nullptr;
         return got_cmd != nullptr && got_status != nullptr;
       },
       kDelivery))
@@ -214,7 +214,7 @@ TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   EXPECT_EQ(got_status->last_error.view(), "sonar stale for 0.6 s");
 
   // The publisher thread counts a write once it returned, maybe after the reader has the sample.
-  ASSERT_TRUE(wait_until([&] { return service->outbox_empty(); }, kDelivery));
+  ASSERT_TRUE(wait_until([&] { return service->outbox().empty(); }, kDelivery));
   const tr::EventCounters sc = service->counters();
   EXPECT_GE(sc.received[static_cast<std::size_t>(Topic::kSonar)], 1U);
   EXPECT_GE(sc.published[static_cast<std::size_t>(Topic::kCommand)], 1U);
@@ -242,7 +242,7 @@ TEST_P(TransportInterop, MissedSonarDeadlineIsCountedOnBothSides) {
       [&] {
         publish_when_drained(*robot, scan);
         std::this_thread::sleep_for(std::chrono::milliseconds(20));
-        return service->robots().find(id).has_value();
+        return service->inbox().robots().find(id).has_value();
       },
       kDelivery));
   const auto sonar = static_cast<std::size_t>(Topic::kSonar);

@@ -81,8 +81,8 @@ TEST_P(PartitionSwitch, MovedWriterNeverFeedsAnotherRobot) {
               service->matched(Topic::kSonar),
               static_cast<unsigned long long>(
                   service->counters().received[static_cast<std::size_t>(Topic::kSonar)]),
-              static_cast<unsigned long long>(server::transport::identity_mismatches(*service)));
-  EXPECT_FALSE(service->robots().find("robot2").has_value())
+              static_cast<unsigned long long>(service->counters().identity_mismatches));
+  EXPECT_FALSE(service->inbox().robots().find("robot2").has_value())
       << "robot1's identity fed robot2's slot after moving its writer to partition robot2";
   (void)participant->delete_contained_entities();
   (void)factory->delete_participant(participant);

@@ -96,21 +96,21 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
   const auto until = std::chrono::steady_clock::now() + 1500ms;
   while (std::chrono::steady_clock::now() < until) {
     ++seq;
-    if (robot1->publish(sonar_of("robot2", kForgedSeq + seq))) {
+    if (robot1->outbox().publish(sonar_of("robot2", kForgedSeq + seq))) {
       ++forged;
     }
     server::transport::PoseSample p;
     p.robot_id.assign("robot2");
     p.seq = kForgedSeq + seq;
-    if (robot1->publish(p)) {
+    if (robot1->outbox().publish(p)) {
       ++forged;
     }
-    (void)robot1->publish(sonar_of("robot1", seq));
+    (void)robot1->outbox().publish(sonar_of("robot1", seq));
     for (const char* id : {"robot1", "robot2"}) {
       server::transport::CommandSample c;
       c.robot_id.assign(id);
       c.seq = seq;
-      (void)service->publish(c);
+      (void)service->outbox().publish(c);
     }
     std::this_thread::sleep_for(20ms);
   }
@@ -119,14 +119,14 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
 
   // Refused and counted, and robot2 never had a sample in the service's tables (its planner
   // would have read them there).
-  const std::uint64_t refused = server::transport::identity_mismatches(*service);
+  const std::uint64_t refused = service->counters().identity_mismatches;
   EXPECT_GT(refused, 0U) << "forged samples were not counted";
   EXPECT_LE(refused, forged);
-  EXPECT_FALSE(service->robots().find("robot2").has_value())
+  EXPECT_FALSE(service->inbox().robots().find("robot2").has_value())
       << "robot1's forged samples reached robot2's slot";
-  const auto r1 = service->robots().find("robot1");
+  const auto r1 = service->inbox().robots().find("robot1");
   ASSERT_TRUE(r1.has_value()) << "robot1's own sonar did not arrive";
-  const auto* sonar = service->latest_sonar(*r1);
+  const auto* sonar = service->inbox().latest_sonar(*r1);
   ASSERT_NE(sonar, nullptr);
   EXPECT_LT(sonar->seq, kForgedSeq);
   const auto sc = service->counters();
@@ -136,8 +136,8 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
   // Each robot reads its own commands and never the other's.
   EXPECT_GT(robot1->counters().received[kIdx(Topic::kCommand)], 0U);
   EXPECT_GT(robot2->counters().received[kIdx(Topic::kCommand)], 0U);
-  EXPECT_FALSE(robot1->robots().find("robot2").has_value()) << "robot1 read robot2's commands";
-  EXPECT_FALSE(robot2->robots().find("robot1").has_value()) << "robot2 read robot1's commands";
+  EXPECT_FALSE(robot1->inbox().robots().find("robot2").has_value()) << "robot1 read robot2's commands";
+  EXPECT_FALSE(robot2->inbox().robots().find("robot1").has_value()) << "robot2 read robot1's commands";
   for (auto* t : {robot2.get(), robot1.get(), service.get()}) {
     t->stop();
   }
@@ -178,12 +178,12 @@ TEST(RobotBindingOff, TopicLevelPermissionsOnly) {
       45s));
   EXPECT_TRUE(eventually(
       [&] {
-        (void)robot1->publish(sonar_of("robot2", 1));
-        return service->robots().find("robot2").has_value();
+        (void)robot1->outbox().publish(sonar_of("robot2", 1));
+        return service->inbox().robots().find("robot2").has_value();
       },
       5s))
       << "without the binding the service takes any robot id from a robot identity";
-  EXPECT_EQ(server::transport::identity_mismatches(*service), 0U);
+  EXPECT_EQ(service->counters().identity_mismatches, 0U);
   robot1->stop();
   service->stop();
 }

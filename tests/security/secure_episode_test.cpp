@@ -93,11 +93,11 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
                          g.robot_id.assign("robot1");
                          g.seq = 1000 + seq;
                          g.goal = {-50.0, 0.0, 0.5, true};
-                         (void)t->publish(g);
+                         (void)t->outbox().publish(g);
                          server::transport::SonarSample s;
                          s.robot_id.assign("victim");
                          s.seq = seq;
-                         (void)t->publish(s);
+                         (void)t->outbox().publish(s);
                        }
                        std::this_thread::sleep_for(50ms);
                      }

@@ -70,7 +70,7 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
       },
       20s))
       << "secured discovery did not complete";
-  ASSERT_TRUE(op->publish(goal_of("robot1", 1, 3.0)));
+  ASSERT_TRUE(op->outbox().publish(goal_of("robot1", 1, 3.0)));
 
   // Two seconds of intrusion: sonar, pose and goals for robot1 (a far goal) and for a robot
   // "victim", while the service commands both robot1 and victim.
@@ -79,21 +79,21 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
   while (std::chrono::steady_clock::now() < until) {
     ++seq;
     for (Transport* intruder : {plain.get(), rogue.get()}) {
-      (void)intruder->publish(sonar_of("victim", seq));
-      (void)intruder->publish(sonar_of("robot1", seq));
+      (void)intruder->outbox().publish(sonar_of("victim", seq));
+      (void)intruder->outbox().publish(sonar_of("robot1", seq));
       server::transport::PoseSample p;
       p.robot_id.assign("victim");
       p.seq = seq;
-      (void)intruder->publish(p);
-      (void)intruder->publish(goal_of("robot1", seq + 100, -50.0));
-      (void)intruder->publish(goal_of("victim", seq, -50.0));
+      (void)intruder->outbox().publish(p);
+      (void)intruder->outbox().publish(goal_of("robot1", seq + 100, -50.0));
+      (void)intruder->outbox().publish(goal_of("victim", seq, -50.0));
     }
     for (const char* id : {"robot1", "victim"}) {
       server::transport::CommandSample c;
       c.robot_id.assign(id);
       c.seq = seq;
       c.command = {0.3, 0.1, 0.0};
-      (void)service->publish(c);
+      (void)service->outbox().publish(c);
     }
     std::this_thread::sleep_for(20ms);
   }
@@ -103,10 +103,10 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
   EXPECT_EQ(sc.received[kIdx(Topic::kSonar)], 0U) << "intruder sonar reached the service";
   EXPECT_EQ(sc.received[kIdx(Topic::kPose)], 0U) << "intruder pose reached the service";
   EXPECT_EQ(sc.received[kIdx(Topic::kGoal)], 1U) << "only the operator's goal may arrive";
-  EXPECT_FALSE(service->robots().find("victim").has_value());
-  const auto slot = service->robots().find("robot1");
+  EXPECT_FALSE(service->inbox().robots().find("victim").has_value());
+  const auto slot = service->inbox().robots().find("robot1");
   ASSERT_TRUE(slot.has_value());
-  const auto* goal = service->latest_goal(*slot);
+  const auto* goal = service->inbox().latest_goal(*slot);
   ASSERT_NE(goal, nullptr);
   EXPECT_DOUBLE_EQ(goal->goal.x_m, 3.0) << "the intruders' goal replaced the operator's";
   // Only the permitted writers matched the service's readers: robot1 (sonar, pose) and the
@@ -127,7 +127,7 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
   // The secured path itself carries robot1's sonar (the zero above is not a dead link).
   EXPECT_TRUE(eventually(
       [&] {
-        (void)robot->publish(sonar_of("robot1", ++seq));
+        (void)robot->outbox().publish(sonar_of("robot1", ++seq));
         return service->counters().received[kIdx(Topic::kSonar)] > 0;
       },
       5s));

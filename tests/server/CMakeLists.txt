@@ -1,10 +1,8 @@
-# Unit tests of fuzzynavd (label unit): mailboxes, histograms, staleness, validation, config.
+# Unit tests of fuzzynavd (label unit): the control loop through the real ports, histograms,
+# staleness, validation, config.
 if(NOT FUZZYNAV_WITH_MIDDLEWARE)
   return()
 endif()
-fuzzynav_add_gtest(NAME test_server_mailbox LABEL unit
-  SOURCES mailbox_test.cpp
-  LIBS fuzzynav::transport fuzzynav::alloc_counter)
 fuzzynav_add_gtest(NAME test_server_control LABEL unit
   SOURCES control_loop_test.cpp
   LIBS fuzzynav::server_control)
@@ -20,6 +18,3 @@ fuzzynav_add_gtest(NAME test_server_config LABEL unit
 fuzzynav_add_gtest(NAME test_server_control_alloc LABEL unit
   SOURCES control_alloc_test.cpp
   LIBS fuzzynav::server_control fuzzynav::sim_sensor fuzzynav::alloc_counter)
-fuzzynav_add_gtest(NAME test_server_reply_on_receive LABEL unit
-  SOURCES reply_on_receive_test.cpp
-  LIBS fuzzynav::transport fuzzynav::alloc_counter)

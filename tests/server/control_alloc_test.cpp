@@ -10,7 +10,7 @@
 #include "sim_client/world/obstacle_map.hpp"
 #include "sim_client/world/world.hpp"
 #include "tests/server/control_test_support.hpp"
-#include "tests/server/fake_transport.hpp"
+#include "tests/server/service_ports.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace fuzzynav::server::control {
@@ -51,9 +51,9 @@ void expect_allocation_free_cycles(core::PlannerKind kind) {
   const auto& scans = drive.scans;
   const auto& poses = drive.poses;
   const config::LoadedConfig loaded = server::testing::shipped_config(kind);
-  server::testing::FakeTransport transport(4);
-  ControlLoop loop(loaded, transport);
-  transport.send(drive.goal(), 0);
+  server::testing::ServicePorts ports(4);
+  ControlLoop loop(loaded, ports.inbox, ports.outbox);
+  ports.send(drive.goal(), 0);
   const std::int64_t period = loaded.config.loop.period_ns;
   CycleClock schedule(0, period, loaded.config.loop.budget_ns);
 
@@ -61,27 +61,27 @@ void expect_allocation_free_cycles(core::PlannerKind kind) {
   for (int i = 0; i < kCycles; ++i) {
     const std::size_t k = static_cast<std::size_t>(i) % kSweeps;
     const std::int64_t wake = schedule.next_slot_ns() + 20'000;
-    transport.send(scans[k], wake - 1'000'000);  // as the DDS listener would, off the count
-    transport.send(poses[k], wake - 1'000'000);
+    ports.send(scans[k], wake - 1'000'000);  // as the DDS listener would, off the count
+    ports.send(poses[k], wake - 1'000'000);
     {
       const fuzzynav::testing::AllocationScope scope;
       loop.cycle(wake);
       (void)loop.complete_cycle(schedule, wake, wake + 200'000);
       allocations += scope.allocations();
     }
-    transport.drain();  // the publisher thread's work, off the count
+    ports.drain();  // the publisher thread's work, off the count
     LoopEvent event;
     while (loop.events().pop(event)) {  // the logger thread's work, off the count
     }
   }
   EXPECT_EQ(allocations, 0U);
   EXPECT_EQ(loop.stats().cycles, static_cast<std::uint64_t>(kCycles));
-  EXPECT_GE(transport.command_count[0], static_cast<std::size_t>(kCycles));
-  EXPECT_GT(transport.status_count[0], 100U);
+  EXPECT_GE(ports.writer.command_count[0], static_cast<std::size_t>(kCycles));
+  EXPECT_GT(ports.writer.status_count[0], 100U);
   EXPECT_EQ(loop.robot(0).invalid_samples, 0U);
   // Planned, not stopped: the inputs were real and fresh.
-  EXPECT_NE(transport.last_command[0].state, transport::RobotState::kInvalidInput);
-  EXPECT_NE(transport.last_command[0].state, transport::RobotState::kStale);
+  EXPECT_NE(ports.writer.last_command[0].state, transport::RobotState::kInvalidInput);
+  EXPECT_NE(ports.writer.last_command[0].state, transport::RobotState::kStale);
 }
 
 // Event mode, the whole run() counted: a fake clock delivers a scan on every second wait (as
@@ -89,14 +89,14 @@ void expect_allocation_free_cycles(core::PlannerKind kind) {
 // event queue as the publisher and logger threads would: none of it may allocate either.
 class EventClock final : public MonotonicClock {
  public:
-  EventClock(const BarnDrive& drive, server::testing::FakeTransport& transport, ControlLoop& loop,
+  EventClock(const BarnDrive& drive, server::testing::ServicePorts& ports, ControlLoop& loop,
              std::atomic<bool>& stop)
-      : drive_(drive), transport_(transport), loop_(loop), stop_(stop) {}
+      : drive_(drive), ports_(ports), loop_(loop), stop_(stop) {}
   std::int64_t now_ns() noexcept override { return now_; }
   void sleep_until_ns(std::int64_t t) noexcept override { now_ = t > now_ ? t : now_; }
-  bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+  bool wait_until_ns(realtime::Doorbell& bell, std::uint32_t seen,
                      std::int64_t deadline_ns) noexcept override {
-    transport_.drain();
+    ports_.drain();
     LoopEvent event;
     while (loop_.events().pop(event)) {
     }
@@ -106,8 +106,8 @@ class EventClock final : public MonotonicClock {
     if (waits_ % 2 == 0) {
       const std::size_t k = (waits_ / 2) % kSweeps;
       now_ += 1'000'000;
-      transport_.send(drive_.scans[k], now_);
-      transport_.send(drive_.poses[k], now_);
+      ports_.send(drive_.scans[k], now_);
+      ports_.send(drive_.poses[k], now_);
       return bell.rings() != seen;
     }
     now_ = deadline_ns;
@@ -116,7 +116,7 @@ class EventClock final : public MonotonicClock {
 
  private:
   const BarnDrive& drive_;
-  server::testing::FakeTransport& transport_;
+  server::testing::ServicePorts& ports_;
   ControlLoop& loop_;
   std::atomic<bool>& stop_;
   std::int64_t now_ = 0;
@@ -127,23 +127,23 @@ TEST(ControlLoopAllocation, TenThousandEventTriggeredCyclesAllocateNothing) {
   const BarnDrive drive;
   config::LoadedConfig loaded = server::testing::shipped_config(core::PlannerKind::kFuzzy);
   loaded.config.loop.trigger = config::LoopTrigger::kEvent;
-  server::testing::FakeTransport transport(4);
-  ControlLoop loop(loaded, transport);
-  transport.send(drive.goal(), 0);
+  server::testing::ServicePorts ports(4);
+  ControlLoop loop(loaded, ports.inbox, ports.outbox);
+  ports.send(drive.goal(), 0);
   std::atomic<bool> stop{false};
-  EventClock clock(drive, transport, loop, stop);
+  EventClock clock(drive, ports, loop, stop);
   std::uint64_t allocations = 0;
   {
     const fuzzynav::testing::AllocationScope scope;
     loop.run(stop, clock);
     allocations = scope.allocations();
   }
-  transport.drain();
+  ports.drain();
   EXPECT_EQ(allocations, 0U);
   EXPECT_EQ(loop.stats().cycles, static_cast<std::uint64_t>(kCycles));
   EXPECT_EQ(loop.stats().event_cycles, static_cast<std::uint64_t>(kCycles / 2));
-  EXPECT_GE(transport.command_count[0], static_cast<std::size_t>(kCycles / 2));
-  EXPECT_GT(transport.status_count[0], 10U);
+  EXPECT_GE(ports.writer.command_count[0], static_cast<std::size_t>(kCycles / 2));
+  EXPECT_GT(ports.writer.status_count[0], 10U);
   EXPECT_EQ(loop.robot(0).invalid_samples, 0U);
   EXPECT_GT(loop.reaction_histogram().count(), static_cast<std::uint64_t>(kCycles / 4));
 }

@@ -1,4 +1,4 @@
-// The control loop on a fake clock and a fake transport: appearance, staleness, validation,
+// The control loop on a fake clock, through the real inbox and outbox (no DDS): appearance, staleness, validation,
 // expiry, overruns and safe stops, configuration swaps.
 #include "server/control/control_loop.hpp"
 
@@ -9,12 +9,12 @@
 #include <string>
 
 #include "tests/server/control_test_support.hpp"
-#include "tests/server/fake_transport.hpp"
+#include "tests/server/service_ports.hpp"
 
 namespace fuzzynav::server::control {
 namespace {
 
-using server::testing::FakeTransport;
+using server::testing::ServicePorts;
 using server::testing::goal_sample;
 using server::testing::pose_sample;
 using server::testing::ring_sample;
@@ -46,23 +46,23 @@ class CountingPlanner final : public core::Planner {
 };
 
 struct Fixture {
-  Fixture() : loaded(shipped_config(core::PlannerKind::kApf)), transport(4) {
+  Fixture() : loaded(shipped_config(core::PlannerKind::kApf)), ports(4) {
     auto counting = std::make_unique<CountingPlanner>(std::move(loaded.planner));
     planner = counting.get();
     loaded.planner = std::move(counting);
-    loop = std::make_unique<ControlLoop>(loaded, transport);
+    loop = std::make_unique<ControlLoop>(loaded, ports.inbox, ports.outbox);
   }
   // Robot "r1" sends fresh sonar + pose at time t (and a goal once).
   void feed(std::int64_t t, std::uint64_t seq, double range_m = 2.0) {
-    transport.send(ring_sample("r1", seq, range_m), t);
-    transport.send(pose_sample("r1", seq, 0.0, 0.0), t);
+    ports.send(ring_sample("r1", seq, range_m), t);
+    ports.send(pose_sample("r1", seq, 0.0, 0.0), t);
   }
   const transport::CommandSample& command() {
-    transport.drain();
-    return transport.last_command[0];
+    ports.drain();
+    return ports.writer.last_command[0];
   }
   config::LoadedConfig loaded;
-  FakeTransport transport;
+  ServicePorts ports;
   CountingPlanner* planner = nullptr;
   std::unique_ptr<ControlLoop> loop;
 };
@@ -78,7 +78,7 @@ TEST(ControlLoop, RobotAppearsWithFirstSampleAndIsPlannedWithAGoal) {
   EXPECT_TRUE(f.command().safe_stop);
   EXPECT_EQ(f.planner->steps, 0);
 
-  f.transport.send(goal_sample("r1", 5.0, 0.0), 30 * kMs);
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 30 * kMs);
   f.feed(40 * kMs, 2);
   f.loop->cycle(50 * kMs);
   const transport::CommandSample& c = f.command();
@@ -89,12 +89,12 @@ TEST(ControlLoop, RobotAppearsWithFirstSampleAndIsPlannedWithAGoal) {
   EXPECT_EQ(c.sonar_stamp_ns, 2000);
   EXPECT_GT(c.command.linear_mps, 0.0);  // goal straight ahead, free space
   EXPECT_EQ(f.planner->steps, 1);
-  EXPECT_EQ(f.transport.status_count[0], 1U);  // the first status goes out when it appears
+  EXPECT_EQ(f.ports.writer.status_count[0], 1U);  // the first status goes out when it appears
 }
 
 TEST(ControlLoop, StaleSonarStopsTheRobotWithinTheTimeoutAndFlagsIt) {
   Fixture f;
-  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
   const std::int64_t period = f.loaded.config.loop.period_ns;
   const std::int64_t stale = f.loaded.config.inputs.sonar_stale_ns;
   std::int64_t t = 0;
@@ -107,7 +107,7 @@ TEST(ControlLoop, StaleSonarStopsTheRobotWithinTheTimeoutAndFlagsIt) {
   // Pose keeps coming, sonar does not.
   std::int64_t stopped_at = -1;
   for (std::uint64_t seq = 11; seq < 40; ++seq, t += period) {
-    f.transport.send(pose_sample("r1", seq, 0.0, 0.0), t);
+    f.ports.send(pose_sample("r1", seq, 0.0, 0.0), t);
     f.loop->cycle(t + 1 * kMs);
     if (f.command().state == RobotState::kStale && stopped_at < 0) {
       stopped_at = t + 1 * kMs;
@@ -120,13 +120,13 @@ TEST(ControlLoop, StaleSonarStopsTheRobotWithinTheTimeoutAndFlagsIt) {
   EXPECT_TRUE(f.loop->robot(0).sonar_stale);
   EXPECT_FALSE(f.loop->robot(0).pose_stale);
   EXPECT_EQ(f.loop->robot(0).stale_events, 1U);
-  EXPECT_TRUE(f.transport.last_status[0].sonar_stale);
-  EXPECT_EQ(f.transport.last_status[0].state.view(), "stale");
+  EXPECT_TRUE(f.ports.writer.last_status[0].sonar_stale);
+  EXPECT_EQ(f.ports.writer.last_status[0].state.view(), "stale");
 }
 
 TEST(ControlLoop, InvalidSamplesAreCountedAndNeverReachThePlanner) {
   Fixture f;
-  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
   f.feed(0, 1);
   f.loop->cycle(1 * kMs);
   ASSERT_EQ(f.planner->steps, 1);
@@ -147,8 +147,8 @@ TEST(ControlLoop, InvalidSamplesAreCountedAndNeverReachThePlanner) {
     s.readings[3].range_m = c.range_m;
     s.received_count = c.count;
     s.reading_count = c.count > 256 ? 256 : c.count;
-    f.transport.send(s, t);
-    f.transport.send(pose_sample("r1", seq, 0.0, 0.0), t);
+    f.ports.send(s, t);
+    f.ports.send(pose_sample("r1", seq, 0.0, 0.0), t);
     f.loop->cycle(t + 1 * kMs);
     EXPECT_EQ(f.command().state, RobotState::kInvalidInput) << c.what;
     EXPECT_TRUE(f.command().safe_stop) << c.what;
@@ -157,8 +157,8 @@ TEST(ControlLoop, InvalidSamplesAreCountedAndNeverReachThePlanner) {
     ++seq;
   }
   transport::PoseSample bad_pose = pose_sample("r1", seq, kNan, 0.0);
-  f.transport.send(ring_sample("r1", seq, 2.0), t);
-  f.transport.send(bad_pose, t);
+  f.ports.send(ring_sample("r1", seq, 2.0), t);
+  f.ports.send(bad_pose, t);
   f.loop->cycle(t + 1 * kMs);
   EXPECT_EQ(f.command().state, RobotState::kInvalidInput);
 
@@ -194,22 +194,22 @@ TEST(ControlLoop, RobotExpiresAndComesBackWithFreshState) {
 TEST(ControlLoop, ManyRobotsEachWithTheirOwnState) {
   Fixture f;
   for (const char* id : {"a", "b", "c"}) {
-    f.transport.send(ring_sample(id, 1, 2.0), 0);
-    f.transport.send(pose_sample(id, 1, 0.0, 0.0), 0);
+    f.ports.send(ring_sample(id, 1, 2.0), 0);
+    f.ports.send(pose_sample(id, 1, 0.0, 0.0), 0);
   }
-  f.transport.send(goal_sample("b", 3.0, 0.0), 0);
+  f.ports.send(goal_sample("b", 3.0, 0.0), 0);
   f.loop->cycle(1 * kMs);
-  f.transport.drain();
+  f.ports.drain();
   EXPECT_EQ(f.loop->stats().active_robots, 3U);
-  EXPECT_EQ(f.transport.last_command[0].state, RobotState::kNoGoal);
-  EXPECT_EQ(f.transport.last_command[1].state, RobotState::kActive);
-  EXPECT_EQ(f.transport.last_command[2].state, RobotState::kNoGoal);
-  EXPECT_EQ(f.transport.last_command[1].robot_id.view(), "b");
+  EXPECT_EQ(f.ports.writer.last_command[0].state, RobotState::kNoGoal);
+  EXPECT_EQ(f.ports.writer.last_command[1].state, RobotState::kActive);
+  EXPECT_EQ(f.ports.writer.last_command[2].state, RobotState::kNoGoal);
+  EXPECT_EQ(f.ports.writer.last_command[1].robot_id.view(), "b");
 }
 
 TEST(ControlLoop, KConsecutiveOverrunsCommandASafeStopAndSkipSlots) {
   Fixture f;
-  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
   const std::int64_t period = f.loaded.config.loop.period_ns;
   const std::int64_t budget = f.loaded.config.loop.budget_ns;
   const std::uint32_t k = f.loaded.config.loop.max_consecutive_misses;
@@ -261,7 +261,7 @@ TEST(ControlLoop, OfferedConfigIsAdoptedAtTheNextCycleAndTheOldOneRetired) {
 
 TEST(ControlLoop, RunStopsEveryRobotOnExit) {
   Fixture f;
-  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
   f.feed(0, 1);
 
   class FakeClock final : public MonotonicClock {
@@ -293,47 +293,47 @@ TEST(ControlLoop, EventModeStepsRobotsWhoseScanArrivedAndTheRestOncePerPeriod) {
   f.loaded.config.loop.trigger = config::LoopTrigger::kEvent;
   const std::int64_t period = f.loaded.config.loop.period_ns;
   auto scan = [&](const char* id, std::uint64_t seq, std::int64_t t) {
-    f.transport.send(ring_sample(id, seq, 2.0), t);
-    f.transport.send(pose_sample(id, seq, 0.0, 0.0), t);
+    f.ports.send(ring_sample(id, seq, 2.0), t);
+    f.ports.send(pose_sample(id, seq, 0.0, 0.0), t);
   };
   scan("a", 1, 0);
   scan("b", 1, 0);
   f.loop->cycle_triggered(1 * kMs);
-  f.transport.drain();
-  EXPECT_EQ(f.transport.command_count[0], 1U);
-  EXPECT_EQ(f.transport.command_count[1], 1U);
+  f.ports.drain();
+  EXPECT_EQ(f.ports.writer.command_count[0], 1U);
+  EXPECT_EQ(f.ports.writer.command_count[1], 1U);
 
   scan("a", 2, 5 * kMs);  // only a's scan rings
   f.loop->cycle_triggered(6 * kMs);
-  f.transport.drain();
-  EXPECT_EQ(f.transport.command_count[0], 2U);
-  EXPECT_EQ(f.transport.last_command[0].sonar_seq, 2U);
-  EXPECT_EQ(f.transport.command_count[1], 1U);
+  f.ports.drain();
+  EXPECT_EQ(f.ports.writer.command_count[0], 2U);
+  EXPECT_EQ(f.ports.writer.last_command[0].sonar_seq, 2U);
+  EXPECT_EQ(f.ports.writer.command_count[1], 1U);
   f.loop->cycle_triggered(7 * kMs);  // nothing rang, nobody due
-  f.transport.drain();
-  EXPECT_EQ(f.transport.command_count[0], 2U);
-  EXPECT_EQ(f.transport.command_count[1], 1U);
+  f.ports.drain();
+  EXPECT_EQ(f.ports.writer.command_count[0], 2U);
+  EXPECT_EQ(f.ports.writer.command_count[1], 1U);
 
   f.loop->cycle_triggered(1 * kMs + period);  // b is due (a was stepped 5 ms later)
-  f.transport.drain();
-  EXPECT_EQ(f.transport.command_count[0], 2U);
-  EXPECT_EQ(f.transport.command_count[1], 2U);
+  f.ports.drain();
+  EXPECT_EQ(f.ports.writer.command_count[0], 2U);
+  EXPECT_EQ(f.ports.writer.command_count[1], 2U);
   f.loop->cycle_triggered(6 * kMs + period);
-  f.transport.drain();
-  EXPECT_EQ(f.transport.command_count[0], 3U);
+  f.ports.drain();
+  EXPECT_EQ(f.ports.writer.command_count[0], 3U);
   EXPECT_EQ(f.loop->stats().active_robots, 2U);
 }
 
 // Feeds r1 a scan every kGapNs until kScans, then lets the watchdog fire kWatchdogs times.
 class ScanClock final : public MonotonicClock {
  public:
-  ScanClock(FakeTransport& t, std::atomic<bool>& stop) : transport_(t), stop_(stop) {}
+  ScanClock(ServicePorts& t, std::atomic<bool>& stop) : ports_(t), stop_(stop) {}
   std::int64_t now_ns() noexcept override { return now_; }
   void sleep_until_ns(std::int64_t t) noexcept override { now_ = t > now_ ? t : now_; }
-  bool wait_until_ns(transport::SonarDoorbell& bell, std::uint32_t seen,
+  bool wait_until_ns(realtime::Doorbell& bell, std::uint32_t seen,
                      std::int64_t deadline_ns) noexcept override {
-    transport_.drain();
-    const transport::CommandSample& c = transport_.last_command[0];
+    ports_.drain();
+    const transport::CommandSample& c = ports_.writer.last_command[0];
     if (sent_ > 0 && last_was_scan_ && c.sonar_seq == sent_ && c.stamp_ns == now_) {
       ++echoed_;  // the cycle right after scan k answered scan k
     }
@@ -347,8 +347,8 @@ class ScanClock final : public MonotonicClock {
       now_ += kGapNs;
       ++sent_;
       last_scan_ns = now_;
-      transport_.send(ring_sample("r1", sent_, 2.0), now_);
-      transport_.send(pose_sample("r1", sent_, 0.0, 0.0), now_);
+      ports_.send(ring_sample("r1", sent_, 2.0), now_);
+      ports_.send(pose_sample("r1", sent_, 0.0, 0.0), now_);
       last_was_scan_ = true;
       return true;
     }
@@ -368,7 +368,7 @@ class ScanClock final : public MonotonicClock {
   std::uint64_t echoed_ = 0;
 
  private:
-  FakeTransport& transport_;
+  ServicePorts& ports_;
   std::atomic<bool>& stop_;
   std::int64_t now_ = 0;
   std::uint64_t sent_ = 0;
@@ -381,10 +381,10 @@ class ScanClock final : public MonotonicClock {
 TEST(ControlLoop, EventModeRunCyclesOnEachScanAndFallsBackToThePeriodAsWatchdog) {
   Fixture f;
   f.loaded.config.loop.trigger = config::LoopTrigger::kEvent;
-  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
 
   std::atomic<bool> stop{false};
-  ScanClock clock(f.transport, stop);
+  ScanClock clock(f.ports, stop);
   f.loop->run(stop, clock);
 
   const LoopStats s = f.loop->stats();
@@ -406,8 +406,8 @@ TEST(ControlLoop, SilentRobotExpiresAndItsSlotGoesToTheNextNewRobot) {
   const std::int64_t expire = f.loaded.config.robots.expire_ns;
   const char* ids[] = {"a", "b", "c", "d"};
   for (const char* id : ids) {
-    f.transport.send(ring_sample(id, 1, 2.0), 0);
-    f.transport.send(pose_sample(id, 1, 0.0, 0.0), 0);
+    f.ports.send(ring_sample(id, 1, 2.0), 0);
+    f.ports.send(pose_sample(id, 1, 0.0, 0.0), 0);
   }
   f.loop->cycle(1 * kMs);
   EXPECT_EQ(f.loop->stats().active_robots, 4U);
@@ -416,29 +416,29 @@ TEST(ControlLoop, SilentRobotExpiresAndItsSlotGoesToTheNextNewRobot) {
   std::int64_t t = period;
   for (; t <= expire + 2 * period; t += period, ++seq) {
     for (const char* id : {"a", "b", "c"}) {
-      f.transport.send(ring_sample(id, seq, 2.0), t);
-      f.transport.send(pose_sample(id, seq, 0.0, 0.0), t);
+      f.ports.send(ring_sample(id, seq, 2.0), t);
+      f.ports.send(pose_sample(id, seq, 0.0, 0.0), t);
     }
     f.loop->cycle(t + 1 * kMs);
-    f.transport.drain();
+    f.ports.drain();
   }
   EXPECT_EQ(f.loop->stats().robots_expired, 1U);
   EXPECT_EQ(f.loop->stats().robots_evicted, 0U);
-  EXPECT_FALSE(f.transport.robots().live(3));
-  EXPECT_FALSE(f.transport.robots().find("d").has_value());
-  EXPECT_EQ(f.transport.last_command[7].robot_id.view(), "d");  // its stop, sent as it expired
-  EXPECT_EQ(f.transport.last_command[7].state, RobotState::kStale);
-  EXPECT_TRUE(f.transport.last_command[7].safe_stop);
+  EXPECT_FALSE(f.ports.inbox.robots().live(3));
+  EXPECT_FALSE(f.ports.inbox.robots().find("d").has_value());
+  EXPECT_EQ(f.ports.writer.last_command[7].robot_id.view(), "d");  // its stop, sent as it expired
+  EXPECT_EQ(f.ports.writer.last_command[7].state, RobotState::kStale);
+  EXPECT_TRUE(f.ports.writer.last_command[7].safe_stop);
 
-  f.transport.send(ring_sample("e", 1, 2.0), t);  // a newcomer takes the freed slot
-  f.transport.send(pose_sample("e", 1, 0.0, 0.0), t);
+  f.ports.send(ring_sample("e", 1, 2.0), t);  // a newcomer takes the freed slot
+  f.ports.send(pose_sample("e", 1, 0.0, 0.0), t);
   f.loop->cycle(t + 1 * kMs);
-  EXPECT_EQ(f.transport.robots().find("e"), 3U);
+  EXPECT_EQ(f.ports.inbox.robots().find("e"), 3U);
   EXPECT_EQ(f.loop->robot(3).id.view(), "e");
   EXPECT_TRUE(f.loop->robot(3).active);
   EXPECT_EQ(f.loop->robot(3).invalid_samples, 0U);
-  f.transport.drain();
-  EXPECT_EQ(f.transport.last_command[3].robot_id.view(), "e");
+  f.ports.drain();
+  EXPECT_EQ(f.ports.writer.last_command[3].robot_id.view(), "e");
 }
 
 // 10,000 distinct ids, 50 new ones per cycle, through a 4-slot table while robots "a" and "b"
@@ -446,8 +446,8 @@ TEST(ControlLoop, SilentRobotExpiresAndItsSlotGoesToTheNextNewRobot) {
 // "b" are planned in every single cycle.
 TEST(ControlLoop, TenThousandIdsEvictOnlyStaleRobotsAndTheLiveOnesAreServedThroughout) {
   Fixture f;
-  f.transport.send(goal_sample("a", 5.0, 0.0), 0);
-  f.transport.send(goal_sample("b", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("a", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("b", 5.0, 0.0), 0);
   const std::int64_t period = f.loaded.config.loop.period_ns;
   std::int64_t t = 0;
   int next_id = 0;
@@ -456,21 +456,21 @@ TEST(ControlLoop, TenThousandIdsEvictOnlyStaleRobotsAndTheLiveOnesAreServedThrou
   std::uint64_t cycles = 0;
   for (std::uint64_t seq = 1; next_id < 10'000; ++seq, t += period, ++cycles) {
     for (const char* id : {"a", "b"}) {
-      f.transport.send(ring_sample(id, seq, 2.0), t);
-      f.transport.send(pose_sample(id, seq, 0.0, 0.0), t);
+      f.ports.send(ring_sample(id, seq, 2.0), t);
+      f.ports.send(pose_sample(id, seq, 0.0, 0.0), t);
     }
     for (int k = 0; k < 50; ++k, ++next_id) {
       const std::string id = "flood" + std::to_string(next_id);
-      f.transport.send(ring_sample(id.c_str(), 1, 2.0), t);
+      f.ports.send(ring_sample(id.c_str(), 1, 2.0), t);
     }
     f.loop->cycle(t + 1 * kMs);
-    f.transport.drain();
-    planned_a += f.transport.last_command[0].state == RobotState::kActive &&
-                         f.transport.last_command[0].sonar_seq == seq
+    f.ports.drain();
+    planned_a += f.ports.writer.last_command[0].state == RobotState::kActive &&
+                         f.ports.writer.last_command[0].sonar_seq == seq
                      ? 1
                      : 0;
-    planned_b += f.transport.last_command[1].state == RobotState::kActive &&
-                         f.transport.last_command[1].sonar_seq == seq
+    planned_b += f.ports.writer.last_command[1].state == RobotState::kActive &&
+                         f.ports.writer.last_command[1].sonar_seq == seq
                      ? 1
                      : 0;
     LoopEvent e;
@@ -483,12 +483,12 @@ TEST(ControlLoop, TenThousandIdsEvictOnlyStaleRobotsAndTheLiveOnesAreServedThrou
   EXPECT_EQ(planned_b, cycles);
   EXPECT_EQ(f.loop->robot(0).id.view(), "a");
   EXPECT_EQ(f.loop->robot(1).id.view(), "b");
-  EXPECT_LE(f.transport.robots().size(), 4U);
+  EXPECT_LE(f.ports.inbox.robots().size(), 4U);
   const LoopStats s = f.loop->stats();
   // Two flood slots, each freed once its holder is stale (0.5 s = 10 cycles): ~2 per 10 cycles.
   EXPECT_GE(s.robots_evicted, cycles / 10);
   EXPECT_GT(s.robots_refused, 0U);
-  EXPECT_GT(f.transport.counters().robots_rejected, 9'000U);
+  EXPECT_GT(f.ports.counters.snapshot().robots_rejected, 9'000U);
 }
 
 // The loop on a fake clock: a robot's own stamps jumping an hour either way change nothing
@@ -496,7 +496,7 @@ TEST(ControlLoop, TenThousandIdsEvictOnlyStaleRobotsAndTheLiveOnesAreServedThrou
 // silent robot fresh.
 TEST(ControlLoop, SenderStampsJumpingAnHourDoNotChangeFreshness) {
   Fixture f;
-  f.transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
   const std::int64_t period = f.loaded.config.loop.period_ns;
   constexpr std::int64_t kHourNs = 3'600'000'000'000;
   std::int64_t t = 0;
@@ -504,8 +504,8 @@ TEST(ControlLoop, SenderStampsJumpingAnHourDoNotChangeFreshness) {
     transport::SonarSample s = ring_sample("r1", seq, 2.0);
     transport::PoseSample p = pose_sample("r1", seq, 0.0, 0.0);
     s.stamp_ns = p.stamp_ns = (seq % 2 == 0 ? kHourNs : -kHourNs) + t;
-    f.transport.send(s, t);
-    f.transport.send(p, t);
+    f.ports.send(s, t);
+    f.ports.send(p, t);
     f.loop->cycle(t + 1 * kMs);
     EXPECT_EQ(f.command().state, RobotState::kActive) << "seq " << seq;
     EXPECT_EQ(f.command().sonar_stamp_ns, s.stamp_ns);  // echoed, never judged

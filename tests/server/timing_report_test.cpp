@@ -12,12 +12,12 @@
 #include <string>
 
 #include "tests/server/control_test_support.hpp"
-#include "tests/server/fake_transport.hpp"
+#include "tests/server/service_ports.hpp"
 
 namespace fuzzynav::server::control {
 namespace {
 
-using server::testing::FakeTransport;
+using server::testing::ServicePorts;
 using server::testing::goal_sample;
 using server::testing::pose_sample;
 using server::testing::ring_sample;
@@ -80,14 +80,14 @@ TEST(TimingReport, EmptyHistogramIsValidJson) {
 
 TEST(TimingReport, LoopReportCountsEveryCycleAndIsWrittenToAFile) {
   config::LoadedConfig loaded = shipped_config(core::PlannerKind::kApf);
-  FakeTransport transport(4);
-  ControlLoop loop(loaded, transport);
+  ServicePorts ports(4);
+  ControlLoop loop(loaded, ports.inbox, ports.outbox);
   CycleClock schedule(0, 50 * kMs, 40 * kMs);
-  transport.send(goal_sample("r1", 5.0, 0.0), 0);
+  ports.send(goal_sample("r1", 5.0, 0.0), 0);
   for (int k = 0; k < 40; ++k) {
     const std::int64_t t = k * 50 * kMs;
-    transport.send(ring_sample("r1", static_cast<std::uint64_t>(k + 1), 2.0), t);
-    transport.send(pose_sample("r1", static_cast<std::uint64_t>(k + 1), 0.0, 0.0), t);
+    ports.send(ring_sample("r1", static_cast<std::uint64_t>(k + 1), 2.0), t);
+    ports.send(pose_sample("r1", static_cast<std::uint64_t>(k + 1), 0.0, 0.0), t);
     loop.cycle(t + kMs);
     // Cycle k+1 wakes 1 ms late and takes 2 ms, but k == 30 runs 45 ms: one overrun.
     (void)loop.complete_cycle(schedule, t + kMs, t + (k == 30 ? 46 : 3) * kMs);

@@ -420,7 +420,7 @@ void Fleet::publish_goals(std::size_t begin, std::size_t end) {
     g.goal.active = true;
     const std::int64_t give_up = monotonic_ns() + 2'000'000'000;
     transport::Transport& robot = *shards_[shard_of(i)]->robot;
-    while (!robot.publish(g) && monotonic_ns() < give_up) {
+    while (!robot.outbox().publish(g) && monotonic_ns() < give_up) {
       std::this_thread::sleep_for(std::chrono::microseconds(200));
     }
   }
@@ -440,14 +440,14 @@ std::uint64_t Fleet::publish_inputs(std::size_t i, std::int64_t give_up_ns) {
   // The outbox holds a few samples per topic (8): a full one is retried after a pause in
   // which the publisher thread drains several (~10 us per write), not after each one: fewer
   // wake-ups. Longer pauses cap the fleet: 2 N / 8 pauses must fit in one 50 ms tick.
-  while (!shard.robot->publish(pose)) {
+  while (!shard.robot->outbox().publish(pose)) {
     shard.outbox_retries.fetch_add(1, std::memory_order_relaxed);
     if (monotonic_ns() >= give_up_ns) {
       return 0;
     }
     std::this_thread::sleep_for(kOutboxRetryPause);
   }
-  while (!shard.robot->publish(shard.scan)) {
+  while (!shard.robot->outbox().publish(shard.scan)) {
     shard.outbox_retries.fetch_add(1, std::memory_order_relaxed);
     if (monotonic_ns() >= give_up_ns) {
       return 0;
@@ -482,23 +482,23 @@ std::uint64_t Fleet::outbox_retries() const noexcept {
 
 const transport::StatusSample* Fleet::status(std::size_t i) {
   if (!status_slot_[i]) {
-    status_slot_[i] = operator_->robots().find(ids_[i]);
+    status_slot_[i] = operator_->inbox().robots().find(ids_[i]);
     if (!status_slot_[i]) {
       return nullptr;
     }
   }
-  return operator_->latest_status(*status_slot_[i]);
+  return operator_->inbox().latest_status(*status_slot_[i]);
 }
 
 const transport::CommandSample* Fleet::command(std::size_t i) {
   transport::Transport& robot = *shards_[shard_of(i)]->robot;
   if (!command_slot_[i]) {
-    command_slot_[i] = robot.robots().find(ids_[i]);
+    command_slot_[i] = robot.inbox().robots().find(ids_[i]);
     if (!command_slot_[i]) {
       return nullptr;
     }
   }
-  return robot.latest_command(*command_slot_[i]);
+  return robot.inbox().latest_command(*command_slot_[i]);
 }
 
 void require_discovery(Fleet& fleet, DaemonRun& daemon, WorkDir& dir, const std::string& what) {

@@ -153,7 +153,7 @@ class Prober {
       g.robot_id.assign(kRobot);
       g.seq = 1;
       g.goal = {1000.0, 5.0, 0.5, true};
-      (void)t_.publish(g);
+      (void)t_.outbox().publish(g);
       publish_pose();
     }
   }
@@ -169,16 +169,16 @@ class Prober {
     scan_.seq = k + 1;
     const std::int64_t sent = monotonic_ns();
     scan_.stamp_ns = sent;
-    if (!t_.publish(scan_)) {
+    if (!t_.outbox().publish(scan_)) {
       r_.lost += record ? 1 : 0;
       return;
     }
     const std::int64_t give_up = sent + kEchoTimeoutNs;
     while (monotonic_ns() < give_up && !g_stop_requested.load()) {
       if (!slot_) {
-        slot_ = t_.robots().find(kRobot);
+        slot_ = t_.inbox().robots().find(kRobot);
       }
-      const transport::CommandSample* c = slot_ ? t_.latest_command(*slot_) : nullptr;
+      const transport::CommandSample* c = slot_ ? t_.inbox().latest_command(*slot_) : nullptr;
       if (c != nullptr && c->sonar_seq >= scan_.seq) {
         if (c->sonar_seq == scan_.seq && record) {
           r_.latency.add(c->receive_ns - sent);
@@ -201,8 +201,8 @@ class Prober {
   void publish_pose() {
     ++pose_.seq;
     pose_.stamp_ns = monotonic_ns();
-    (void)t_.publish(pose_);
-    for (int i = 0; i < 200 && !t_.outbox_empty(); ++i) {
+    (void)t_.outbox().publish(pose_);
+    for (int i = 0; i < 200 && !t_.outbox().empty(); ++i) {
       std::this_thread::sleep_for(std::chrono::microseconds(20));
     }
   }

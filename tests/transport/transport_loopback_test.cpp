@@ -67,16 +67,16 @@ TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
   const GoalSample* got_goal = nullptr;
   ASSERT_TRUE(wait_until(
       [&] {
-        EXPECT_TRUE(robot->publish(scan));
-        EXPECT_TRUE(robot->publish(pose));
-        EXPECT_TRUE(robot->publish(goal));
-        const auto slot = service->robots().find("r7");
+        EXPECT_TRUE(robot->outbox().publish(scan));
+        EXPECT_TRUE(robot->outbox().publish(pose));
+        EXPECT_TRUE(robot->outbox().publish(goal));
+        const auto slot = service->inbox().robots().find("r7");
         if (!slot) {
           return false;
         }
-        got = service->latest_sonar(*slot);
-        got_pose = service->latest_pose(*slot);
-        got_goal = service->latest_goal(*slot);
+        got = service->inbox().latest_sonar(*slot);
+        got_pose = service->inbox().latest_pose(*slot);
+        got_goal = service->inbox().latest_goal(*slot);
         return got != nullptr && got_pose != nullptr && got_goal != nullptr;
       },
       std::chrono::seconds(10)));
@@ -101,9 +101,9 @@ TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
   const CommandSample* got_cmd = nullptr;
   ASSERT_TRUE(wait_until(
       [&] {
-        EXPECT_TRUE(service->publish(cmd));
-        const auto slot = robot->robots().find("r7");
-        got_cmd = slot ? robot->latest_command(*slot) : nullptr;
+        EXPECT_TRUE(service->outbox().publish(cmd));
+        const auto slot = robot->inbox().robots().find("r7");
+        got_cmd = slot ? robot->inbox().latest_command(*slot) : nullptr;
         return got_cmd != nullptr;
       },
       std::chrono::seconds(10)));
@@ -113,12 +113,12 @@ TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
   EXPECT_FALSE(got_cmd->safe_stop);
 
   // `published` counts after the write: read it once the outbox has drained.
-  ASSERT_TRUE(wait_until([&] { return service->outbox_empty(); }, std::chrono::milliseconds(5000)));
+  ASSERT_TRUE(wait_until([&] { return service->outbox().empty(); }, std::chrono::milliseconds(5000)));
   const EventCounters c = service->counters();
   EXPECT_GE(c.received[static_cast<std::size_t>(Topic::kSonar)], 1U);
   EXPECT_GE(c.published[static_cast<std::size_t>(Topic::kCommand)], 1U);
   // The service does not publish sonar: refused and counted, never sent.
-  EXPECT_FALSE(service->publish(scan));
+  EXPECT_FALSE(service->outbox().publish(scan));
   EXPECT_EQ(service->counters().outbox_dropped[static_cast<std::size_t>(Topic::kSonar)], 1U);
   robot->stop();
   service->stop();

@@ -6,7 +6,7 @@
 #include <cstddef>
 #include <string_view>
 
-namespace fuzzynav::server::transport {
+namespace fuzzynav::server::realtime {
 
 template <std::size_t Capacity>
 class FixedString {
@@ -41,13 +41,4 @@ class FixedString {
   std::size_t size_ = 0;
 };
 
-// Bounds shared with the IDL (string<63>, string<31>, string<127>).
-inline constexpr std::size_t kMaxRobotIdLength = 63;
-inline constexpr std::size_t kMaxLabelLength = 31;
-inline constexpr std::size_t kMaxErrorLength = 127;
-
-using RobotId = FixedString<kMaxRobotIdLength>;
-using Label = FixedString<kMaxLabelLength>;
-using ErrorText = FixedString<kMaxErrorLength>;
-
-}  // namespace fuzzynav::server::transport
+}  // namespace fuzzynav::server::realtime

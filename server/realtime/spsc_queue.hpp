@@ -1,12 +1,12 @@
 #pragma once
-// Bounded single-producer single-consumer ring: the control thread pushes outgoing samples,
-// the publisher thread pops them and makes the (possibly blocking) DDS calls. push never
-// blocks or allocates; a full ring refuses the sample and the caller counts the drop.
+// Bounded single-producer single-consumer ring (the control thread pushes outgoing samples or
+// events, one other thread pops them). push and pop never block or allocate; a full ring
+// refuses the value and the caller counts the drop.
 #include <atomic>
 #include <cstddef>
 #include <memory>
 
-namespace fuzzynav::server::transport {
+namespace fuzzynav::server::realtime {
 
 template <class T>
 class SpscQueue {
@@ -52,4 +52,4 @@ class SpscQueue {
   alignas(64) std::atomic<std::size_t> tail_{0};
 };
 
-}  // namespace fuzzynav::server::transport
+}  // namespace fuzzynav::server::realtime

@@ -1,8 +1,8 @@
-// The listener reply of the transport (transport.hpp, reply_on_receive): when a sonar delivery
-// wakes a parked event-triggered control thread, the delivering (listener) thread writes that
-// cycle's command itself; a control thread that never parks (periodic loop) leaves every write
-// to the publisher thread. Every command is written exactly once either way, and nothing is
-// written after stop.
+// The outbox (outbox.hpp) with the inbox that feeds it, no DDS: the reply on receive (when a
+// sonar delivery wakes a parked event-triggered control thread, the delivering listener thread
+// writes that cycle's command itself; a control thread that never parks, a periodic loop,
+// leaves every write to the publisher thread). Every command is written exactly once either
+// way, nothing is written after stop, and publishing never allocates.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -11,7 +11,8 @@
 #include <cstdlib>
 #include <thread>
 
-#include "server/transport/transport.hpp"
+#include "server/transport/inbox.hpp"
+#include "server/transport/outbox.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace fuzzynav::server::transport {
@@ -21,34 +22,9 @@ using namespace std::chrono_literals;
 
 constexpr int kScans = 50;
 
-// A Transport with the real publisher thread and a write() that records the writing thread.
-class ThreadedFake final : public Transport {
+// Records which thread wrote each command.
+class ThreadRecorder final : public OutboxWriter {
  public:
-  ThreadedFake() : Transport(options()) {}
-  ~ThreadedFake() override { ThreadedFake::stop(); }
-  ThreadedFake(const ThreadedFake&) = delete;
-  ThreadedFake& operator=(const ThreadedFake&) = delete;
-
-  void start() override { start_publisher_thread(); }
-  void stop() noexcept override { stop_publisher_thread(1'000'000'000); }
-  [[nodiscard]] std::string_view backend_name() const noexcept override { return "threaded"; }
-  [[nodiscard]] std::size_t matched(Topic /*topic*/) const noexcept override { return 1; }
-
-  // As a DDS listener delivers a scan.
-  void send_scan(std::uint64_t seq) {
-    deliver_sonar("r1", [seq](SonarSample& s) {
-      s.seq = seq;
-      return true;
-    });
-  }
-
-  std::atomic<int> by_listener{0};
-  std::atomic<int> by_other{0};
-  std::atomic<std::uint64_t> last_seq{0};
-  std::atomic<int> duplicates{0};
-  std::thread::id listener_id;
-
- protected:
   bool write(const SonarSample& /*s*/) override { return true; }
   bool write(const PoseSample& /*s*/) override { return true; }
   bool write(const GoalSample& /*s*/) override { return true; }
@@ -61,12 +37,43 @@ class ThreadedFake final : public Transport {
     return true;
   }
 
+  std::atomic<int> by_listener{0};
+  std::atomic<int> by_other{0};
+  std::atomic<std::uint64_t> last_seq{0};
+  std::atomic<int> duplicates{0};
+  std::thread::id listener_id;
+};
+
+// The service's two ports wired as a Transport wires them, with the real publisher thread.
+struct Ports {
+  explicit Ports(bool reply_on_receive = true)
+      : inbox(Role::kService, 4, counters), outbox(options(reply_on_receive), counters) {
+    inbox.reply_through(&outbox);
+  }
+  ~Ports() { outbox.stop(1'000'000'000); }
+  Ports(const Ports&) = delete;
+  Ports& operator=(const Ports&) = delete;
+
+  void start() { outbox.start(writer); }
+  // As a DDS listener delivers a scan.
+  void send_scan(std::uint64_t seq) {
+    (void)inbox.deliver<SonarSample>("r1", [seq](SonarSample& s) {
+      s.seq = seq;
+      return true;
+    });
+  }
+
+  realtime::Counters<EventCounters> counters;
+  Inbox inbox;
+  Outbox outbox;
+  ThreadRecorder writer;
+
  private:
-  static TransportOptions options() {
-    TransportOptions o;
-    o.backend = "threaded";
+  static OutboxOptions options(bool reply_on_receive) {
+    OutboxOptions o;
     o.role = Role::kService;
     o.max_robots = 4;
+    o.reply_on_receive = reply_on_receive;
     return o;
   }
 };
@@ -79,9 +86,9 @@ std::int64_t now_ns() {
 
 // The control thread of an event-triggered loop: park, answer the newest scan, park again.
 // `park` false: a periodic loop, which polls and never parks on the doorbell.
-void control_thread(ThreadedFake& t, const std::atomic<bool>& stop, bool park,
+void control_thread(Ports& t, const std::atomic<bool>& stop, bool park,
                     std::atomic<int>& handoffs, std::atomic<std::uint64_t>& allocations) {
-  SonarDoorbell& bell = t.sonar_doorbell();
+  realtime::Doorbell& bell = t.inbox.sonar_doorbell();
   std::uint32_t served = bell.rings();
   std::uint64_t answered = 0;
   while (!stop.load()) {
@@ -92,7 +99,7 @@ void control_thread(ThreadedFake& t, const std::atomic<bool>& stop, bool park,
     }
     served = bell.rings();
     (void)bell.take(0);
-    const SonarSample* s = t.latest_sonar(0);
+    const SonarSample* s = t.inbox.latest_sonar(0);
     if (s == nullptr || s->seq == answered) {
       continue;
     }
@@ -101,7 +108,7 @@ void control_thread(ThreadedFake& t, const std::atomic<bool>& stop, bool park,
     c.robot_id.assign("r1");
     c.sonar_seq = s->seq;
     fuzzynav::testing::AllocationScope scope;  // the control thread's hand-off never allocates
-    if (t.publish(c)) {
+    if (t.outbox.publish(c)) {
       handoffs.fetch_add(1);
     }
     allocations.fetch_add(scope.allocations());
@@ -116,9 +123,9 @@ struct RunResult {
   std::uint64_t allocations = 0;
 };
 
-RunResult run_scans(bool park) {
-  ThreadedFake t;
-  t.listener_id = std::this_thread::get_id();  // this test thread plays the DDS listener
+RunResult run_scans(bool park, bool reply_on_receive = true) {
+  Ports t(reply_on_receive);
+  t.writer.listener_id = std::this_thread::get_id();  // this test thread plays the DDS listener
   t.start();
   std::atomic<bool> stop{false};
   std::atomic<int> handoffs{0};
@@ -126,20 +133,21 @@ RunResult run_scans(bool park) {
   std::thread control([&] { control_thread(t, stop, park, handoffs, allocations); });
   for (int k = 1; k <= kScans; ++k) {
     // The previous answer is out and the control thread is idle again.
-    for (int i = 0; i < 2000 && t.last_seq.load() != static_cast<std::uint64_t>(k - 1); ++i) {
+    for (int i = 0; i < 2000 && t.writer.last_seq.load() != static_cast<std::uint64_t>(k - 1);
+         ++i) {
       std::this_thread::sleep_for(100us);
     }
     std::this_thread::sleep_for(500us);
     t.send_scan(static_cast<std::uint64_t>(k));
   }
-  for (int i = 0; i < 2000 && t.last_seq.load() != kScans; ++i) {
+  for (int i = 0; i < 2000 && t.writer.last_seq.load() != kScans; ++i) {
     std::this_thread::sleep_for(100us);
   }
   stop.store(true);
   control.join();
-  t.stop();
-  return {t.by_listener.load(), t.by_other.load(), handoffs.load(), t.duplicates.load(),
-          allocations.load()};
+  t.outbox.stop(1'000'000'000);
+  return {t.writer.by_listener.load(), t.writer.by_other.load(), handoffs.load(),
+          t.writer.duplicates.load(), allocations.load()};
 }
 
 TEST(ReplyOnReceive, ParkedControlThreadsCommandIsWrittenByTheWakingListener) {
@@ -161,20 +169,18 @@ TEST(ReplyOnReceive, PeriodicLoopNeverParksSoThePublisherThreadWritesEverything)
   EXPECT_EQ(r.duplicates, 0);
 }
 
-TEST(ReplyOnReceive, SwitchedOffByTheEnvironmentEveryWriteIsThePublisherThreads) {
-  ::setenv("FUZZYNAV_REPLY_ON_RECEIVE", "0", 1);
-  const RunResult r = run_scans(true);
-  ::unsetenv("FUZZYNAV_REPLY_ON_RECEIVE");
+TEST(ReplyOnReceive, SwitchedOffByTheOptionEveryWriteIsThePublisherThreads) {
+  const RunResult r = run_scans(true, false);
   EXPECT_EQ(r.by_other, kScans);
   EXPECT_EQ(r.by_listener, 0);
 }
 
 TEST(ReplyOnReceive, NothingIsWrittenAfterStop) {
-  ThreadedFake t;
-  t.listener_id = std::this_thread::get_id();
+  Ports t;
+  t.writer.listener_id = std::this_thread::get_id();
   t.start();
   std::atomic<bool> parked_forever{false};
-  SonarDoorbell& bell = t.sonar_doorbell();
+  realtime::Doorbell& bell = t.inbox.sonar_doorbell();
   std::thread control([&] {
     const std::uint32_t seen = bell.rings();
     parked_forever.store(true);
@@ -184,14 +190,41 @@ TEST(ReplyOnReceive, NothingIsWrittenAfterStop) {
     std::this_thread::sleep_for(100us);
   }
   std::this_thread::sleep_for(2ms);
-  t.stop();
+  t.outbox.stop(1'000'000'000);
   CommandSample c;
   c.robot_id.assign("r1");
   c.sonar_seq = 1;
-  (void)t.publish(c);  // queued, but the writer side is gone
+  (void)t.outbox.publish(c);  // queued, but the writer side is gone
   t.send_scan(1);      // wakes the parked thread; the listener must not write after stop
   control.join();
-  EXPECT_EQ(t.by_listener.load() + t.by_other.load(), 0);
+  EXPECT_EQ(t.writer.by_listener.load() + t.writer.by_other.load(), 0);
+}
+
+TEST(Outbox, PublishNeverAllocatesRefusesTopicsTheRoleDoesNotPublishAndCountsDrops) {
+  realtime::Counters<EventCounters> counters;
+  OutboxOptions o;
+  o.role = Role::kService;
+  o.max_robots = 1;  // 18 commands fit
+  Outbox outbox(o, counters);
+  CommandSample c;
+  c.robot_id.assign("r1");
+  int accepted = 0;
+  {
+    const fuzzynav::testing::AllocationScope scope;
+    for (int i = 0; i < 100; ++i) {
+      accepted += outbox.publish(c) ? 1 : 0;
+    }
+    EXPECT_FALSE(outbox.publish(SonarSample{}));  // the service does not publish sonar
+    EXPECT_EQ(scope.allocations(), 0U);
+  }
+  EXPECT_EQ(accepted, 18);
+  const EventCounters n = counters.snapshot();
+  EXPECT_EQ(n.outbox_dropped[index(Topic::kCommand)], 82U);
+  EXPECT_EQ(n.outbox_dropped[index(Topic::kSonar)], 1U);
+  ThreadRecorder writer;
+  EXPECT_TRUE(outbox.drain(writer));
+  EXPECT_TRUE(outbox.empty());
+  EXPECT_EQ(counters.snapshot().published[index(Topic::kCommand)], 18U);
 }
 
 }  // namespace

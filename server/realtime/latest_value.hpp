@@ -2,12 +2,15 @@
 // Latest-value hand-off from writer threads (DDS listeners) to one reader thread (the control
 // thread): a triple buffer. The reader never locks, waits or allocates, and a writer never
 // waits for the reader; the newest value wins and older unread ones are dropped, which is what
-// a controller wants from sensor data.
+// a controller wants from sensor data. LatestTable holds one per robot slot.
 #include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
+#include <memory>
+#include <mutex>
 
-namespace fuzzynav::server::transport {
+namespace fuzzynav::server::realtime {
 
 template <class T>
 class LatestValue {
@@ -47,4 +50,41 @@ class LatestValue {
   bool has_front_ = false;
 };
 
-}  // namespace fuzzynav::server::transport
+// The newest value per slot, slots [0, capacity). Capacity 0 is a table that holds nothing
+// (a topic this process does not read).
+template <class T>
+class LatestTable {
+ public:
+  explicit LatestTable(std::size_t capacity)
+      : capacity_(capacity), values_(std::make_unique<LatestValue<T>[]>(capacity)) {}
+
+  [[nodiscard]] std::size_t capacity() const noexcept { return capacity_; }
+
+  // Writer threads (serialised here): fill(T&) writes the new value in place (no 16 kB copy for
+  // a sonar sample) and returns false to discard it; false also for a slot beyond capacity.
+  template <class Fill>
+  bool write(std::size_t slot, Fill&& fill) {
+    if (slot >= capacity_) {
+      return false;
+    }
+    const std::lock_guard lock(write_mutex_);
+    LatestValue<T>& value = values_[slot];
+    if (!fill(value.write_buffer())) {
+      return false;
+    }
+    value.publish();
+    return true;
+  }
+
+  // The reader thread: newest value of the slot or nullptr; valid until the next call for it.
+  [[nodiscard]] const T* latest(std::size_t slot) noexcept {
+    return slot < capacity_ ? values_[slot].latest() : nullptr;
+  }
+
+ private:
+  std::size_t capacity_;
+  std::unique_ptr<LatestValue<T>[]> values_;
+  std::mutex write_mutex_;
+};
+
+}  // namespace fuzzynav::server::realtime

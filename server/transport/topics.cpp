@@ -1,0 +1,81 @@
+#include "server/transport/topics.hpp"
+
+#include "server/transport/samples.hpp"
+
+namespace fuzzynav::server::transport {
+
+std::string_view to_string(RobotState s) noexcept {
+  switch (s) {
+    case RobotState::kWaiting:
+      return "waiting";
+    case RobotState::kActive:
+      return "active";
+    case RobotState::kGoalReached:
+      return "goal_reached";
+    case RobotState::kNoGoal:
+      return "no_goal";
+    case RobotState::kStale:
+      return "stale";
+    case RobotState::kInvalidInput:
+      return "invalid_input";
+    case RobotState::kOverrunStop:
+      return "overrun_stop";
+    case RobotState::kShutdown:
+      return "shutdown";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Role r) noexcept {
+  switch (r) {
+    case Role::kService:
+      return "service";
+    case Role::kRobot:
+      return "robot";
+    case Role::kOperator:
+      return "operator";
+  }
+  return "unknown";
+}
+
+std::string_view to_string(Topic t) noexcept {
+  switch (t) {
+    case Topic::kSonar:
+      return "sonar";
+    case Topic::kPose:
+      return "pose";
+    case Topic::kGoal:
+      return "goal";
+    case Topic::kCommand:
+      return "cmd";
+    case Topic::kStatus:
+      return "status";
+  }
+  return "unknown";
+}
+
+bool publishes(Role role, Topic topic) noexcept {
+  switch (role) {
+    case Role::kService:
+      return topic == Topic::kCommand || topic == Topic::kStatus;
+    case Role::kRobot:
+      return topic == Topic::kSonar || topic == Topic::kPose || topic == Topic::kGoal;
+    case Role::kOperator:
+      return topic == Topic::kGoal;
+  }
+  return false;
+}
+
+bool subscribes(Role role, Topic topic) noexcept {
+  switch (role) {
+    case Role::kService:
+      return topic == Topic::kSonar || topic == Topic::kPose || topic == Topic::kGoal;
+    case Role::kRobot:
+      return topic == Topic::kCommand;
+    case Role::kOperator:
+      return topic == Topic::kStatus;
+  }
+  return false;
+}
+
+}  // namespace fuzzynav::server::transport
