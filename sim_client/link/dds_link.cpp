@@ -93,7 +93,7 @@ void DdsLink::publish_goal(const core::Goal& goal, bool active) {
   g.stamp_ns = monotonic_ns();
   g.goal = goal;
   g.goal.active = active;
-  goal_published_ = transport_->publish(g) && active;
+  goal_published_ = transport_->outbox().publish(g) && active;
 }
 
 LinkCommand DdsLink::exchange(const SensorFrame& frame, const RobotSnapshot& robot,
@@ -117,13 +117,13 @@ LinkCommand DdsLink::exchange(const SensorFrame& frame, const RobotSnapshot& rob
   pose.pose = robot.pose;
   pose.linear_mps = robot.linear_mps;
   pose.angular_radps = robot.angular_radps;
-  (void)transport_->publish(pose);  // pose first: the daemon plans on a scan with a fresh pose
-  (void)transport_->publish(scan_);
+  (void)transport_->outbox().publish(pose);  // pose first: the daemon plans on a scan with a fresh pose
+  (void)transport_->outbox().publish(scan_);
 
   const auto echo_deadline = std::chrono::steady_clock::now() + kEchoWait;
   while (std::chrono::steady_clock::now() < echo_deadline) {
-    const auto slot = transport_->robots().find(options_.robot_id);
-    const transport::CommandSample* c = slot ? transport_->latest_command(*slot) : nullptr;
+    const auto slot = transport_->inbox().robots().find(options_.robot_id);
+    const transport::CommandSample* c = slot ? transport_->inbox().latest_command(*slot) : nullptr;
     if (c != nullptr && c->sonar_seq >= seq_) {
       break;
     }
@@ -134,8 +134,8 @@ LinkCommand DdsLink::exchange(const SensorFrame& frame, const RobotSnapshot& rob
 
 LinkCommand DdsLink::newest_command(std::int64_t now_ns) {
   LinkCommand out;
-  const auto slot = transport_->robots().find(options_.robot_id);
-  const transport::CommandSample* c = slot ? transport_->latest_command(*slot) : nullptr;
+  const auto slot = transport_->inbox().robots().find(options_.robot_id);
+  const transport::CommandSample* c = slot ? transport_->inbox().latest_command(*slot) : nullptr;
   const auto timeout_ns = static_cast<std::int64_t>(options_.command_timeout_s * 1e9);
   if (c == nullptr || now_ns - c->receive_ns > timeout_ns) {
     return out;  // nothing (recent) arrived: received = false, the loop applies a stop
@@ -151,7 +151,7 @@ void DdsLink::finish() noexcept {
   if (transport_ && goal_published_) {
     publish_goal(goal_, false);
     // Let the reliable cancel leave before a next episode (or exit) tears things down.
-    for (int i = 0; i < 100 && !transport_->outbox_empty(); ++i) {
+    for (int i = 0; i < 100 && !transport_->outbox().empty(); ++i) {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   }
