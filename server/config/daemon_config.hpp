@@ -10,7 +10,7 @@
 #include "core/params/schema.hpp"
 #include "core/planner/planner.hpp"
 #include "core/planner/planner_config.hpp"
-#include "server/transport/transport.hpp"
+#include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::config {
 

@@ -147,8 +147,8 @@ void ControlLoop::invalid_sample(std::size_t slot, RobotContext& r, InputKind in
   ++r.invalid_samples;
   stats_.add(&LoopStats::invalid_samples);
   r.last_error.assign(to_string(fault));
-  emit(slot, {.kind = LoopEventKind::kInvalidSample, .stamp_ns = now_ns, .input = input,
-              .fault = fault});
+  emit(slot,
+       {.kind = LoopEventKind::kInvalidSample, .stamp_ns = now_ns, .input = input, .fault = fault});
 }
 
 void ControlLoop::adopt_offered_config() noexcept {

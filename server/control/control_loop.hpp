@@ -200,8 +200,8 @@ class ControlLoop {
   const config::LoadedConfig* active_;
   std::atomic<const config::LoadedConfig*> offered_{nullptr};
   std::atomic<const config::LoadedConfig*> retired_{nullptr};
-  transport::Inbox& inbox_;    // sonar, pose, goal in; the robot directory
-  transport::Outbox& outbox_;  // commands, statuses out
+  transport::Inbox& inbox_;           // sonar, pose, goal in; the robot directory
+  transport::Outbox& outbox_;         // commands, statuses out
   std::vector<RobotContext> robots_;  // sized once: max_robots
   // mode navigator: each slot's obstacle memory and way search (core/planner/navigator.hpp),
   // allocated once whatever the configured mode, so a reload to navigator needs no allocation.

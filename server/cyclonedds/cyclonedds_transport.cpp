@@ -150,7 +150,6 @@ void add_security_properties(dds_qos_t* qos, const transport::SecurityOptions& s
   dds_qset_prop(qos, "dds.sec.access.permissions", uri(s.permissions).c_str());
 }
 
-
 }  // namespace
 
 class CycloneDdsTransport;
@@ -180,8 +179,8 @@ class CycloneDdsTransport final : public transport::Transport {
   void take_each(std::size_t e, dds_entity_t reader, Msg& scratch) {
     void* buffers[1] = {&scratch};
     dds_sample_info_t info;
-    for (int i = 0; i < transport::kMaxTakesPerCallback && dds_take(reader, buffers, &info, 1, 1) > 0;
-         ++i) {
+    for (int i = 0;
+         i < transport::kMaxTakesPerCallback && dds_take(reader, buffers, &info, 1, 1) > 0; ++i) {
       if (info.valid_data) {
         receive<Sample>(e, view(scratch.robot_id),
                         [&scratch](Sample& s) { return from_wire(scratch, s); });
@@ -228,7 +227,7 @@ class CycloneDdsTransport final : public transport::Transport {
   CycloneConfig config_;
   bool domain_acquired_ = false;
   dds_entity_t participant_ = 0;
-  std::array<dds_entity_t, transport::kTopicCount> topics_{};  // 0: none (or refused)
+  std::array<dds_entity_t, transport::kTopicCount> topics_{};             // 0: none (or refused)
   std::map<std::string, std::pair<dds_entity_t, dds_entity_t>> parents_;  // by partition
   std::vector<dds_entity_t> entities_;                                    // by endpoint
   std::vector<std::unique_ptr<CycloneEndpoint>> listeners_;               // by endpoint
@@ -346,9 +345,8 @@ void CycloneDdsTransport::open() {
     dds_delete_qos(pqos);
     if (participant_ < 0) {
       throw TransportError("cyclonedds: cannot create a participant on domain " +
-                           std::to_string(options().domain_id) + " (" +
-                           error_text(participant_) + ")" +
-                           transport::security_refusal_text(options().security));
+                           std::to_string(options().domain_id) + " (" + error_text(participant_) +
+                           ")" + transport::security_refusal_text(options().security));
     }
     entities_.assign(plan().endpoints.size(), 0);
     listeners_.resize(plan().endpoints.size());
@@ -408,8 +406,8 @@ std::unique_ptr<CycloneEndpoint> CycloneDdsTransport::make_endpoint(std::size_t 
       return std::make_unique<
           CycloneReader<transport::CommandSample, fuzzynav_msg_SteeringCommand>>(*this, e);
     case Topic::kStatus:
-      return std::make_unique<
-          CycloneReader<transport::StatusSample, fuzzynav_msg_PlannerStatus>>(*this, e);
+      return std::make_unique<CycloneReader<transport::StatusSample, fuzzynav_msg_PlannerStatus>>(
+          *this, e);
   }
   return nullptr;
 }

@@ -84,9 +84,7 @@ class FastDdsTransport final : public transport::Transport {
   bool send(std::size_t e, const transport::CommandSample& s) override {
     return put(e, s, command_);
   }
-  bool send(std::size_t e, const transport::StatusSample& s) override {
-    return put(e, s, status_);
-  }
+  bool send(std::size_t e, const transport::StatusSample& s) override { return put(e, s, status_); }
 
  private:
   // The listener of endpoint `e`: counts its events; a reader's takes samples into a scratch
@@ -172,7 +170,7 @@ class FastDdsTransport final : public transport::Transport {
   dds::DomainParticipant* participant_ = nullptr;
   std::array<dds::Topic*, transport::kTopicCount> topics_{};
   std::map<std::string, std::pair<dds::Publisher*, dds::Subscriber*>> parents_;  // by partition
-  std::vector<dds::DataWriter*> writers_;  // by endpoint (nullptr: a reader, or refused)
+  std::vector<dds::DataWriter*> writers_;             // by endpoint (nullptr: a reader, or refused)
   std::vector<std::unique_ptr<Listener>> listeners_;  // by endpoint
 
   // Send scratch of whichever thread drains the outbox (one at a time).
@@ -257,8 +255,8 @@ std::pair<dds::Publisher*, dds::Subscriber*> FastDdsTransport::parents(
                   participant_->create_subscriber(sub_qos)};
   }
   if (it->second.first == nullptr || it->second.second == nullptr) {
-    throw transport::TransportError("fastdds: cannot create the publisher/subscriber of partition '" +
-                                    partition + "'");
+    throw transport::TransportError(
+        "fastdds: cannot create the publisher/subscriber of partition '" + partition + "'");
   }
   return it->second;
 }
@@ -268,8 +266,10 @@ bool FastDdsTransport::create_reader(std::size_t e) {
   const transport::Endpoint& ep = plan().endpoints[e];
   auto listener = std::make_unique<Reader<Msg, Sample>>(*this, e);
   const std::string profile = std::string(transport::to_string(ep.topic)) + "_reader";
-  dds::DataReader* reader = parents(ep.partition).second->create_datareader_with_profile(
-      topics_[transport::index(ep.topic)], profile, listener.get(), dds::StatusMask::all());
+  dds::DataReader* reader =
+      parents(ep.partition)
+          .second->create_datareader_with_profile(topics_[transport::index(ep.topic)], profile,
+                                                  listener.get(), dds::StatusMask::all());
   listeners_[e] = std::move(listener);
   return reader != nullptr;
 }
@@ -279,8 +279,10 @@ bool FastDdsTransport::create(std::size_t e) {
   if (ep.direction == transport::Direction::kWriter) {
     listeners_[e] = std::make_unique<Listener>(*this, e);
     const std::string profile = std::string(transport::to_string(ep.topic)) + "_writer";
-    writers_[e] = parents(ep.partition).first->create_datawriter_with_profile(
-        topics_[transport::index(ep.topic)], profile, listeners_[e].get(), dds::StatusMask::all());
+    writers_[e] =
+        parents(ep.partition)
+            .first->create_datawriter_with_profile(topics_[transport::index(ep.topic)], profile,
+                                                   listeners_[e].get(), dds::StatusMask::all());
     return writers_[e] != nullptr;
   }
   switch (ep.topic) {
@@ -300,9 +302,9 @@ bool FastDdsTransport::create(std::size_t e) {
 
 void FastDdsTransport::wait_acknowledged(std::size_t e, std::int64_t timeout_ns) noexcept {
   if (writers_[e] != nullptr) {
-    (void)writers_[e]->wait_for_acknowledgments(eprosima::fastrtps::Duration_t{
-        static_cast<std::int32_t>(timeout_ns / 1'000'000'000),
-        static_cast<std::uint32_t>(timeout_ns % 1'000'000'000)});
+    (void)writers_[e]->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t{static_cast<std::int32_t>(timeout_ns / 1'000'000'000),
+                                       static_cast<std::uint32_t>(timeout_ns % 1'000'000'000)});
   }
 }
 

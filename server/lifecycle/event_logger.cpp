@@ -93,8 +93,7 @@ void EventLogger::log(const control::LoopEvent& e, std::uint64_t suppressed) {
       if (!e.goal.active) {
         logger_->info("robot {}: goal cleared{}", id, more);
       } else {
-        logger_->info("robot {}: {} ({:.3f}, {:.3f}) m{}", id, what, e.goal.x_m, e.goal.y_m,
-                      more);
+        logger_->info("robot {}: {} ({:.3f}, {:.3f}) m{}", id, what, e.goal.x_m, e.goal.y_m, more);
       }
       break;
     case LoopEventKind::kRobotExpired:

@@ -1,6 +1,6 @@
 #include "server/transport/endpoint_plan.hpp"
 
-#include "server/transport/transport.hpp"
+#include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::transport {
 

@@ -23,8 +23,8 @@ enum class Direction : std::uint8_t { kWriter, kReader };
 struct Endpoint {
   Topic topic = Topic::kSonar;
   Direction direction = Direction::kReader;
-  std::string partition;              // empty: the default partition
-  std::optional<std::size_t> robot;   // index into EndpointPlan::robots: serves that robot only
+  std::string partition;             // empty: the default partition
+  std::optional<std::size_t> robot;  // index into EndpointPlan::robots: serves that robot only
 };
 
 struct EndpointPlan {

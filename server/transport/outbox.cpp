@@ -92,8 +92,8 @@ void Outbox::ring_and_reply(realtime::Doorbell& bell, std::size_t slot) noexcept
   // Only for a parked (event-triggered, idle) control thread: a periodic loop never parks, so
   // there the listener never touches the queues. A thread that parks just after this check is
   // woken by the ring below and its command goes through the publisher thread as usual.
-  const bool can_reply = options_.reply_on_receive && bell.parked() &&
-                         running_.load(std::memory_order_acquire);
+  const bool can_reply =
+      options_.reply_on_receive && bell.parked() && running_.load(std::memory_order_acquire);
   if (hops_.enabled()) {
     traced_bell_.store(&bell, std::memory_order_relaxed);
   }

@@ -92,12 +92,11 @@ void Transport::create_all() {
     const std::string name = topic_name(ep.topic);
     if (writer && !ep.robot && security.enabled && security.skip_denied_writers) {
       std::fprintf(stderr, "%s: no writer for %s (refused by %s); its samples are dropped\n",
-                   std::string(backend_name()).c_str(), name.c_str(),
-                   security.permissions.c_str());
+                   std::string(backend_name()).c_str(), name.c_str(), security.permissions.c_str());
       continue;
     }
-    std::string what = std::string(backend_name()) + ": " + where + ": cannot create the " +
-                       name + (writer ? " writer" : " reader") + " (profile " +
+    std::string what = std::string(backend_name()) + ": " + where + ": cannot create the " + name +
+                       (writer ? " writer" : " reader") + " (profile " +
                        std::string(to_string(ep.topic)) + (writer ? "_writer" : "_reader") + ")";
     if (!ep.partition.empty()) {
       what += " in partition '" + ep.partition + "'";

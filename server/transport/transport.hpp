@@ -27,28 +27,9 @@
 #include "server/transport/samples.hpp"
 #include "server/transport/security_options.hpp"
 #include "server/transport/topics.hpp"
+#include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::transport {
-
-struct TransportOptions {
-  std::string backend = "fastdds";
-  int domain_id = 0;
-  // QoS source of truth: Fast DDS XML profiles (or the Cyclone config). Empty: the backend's
-  // built-in defaults (loopback unicast discovery is then not guaranteed).
-  std::string qos_file;
-  std::string topic_prefix = "fuzzynav";  // topics are <prefix>/sonar, <prefix>/cmd, ...
-  std::string participant_name = "fuzzynav";
-  Role role = Role::kService;
-  std::size_t max_robots = 64;
-  bool reply_on_receive = true;  // dds.reply_on_receive (Outbox::ring_and_reply)
-  bool hop_trace = false;        // dds.hop_trace (hop_trace.hpp)
-  SecurityOptions security;      // off by default
-};
-
-class TransportError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 // A listener callback takes at most this many samples, so that a flood cannot pin its thread.
 inline constexpr int kMaxTakesPerCallback = 1024;
@@ -126,7 +107,7 @@ class Transport : private OutboxWriter {
   Inbox inbox_;
   Outbox outbox_;
   EndpointPlan plan_;
-  std::unique_ptr<realtime::IdIndex> served_;  // plan_.robots -> index (built by start())
+  std::unique_ptr<realtime::IdIndex> served_;            // plan_.robots -> index (built by start())
   std::unique_ptr<std::atomic<std::size_t>[]> matched_;  // per endpoint
   bool started_ = false;
 };

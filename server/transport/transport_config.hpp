@@ -5,14 +5,14 @@
 
 #include "core/params/schema.hpp"
 #include "core/params/yaml_loader.hpp"
-#include "server/transport/transport.hpp"
+#include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::transport {
 
 // Adds dds.backend, dds.domain_id, dds.fastdds_profiles, dds.cyclonedds_config,
-// dds.topic_prefix, dds.participant_name, dds.reply_on_receive, dds.hop_trace and dds.security.* (enabled, identity_ca,
-// identity_certificate, private_key, permissions_ca, governance, permissions, bind_robots,
-// robots).
+// dds.topic_prefix, dds.participant_name, dds.reply_on_receive, dds.hop_trace and dds.security.*
+// (enabled, identity_ca, identity_certificate, private_key, permissions_ca, governance,
+// permissions, bind_robots, robots).
 void add_transport_params(core::params::Schema& schema);
 
 // Options for `role` from validated values; the QoS file of the chosen backend must exist

@@ -117,7 +117,8 @@ LinkCommand DdsLink::exchange(const SensorFrame& frame, const RobotSnapshot& rob
   pose.pose = robot.pose;
   pose.linear_mps = robot.linear_mps;
   pose.angular_radps = robot.angular_radps;
-  (void)transport_->outbox().publish(pose);  // pose first: the daemon plans on a scan with a fresh pose
+  (void)transport_->outbox().publish(
+      pose);  // pose first: the daemon plans on a scan with a fresh pose
   (void)transport_->outbox().publish(scan_);
 
   const auto echo_deadline = std::chrono::steady_clock::now() + kEchoWait;

@@ -93,7 +93,7 @@ fuzz_target(NAME fuzz_rule_base RUNS 1000 SOURCES fuzz_rule_base.cpp LIBS fuzzyn
 fuzz_target(NAME fuzz_config RUNS 400
   SOURCES fuzz_config.cpp
           ${_server}/config/daemon_config.cpp
-          ${_server}/transport/transport.cpp
+          ${_server}/transport/topics.cpp
           ${_server}/transport/transport_config.cpp
           ${_server}/transport/config_search.cpp
   LIBS fuzzynav::planner fuzzynav::params Threads::Threads)

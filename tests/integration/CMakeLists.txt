@@ -6,22 +6,22 @@ endif()
 # The daemon as a process: these need the executables built first.
 fuzzynav_add_gtest(NAME test_integration_daemon LABEL integration TIMEOUT 120
   SOURCES daemon_test.cpp raw_sonar_writer.cpp
-  LIBS fuzzynav::transport fuzzynav::idl_fastdds)
+  LIBS fuzzynav::transport fuzzynav::idl_fastdds fuzzynav::test_support)
 add_dependencies(test_integration_daemon fuzzynavd fuzzynav-ctl)
 fuzzynav_add_gtest(NAME test_integration_closed_loop LABEL integration TIMEOUT 240
   SOURCES closed_loop_test.cpp
-  LIBS fuzzynav::transport)
+  LIBS fuzzynav::transport fuzzynav::test_support)
 add_dependencies(test_integration_closed_loop fuzzynavd fuzzynav-sim)
 # Event-triggered mode, slot expiry and fault injection (domains 175-189).
 fuzzynav_add_gtest(NAME test_integration_event_mode LABEL integration TIMEOUT 60
   SOURCES event_mode_test.cpp
-  LIBS fuzzynav::transport)
+  LIBS fuzzynav::transport fuzzynav::test_support)
 add_dependencies(test_integration_event_mode fuzzynavd)
 fuzzynav_add_gtest(NAME test_integration_robot_churn LABEL integration TIMEOUT 90
   SOURCES robot_churn_test.cpp raw_sonar_writer.cpp
-  LIBS fuzzynav::transport fuzzynav::idl_fastdds)
+  LIBS fuzzynav::transport fuzzynav::idl_fastdds fuzzynav::test_support)
 add_dependencies(test_integration_robot_churn fuzzynavd)
 fuzzynav_add_gtest(NAME test_integration_fault_injection LABEL integration TIMEOUT 90
   SOURCES fault_injection_test.cpp
-  LIBS fuzzynav::transport)
+  LIBS fuzzynav::transport fuzzynav::test_support)
 add_dependencies(test_integration_fault_injection fuzzynavd fuzzynav-sim)

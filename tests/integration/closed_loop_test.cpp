@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "tests/integration/daemon_fixture.hpp"
-#include "tests/integration/process.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/domain_ids.hpp"
+#include "tests/support/wait_until.hpp"
 
 namespace fuzzynav::testing {
 namespace {
@@ -20,7 +22,8 @@ std::unique_ptr<ChildProcess> start_sim(const TempDir& dir, const std::string& c
   return std::make_unique<ChildProcess>(
       std::vector<std::string>{bin("fuzzynav-sim"), "run", "--world", world, "--link", "dds",
                                "--robot-id", robot_id, "--json", dir.file(robot_id + ".json")},
-      dir.file("sim_" + robot_id), std::vector<std::string>{"FUZZYNAV_DAEMON_CONFIG=" + config});
+      logs_at(dir.file("sim_" + robot_id)),
+      std::vector<std::string>{"FUZZYNAV_DAEMON_CONFIG=" + config});
 }
 
 // The sim's one-line summary says "reached" and no collision.
@@ -57,7 +60,7 @@ TEST(ClosedLoop, CorridorBendReachedWithoutCollision) {
 }
 
 TEST(ClosedLoop, ThreeRobotsAtOnceEachReachItsOwnGoal) {
-  constexpr int kDomain = 174;
+  constexpr int kDomain = domains::kClosedLoop[0];
   TempDir dir("fleet");
   const std::string config = write_daemon_config(dir, kDomain);
   auto daemon = start_daemon(dir, config);

@@ -9,7 +9,8 @@
 #include <string>
 
 #include "server/transport/transport.hpp"
-#include "tests/integration/process.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/wait_until.hpp"
 
 namespace fuzzynav::testing {
 
@@ -74,8 +75,8 @@ inline server::transport::TransportOptions client_options(server::transport::Rol
 inline std::unique_ptr<ChildProcess> start_daemon(const TempDir& dir, const std::string& config,
                                                   std::vector<std::string> env = {}) {
   return std::make_unique<ChildProcess>(
-      std::vector<std::string>{bin("fuzzynavd"), "--config", config}, dir.file("fuzzynavd"),
-      std::move(env));
+      std::vector<std::string>{bin("fuzzynavd"), "--config", config},
+      logs_at(dir.file("fuzzynavd")), std::move(env));
 }
 
 }  // namespace fuzzynav::testing

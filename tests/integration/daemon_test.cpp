@@ -15,15 +15,17 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/integration/daemon_fixture.hpp"
-#include "tests/integration/process.hpp"
 #include "tests/integration/raw_sonar_writer.hpp"
 #include "tests/integration/test_clients.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/domain_ids.hpp"
+#include "tests/support/wait_until.hpp"
 
 namespace fuzzynav::testing {
 namespace {
 
 TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysStale) {
-  constexpr int kDomain = 161;
+  constexpr int kDomain = domains::kDaemon[0];
   TempDir dir("stale");
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
   FakeRobot robot(kDomain, "stale_bot");
@@ -37,7 +39,7 @@ TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysS
   const std::int64_t last_sonar_ns = now_ns();
   robot.send_ring();
   std::int64_t stopped_ns = -1;
-  eventually(
+  wait_until(
       [&] {
         robot.send(nullptr);  // pose only: the sonar has stopped
         const CommandSample* c = robot.command();
@@ -75,7 +77,7 @@ TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysS
 }
 
 TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStaysUp) {
-  constexpr int kDomain = 162;
+  constexpr int kDomain = domains::kDaemon[1];
   TempDir dir("invalid");
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
   FakeRobot robot(kDomain, "bad_bot");
@@ -90,7 +92,7 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
   for (const double bad : {kNan, kInf, -1.0, 1e9}) {
     SonarSample s = ring("bad_bot", 0, 3.0);
     s.readings[5].range_m = bad;
-    bool safe = eventually(
+    bool safe = wait_until(
         [&] {
           robot.send(&s);
           std::this_thread::sleep_for(60ms);
@@ -111,7 +113,7 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
   SonarSample empty = ring("bad_bot", 0, 3.0);
   empty.reading_count = 0;
   empty.received_count = 0;
-  EXPECT_TRUE(eventually(
+  EXPECT_TRUE(wait_until(
       [&] {
         robot.send(&empty);
         std::this_thread::sleep_for(60ms);
@@ -124,9 +126,9 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
   // (the daemon's own check of received_count is covered by the unit tests). At the bound,
   // the same raw writer is planned on: the refusal is about the size, not the writer.
   RawSonarWriter raw(kDomain, src("config/qos/fastdds_profiles.xml"));
-  ASSERT_TRUE(eventually([&] { return raw.matched(); }, 10s));
+  ASSERT_TRUE(wait_until([&] { return raw.matched(); }, 10s));
   EXPECT_FALSE(raw.write_ring("bad_bot", 300));
-  EXPECT_TRUE(eventually(
+  EXPECT_TRUE(wait_until(
       [&] {
         robot.send(nullptr);  // a fresh pose
         EXPECT_TRUE(raw.write_ring("bad_bot", 256));
@@ -142,7 +144,7 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
 }
 
 TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZeroAndWritesTheTimingReport) {
-  constexpr int kDomain = 163;
+  constexpr int kDomain = domains::kDaemon[2];
   TempDir dir("sigterm");
   auto daemon =
       start_daemon(dir, write_daemon_config(dir, kDomain, "loop:\n  timing_report: timing.json\n"));
@@ -182,7 +184,7 @@ TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZeroAndWritesTheTimingReport)
 }
 
 TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {
-  constexpr int kDomain = 164;
+  constexpr int kDomain = domains::kDaemon[3];
   TempDir dir("sighup");
   const std::string config = write_daemon_config(dir, kDomain, "", /*copy_planner=*/true);
   auto daemon = start_daemon(dir, config);
@@ -201,13 +203,13 @@ TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {
   }
   daemon->signal(SIGHUP);
   ASSERT_TRUE(
-      eventually([&] { return daemon->err().find("reload failed") != std::string::npos; }, 10s))
+      wait_until([&] { return daemon->err().find("reload failed") != std::string::npos; }, 10s))
       << daemon->err();
   // Still planning with the old rules, on every cycle. The robot keeps publishing while the
   // status is awaited: a status read after it fell silent would rightly say "stale".
   EXPECT_TRUE(robot.drive_until(RobotState::kActive, 3s));
   std::optional<StatusSample> after;
-  EXPECT_TRUE(eventually(
+  EXPECT_TRUE(wait_until(
       [&] {
         robot.send_ring();
         after = op.status("hup_bot", before->seq, 100ms);
@@ -223,7 +225,7 @@ TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {
 }
 
 TEST(Daemon, SighupWithAValidConfigSwapsIt) {
-  constexpr int kDomain = 165;
+  constexpr int kDomain = domains::kDaemon[4];
   TempDir dir("reload");
   const std::string config = write_daemon_config(dir, kDomain);
   auto daemon = start_daemon(dir, config);
@@ -231,7 +233,7 @@ TEST(Daemon, SighupWithAValidConfigSwapsIt) {
   ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
   std::ofstream(config, std::ios::app) << "inputs:\n  sonar_stale_timeout_s: 0.8\n";
   daemon->signal(SIGHUP);
-  EXPECT_TRUE(eventually(
+  EXPECT_TRUE(wait_until(
       [&] { return daemon->err().find("configuration swapped") != std::string::npos; }, 10s))
       << daemon->err();
   EXPECT_TRUE(daemon->running());
@@ -239,7 +241,7 @@ TEST(Daemon, SighupWithAValidConfigSwapsIt) {
 
 // A stuck loop silencing the watchdog is fault_injection_test.cpp's SIGSTOP case.
 TEST(Daemon, NotifySocketGetsReadyPeriodicWatchdogsAndStopping) {
-  constexpr int kDomain = 166;
+  constexpr int kDomain = domains::kDaemon[5];
   TempDir dir("notify");
   NotifySocket sock(dir.file("notify.sock"));
   const std::string config = write_daemon_config(dir, kDomain);
@@ -278,17 +280,17 @@ TEST(Daemon, NotifySocketGetsReadyPeriodicWatchdogsAndStopping) {
 TEST(DaemonCli, CheckExitsZeroOrSeventyEightNamingFileLineAndKey) {
   TempDir dir("check");
   const std::string good = write_daemon_config(dir, 167);
-  ChildProcess ok({bin("fuzzynavd"), "--config", good, "--check"}, dir.file("check_ok"));
+  ChildProcess ok({bin("fuzzynavd"), "--config", good, "--check"}, logs_at(dir.file("check_ok")));
   EXPECT_EQ(ok.wait_exit(30s), 0) << ok.err();
   const std::string bad = dir.file("bad.yaml");
   std::ofstream(bad) << "loop:\n  period_s: 0.05\n  deadline_budget_s: 7\n";
-  ChildProcess ko({bin("fuzzynavd"), "--config", bad, "--check"}, dir.file("check_bad"));
+  ChildProcess ko({bin("fuzzynavd"), "--config", bad, "--check"}, logs_at(dir.file("check_bad")));
   EXPECT_EQ(ko.wait_exit(30s), 78);
   EXPECT_NE(ko.err().find(bad + ":3: loop.deadline_budget_s: "), std::string::npos) << ko.err();
 }
 
 TEST(DaemonCli, CtlSendsAGoalAndShowsStatus) {
-  constexpr int kDomain = 168;
+  constexpr int kDomain = domains::kDaemon[7];
   TempDir dir("ctl");
   const std::string config = write_daemon_config(dir, kDomain);
   auto daemon = start_daemon(dir, config);
@@ -297,13 +299,13 @@ TEST(DaemonCli, CtlSendsAGoalAndShowsStatus) {
   ASSERT_TRUE(robot.drive_until(RobotState::kNoGoal, 10s));
   ChildProcess goal_cmd(
       {bin("fuzzynav-ctl"), "--config", config, "goal", "ctl_bot", "4", "1", "--tolerance", "0.4"},
-      dir.file("ctl_goal"));
+      logs_at(dir.file("ctl_goal")));
   ASSERT_EQ(goal_cmd.wait_exit(30s), 0) << goal_cmd.err();
   EXPECT_TRUE(robot.drive_until(RobotState::kActive, 5s)) << daemon->err();
   ChildProcess status_cmd({bin("fuzzynav-ctl"), "--config", config, "status", "ctl_bot", "--json"},
-                          dir.file("ctl_status"));
+                          logs_at(dir.file("ctl_status")));
   // The robot keeps streaming while the operator looks (else it would turn stale).
-  eventually(
+  wait_until(
       [&] {
         robot.send_ring();
         std::this_thread::sleep_for(50ms);
@@ -315,7 +317,8 @@ TEST(DaemonCli, CtlSendsAGoalAndShowsStatus) {
   EXPECT_NE(out.find("\"robot_id\":\"ctl_bot\""), std::string::npos) << out;
   EXPECT_NE(out.find("\"goal_active\":true"), std::string::npos) << out;
   EXPECT_NE(out.find("\"state\":\"active\""), std::string::npos) << out;
-  ChildProcess table({bin("fuzzynav-ctl"), "--config", config, "status"}, dir.file("ctl_table"));
+  ChildProcess table({bin("fuzzynav-ctl"), "--config", config, "status"},
+                     logs_at(dir.file("ctl_table")));
   ASSERT_EQ(table.wait_exit(30s), 0) << table.err();
   EXPECT_NE(table.out().find("ctl_bot"), std::string::npos) << table.out();
 }

@@ -11,12 +11,13 @@
 
 #include "tests/integration/daemon_fixture.hpp"
 #include "tests/integration/test_clients.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::testing {
 namespace {
 
 TEST(DaemonEventMode, EachScanIsAnsweredAtOnceAndTheWatchdogStillStopsAStaleRobot) {
-  constexpr int kDomain = 175;
+  constexpr int kDomain = domains::kEventMode[0];
   constexpr std::int64_t kPeriodNs = 1'000'000'000;
   constexpr std::int64_t kStaleNs = 2'000'000'000;
   TempDir dir("event");
@@ -39,7 +40,7 @@ TEST(DaemonEventMode, EachScanIsAnsweredAtOnceAndTheWatchdogStillStopsAStaleRobo
     const std::uint64_t seq = robot.seq();
     const std::int64_t sent_ns = now_ns();
     std::int64_t answered_ns = -1;
-    // Polled every 100 us (eventually() polls every 10 ms: too coarse for this).
+    // Polled every 100 us (wait_until() polls every 10 ms: too coarse for this).
     while (answered_ns < 0 && now_ns() - sent_ns < 2'000'000'000) {
       const CommandSample* c = robot.command();
       if (c != nullptr && c->sonar_seq == seq) {
@@ -67,7 +68,7 @@ TEST(DaemonEventMode, EachScanIsAnsweredAtOnceAndTheWatchdogStillStopsAStaleRobo
   // Silence: only the watchdog cycles can notice, within stale timeout + one period.
   const std::int64_t last_sonar_ns = now_ns();
   std::int64_t stopped_ns = -1;
-  eventually(
+  wait_until(
       [&] {
         const CommandSample* c = robot.command();
         if (c != nullptr && c->state == RobotState::kStale) {

@@ -14,6 +14,7 @@
 
 #include "tests/integration/daemon_fixture.hpp"
 #include "tests/integration/test_clients.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::testing {
 namespace {
@@ -27,7 +28,7 @@ std::size_t count_pings(const std::vector<NotifySocket::Message>& messages) {
 }
 
 TEST(FaultInjection, SigstoppedDaemonSendsNoWatchdogPingsAndResumesAfterSigcont) {
-  constexpr int kDomain = 177;
+  constexpr int kDomain = domains::kFaultInjection[0];
   TempDir dir("sigstop");
   NotifySocket sock(dir.file("notify.sock"));
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain),
@@ -44,7 +45,7 @@ TEST(FaultInjection, SigstoppedDaemonSendsNoWatchdogPingsAndResumesAfterSigcont)
 }
 
 TEST(FaultInjection, RobotStampsJumpingAnHourNeitherStaleNorFreshenTheRobot) {
-  constexpr int kDomain = 178;
+  constexpr int kDomain = domains::kFaultInjection[1];
   TempDir dir("stamps");
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
   FakeRobot robot(kDomain, "clock_bot");
@@ -71,7 +72,7 @@ TEST(FaultInjection, RobotStampsJumpingAnHourNeitherStaleNorFreshenTheRobot) {
   // Stamps an hour in the future do not keep a silent robot fresh.
   const std::int64_t last_ns = now_ns();
   std::int64_t stale_at_ns = -1;
-  eventually(
+  wait_until(
       [&] {
         const CommandSample* c = robot.command();
         if (c != nullptr && c->state == RobotState::kStale) {
@@ -87,7 +88,7 @@ TEST(FaultInjection, RobotStampsJumpingAnHourNeitherStaleNorFreshenTheRobot) {
 }
 
 TEST(FaultInjection, TenKilohertzGoalFloodKeepsTheLoopOnItsDeadlines) {
-  constexpr int kDomain = 179;
+  constexpr int kDomain = domains::kFaultInjection[2];
   TempDir dir("goalflood");
   NotifySocket sock(dir.file("notify.sock"));
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain),
@@ -103,7 +104,7 @@ TEST(FaultInjection, TenKilohertzGoalFloodKeepsTheLoopOnItsDeadlines) {
   auto flooder = server::transport::make_transport(
       client_options(server::transport::Role::kOperator, kDomain, "it_goal_flood"));
   flooder->start();
-  ASSERT_TRUE(eventually([&] { return flooder->matched(Topic::kGoal) > 0; }, 10s));
+  ASSERT_TRUE(wait_until([&] { return flooder->matched(Topic::kGoal) > 0; }, 10s));
   const auto start = std::chrono::steady_clock::now();
   int sent = 0;
   int not_active = 0;
@@ -143,7 +144,7 @@ TEST(FaultInjection, TenKilohertzGoalFloodKeepsTheLoopOnItsDeadlines) {
 }
 
 TEST(FaultInjection, SimKilledMidEpisodeIsStoppedWithinTheStaleTimeout) {
-  constexpr int kDomain = 180;
+  constexpr int kDomain = domains::kFaultInjection[3];
   TempDir dir("simkill");
   const std::string config = write_daemon_config(dir, kDomain);
   auto daemon = start_daemon(dir, config);
@@ -152,10 +153,10 @@ TEST(FaultInjection, SimKilledMidEpisodeIsStoppedWithinTheStaleTimeout) {
   ASSERT_TRUE(observer.wait_for_daemon()) << daemon->err();
   ChildProcess sim({bin("fuzzynav-sim"), "run", "--world", src("config/worlds/corridor_bend.txt"),
                     "--link", "dds", "--robot-id", "doomed"},
-                   dir.file("sim"), {"FUZZYNAV_DAEMON_CONFIG=" + config});
+                   logs_at(dir.file("sim")), {"FUZZYNAV_DAEMON_CONFIG=" + config});
   // Mid-episode: the daemon is driving the robot (moving commands for a while).
   int moving = 0;
-  ASSERT_TRUE(eventually(
+  ASSERT_TRUE(wait_until(
       [&] {
         const CommandSample* c = observer.command();
         moving += c != nullptr && c->state == RobotState::kActive && c->command.linear_mps > 0.0;
@@ -169,7 +170,7 @@ TEST(FaultInjection, SimKilledMidEpisodeIsStoppedWithinTheStaleTimeout) {
   const std::int64_t killed_ns = now_ns();
   std::int64_t stopped_at_ns = -1;
   const CommandSample* stop = nullptr;
-  ASSERT_TRUE(eventually(
+  ASSERT_TRUE(wait_until(
       [&] {
         const CommandSample* c = observer.command();
         if (c != nullptr && c->state == RobotState::kStale) {

@@ -15,6 +15,7 @@
 #include "tests/integration/daemon_fixture.hpp"
 #include "tests/integration/raw_sonar_writer.hpp"
 #include "tests/integration/test_clients.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::testing {
 namespace {
@@ -31,7 +32,7 @@ long vm_rss_kb(pid_t pid) {
 }
 
 TEST(DaemonRobotChurn, TenThousandIdsKeepMemoryBoundedRecycleSlotsAndTheLiveRobotIsServed) {
-  constexpr int kDomain = 176;
+  constexpr int kDomain = domains::kRobotChurn[0];
   constexpr int kIds = 10'000;
   TempDir dir("churn");
   NotifySocket sock(dir.file("notify.sock"));
@@ -51,7 +52,7 @@ TEST(DaemonRobotChurn, TenThousandIdsKeepMemoryBoundedRecycleSlotsAndTheLiveRobo
   robot.send_goal(50.0, 0.0);
   ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
   RawSonarWriter flood(kDomain, src("config/qos/fastdds_profiles.xml"));
-  ASSERT_TRUE(eventually([&] { return flood.matched(); }, 10s));
+  ASSERT_TRUE(wait_until([&] { return flood.matched(); }, 10s));
 
   // The live robot drives at 50 Hz from its own thread; we watch every command it gets.
   std::atomic<bool> done{false};

@@ -19,7 +19,9 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/integration/daemon_fixture.hpp"
-#include "tests/integration/process.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/sonar_ring.hpp"
+#include "tests/support/wait_until.hpp"
 
 namespace fuzzynav::testing {
 
@@ -40,22 +42,10 @@ inline std::int64_t now_ns() {
       .count();
 }
 
+// A ring stamped by the sender's clock now.
 inline SonarSample ring(const std::string& id, std::uint64_t seq, double range_m) {
-  SonarSample s;
-  s.robot_id.assign(id);
-  s.seq = seq;
+  SonarSample s = sonar_ring(id, seq, range_m);
   s.stamp_ns = now_ns();
-  s.reading_count = 16;
-  s.received_count = 16;
-  for (std::size_t i = 0; i < 16; ++i) {
-    auto& r = s.readings[i];
-    r.bearing_rad = -M_PI + M_PI / 8.0 * static_cast<double>(i);
-    r.range_m = range_m;
-    r.min_range_m = 0.1;
-    r.max_range_m = 5.0;
-    r.cone_width_rad = 0.26;
-    r.valid = true;
-  }
   return s;
 }
 
@@ -85,7 +75,7 @@ class FakeRobot {
   }
   ~FakeRobot() { transport_->stop(); }
   bool wait_for_daemon() {
-    return eventually(
+    return wait_until(
         [&] {
           return transport_->matched(Topic::kSonar) > 0 &&
                  transport_->matched(Topic::kCommand) > 0 && transport_->matched(Topic::kGoal) > 0;
@@ -105,14 +95,16 @@ class FakeRobot {
     const SonarSample s = ring(id_, seq_ + 1, range_m);
     send(&s);
   }
-  void send_goal(double x_m, double y_m) { (void)transport_->outbox().publish(goal(id_, x_m, y_m)); }
+  void send_goal(double x_m, double y_m) {
+    (void)transport_->outbox().publish(goal(id_, x_m, y_m));
+  }
   const CommandSample* command() {
     const auto slot = transport_->inbox().robots().find(id_);
     return slot ? transport_->inbox().latest_command(*slot) : nullptr;
   }
   // Publishes valid inputs every 100 ms until a command in `state` arrives (bounded).
   bool drive_until(RobotState state, std::chrono::milliseconds timeout) {
-    return eventually(
+    return wait_until(
         [&] {
           send_ring();
           std::this_thread::sleep_for(90ms);
@@ -144,7 +136,7 @@ class Operator {
   std::optional<StatusSample> status(const std::string& id, std::uint64_t after_seq = 0,
                                      std::chrono::milliseconds timeout = 3s) {
     std::optional<StatusSample> out;
-    eventually(
+    wait_until(
         [&] {
           const auto slot = transport_->inbox().robots().find(id);
           const StatusSample* s = slot ? transport_->inbox().latest_status(*slot) : nullptr;

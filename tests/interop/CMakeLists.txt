@@ -21,8 +21,8 @@ if(FUZZYNAV_WITH_FASTDDS)
   target_include_directories(interop_peer PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
   target_compile_definitions(interop_peer PRIVATE FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   fuzzynav_add_gtest(NAME test_interop_liveliness LABEL unit TIMEOUT 120
-    SOURCES liveliness_test.cpp child_process.cpp
-    LIBS fuzzynav::transport)
+    SOURCES liveliness_test.cpp
+    LIBS fuzzynav::transport fuzzynav::test_support)
   add_dependencies(test_interop_liveliness interop_peer)
 endif()
 
@@ -30,8 +30,8 @@ if(FUZZYNAV_WITH_FASTDDS AND TARGET fuzzynavd AND TARGET fuzzynav-sim AND TARGET
   # A closed-loop episode (Fast DDS daemon, Cyclone sim and ctl) captured on lo with tshark: needs
   # root or capture rights, else it skips with the reason.
   fuzzynav_add_gtest(NAME test_interop_wire LABEL integration TIMEOUT 180
-    SOURCES wire_conformance_test.cpp child_process.cpp
-    LIBS fuzzynav::transport)
+    SOURCES wire_conformance_test.cpp
+    LIBS fuzzynav::transport fuzzynav::test_support)
   add_dependencies(test_interop_wire fuzzynavd fuzzynav-sim fuzzynav-ctl)
 endif()
 
@@ -40,9 +40,9 @@ endif()
 # gtest_discover_tests here rather than fuzzynav_add_gtest, which sets no properties).
 if(FUZZYNAV_WITH_FASTDDS AND TARGET fuzzynavd AND TARGET fuzzynav-sim AND TARGET fuzzynav-ctl)
   add_executable(test_interop_closed_loop
-    closed_loop_pairings_test.cpp child_process.cpp)
+    closed_loop_pairings_test.cpp)
   target_link_libraries(test_interop_closed_loop PRIVATE
-    fuzzynav::transport fuzzynav::options GTest::gtest GTest::gtest_main)
+    fuzzynav::transport fuzzynav::test_support fuzzynav::options GTest::gtest GTest::gtest_main)
   target_include_directories(test_interop_closed_loop PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
   target_compile_definitions(test_interop_closed_loop PRIVATE
     FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FUZZYNAV_BINARY_DIR="${PROJECT_BINARY_DIR}")

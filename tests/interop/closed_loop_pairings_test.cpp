@@ -15,10 +15,16 @@
 #include <string>
 
 #include "server/transport/transport.hpp"
-#include "tests/interop/child_process.hpp"
 #include "tests/interop/interop_support.hpp"
+#include "tests/support/child_process.hpp"
 
 namespace fuzzynav::interop {
+
+using fuzzynav::testing::ChildLogs;
+using fuzzynav::testing::ChildProcess;
+using fuzzynav::testing::CommandResult;
+using fuzzynav::testing::read_file;
+using fuzzynav::testing::run_command;
 namespace {
 
 namespace tr = server::transport;
@@ -32,7 +38,7 @@ void PrintTo(const Pairing& p, std::ostream* os) {
   *os << p.daemon_backend << " daemon, " << p.sim_backend << " sim";
 }
 
-std::string pairing_name(const testing::TestParamInfo<Pairing>& info) {
+std::string pairing_name(const ::testing::TestParamInfo<Pairing>& info) {
   return info.param.daemon_backend + "_daemon_" + info.param.sim_backend + "_sim";
 }
 
@@ -40,18 +46,18 @@ const std::string kBin = std::string(FUZZYNAV_BINARY_DIR) + "/bin/";
 const std::string kConfig = std::string(FUZZYNAV_SOURCE_DIR) + "/config/";
 
 std::string temp_path(const Pairing& p, const std::string& name) {
-  return testing::TempDir() + "loop_" + std::to_string(::getpid()) + "_" + p.daemon_backend + "_" +
-         p.sim_backend + "_" + name;
+  return ::testing::TempDir() + "loop_" + std::to_string(::getpid()) + "_" + p.daemon_backend +
+         "_" + p.sim_backend + "_" + name;
 }
 
-class ClosedLoop : public testing::TestWithParam<Pairing> {};
+class ClosedLoop : public ::testing::TestWithParam<Pairing> {};
 
 TEST_P(ClosedLoop, DaemonDrivesTheSimulatedRobotToItsGoal) {
   const Pairing& p = GetParam();
   const std::string robot = unique_robot_id("loop-" + p.daemon_backend + "-" + p.sim_backend);
   ChildProcess daemon(
       {kBin + "fuzzynavd", "--config", kConfig + "fuzzynavd.yaml", "--backend", p.daemon_backend},
-      temp_path(p, "daemon.log"));
+      ChildLogs{temp_path(p, "daemon.log")});
 
   // open_field: 10 m past six posts, 60 s timeout; the episode runs in real time.
   const CommandResult sim =
@@ -59,11 +65,11 @@ TEST_P(ClosedLoop, DaemonDrivesTheSimulatedRobotToItsGoal) {
                    "--link", "dds", "--backend", p.sim_backend, "--robot-id", robot},
                   std::chrono::seconds(100), temp_path(p, "sim.out"), temp_path(p, "sim.err"));
   std::cout << p.daemon_backend << " daemon / " << p.sim_backend << " sim: " << sim.output;
-  ASSERT_TRUE(daemon.running()) << "fuzzynavd exited early:\n" << daemon.log();
+  ASSERT_TRUE(daemon.running()) << "fuzzynavd exited early:\n" << daemon.out();
   EXPECT_EQ(sim.status, 0) << sim.output << read_file(temp_path(p, "sim.err"));
   EXPECT_NE(sim.output.find(": reached after"), std::string::npos)
       << sim.output << read_file(temp_path(p, "sim.err")) << "\ndaemon:\n"
-      << daemon.log();
+      << daemon.out();
 
   // The operator path on the simulator's vendor: the daemon's status for this robot.
   const CommandResult status =
@@ -74,15 +80,15 @@ TEST_P(ClosedLoop, DaemonDrivesTheSimulatedRobotToItsGoal) {
   EXPECT_NE(status.output.find(robot), std::string::npos) << status.output;
 
   const auto exit_code = daemon.stop(SIGTERM, std::chrono::seconds(15));
-  ASSERT_TRUE(exit_code.has_value()) << "fuzzynavd did not stop on SIGTERM:\n" << daemon.log();
-  EXPECT_EQ(*exit_code, 0) << daemon.log();
+  ASSERT_TRUE(exit_code.has_value()) << "fuzzynavd did not stop on SIGTERM:\n" << daemon.out();
+  EXPECT_EQ(*exit_code, 0) << daemon.out();
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPairings, ClosedLoop,
-                         testing::Values(Pairing{"fastdds", "fastdds"},
-                                         Pairing{"cyclonedds", "cyclonedds"},
-                                         Pairing{"fastdds", "cyclonedds"},
-                                         Pairing{"cyclonedds", "fastdds"}),
+                         ::testing::Values(Pairing{"fastdds", "fastdds"},
+                                           Pairing{"cyclonedds", "cyclonedds"},
+                                           Pairing{"fastdds", "cyclonedds"},
+                                           Pairing{"cyclonedds", "fastdds"}),
                          pairing_name);
 
 }  // namespace

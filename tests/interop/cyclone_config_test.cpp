@@ -13,6 +13,7 @@
 
 #include "server/transport/backends.hpp"
 #include "tests/interop/interop_support.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::interop {
 namespace {
@@ -130,7 +131,7 @@ TEST(CycloneConfig, QosEqualsTheFastDdsProfilesEndpointForEndpoint) {
 class TempFile {
  public:
   explicit TempFile(const std::string& text)
-      : path_(testing::TempDir() + "cyclone_" + std::to_string(++counter_) + ".xml") {
+      : path_(::testing::TempDir() + "cyclone_" + std::to_string(++counter_) + ".xml") {
     std::ofstream(path_) << text;
   }
   ~TempFile() { std::remove(path_.c_str()); }
@@ -245,7 +246,7 @@ TEST(CycloneConfig, CycloneRejectsABadDomainSectionAtStart) {
 // One Cyclone domain per process and domain id: a second configuration for it is refused by
 // name instead of being silently ignored; the same one is shared.
 TEST(CycloneConfig, OneConfigurationPerDomainAndProcess) {
-  constexpr int kDomain = 229;
+  constexpr int kDomain = fuzzynav::testing::domains::kCycloneConfig[0];
   auto first = server::cyclonedds::make_cyclonedds_transport(
       options_for("cyclonedds", Role::kService, kDomain));
   first->start();

@@ -10,22 +10,14 @@
 #include <thread>
 
 #include "server/transport/transport.hpp"
+#include "tests/support/wait_until.hpp"
 
 namespace fuzzynav::interop {
 
 using server::transport::Role;
 using server::transport::TransportOptions;
 
-inline bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) {
-      return true;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return done();
-}
+using fuzzynav::testing::wait_until;
 
 inline std::string qos_file_of(const std::string& backend) {
   return std::string(FUZZYNAV_SOURCE_DIR) + (backend == "cyclonedds"

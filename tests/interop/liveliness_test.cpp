@@ -11,25 +11,33 @@
 #include <string>
 
 #include "server/transport/transport.hpp"
-#include "tests/interop/child_process.hpp"
 #include "tests/interop/interop_support.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::interop {
+
+using fuzzynav::testing::ChildLogs;
+using fuzzynav::testing::ChildProcess;
+using fuzzynav::testing::CommandResult;
+using fuzzynav::testing::read_file;
+using fuzzynav::testing::run_command;
 namespace {
 
 namespace tr = server::transport;
 using tr::Topic;
 
-class TwoProcesses : public testing::TestWithParam<Pairing> {};
+class TwoProcesses : public ::testing::TestWithParam<Pairing> {};
 
 TEST_P(TwoProcesses, KilledRobotLosesLivelinessAtTheService) {
   const Pairing& p = GetParam();
   auto service = tr::make_transport(options_for(p.service_backend, Role::kService, p.domain));
   service->start();
   const std::string id = unique_robot_id("peer-" + p.robot_backend);
-  ChildProcess peer({std::string(FUZZYNAV_BINARY_DIR) + "/bin/interop_peer", p.robot_backend,
-                     std::to_string(p.domain), id},
-                    testing::TempDir() + "peer_" + std::to_string(::getpid()) + ".log");
+  ChildProcess peer(
+      {std::string(FUZZYNAV_BINARY_DIR) + "/bin/interop_peer", p.robot_backend,
+       std::to_string(p.domain), id},
+      ChildLogs{::testing::TempDir() + "peer_" + std::to_string(::getpid()) + ".log"});
   ASSERT_TRUE(wait_until(
       [&] {
         const auto slot = service->inbox().robots().find(id);
@@ -37,7 +45,7 @@ TEST_P(TwoProcesses, KilledRobotLosesLivelinessAtTheService) {
                service->inbox().latest_pose(*slot) != nullptr;
       },
       std::chrono::seconds(15)))
-      << "no input from the robot process: " << peer.log();
+      << "no input from the robot process: " << peer.out();
   EXPECT_GE(service->matched(Topic::kSonar), 1U);
   const tr::EventCounters before = service->counters();
   EXPECT_EQ(before.liveliness_changed, 0U);
@@ -57,12 +65,14 @@ TEST_P(TwoProcesses, KilledRobotLosesLivelinessAtTheService) {
   service->stop();
 }
 
-INSTANTIATE_TEST_SUITE_P(AllPairings, TwoProcesses,
-                         testing::Values(Pairing{"cyclonedds", "cyclonedds", 210},
-                                         Pairing{"fastdds", "cyclonedds", 211},
-                                         Pairing{"cyclonedds", "fastdds", 212},
-                                         Pairing{"fastdds", "fastdds", 213}),
-                         pairing_name<testing::TestParamInfo<Pairing>>);
+INSTANTIATE_TEST_SUITE_P(
+    AllPairings, TwoProcesses,
+    ::testing::Values(Pairing{"cyclonedds", "cyclonedds",
+                              fuzzynav::testing::domains::kLiveliness[0]},
+                      Pairing{"fastdds", "cyclonedds", fuzzynav::testing::domains::kLiveliness[1]},
+                      Pairing{"cyclonedds", "fastdds", fuzzynav::testing::domains::kLiveliness[2]},
+                      Pairing{"fastdds", "fastdds", fuzzynav::testing::domains::kLiveliness[3]}),
+    pairing_name<::testing::TestParamInfo<Pairing>>);
 
 }  // namespace
 }  // namespace fuzzynav::interop

@@ -11,6 +11,7 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/interop/interop_support.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::interop {
 namespace {
@@ -51,7 +52,7 @@ tr::SonarSample full_scan(const std::string& robot_id) {
   return s;
 }
 
-class TransportInterop : public testing::TestWithParam<Pairing> {};
+class TransportInterop : public ::testing::TestWithParam<Pairing> {};
 
 TEST_P(TransportInterop, InputsCommandsAndStatusCrossVendors) {
   const Pairing& p = GetParam();
@@ -259,12 +260,14 @@ TEST_P(TransportInterop, MissedSonarDeadlineIsCountedOnBothSides) {
 }
 
 // Domain ids: two per pairing (round trip, deadline), disjoint from tests/integration.
-INSTANTIATE_TEST_SUITE_P(AllPairings, TransportInterop,
-                         testing::Values(Pairing{"cyclonedds", "cyclonedds", 200},
-                                         Pairing{"fastdds", "cyclonedds", 202},
-                                         Pairing{"cyclonedds", "fastdds", 204},
-                                         Pairing{"fastdds", "fastdds", 206}),
-                         pairing_name<testing::TestParamInfo<Pairing>>);
+INSTANTIATE_TEST_SUITE_P(
+    AllPairings, TransportInterop,
+    ::testing::Values(
+        Pairing{"cyclonedds", "cyclonedds", fuzzynav::testing::domains::kTransportInterop[0]},
+        Pairing{"fastdds", "cyclonedds", fuzzynav::testing::domains::kTransportInterop[2]},
+        Pairing{"cyclonedds", "fastdds", fuzzynav::testing::domains::kTransportInterop[4]},
+        Pairing{"fastdds", "fastdds", fuzzynav::testing::domains::kTransportInterop[6]}),
+    pairing_name<::testing::TestParamInfo<Pairing>>);
 
 }  // namespace
 }  // namespace fuzzynav::interop

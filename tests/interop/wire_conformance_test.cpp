@@ -23,13 +23,20 @@
 #include <utility>
 #include <vector>
 
-#include "tests/interop/child_process.hpp"
 #include "tests/interop/interop_support.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::interop {
+
+using fuzzynav::testing::ChildLogs;
+using fuzzynav::testing::ChildProcess;
+using fuzzynav::testing::CommandResult;
+using fuzzynav::testing::read_file;
+using fuzzynav::testing::run_command;
 namespace {
 
-constexpr int kDomain = 220;
+constexpr int kDomain = fuzzynav::testing::domains::kWireConformance[0];
 // RTPS well-known ports: PB + DG * domain + offsets < PG * participants; 250 ports per domain.
 constexpr int kFirstPort = 7400 + 250 * kDomain;
 constexpr int kLastPort = kFirstPort + 249;
@@ -76,7 +83,7 @@ std::uint32_t hex(const std::string& s) {
 }
 
 std::string temp_path(const std::string& name) {
-  return testing::TempDir() + "wire_" + std::to_string(::getpid()) + "_" + name;
+  return ::testing::TempDir() + "wire_" + std::to_string(::getpid()) + "_" + name;
 }
 
 // One tshark -r pass: one line per packet, fields tab-separated, repeats comma-separated.
@@ -128,21 +135,21 @@ TEST(WireConformance, EpisodeDiscoveryAndUserDataFromBothVendors) {
   const std::string filter =
       "udp portrange " + std::to_string(kFirstPort) + "-" + std::to_string(kLastPort);
   ChildProcess tshark({"tshark", "-n", "-q", "-i", "lo", "-f", filter, "-w", pcap},
-                      temp_path("tshark.log"));
+                      ChildLogs{temp_path("tshark.log")});
   // tshark prints "Capturing on 'Loopback: lo'" once its dumpcap captures, or exits with the
   // reason. Its start-up (dissector tables) takes seconds on a loaded machine: a generous bound.
   const bool capturing = wait_until(
-      [&] { return !tshark.running() || tshark.log().find("Capturing on") != std::string::npos; },
+      [&] { return !tshark.running() || tshark.out().find("Capturing on") != std::string::npos; },
       std::chrono::seconds(90));
-  if (!tshark.running() && not_permitted(tshark.log())) {
-    GTEST_SKIP() << "capture on lo is not permitted here: " << tshark.log();
+  if (!tshark.running() && not_permitted(tshark.out())) {
+    GTEST_SKIP() << "capture on lo is not permitted here: " << tshark.out();
   }
   ASSERT_TRUE(capturing && tshark.running()) << "tshark did not start capturing within 90 s:\n"
-                                             << tshark.log();
+                                             << tshark.out();
 
   const std::string robot = unique_robot_id("wire");
   ChildProcess daemon({kBin + "fuzzynavd", "--config", config, "--backend", "fastdds"},
-                      temp_path("daemon.log"));
+                      ChildLogs{temp_path("daemon.log")});
   // open_field: 10 m past six posts, 60 s timeout; the episode runs in real time (~15 s).
   const CommandResult sim = run_command(
       {kBin + "fuzzynav-sim", "run", "--world", kConfig + "worlds/open_field.txt", "--link", "dds",
@@ -150,7 +157,7 @@ TEST(WireConformance, EpisodeDiscoveryAndUserDataFromBothVendors) {
       std::chrono::seconds(100), temp_path("sim.out"), temp_path("sim.err"));
   std::cout << "wire: fastdds daemon / cyclonedds sim: " << sim.output;
   EXPECT_EQ(sim.status, 0) << sim.output << read_file(temp_path("sim.err")) << "\ndaemon:\n"
-                           << daemon.log();
+                           << daemon.out();
   EXPECT_NE(sim.output.find(": reached after"), std::string::npos)
       << sim.output << read_file(temp_path("sim.err"));
   // The operator path: a Cyclone reader of the Fast DDS daemon's status.
@@ -161,13 +168,13 @@ TEST(WireConformance, EpisodeDiscoveryAndUserDataFromBothVendors) {
   EXPECT_EQ(status.status, 0) << status.output << read_file(temp_path("ctl.err"));
   EXPECT_NE(status.output.find(robot), std::string::npos) << status.output;
   const auto daemon_exit = daemon.stop(SIGTERM, std::chrono::seconds(15));
-  EXPECT_EQ(daemon_exit, std::optional<int>(0)) << daemon.log();
+  EXPECT_EQ(daemon_exit, std::optional<int>(0)) << daemon.out();
 
-  ASSERT_TRUE(tshark.running()) << "tshark stopped before the episode ended:\n" << tshark.log();
+  ASSERT_TRUE(tshark.running()) << "tshark stopped before the episode ended:\n" << tshark.out();
   // SIGINT to the group: tshark and its dumpcap close the file cleanly.
   const auto tshark_exit = tshark.stop_group(SIGINT, std::chrono::seconds(30));
-  ASSERT_EQ(tshark_exit, std::optional<int>(0)) << tshark.log();
-  const std::string tshark_log = tshark.log();
+  ASSERT_EQ(tshark_exit, std::optional<int>(0)) << tshark.out();
+  const std::string tshark_log = tshark.out();
   if (const auto at = tshark_log.find("packets captured"); at != std::string::npos) {
     std::cout << "wire: tshark: " << tshark_log.substr(tshark_log.rfind('\n', at) + 1);
   }

@@ -1,15 +1,15 @@
 // Doorbell: marks, rings and an absolute-deadline park without lost wake-ups.
+#include "server/realtime/doorbell.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <ctime>
 #include <string>
 #include <thread>
 
-#include <ctime>
-
-#include "server/realtime/doorbell.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace fuzzynav::server::realtime {

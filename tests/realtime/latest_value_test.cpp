@@ -1,4 +1,6 @@
 // LatestValue (triple buffer) and LatestTable: the newest value wins, readers see whole values.
+#include "server/realtime/latest_value.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,7 +9,6 @@
 #include <string>
 #include <thread>
 
-#include "server/realtime/latest_value.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace fuzzynav::server::realtime {

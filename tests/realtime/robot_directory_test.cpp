@@ -1,4 +1,6 @@
 // RobotDirectory and its IdIndex: claims, recycling with generations, O(1) refusal and lookup.
+#include "server/realtime/robot_directory.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,7 +9,6 @@
 #include <string>
 #include <thread>
 
-#include "server/realtime/robot_directory.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace fuzzynav::server::realtime {

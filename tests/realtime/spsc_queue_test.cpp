@@ -1,4 +1,6 @@
 // SpscQueue: FIFO, bounded, lock-free and allocation-free.
+#include "server/realtime/spsc_queue.hpp"
+
 #include <gtest/gtest.h>
 
 #include <array>
@@ -7,7 +9,6 @@
 #include <string>
 #include <thread>
 
-#include "server/realtime/spsc_queue.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace fuzzynav::server::realtime {

@@ -28,7 +28,7 @@ add_custom_target(fuzzynav_test_pki DEPENDS ${_pki}/governance.p7s ${_pki}/intru
 
 function(fuzzynav_security_test name domain timeout)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE fuzzynav::transport fuzzynav::options
+  target_link_libraries(${name} PRIVATE fuzzynav::transport fuzzynav::test_support fuzzynav::options
     GTest::gtest GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
   target_compile_definitions(${name} PRIVATE

@@ -57,7 +57,7 @@ TEST_P(PartitionSwitch, MovedWriterNeverFeedsAnotherRobot) {
   ASSERT_NE(publisher, nullptr);
   dds::DataWriter* writer = publisher->create_datawriter_with_profile(topic, "sonar_writer");
   ASSERT_NE(writer, nullptr) << "robot1 may publish sonar in its own partition";
-  ASSERT_TRUE(eventually([&] { return service->matched(Topic::kSonar) == 1; }, 20s));
+  ASSERT_TRUE(wait_until([&] { return service->matched(Topic::kSonar) == 1; }, 20s));
 
   pub_qos.partition().clear();
   pub_qos.partition().push_back("robot2");

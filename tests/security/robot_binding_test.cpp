@@ -54,7 +54,7 @@ std::unique_ptr<server::transport::Transport> matched_robot(const std::string& b
     auto robot =
         start_transport(Role::kRobot, backend, name, robot_identity(name), kTransportDomain);
     // Secure discovery under a loaded ctest -j2 can take tens of seconds.
-    const bool up = eventually(
+    const bool up = wait_until(
         [&] {
           return robot->matched(Topic::kCommand) == 1 && robot->matched(Topic::kSonar) == 1 &&
                  robot->matched(Topic::kPose) == 1;
@@ -77,7 +77,7 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
   auto robot1 = matched_robot(GetParam().robots, "robot1", mixed);
   auto robot2 = matched_robot(GetParam().robots, "robot2", mixed);
   // Each robot's writers match only its own partition's readers, and the reverse.
-  ASSERT_TRUE(eventually(
+  ASSERT_TRUE(wait_until(
       [&] {
         return service->matched(Topic::kSonar) == 2 && service->matched(Topic::kPose) == 2 &&
                service->matched(Topic::kCommand) == 2 && robot1->matched(Topic::kCommand) == 1 &&
@@ -136,8 +136,10 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
   // Each robot reads its own commands and never the other's.
   EXPECT_GT(robot1->counters().received[kIdx(Topic::kCommand)], 0U);
   EXPECT_GT(robot2->counters().received[kIdx(Topic::kCommand)], 0U);
-  EXPECT_FALSE(robot1->inbox().robots().find("robot2").has_value()) << "robot1 read robot2's commands";
-  EXPECT_FALSE(robot2->inbox().robots().find("robot1").has_value()) << "robot2 read robot1's commands";
+  EXPECT_FALSE(robot1->inbox().robots().find("robot2").has_value())
+      << "robot1 read robot2's commands";
+  EXPECT_FALSE(robot2->inbox().robots().find("robot1").has_value())
+      << "robot2 read robot1's commands";
   for (auto* t : {robot2.get(), robot1.get(), service.get()}) {
     t->stop();
   }
@@ -173,10 +175,10 @@ TEST(RobotBindingOff, TopicLevelPermissionsOnly) {
       start_transport(Role::kService, "fastdds", "svc", unbound("fuzzynavd"), kTransportDomain);
   auto robot1 =
       start_transport(Role::kRobot, "fastdds", "robot1", unbound("robot1"), kTransportDomain);
-  ASSERT_TRUE(eventually(
+  ASSERT_TRUE(wait_until(
       [&] { return service->matched(Topic::kSonar) == 1 && robot1->matched(Topic::kCommand) == 1; },
       45s));
-  EXPECT_TRUE(eventually(
+  EXPECT_TRUE(wait_until(
       [&] {
         (void)robot1->outbox().publish(sonar_of("robot2", 1));
         return service->inbox().robots().find("robot2").has_value();

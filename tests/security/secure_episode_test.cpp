@@ -15,8 +15,9 @@
 #include <thread>
 #include <vector>
 
-#include "tests/integration/process.hpp"
 #include "tests/security/secure_fixture.hpp"
+#include "tests/support/child_process.hpp"
+#include "tests/support/wait_until.hpp"
 
 namespace fuzzynav::testing {
 namespace {
@@ -106,7 +107,7 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
   for (const std::string& robot : robots) {
     ChildProcess ctl({bin("fuzzynav-ctl"), "--config", operator_config, "goal", robot, "10", "0",
                       "--tolerance", "0.5", "--timeout", "30"},
-                     dir.file("ctl_" + robot));
+                     logs_at(dir.file("ctl_" + robot)));
     const auto ctl_rc = ctl.wait_exit(40s);
     ASSERT_TRUE(ctl_rc.has_value()) << "fuzzynav-ctl goal hung";
     ASSERT_EQ(*ctl_rc, 0) << ctl.err() << "\ndaemon:\n" << daemon->err();
@@ -121,7 +122,7 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
                                  src("config/worlds/open_field.txt"), "--link", "dds", "--robot-id",
                                  robot, "--no-goal", "--dds-config", config, "--json",
                                  dir.file(robot + ".json")},
-        dir.file("sim_" + robot)));
+        logs_at(dir.file("sim_" + robot))));
   }
   for (std::size_t i = 0; i < sims.size(); ++i) {
     ChildProcess& sim = *sims[i];

@@ -9,11 +9,12 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/integration/daemon_fixture.hpp"
+#include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::testing {
 
-inline constexpr int kTransportDomain = 196;  // test_security_transport
-inline constexpr int kEpisodeDomain = 197;    // test_security_episode
+inline constexpr int kTransportDomain = domains::kSecurityTransport[0];
+inline constexpr int kEpisodeDomain = domains::kSecurityEpisode[0];
 
 inline std::string pki(const std::string& relative) {
   return std::string(FUZZYNAV_TEST_PKI_DIR) + "/" + relative;

@@ -63,7 +63,7 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
                                kTransportDomain);
 
   // The permitted endpoints find each other through authentication and access control.
-  ASSERT_TRUE(eventually(
+  ASSERT_TRUE(wait_until(
       [&] {
         return service->matched(Topic::kSonar) > 0 && service->matched(Topic::kPose) > 0 &&
                service->matched(Topic::kGoal) > 0 && robot->matched(Topic::kCommand) > 0;
@@ -125,7 +125,7 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
   }
 
   // The secured path itself carries robot1's sonar (the zero above is not a dead link).
-  EXPECT_TRUE(eventually(
+  EXPECT_TRUE(wait_until(
       [&] {
         (void)robot->outbox().publish(sonar_of("robot1", ++seq));
         return service->counters().received[kIdx(Topic::kSonar)] > 0;

@@ -30,7 +30,7 @@ struct BarnDrive {
       core::Pose2D p{world.start.x_m + f * (world.goal_m.x() - world.start.x_m),
                      world.start.y_m + f * (world.goal_m.y() - world.start.y_m),
                      world.start.theta_rad};
-      scans[i] = server::testing::ring_sample("barn", i + 1, 1.0);
+      scans[i] = server::testing::sonar_ring("barn", i + 1, 1.0);
       scans[i].reading_count = 32;
       scans[i].received_count = 32;
       sensor.sense(map, p, std::span<core::RangeReading>(scans[i].readings.data(), 32));

@@ -1,5 +1,5 @@
-// The control loop on a fake clock, through the real inbox and outbox (no DDS): appearance, staleness, validation,
-// expiry, overruns and safe stops, configuration swaps.
+// The control loop on a fake clock, through the real inbox and outbox (no DDS): appearance,
+// staleness, validation, expiry, overruns and safe stops, configuration swaps.
 #include "server/control/control_loop.hpp"
 
 #include <gtest/gtest.h>
@@ -14,11 +14,11 @@
 namespace fuzzynav::server::control {
 namespace {
 
-using server::testing::ServicePorts;
 using server::testing::goal_sample;
 using server::testing::pose_sample;
-using server::testing::ring_sample;
+using server::testing::ServicePorts;
 using server::testing::shipped_config;
+using server::testing::sonar_ring;
 using transport::RobotState;
 
 constexpr std::int64_t kMs = 1'000'000;
@@ -54,7 +54,7 @@ struct Fixture {
   }
   // Robot "r1" sends fresh sonar + pose at time t (and a goal once).
   void feed(std::int64_t t, std::uint64_t seq, double range_m = 2.0) {
-    ports.send(ring_sample("r1", seq, range_m), t);
+    ports.send(sonar_ring("r1", seq, range_m), t);
     ports.send(pose_sample("r1", seq, 0.0, 0.0), t);
   }
   const transport::CommandSample& command() {
@@ -143,7 +143,7 @@ TEST(ControlLoop, InvalidSamplesAreCountedAndNeverReachThePlanner) {
   for (const Case& c :
        {Case{"nan", kNan, 16}, Case{"inf", kInf, 16}, Case{"negative", -1.0, 16},
         Case{"beyond bound", 1e6, 16}, Case{"oversized", 2.0, 300}, Case{"empty", 2.0, 0}}) {
-    transport::SonarSample s = ring_sample("r1", seq, 2.0);
+    transport::SonarSample s = sonar_ring("r1", seq, 2.0);
     s.readings[3].range_m = c.range_m;
     s.received_count = c.count;
     s.reading_count = c.count > 256 ? 256 : c.count;
@@ -157,7 +157,7 @@ TEST(ControlLoop, InvalidSamplesAreCountedAndNeverReachThePlanner) {
     ++seq;
   }
   transport::PoseSample bad_pose = pose_sample("r1", seq, kNan, 0.0);
-  f.ports.send(ring_sample("r1", seq, 2.0), t);
+  f.ports.send(sonar_ring("r1", seq, 2.0), t);
   f.ports.send(bad_pose, t);
   f.loop->cycle(t + 1 * kMs);
   EXPECT_EQ(f.command().state, RobotState::kInvalidInput);
@@ -194,7 +194,7 @@ TEST(ControlLoop, RobotExpiresAndComesBackWithFreshState) {
 TEST(ControlLoop, ManyRobotsEachWithTheirOwnState) {
   Fixture f;
   for (const char* id : {"a", "b", "c"}) {
-    f.ports.send(ring_sample(id, 1, 2.0), 0);
+    f.ports.send(sonar_ring(id, 1, 2.0), 0);
     f.ports.send(pose_sample(id, 1, 0.0, 0.0), 0);
   }
   f.ports.send(goal_sample("b", 3.0, 0.0), 0);
@@ -293,7 +293,7 @@ TEST(ControlLoop, EventModeStepsRobotsWhoseScanArrivedAndTheRestOncePerPeriod) {
   f.loaded.config.loop.trigger = config::LoopTrigger::kEvent;
   const std::int64_t period = f.loaded.config.loop.period_ns;
   auto scan = [&](const char* id, std::uint64_t seq, std::int64_t t) {
-    f.ports.send(ring_sample(id, seq, 2.0), t);
+    f.ports.send(sonar_ring(id, seq, 2.0), t);
     f.ports.send(pose_sample(id, seq, 0.0, 0.0), t);
   };
   scan("a", 1, 0);
@@ -347,7 +347,7 @@ class ScanClock final : public MonotonicClock {
       now_ += kGapNs;
       ++sent_;
       last_scan_ns = now_;
-      ports_.send(ring_sample("r1", sent_, 2.0), now_);
+      ports_.send(sonar_ring("r1", sent_, 2.0), now_);
       ports_.send(pose_sample("r1", sent_, 0.0, 0.0), now_);
       last_was_scan_ = true;
       return true;
@@ -406,7 +406,7 @@ TEST(ControlLoop, SilentRobotExpiresAndItsSlotGoesToTheNextNewRobot) {
   const std::int64_t expire = f.loaded.config.robots.expire_ns;
   const char* ids[] = {"a", "b", "c", "d"};
   for (const char* id : ids) {
-    f.ports.send(ring_sample(id, 1, 2.0), 0);
+    f.ports.send(sonar_ring(id, 1, 2.0), 0);
     f.ports.send(pose_sample(id, 1, 0.0, 0.0), 0);
   }
   f.loop->cycle(1 * kMs);
@@ -416,7 +416,7 @@ TEST(ControlLoop, SilentRobotExpiresAndItsSlotGoesToTheNextNewRobot) {
   std::int64_t t = period;
   for (; t <= expire + 2 * period; t += period, ++seq) {
     for (const char* id : {"a", "b", "c"}) {
-      f.ports.send(ring_sample(id, seq, 2.0), t);
+      f.ports.send(sonar_ring(id, seq, 2.0), t);
       f.ports.send(pose_sample(id, seq, 0.0, 0.0), t);
     }
     f.loop->cycle(t + 1 * kMs);
@@ -430,7 +430,7 @@ TEST(ControlLoop, SilentRobotExpiresAndItsSlotGoesToTheNextNewRobot) {
   EXPECT_EQ(f.ports.writer.last_command[7].state, RobotState::kStale);
   EXPECT_TRUE(f.ports.writer.last_command[7].safe_stop);
 
-  f.ports.send(ring_sample("e", 1, 2.0), t);  // a newcomer takes the freed slot
+  f.ports.send(sonar_ring("e", 1, 2.0), t);  // a newcomer takes the freed slot
   f.ports.send(pose_sample("e", 1, 0.0, 0.0), t);
   f.loop->cycle(t + 1 * kMs);
   EXPECT_EQ(f.ports.inbox.robots().find("e"), 3U);
@@ -456,12 +456,12 @@ TEST(ControlLoop, TenThousandIdsEvictOnlyStaleRobotsAndTheLiveOnesAreServedThrou
   std::uint64_t cycles = 0;
   for (std::uint64_t seq = 1; next_id < 10'000; ++seq, t += period, ++cycles) {
     for (const char* id : {"a", "b"}) {
-      f.ports.send(ring_sample(id, seq, 2.0), t);
+      f.ports.send(sonar_ring(id, seq, 2.0), t);
       f.ports.send(pose_sample(id, seq, 0.0, 0.0), t);
     }
     for (int k = 0; k < 50; ++k, ++next_id) {
       const std::string id = "flood" + std::to_string(next_id);
-      f.ports.send(ring_sample(id.c_str(), 1, 2.0), t);
+      f.ports.send(sonar_ring(id.c_str(), 1, 2.0), t);
     }
     f.loop->cycle(t + 1 * kMs);
     f.ports.drain();
@@ -501,7 +501,7 @@ TEST(ControlLoop, SenderStampsJumpingAnHourDoNotChangeFreshness) {
   constexpr std::int64_t kHourNs = 3'600'000'000'000;
   std::int64_t t = 0;
   for (std::uint64_t seq = 1; seq <= 40; ++seq, t += period) {
-    transport::SonarSample s = ring_sample("r1", seq, 2.0);
+    transport::SonarSample s = sonar_ring("r1", seq, 2.0);
     transport::PoseSample p = pose_sample("r1", seq, 0.0, 0.0);
     s.stamp_ns = p.stamp_ns = (seq % 2 == 0 ? kHourNs : -kHourNs) + t;
     f.ports.send(s, t);

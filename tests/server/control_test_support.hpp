@@ -7,6 +7,7 @@
 #include "core/planner/planner_factory.hpp"
 #include "server/config/daemon_config.hpp"
 #include "server/transport/samples.hpp"
+#include "tests/support/sonar_ring.hpp"
 
 namespace fuzzynav::server::testing {
 
@@ -40,24 +41,6 @@ inline transport::GoalSample goal_sample(const char* id, double x_m, double y_m)
   return g;
 }
 
-// A 16-reading ring that sees a wall `range_m` away in every direction.
-inline transport::SonarSample ring_sample(const char* id, std::uint64_t seq, double range_m) {
-  transport::SonarSample s;
-  s.robot_id = id;
-  s.seq = seq;
-  s.stamp_ns = static_cast<std::int64_t>(seq) * 1000;
-  s.reading_count = 16;
-  s.received_count = 16;
-  for (std::size_t i = 0; i < 16; ++i) {
-    core::RangeReading& r = s.readings[i];
-    r.bearing_rad = -3.14159 + 0.3926991 * static_cast<double>(i);
-    r.range_m = range_m;
-    r.min_range_m = 0.1;
-    r.max_range_m = 5.0;
-    r.cone_width_rad = 0.26;
-    r.valid = true;
-  }
-  return s;
-}
+using fuzzynav::testing::sonar_ring;
 
 }  // namespace fuzzynav::server::testing

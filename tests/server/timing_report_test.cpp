@@ -17,11 +17,11 @@
 namespace fuzzynav::server::control {
 namespace {
 
-using server::testing::ServicePorts;
 using server::testing::goal_sample;
 using server::testing::pose_sample;
-using server::testing::ring_sample;
+using server::testing::ServicePorts;
 using server::testing::shipped_config;
+using server::testing::sonar_ring;
 
 constexpr std::int64_t kMs = 1'000'000;
 
@@ -86,7 +86,7 @@ TEST(TimingReport, LoopReportCountsEveryCycleAndIsWrittenToAFile) {
   ports.send(goal_sample("r1", 5.0, 0.0), 0);
   for (int k = 0; k < 40; ++k) {
     const std::int64_t t = k * 50 * kMs;
-    ports.send(ring_sample("r1", static_cast<std::uint64_t>(k + 1), 2.0), t);
+    ports.send(sonar_ring("r1", static_cast<std::uint64_t>(k + 1), 2.0), t);
     ports.send(pose_sample("r1", static_cast<std::uint64_t>(k + 1), 0.0, 0.0), t);
     loop.cycle(t + kMs);
     // Cycle k+1 wakes 1 ms late and takes 2 ms, but k == 30 runs 45 ms: one overrun.

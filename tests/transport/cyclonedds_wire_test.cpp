@@ -1,9 +1,8 @@
 // Cyclone DDS wire conversion (server/cyclonedds/wire.hpp): every sample type survives
 // sample -> wire message -> sample unchanged, and the sonar buffer is lent, not allocated.
-#include "server/cyclonedds/wire.hpp"
-
 #include <gtest/gtest.h>
 
+#include "server/cyclonedds/wire.hpp"
 #include "tests/support/alloc_counter.hpp"
 #include "tests/transport/wire_samples.hpp"
 

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "server/transport/transport.hpp"
+#include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::transport {
 namespace {
@@ -58,10 +58,10 @@ TEST(EndpointPlan, EachRoleWithoutTheBinding) {
 
 TEST(EndpointPlan, TheServiceServesEachBoundRobotInItsOwnPartition) {
   const EndpointPlan plan = plan_endpoints(Role::kService, bound({"robot1", "robot2"}));
-  EXPECT_EQ(describe(plan), (Lines{"goal reader", "status writer", "cmd writer [robot1] #0",
-                                   "sonar reader [robot1] #0", "pose reader [robot1] #0",
-                                   "cmd writer [robot2] #1", "sonar reader [robot2] #1",
-                                   "pose reader [robot2] #1"}));
+  EXPECT_EQ(describe(plan),
+            (Lines{"goal reader", "status writer", "cmd writer [robot1] #0",
+                   "sonar reader [robot1] #0", "pose reader [robot1] #0", "cmd writer [robot2] #1",
+                   "sonar reader [robot2] #1", "pose reader [robot2] #1"}));
   EXPECT_EQ(plan.robots, (Lines{"robot1", "robot2"}));
   EXPECT_EQ(plan.command_writer, (std::vector<std::size_t>{2, 5}));
   EXPECT_FALSE(plan.writer[index(Topic::kCommand)].has_value());
@@ -80,8 +80,7 @@ TEST(EndpointPlan, ABoundRobotPutsEveryEndpointInItsPartition) {
 TEST(EndpointPlan, PartitionsThatCannotNameOneRobotAreRefused) {
   EXPECT_THROW((void)plan_endpoints(Role::kService, bound({"robot*"})), TransportError);
   EXPECT_THROW((void)plan_endpoints(Role::kRobot, bound({}, "")), TransportError);
-  EXPECT_THROW((void)plan_endpoints(Role::kService, bound({std::string(64, 'x')})),
-               TransportError);
+  EXPECT_THROW((void)plan_endpoints(Role::kService, bound({std::string(64, 'x')})), TransportError);
 }
 
 }  // namespace

@@ -1,9 +1,8 @@
 // Fast DDS wire conversion (server/fastdds/wire.hpp): every sample type survives
 // sample -> wire message -> sample unchanged; an oversized scan keeps its received count.
-#include "server/fastdds/wire.hpp"
-
 #include <gtest/gtest.h>
 
+#include "server/fastdds/wire.hpp"
 #include "tests/transport/wire_samples.hpp"
 
 namespace fuzzynav::server::fastdds {

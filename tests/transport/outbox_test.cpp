@@ -3,6 +3,8 @@
 // writes that cycle's command itself; a control thread that never parks, a periodic loop,
 // leaves every write to the publisher thread). Every command is written exactly once either
 // way, nothing is written after stop, and publishing never allocates.
+#include "server/transport/outbox.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -12,7 +14,6 @@
 #include <thread>
 
 #include "server/transport/inbox.hpp"
-#include "server/transport/outbox.hpp"
 #include "tests/support/alloc_counter.hpp"
 
 namespace fuzzynav::server::transport {
@@ -86,8 +87,8 @@ std::int64_t now_ns() {
 
 // The control thread of an event-triggered loop: park, answer the newest scan, park again.
 // `park` false: a periodic loop, which polls and never parks on the doorbell.
-void control_thread(Ports& t, const std::atomic<bool>& stop, bool park,
-                    std::atomic<int>& handoffs, std::atomic<std::uint64_t>& allocations) {
+void control_thread(Ports& t, const std::atomic<bool>& stop, bool park, std::atomic<int>& handoffs,
+                    std::atomic<std::uint64_t>& allocations) {
   realtime::Doorbell& bell = t.inbox.sonar_doorbell();
   std::uint32_t served = bell.rings();
   std::uint64_t answered = 0;
@@ -195,7 +196,7 @@ TEST(ReplyOnReceive, NothingIsWrittenAfterStop) {
   c.robot_id.assign("r1");
   c.sonar_seq = 1;
   (void)t.outbox.publish(c);  // queued, but the writer side is gone
-  t.send_scan(1);      // wakes the parked thread; the listener must not write after stop
+  t.send_scan(1);             // wakes the parked thread; the listener must not write after stop
   control.join();
   EXPECT_EQ(t.writer.by_listener.load() + t.writer.by_other.load(), 0);
 }

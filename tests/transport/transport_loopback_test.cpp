@@ -10,20 +10,13 @@
 
 #include "server/transport/config_search.hpp"
 #include "server/transport/transport.hpp"
+#include "tests/support/domain_ids.hpp"
+#include "tests/support/wait_until.hpp"
 
 namespace fuzzynav::server::transport {
 namespace {
 
-bool wait_until(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < end) {
-    if (done()) {
-      return true;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return done();
-}
+using fuzzynav::testing::wait_until;
 
 TransportOptions options_for(Role role, int domain) {
   TransportOptions o;
@@ -37,7 +30,7 @@ TransportOptions options_for(Role role, int domain) {
 }
 
 TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
-  constexpr int kDomain = 151;
+  constexpr int kDomain = fuzzynav::testing::domains::kTransportLoopback[0];
   auto service = make_transport(options_for(Role::kService, kDomain));
   auto robot = make_transport(options_for(Role::kRobot, kDomain));
   service->start();
@@ -113,7 +106,8 @@ TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
   EXPECT_FALSE(got_cmd->safe_stop);
 
   // `published` counts after the write: read it once the outbox has drained.
-  ASSERT_TRUE(wait_until([&] { return service->outbox().empty(); }, std::chrono::milliseconds(5000)));
+  ASSERT_TRUE(
+      wait_until([&] { return service->outbox().empty(); }, std::chrono::milliseconds(5000)));
   const EventCounters c = service->counters();
   EXPECT_GE(c.received[static_cast<std::size_t>(Topic::kSonar)], 1U);
   EXPECT_GE(c.published[static_cast<std::size_t>(Topic::kCommand)], 1U);
@@ -125,7 +119,7 @@ TEST(TransportLoopback, RobotInputsReachTheServiceAndCommandsComeBack) {
 }
 
 TEST(TransportLoopback, TheFirstParticipantOfAProcessRunsOnTheXmlProfile) {
-  constexpr int kDomain = 153;
+  constexpr int kDomain = fuzzynav::testing::domains::kTransportLoopback[2];
   auto t = make_transport(options_for(Role::kOperator, kDomain));
   t->start();
   namespace dds = eprosima::fastdds::dds;

@@ -30,13 +30,14 @@ add_executable(fuzzynav-bench
 target_include_directories(fuzzynav-bench PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
 target_compile_definitions(fuzzynav-bench PRIVATE FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ${_pong_defs})
-target_link_libraries(fuzzynav-bench PRIVATE ${_pong_libs} fuzzynav::transport fuzzynav::util
+target_link_libraries(fuzzynav-bench PRIVATE ${_pong_libs} fuzzynav::transport fuzzynav::test_support fuzzynav::util
   CLI11::CLI11 yaml-cpp fuzzynav::options)
 add_dependencies(fuzzynav-bench fuzzynavd)
 
 # The tool's own arithmetic (percentiles, cyclictest parse, JSON, SVG).
 fuzzynav_add_gtest(NAME bench_latency_tools_test LABEL unit
-  SOURCES bench_tools_test.cpp distribution.cpp report.cpp cyclictest.cpp)
+  SOURCES bench_tools_test.cpp distribution.cpp report.cpp cyclictest.cpp
+  LIBS fuzzynav::test_support)
 
 # bench-smoke: each mode for a few seconds against the real daemon, so the tool keeps working
 # (the figures come from full runs: README, Benchmarks). A run passes when the tool completes

@@ -308,7 +308,8 @@ DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings
     throw std::runtime_error(daemon + ": no such file (build the fuzzynavd target, or --daemon)");
   }
   process_ = std::make_unique<testing::ChildProcess>(
-      std::vector<std::string>{daemon, "--config", config_path_}, dir.file(tag + "_fuzzynavd"));
+      std::vector<std::string>{daemon, "--config", config_path_},
+      testing::logs_at(dir.file(tag + "_fuzzynavd")));
 }
 
 std::optional<int> DaemonRun::stop() {

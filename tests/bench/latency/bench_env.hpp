@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "server/transport/transport.hpp"
-#include "tests/integration/process.hpp"
+#include "tests/support/child_process.hpp"
 
 namespace fuzzynav::bench {
 

@@ -61,7 +61,7 @@ Cyclictest::Cyclictest(int priority, std::int64_t period_us, int seconds, std::i
       std::vector<std::string>{exe, "-m", "-p", std::to_string(priority), "-i",
                                std::to_string(period_us), "-D", std::to_string(seconds), "-q", "-h",
                                std::to_string(hist_max_us), "-t1"},
-      log_prefix);
+      testing::logs_at(log_prefix));
 }
 
 CyclictestResult Cyclictest::finish(double timeout_s) {

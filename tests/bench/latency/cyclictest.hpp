@@ -7,7 +7,7 @@
 #include <string>
 
 #include "tests/bench/latency/distribution.hpp"
-#include "tests/integration/process.hpp"
+#include "tests/support/child_process.hpp"
 
 namespace fuzzynav::bench {
 

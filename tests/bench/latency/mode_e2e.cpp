@@ -288,7 +288,7 @@ std::pair<PathResult, PathResult> run_raw_and_event(const BenchOptions& options,
   testing::ChildProcess pong(
       {self_dir() + "/fuzzynav-bench", "pong", "--backend", s.backend, "--qos", s.qos_file,
        "--domain", std::to_string(domain), "--prefix", kRawPrefix},
-      dir.file("pong_" + s.backend + "_" + s.transport));
+      testing::logs_at(dir.file("pong_" + s.backend + "_" + s.transport)));
   DaemonRun daemon(o, daemon_settings(options, s, "event"), dir,
                    "e2e_" + s.backend + "_" + s.transport + "_event");
   cpus.for_client();

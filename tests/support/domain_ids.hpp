@@ -1,0 +1,53 @@
+#pragma once
+// DDS domain ids of the tests, handed out here and nowhere else: each test file owns a block,
+// the blocks are checked disjoint at compile time, so tests running side by side (ctest -j)
+// never share a domain. fuzzynav-sim without a config uses domain 0 (held by a ctest
+// resource lock instead); fuzzynav-bench picks 100..229 from its pid and is not run by ctest.
+#include <array>
+#include <cstddef>
+
+namespace fuzzynav::testing::domains {
+
+struct Block {
+  int first;
+  int count;
+  [[nodiscard]] constexpr int operator[](int i) const { return first + i; }
+};
+
+inline constexpr Block kTransportLoopback{151, 3};
+inline constexpr Block kDaemon{161, 8};
+inline constexpr Block kClosedLoop{174, 1};
+inline constexpr Block kEventMode{175, 1};
+inline constexpr Block kRobotChurn{176, 1};
+inline constexpr Block kFaultInjection{177, 4};
+inline constexpr Block kSecurityTransport{196, 1};  // several binaries: a ctest resource lock
+inline constexpr Block kSecurityEpisode{197, 1};
+inline constexpr Block kTransportInterop{200, 8};  // two per pairing
+inline constexpr Block kLiveliness{210, 4};
+inline constexpr Block kWireConformance{220, 1};
+inline constexpr Block kCycloneConfig{229, 1};
+
+namespace detail {
+inline constexpr std::array kBlocks = {kTransportLoopback, kDaemon,          kClosedLoop,
+                                       kEventMode,         kRobotChurn,      kFaultInjection,
+                                       kSecurityTransport, kSecurityEpisode, kTransportInterop,
+                                       kLiveliness,        kWireConformance, kCycloneConfig};
+constexpr bool disjoint() {
+  for (std::size_t i = 0; i < kBlocks.size(); ++i) {
+    if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {
+      return false;
+    }
+    for (std::size_t j = i + 1; j < kBlocks.size(); ++j) {
+      const Block& a = kBlocks[i];
+      const Block& b = kBlocks[j];
+      if (a.first < b.first + b.count && b.first < a.first + a.count) {
+        return false;
+      }
+    }
+  }
+  return true;
+}
+}  // namespace detail
+static_assert(detail::disjoint(), "two test files share a DDS domain id");
+
+}  // namespace fuzzynav::testing::domains
