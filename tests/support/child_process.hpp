@@ -13,8 +13,8 @@ namespace fuzzynav::testing {
 
 // Where a child's stdout and stderr go; `err` empty: into `out` as well.
 struct ChildLogs {
-  std::string out;
-  std::string err;
+  std::string out{};
+  std::string err{};
 };
 // PREFIX.out and PREFIX.err.
 inline ChildLogs logs_at(const std::string& prefix) {
