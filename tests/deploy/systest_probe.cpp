@@ -169,8 +169,8 @@ int watch(const std::string& config, const std::string& robot, const std::string
       p.robot_id.assign(robot);
       p.seq = seq;
       p.stamp_ns = now;
-      (void)transport->publish(p);
-      (void)transport->publish(free_sweep(robot, seq));
+      (void)transport->outbox().publish(p);
+      (void)transport->outbox().publish(free_sweep(robot, seq));
       next_send_ns = now + 100'000'000;
     }
     // The goal is reliable and transient local: re-sent every 2 s, so a restarted service that
@@ -181,11 +181,11 @@ int watch(const std::string& config, const std::string& robot, const std::string
       g.seq = 1;
       g.stamp_ns = now;
       g.goal = {goal_x, goal_y, 0.3, true};
-      (void)transport->publish(g);
+      (void)transport->outbox().publish(g);
       next_goal_ns = now + 2'000'000'000;
     }
-    if (const auto slot = transport->robots().find(robot)) {
-      if (const CommandSample* c = transport->latest_command(*slot);
+    if (const auto slot = transport->inbox().robots().find(robot)) {
+      if (const CommandSample* c = transport->inbox().latest_command(*slot);
           c != nullptr && c->seq != last_seq) {
         last_seq = c->seq;
         std::fprintf(log, "%lld %llu %s %d %.4f %.4f\n", static_cast<long long>(monotonic_ns()),
