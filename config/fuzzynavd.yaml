@@ -36,3 +36,4 @@ dds:
   cyclonedds_config: qos/cyclonedds.xml
   topic_prefix: fuzzynav
   participant_name: fuzzynavd
+  shared_memory: false           # Fast DDS SHM beside UDP: only for clients of the same user

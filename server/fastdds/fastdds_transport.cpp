@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "fuzzynav_msgsPubSubTypes.h"
+#include "server/fastdds/participant_transports.hpp"
 #include "server/fastdds/security_properties.hpp"
 #include "server/fastdds/wire.hpp"
 #include "server/transport/backends.hpp"
@@ -201,6 +202,9 @@ void FastDdsTransport::open() {
     pqos = factory->get_default_participant_qos();
   }
   pqos.name(options().participant_name);
+  if (!options().shared_memory) {
+    drop_shared_memory(pqos, options().qos_file);
+  }
   if (options().security.enabled) {
     add_security_properties(pqos, options().security);
   }

@@ -24,6 +24,13 @@ void add_transport_params(params::Schema& schema) {
   schema.add(
       params::text("dds.topic_prefix", "fuzzynav", "topics are PREFIX/sonar, PREFIX/cmd, ..."));
   schema.add(params::text("dds.participant_name", "fuzzynavd", "participant name of the service"));
+  schema.add(params::boolean(
+      "dds.shared_memory", false,
+      "Fast DDS: keep the profile's shared-memory transport beside UDP (same-host data without "
+      "sockets). Fast DDS 2.9 creates its segments mode 0644, so only processes of the same user "
+      "can use them, and a client holding a killed service's ports gets nothing from its "
+      "restart: off (UDP on loopback only) for a service whose clients run as other users. "
+      "Cyclone DDS: no effect (0.10 has no shared memory without iceoryx)"));
   schema.add(params::boolean("dds.reply_on_receive", true,
                              "event mode: the DDS listener whose scan woke the control thread "
                              "writes that cycle's command (false: the publisher thread writes "
@@ -130,6 +137,7 @@ TransportOptions transport_options_from(const params::ParamValues& values, Role 
     values.fail("dds.topic_prefix", "must not be empty");
   }
   o.participant_name = values.text("dds.participant_name");
+  o.shared_memory = values.boolean("dds.shared_memory");
   o.reply_on_receive = values.boolean("dds.reply_on_receive");
   o.hop_trace = values.boolean("dds.hop_trace");
   if (role != Role::kService) {

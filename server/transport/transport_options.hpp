@@ -20,6 +20,10 @@ struct TransportOptions {
   std::string participant_name = "fuzzynav";
   Role role = Role::kService;
   std::size_t max_robots = 64;
+  // Fast DDS: false drops the profile's shared-memory transports (UDP only). true here keeps
+  // the profile as written (tests and benchmarks choose through the profile file); the config
+  // key dds.shared_memory defaults to false.
+  bool shared_memory = true;
   bool reply_on_receive = true;  // dds.reply_on_receive (Outbox::ring_and_reply)
   bool hop_trace = false;        // dds.hop_trace (hop_trace.hpp)
   SecurityOptions security;      // off by default

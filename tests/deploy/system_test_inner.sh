@@ -8,10 +8,12 @@
 #              control thread at SCHED_FIFO 50 (configured) through LimitRTPRIO=90 (where PID 1
 #              can raise rlimits; else NOT CHECKED, with the reason); a copy of the unit runs
 #              the probe's syscheck (filter, address families, W+X)
-#   loop       fuzzynav-sim drives a robot over DDS (Fast DDS, shared memory) to the goal
-#   watchdog   SIGSTOP during a second episode (UDP robot): killed after WatchdogSec,
-#              restarted after RestartSec; the robot stops on stale commands meanwhile, drives
-#              on after, arrives (a shared-memory stand-in robot: KNOWN ISSUE when it is not)
+#   loop       fuzzynav-sim, run as another user than the service's, drives a robot over DDS
+#              (Fast DDS, the shipped config: UDP on loopback) to the goal
+#   watchdog   SIGSTOP during a second episode: killed after WatchdogSec, restarted after
+#              RestartSec; the robot stops on stale commands meanwhile, drives on after,
+#              arrives; a stand-in robot whose own participant has shared memory on gets
+#              commands from the restarted service too
 #   reload     `systemctl reload`: mirrored goal rules take effect; a broken rule file keeps
 #              the old rules and the journal says why; the restored file applies again
 #   stop       `systemctl stop`: the robot's last command is the shutdown stop; exit 0
@@ -117,10 +119,10 @@ check_rt() {  # unit: the control thread's policy as the machine allows (RT_FULL
     pass "$1: control thread $tid SCHED_OTHER (this machine cannot grant LimitRTPRIO, see above)"
   fi
 }
-# The DDS clients (simulator, probe) run as the service's user: Fast DDS 2.9 creates its
-# shared-memory ports 0644, so the service (user fuzzynav) cannot answer a client of another
-# user over shared memory and discovery never completes (README, Deployment).
-as_client() { setpriv --reuid=fuzzynav --regid=fuzzynav --init-groups -- "$@"; }
+# The DDS clients (simulator, probe) run as a user of their own, as robots and operators do:
+# the service (user fuzzynav) must answer them (dds.shared_memory: false, README Deployment).
+CLIENT=fuzzynav-systest-client
+as_client() { setpriv --reuid="$CLIENT" --regid="$CLIENT" --init-groups -- "$@"; }
 probe_bg() {  # config log robot [drive X Y]
   local cfg=$1 log=$2 robot=$3
   shift 3
@@ -148,7 +150,8 @@ timeout 120 dpkg -i "$S"/old/fuzzynav_*.deb >"$S/dpkg-install.log" 2>&1 ||
 version=$(dpkg-query -W -f='${Version}' fuzzynav)
 uid=$(id -u fuzzynav) || fail "no user fuzzynav after install (sysusers.d)"
 pass "fuzzynav $version installed; user fuzzynav uid $uid"
-install -d -o fuzzynav -g fuzzynav "$O"
+id -u "$CLIENT" >/dev/null 2>&1 || useradd --system --no-create-home --shell /usr/sbin/nologin "$CLIENT"
+install -d -o "$CLIENT" -g "$CLIENT" "$O"
 # The configured real-time settings (conffile edit, kept across the upgrade below).
 sed -i -e "s/^  sched_fifo_priority: 0 /  sched_fifo_priority: $RT_PRIORITY /" \
   -e "s/^  mlockall: false/  mlockall: true/" "$conf"
@@ -264,23 +267,23 @@ check_rt fuzzynavd
 
 # --------------------------------------------------------------------------------------------
 phase loop
-# A local robot with the shipped configuration: shared memory and UDP on loopback.
+# A local robot of another user with the shipped configuration (UDP on loopback).
 as_client timeout 120 fuzzynav-sim --config /etc/fuzzynav/sim.yaml run --world "$world" --link dds \
   --backend fastdds --daemon-config "$conf" --robot-id local-robot --json "$O/episode-local.json" \
-  >"$O/sim-local.log" 2>&1 || fail "fuzzynav-sim (shared memory) failed: $(cat "$O/sim-local.log")"
+  >"$O/sim-local.log" 2>&1 || fail "fuzzynav-sim (user $CLIENT) failed: $(cat "$O/sim-local.log")"
 [[ $(jq -r .outcome "$O/episode-local.json") == reached ]] || fail "local robot: $(cat "$O/sim-local.log")"
-pass "closed loop over DDS (Fast DDS, shared memory): $(cat "$O/sim-local.log")"
+pass "closed loop over DDS (Fast DDS, UDP, client user $CLIENT, service user fuzzynav): $(cat "$O/sim-local.log")"
 
 phase watchdog
-# The robot of this episode talks UDP only (as a robot on the network does): after a kill,
-# shared memory with the restarted service fails (the known issue reported below).
-udp=$O/udp
-cp -r /etc/fuzzynav "$udp"
-awk '/<userTransports>/ { u = 1 } /<\/userTransports>/ { u = 0 } !(u && /fuzzynav_shm/)' \
-  /etc/fuzzynav/qos/fastdds_profiles.xml >"$udp/qos/fastdds_profiles.xml"
-chown -R fuzzynav: "$udp"
-grep -c fuzzynav_shm "$udp/qos/fastdds_profiles.xml" | grep -qx 1 || fail "could not derive the UDP-only client profile"
-rconf=$udp/fuzzynavd.yaml
+# The episode's robot has the shipped configuration; the stand-in robot's participant has
+# shared memory on (dds.shared_memory: true in its copy): the service, without it, answers both
+# over UDP, through the kill and after the restart.
+shmdir=$O/shm
+cp -r /etc/fuzzynav "$shmdir"
+sed -i 's/^  shared_memory: false/  shared_memory: true/' "$shmdir/fuzzynavd.yaml"
+grep -q '^  shared_memory: true' "$shmdir/fuzzynavd.yaml" || fail "could not write the shared-memory client config"
+chown -R "$CLIENT": "$shmdir"
+rconf=$conf
 rm -f "$O/cmd-robot.log"
 probe_bg "$rconf" "$O/cmd-robot.log" sys-robot >/dev/null
 as_client timeout 120 fuzzynav-sim --config /etc/fuzzynav/sim.yaml run --world "$world" --link dds \
@@ -290,9 +293,9 @@ sim_pid=$!
 bg_pids+=("$sim_pid")
 moving() { log_since "$O/cmd-robot.log" 0 | awk '$3 == "active" && $5 > 0.3 { f = 1 } END { exit !f }'; }
 wait_until 30 moving || fail "the robot is not driving 30 s after the simulator started"
-# ... and a stand-in robot on shared memory (the shipped profile), connected through the kill.
+# ... and the stand-in robot with shared memory on, connected through the kill.
 rm -f "$O/cmd-shm.log"
-shm_pid=$(probe_bg "$conf" "$O/cmd-shm.log" shm-robot --drive 5 0)
+shm_pid=$(probe_bg "$shmdir/fuzzynavd.yaml" "$O/cmd-shm.log" shm-robot --drive 5 0)
 wait_until 10 test -s "$O/cmd-shm.log" || fail "no command for the shared-memory stand-in robot"
 sleep 1
 old_pid=$(main_pid fuzzynavd)
@@ -320,14 +323,12 @@ d_restart=$((t_sched - t_exit))
 [[ $(prop fuzzynavd NRestarts) == $((restarts_before + 1)) ]] || fail "NRestarts $(prop fuzzynavd NRestarts)"
 pass "SIGSTOP: watchdog timeout after $(us_to_s $d_wd) s, SIGABRT, restart $(us_to_s $d_restart) s after the exit, READY again $(us_to_s $((t_back - t_stop))) s after SIGSTOP"
 check_rt fuzzynavd
-# Known issue (reported, not failed): shared-memory clients after the kill.
+# The client with shared memory on, connected through the kill (it got nothing from the
+# restarted service while the service too had shared memory on).
 shm_after() { [[ -n $(log_since "$O/cmd-shm.log" "$t_back") ]]; }
-if wait_until 6 shm_after; then
-  pass "the shared-memory robot gets commands from the restarted service too"
-else
-  echo "  KNOWN ISSUE: the robot on shared memory (shipped Fast DDS profile), connected through the"
-  echo "    kill, gets no command from the restarted service within 6 s (the UDP robot does)."
-fi
+wait_until 6 shm_after ||
+  fail "the stand-in robot with shared memory on got no command from the restarted service within 6 s"
+pass "the stand-in robot with shared memory on gets commands from the restarted service too"
 kill -TERM "$shm_pid" 2>/dev/null || true
 timeout 100 tail --pid="$sim_pid" -f /dev/null || fail "the episode did not end within 100 s"
 wait "$sim_pid" || fail "fuzzynav-sim failed: $(cat "$O/sim.log")"

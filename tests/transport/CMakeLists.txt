@@ -8,7 +8,9 @@ fuzzynav_add_gtest(NAME test_transport_ports LABEL unit
   LIBS fuzzynav::transport fuzzynav::alloc_counter)
 if(TARGET fuzzynav_transport_fastdds)
   fuzzynav_add_gtest(NAME test_transport_fastdds_wire LABEL unit
-    SOURCES fastdds_wire_test.cpp ${PROJECT_SOURCE_DIR}/server/fastdds/wire.cpp
+    SOURCES fastdds_wire_test.cpp fastdds_transports_test.cpp
+            ${PROJECT_SOURCE_DIR}/server/fastdds/wire.cpp
+            ${PROJECT_SOURCE_DIR}/server/fastdds/participant_transports.cpp
     LIBS fuzzynav::transport_core fuzzynav::idl_fastdds)
 endif()
 if(TARGET fuzzynav_transport_cyclonedds)

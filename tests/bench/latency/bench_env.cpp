@@ -297,7 +297,8 @@ DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings
       << "  fastdds_profiles: " << profiles << "\n"
       << "  cyclonedds_config: " << source_path("config/qos/cyclonedds.xml") << "\n"
       << "  topic_prefix: fuzzynav\n"
-      << "  participant_name: fuzzynavd_bench\n";
+      << "  participant_name: fuzzynavd_bench\n"
+      << "  shared_memory: true\n";  // the transports are the profile file's choice
   cfg.close();
   if (!cfg) {
     throw std::runtime_error(config_path_ + ": cannot write");

@@ -1,0 +1,81 @@
+// dds.shared_memory: false on a Fast DDS participant (server/fastdds/participant_transports.hpp):
+// the shipped profile's SHM transport goes, UDP stays; the built-in set becomes UDPv4; a
+// participant with nothing but shared memory is refused with the profile file's name.
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <memory>
+#include <string>
+
+#include "server/fastdds/participant_transports.hpp"
+#include "server/transport/transport_options.hpp"
+
+namespace fuzzynav::server::fastdds {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastdds::rtps;
+
+int count_shm(const dds::DomainParticipantQos& q) {
+  int n = 0;
+  for (const auto& d : q.transport().user_transports) {
+    n += std::dynamic_pointer_cast<rtps::SharedMemTransportDescriptor>(d) != nullptr ? 1 : 0;
+  }
+  return n;
+}
+
+int count_udp(const dds::DomainParticipantQos& q) {
+  int n = 0;
+  for (const auto& d : q.transport().user_transports) {
+    n += std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(d) != nullptr ? 1 : 0;
+  }
+  return n;
+}
+
+TEST(FastDdsTransports, TheShippedProfileLosesItsSharedMemoryAndKeepsUdp) {
+  const std::string profiles = FUZZYNAV_SOURCE_DIR "/config/qos/fastdds_profiles.xml";
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  ASSERT_EQ(factory->load_XML_profiles_file(profiles), ReturnCode_t::RETCODE_OK);
+  ASSERT_EQ(factory->load_profiles(), ReturnCode_t::RETCODE_OK);
+  dds::DomainParticipantQos q = factory->get_default_participant_qos();
+  ASSERT_FALSE(q.transport().use_builtin_transports);
+  ASSERT_EQ(count_shm(q), 1);  // the profile as shipped: SHM and UDP on loopback
+  ASSERT_EQ(count_udp(q), 1);
+  drop_shared_memory(q, profiles);
+  EXPECT_EQ(count_shm(q), 0);
+  ASSERT_EQ(q.transport().user_transports.size(), 1U);
+  EXPECT_EQ(count_udp(q), 1);
+  // The profile's own UDP descriptor (its 127.0.0.1 whitelist), not a default one.
+  const auto kept = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(
+      q.transport().user_transports.front());
+  ASSERT_NE(kept, nullptr);
+  ASSERT_EQ(kept->interfaceWhiteList.size(), 1U);
+  EXPECT_EQ(kept->interfaceWhiteList.front(), "127.0.0.1");
+}
+
+TEST(FastDdsTransports, TheBuiltInSetBecomesUdpAlone) {
+  dds::DomainParticipantQos q;
+  ASSERT_TRUE(q.transport().use_builtin_transports);
+  drop_shared_memory(q, "");
+  EXPECT_FALSE(q.transport().use_builtin_transports);
+  EXPECT_EQ(count_shm(q), 0);
+  EXPECT_EQ(count_udp(q), 1);
+}
+
+TEST(FastDdsTransports, SharedMemoryAloneIsRefusedNamingTheProfile) {
+  dds::DomainParticipantQos q;
+  q.transport().use_builtin_transports = false;
+  q.transport().user_transports.push_back(std::make_shared<rtps::SharedMemTransportDescriptor>());
+  try {
+    drop_shared_memory(q, "my_profiles.xml");
+    FAIL() << "no error";
+  } catch (const transport::TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("my_profiles.xml"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("dds.shared_memory"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace fuzzynav::server::fastdds
