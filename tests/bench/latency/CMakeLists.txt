@@ -40,20 +40,22 @@ fuzzynav_add_gtest(NAME bench_latency_tools_test LABEL unit
   LIBS fuzzynav::test_support)
 
 # bench-smoke: each mode for a few seconds against the real daemon, so the tool keeps working
-# (the figures come from full runs: README, Benchmarks). A run passes when the tool completes
-# and prints its tables; the targets are reported, never asserted (timings are not tests).
+# (the figures come from full runs: README, Benchmarks). A run passes when the tool exits 0
+# and prints a non-zero figure in its table (tests/bench/run_smoke.cmake); the targets are
+# reported, never asserted (timings are not tests).
 set(_smoke_out ${PROJECT_BINARY_DIR}/bench_latency_smoke)
 function(fuzzynav_bench_smoke name regex)
   add_test(NAME bench_latency_${name}_smoke
-    COMMAND fuzzynav-bench ${ARGN} --json ${_smoke_out}/${name}.json
+    COMMAND ${CMAKE_COMMAND} "-DREGEX=${regex}" -P ${PROJECT_SOURCE_DIR}/tests/bench/run_smoke.cmake
+            -- $<TARGET_FILE:fuzzynav-bench> ${ARGN} --json ${_smoke_out}/${name}.json
             --md ${_smoke_out}/${name}.md --svg-dir ${_smoke_out}/svg)
   set_tests_properties(bench_latency_${name}_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
-    PASS_REGULAR_EXPRESSION "${regex}" RUN_SERIAL TRUE)
+    RUN_SERIAL TRUE)
 endfunction()
-fuzzynav_bench_smoke(loop "\\| 10 ms \\| fuzzynavd \\| [0-9]" loop --seconds 2 --periods-ms 10)
+fuzzynav_bench_smoke(loop "\\| 10 ms \\| fuzzynavd \\| [0-9]*[1-9]" loop --seconds 2 --periods-ms 10)
 fuzzynav_bench_smoke(e2e "\\| fastdds \\| shm \\| fuzzynavd event \\| [1-9]"
   e2e --backend fastdds --transports shm --samples 100)
-fuzzynav_bench_smoke(scale "largest N with no deadline miss"
+fuzzynav_bench_smoke(scale "largest N with no deadline miss and no stale input: [1-9]"
   scale --start-robots 4 --max-robots 4 --seconds 1)
 fuzzynav_bench_smoke(memory "\\| 4 robots at 20 Hz \\| [1-9]" memory --robots 4 --seconds 1)
 fuzzynav_bench_smoke(soak "\\| loop cycles \\| [1-9]"

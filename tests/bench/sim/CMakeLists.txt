@@ -14,8 +14,9 @@ set_tests_properties(bench_sim_queries_smoke PROPERTIES LABELS bench-smoke TIMEO
   ENVIRONMENT "FUZZYNAV_BARN_DIR=${FUZZYNAV_BARN_DIR}")
 
 add_test(NAME sim_bench_smoke
-  COMMAND fuzzynav-sim bench
+  COMMAND ${CMAKE_COMMAND} "-DREGEX== [1-9][0-9]* simulated s per wall-clock s"
+          -P ${PROJECT_SOURCE_DIR}/tests/bench/run_smoke.cmake
+          -- $<TARGET_FILE:fuzzynav-sim> bench
           --worlds ${FUZZYNAV_BARN_DIR}/world_001.txt ${FUZZYNAV_BARN_DIR}/world_002.txt
           --jobs 2 --out ${PROJECT_BINARY_DIR}/sim_bench_smoke)
-set_tests_properties(sim_bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
-  PASS_REGULAR_EXPRESSION "simulated s per wall-clock s")
+set_tests_properties(sim_bench_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120)
