@@ -6,6 +6,9 @@ endif()
 fuzzynav_add_gtest(NAME test_server_control LABEL unit
   SOURCES control_loop_test.cpp
   LIBS fuzzynav::server_control)
+fuzzynav_add_gtest(NAME test_server_input_validation LABEL unit
+  SOURCES input_validation_test.cpp
+  LIBS fuzzynav::server_control)
 fuzzynav_add_gtest(NAME test_server_timing LABEL unit
   SOURCES timing_histogram_test.cpp
   LIBS fuzzynav::server_control fuzzynav::alloc_counter)
