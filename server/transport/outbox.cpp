@@ -24,10 +24,6 @@ std::size_t depth(const OutboxOptions& o, Topic topic) {
   return kInputDepth;
 }
 
-// How long a listener that woke the control thread waits for that cycle's command before it
-// leaves the write to the publisher thread: a cycle of one robot takes tens of microseconds.
-constexpr std::int64_t kReplySpinNs = 500'000;
-
 }  // namespace
 
 Outbox::Outbox(const OutboxOptions& options, realtime::Counters<EventCounters>& counters)
@@ -107,7 +103,7 @@ void Outbox::ring_and_reply(realtime::Doorbell& bell, std::size_t slot) noexcept
   if (woke) {
     // The control thread runs on another core (or preempts us here: it has the higher
     // priority); its command lands in the queue within one short cycle.
-    const std::int64_t give_up_ns = realtime::monotonic_now_ns() + kReplySpinNs;
+    const std::int64_t give_up_ns = realtime::monotonic_now_ns() + options_.reply_wait_ns;
     while (command_.empty() && bell.wait_generation() == generation &&
            realtime::monotonic_now_ns() < give_up_ns) {
       realtime::cpu_relax();

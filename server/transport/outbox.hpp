@@ -39,6 +39,10 @@ struct OutboxOptions {
   std::size_t max_robots = 64;
   bool reply_on_receive = true;  // dds.reply_on_receive
   bool hop_trace = false;        // dds.hop_trace
+  // How long a listener that woke the parked control thread waits for that cycle's command
+  // before it leaves the write to the publisher thread (a cycle of one robot takes tens of
+  // microseconds; tests that check who writes give it longer).
+  std::int64_t reply_wait_ns = 500'000;
 };
 
 class Outbox {

@@ -75,6 +75,9 @@ struct Ports {
     o.role = Role::kService;
     o.max_robots = 4;
     o.reply_on_receive = reply_on_receive;
+    // Who writes is the question here, not how fast: a listener waits long enough for a
+    // control thread that a loaded machine (or TSan) schedules late.
+    o.reply_wait_ns = 200'000'000;
     return o;
   }
 };
@@ -157,8 +160,8 @@ TEST(ReplyOnReceive, ParkedControlThreadsCommandIsWrittenByTheWakingListener) {
   EXPECT_EQ(r.by_listener + r.by_other, kScans);  // each exactly once
   EXPECT_EQ(r.duplicates, 0);
   EXPECT_EQ(r.allocations, 0U);
-  // The listener waits up to 500 us for the cycle; on a loaded machine a few cycles take
-  // longer and go through the publisher thread, but most are the listener's.
+  // The listener waits up to 200 ms for the cycle (reply_wait_ns above); only a control
+  // thread descheduled that long leaves a write to the publisher thread.
   EXPECT_GE(r.by_listener, kScans / 2) << "publisher thread wrote " << r.by_other;
 }
 
