@@ -1,4 +1,4 @@
-// Included by compiled_engine.cpp once per instruction set, inside a namespace that defines
+// Included by simd_kernels.cpp once per instruction set, inside a namespace that defines
 // V, kWidth and the v* operations. Not a header: no include guard on purpose.
 //
 // The general fused centroid pass: each sample folds the fired terms in firing order,
@@ -144,13 +144,14 @@ inline void fold_vec(const double* const* row, const double* degree, int terms,
 }
 
 // Sixteen samples per step in four groups of four; group g of a step adds into partial sums
-// 4g..4g+3, the 4-sample tail into group 0, the last < 4 samples into lanes 0..2. Both
-// instruction sets lay the sums out alike, so they give the same values. K > 0 fixes the
-// number of terms at compile time (fully unrolled term loop).
+// 4g..4g+3, the 4-sample tail into group 0, the last < 4 samples into lanes 0..2. Every
+// instruction set lays the sums out alike, so they give the same values. K > 0 fixes the
+// number of terms at compile time (fully unrolled term loop). Not inlined into the entry
+// points below: inlined, the fast path ran more instructions per evaluation (callgrind).
 template <TNorm T, SNorm S, int K = 0>
-CentroidSums fused_centroid_kernel(const double* const* row, const double* degree, int count,
-                                   const double* xs, std::uint32_t lo, std::uint32_t hi,
-                                   double eps) noexcept {
+[[gnu::noinline]] CentroidSums fused_centroid_kernel(const double* const* row, const double* degree,
+                                                     int count, const double* xs, std::uint32_t lo,
+                                                     std::uint32_t hi, double eps) noexcept {
   constexpr int kN4 = 4 / kWidth;
   constexpr int kN16 = 16 / kWidth;
   const V veps = vset1(eps);
@@ -191,4 +192,107 @@ CentroidSums fused_centroid_kernel(const double* const* row, const double* degre
     s.ar[l] += y;
   }
   return s;
+}
+
+// Max-Min or Max-Product over `count` grouped terms, the count fixed at compile time for the
+// common small ones when every row sample and degree is non-negative (see fold_vec).
+template <TNorm T>
+CentroidSums max_centroid_of(const double* const* row, const double* degree, int count,
+                             const double* xs, std::uint32_t lo, std::uint32_t hi, double eps,
+                             bool non_negative) noexcept {
+  constexpr SNorm kMax = SNorm::kMaximum;
+  if (!non_negative) return fused_centroid_kernel<T, kMax>(row, degree, count, xs, lo, hi, eps);
+  switch (count) {
+    case 1:
+      return fused_centroid_kernel<T, kMax, 1>(row, degree, count, xs, lo, hi, eps);
+    case 2:
+      return fused_centroid_kernel<T, kMax, 2>(row, degree, count, xs, lo, hi, eps);
+    case 3:
+      return fused_centroid_kernel<T, kMax, 3>(row, degree, count, xs, lo, hi, eps);
+    case 4:
+      return fused_centroid_kernel<T, kMax, 4>(row, degree, count, xs, lo, hi, eps);
+    default:
+      return fused_centroid_kernel<T, kMax>(row, degree, count, xs, lo, hi, eps);
+  }
+}
+
+// Kernels::max_centroid (simd_kernels.hpp).
+double max_centroid(TNorm implication, const double* const* row, const double* degree, int count,
+                    const double* xs, std::uint32_t lo, std::uint32_t hi, double eps,
+                    bool non_negative) noexcept {
+  return centroid_of(
+      implication == TNorm::kMinimum
+          ? max_centroid_of<TNorm::kMinimum>(row, degree, count, xs, lo, hi, eps, non_negative)
+          : max_centroid_of<TNorm::kAlgebraicProduct>(row, degree, count, xs, lo, hi, eps,
+                                                      non_negative));
+}
+
+template <TNorm T>
+bool fused_centroid_for(SNorm s, const double* const* row, const double* degree, int count,
+                        const double* xs, std::uint32_t lo, std::uint32_t hi, double eps,
+                        CentroidSums& sums) noexcept {
+  switch (s) {
+    case SNorm::kMaximum:
+      sums = fused_centroid_kernel<T, SNorm::kMaximum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kAlgebraicSum:
+      sums = fused_centroid_kernel<T, SNorm::kAlgebraicSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kBoundedSum:
+      sums = fused_centroid_kernel<T, SNorm::kBoundedSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kEinsteinSum:
+      sums = fused_centroid_kernel<T, SNorm::kEinsteinSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kHamacherSum:
+      sums = fused_centroid_kernel<T, SNorm::kHamacherSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kNormalizedSum:
+      sums = fused_centroid_kernel<T, SNorm::kNormalizedSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kUnboundedSum:
+      sums = fused_centroid_kernel<T, SNorm::kUnboundedSum>(row, degree, count, xs, lo, hi, eps);
+      return true;
+    case SNorm::kDrasticSum:
+    case SNorm::kNilpotentMaximum:
+      return false;
+  }
+  return false;
+}
+
+// The fused pass for (t, s) when there is one; false for the tolerance-branching Drastic and
+// Nilpotent norms, which keep the two-pass path.
+bool fused_centroid_sums(TNorm t, SNorm s, const double* const* row, const double* degree,
+                         int count, const double* xs, std::uint32_t lo, std::uint32_t hi,
+                         double eps, CentroidSums& sums) noexcept {
+  switch (t) {
+    case TNorm::kMinimum:
+      return fused_centroid_for<TNorm::kMinimum>(s, row, degree, count, xs, lo, hi, eps, sums);
+    case TNorm::kAlgebraicProduct:
+      return fused_centroid_for<TNorm::kAlgebraicProduct>(s, row, degree, count, xs, lo, hi, eps,
+                                                          sums);
+    case TNorm::kBoundedDifference:
+      return fused_centroid_for<TNorm::kBoundedDifference>(s, row, degree, count, xs, lo, hi, eps,
+                                                           sums);
+    case TNorm::kEinsteinProduct:
+      return fused_centroid_for<TNorm::kEinsteinProduct>(s, row, degree, count, xs, lo, hi, eps,
+                                                         sums);
+    case TNorm::kHamacherProduct:
+      return fused_centroid_for<TNorm::kHamacherProduct>(s, row, degree, count, xs, lo, hi, eps,
+                                                         sums);
+    case TNorm::kDrasticProduct:
+    case TNorm::kNilpotentMinimum:
+      return false;
+  }
+  return false;
+}
+
+// Kernels::fused_centroid (simd_kernels.hpp).
+bool fused_centroid(TNorm t, SNorm s, const double* const* row, const double* degree, int count,
+                    const double* xs, std::uint32_t lo, std::uint32_t hi, double eps,
+                    double& centroid) noexcept {
+  CentroidSums sums;
+  if (!fused_centroid_sums(t, s, row, degree, count, xs, lo, hi, eps, sums)) return false;
+  centroid = centroid_of(sums);
+  return true;
 }

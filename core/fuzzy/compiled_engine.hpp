@@ -9,6 +9,7 @@
 // sampling, default / lock-previous), so outputs agree with fuzzylite to the last bits. The
 // engine is immutable and can be shared between threads; all per-call state, including the
 // previous output values that lock-previous needs, lives in the caller-owned Workspace.
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -307,5 +308,16 @@ class CompiledEngine {
   std::vector<FastTarget> fast_targets_;   // by output, then term
   std::vector<FastOutput> fast_outputs_;   // per output
 };
+
+// Inline: called per output from both the general path and the fast path (fast_path.cpp).
+inline void CompiledEngine::store_output(std::size_t o, bool fired, double result,
+                                         Workspace& ws) const noexcept {
+  const Output& out = outputs_[o];
+  double& value = ws.output_values_[o];
+  double& previous = ws.previous_values_[o];
+  if (is_finite(value)) previous = value;
+  if (!fired) result = out.lock_previous && !std::isnan(previous) ? previous : out.default_value;
+  value = out.lock_range ? fl_bound(result, out.minimum, out.maximum) : result;
+}
 
 }  // namespace fuzzynav::core::fuzzy

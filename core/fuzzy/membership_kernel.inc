@@ -1,4 +1,4 @@
-// Included by compiled_engine.cpp once per instruction set, after the v* operations of that
+// Included by simd_kernels.cpp once per instruction set, after the v* operations of that
 // namespace (see centroid_kernel.inc). Not a header: no include guard on purpose.
 //
 // Triangle and Trapezoid memberships of the input terms, kWidth terms per vector, without
