@@ -8,6 +8,8 @@ packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git
   clang clang-format clang-tidy libclang-rt-14-dev
+  # the aarch64 compile check of the engine (ctest fuzzy_aarch64_build)
+  g++-aarch64-linux-gnu
   # middleware
   libfastrtps-dev libfastcdr-dev fastddsgen
   cyclonedds-dev cyclonedds-tools

@@ -32,3 +32,27 @@ foreach(mode check surface)
             -P ${CMAKE_CURRENT_SOURCE_DIR}/fis_cli.cmake)
   set_tests_properties(fuzzynav_fis_${mode} PROPERTIES LABELS unit)
 endforeach()
+
+# The suites on the portable kernels (FUZZYNAV_SIMD=scalar; core/fuzzy/simd_kernels.hpp), the
+# ones aarch64 runs: against fuzzylite again, bit for bit in BitExact mode. Names "scalar.*".
+gtest_discover_tests(test_fuzzy_engine
+  TEST_PREFIX scalar.
+  TEST_FILTER "*FuzzyDifferential.*:*FuzzyExamples.*:FuzzySimd.*"
+  PROPERTIES LABELS unit TIMEOUT 300 ENVIRONMENT FUZZYNAV_SIMD=scalar
+  DISCOVERY_TIMEOUT 60)
+
+# The engine library cross-compiled for aarch64 (skipped without aarch64-linux-gnu-g++). The
+# same check in every build, so only the unsanitized ones register it.
+if(NOT FUZZYNAV_SANITIZE)
+  find_path(FUZZYNAV_FUZZYLITE_HEADERS fl/Headers.h HINTS ${FUZZYLITE_INCLUDE_DIRS} REQUIRED)
+  get_target_property(_fuzzy_dir fuzzynav_fuzzy SOURCE_DIR)
+  get_target_property(_fuzzy_sources fuzzynav_fuzzy SOURCES)
+  list(TRANSFORM _fuzzy_sources PREPEND ${_fuzzy_dir}/)
+  get_target_property(_fuzzy_options fuzzynav_fuzzy COMPILE_OPTIONS)
+  get_target_property(_warnings fuzzynav_options INTERFACE_COMPILE_OPTIONS)
+  add_test(NAME fuzzy_aarch64_build
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/aarch64_build.sh ${CMAKE_CURRENT_BINARY_DIR}/aarch64
+            ${FUZZYNAV_FUZZYLITE_HEADERS}/fl ${FUZZYNAV_INCLUDE_ROOT}
+            -std=c++${CMAKE_CXX_STANDARD} -O2 ${_warnings} ${_fuzzy_options} -- ${_fuzzy_sources})
+  set_tests_properties(fuzzy_aarch64_build PROPERTIES LABELS unit SKIP_RETURN_CODE 77 TIMEOUT 600)
+endif()

@@ -5,9 +5,12 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <bit>
+#include <cstdlib>
 #include <random>
 #include <sstream>
 
+#include "core/fuzzy/simd_kernels.hpp"
 #include "tests/fuzzy/reference.hpp"
 
 namespace fuzzynav::core::fuzzy::testing {
@@ -384,6 +387,132 @@ TEST_P(FuzzyDifferential, FastPathRuleBases) {
       std::filesystem::path(FUZZYNAV_SOURCE_DIR) / "tests/bench/engine/paper_like.fll";
   EXPECT_EQ(CompiledEngine::load_file(paper_like.string(), options).fast_path(),
             !options.bit_exact);
+}
+
+// The kernels' instruction sets (simd_kernels.hpp). ctest runs the differential, example and
+// FuzzySimd tests once more with FUZZYNAV_SIMD=scalar, the portable kernels (the only ones off
+// x86-64); the test below checks that the variable took effect, the one after it that every
+// instruction set this CPU has gives the same bits, engine by engine, in both modes.
+using simd::InstructionSet;
+constexpr std::array<InstructionSet, 3> kInstructionSets = {
+    InstructionSet::kAvx2, InstructionSet::kSse2, InstructionSet::kScalar};
+
+TEST(FuzzySimd, EnvironmentPicksTheInstructionSet) {
+  const char* env = std::getenv("FUZZYNAV_SIMD");  // NOLINT(concurrency-mt-unsafe)
+  if (env == nullptr) {
+    // The best the CPU has.
+    for (const InstructionSet set : kInstructionSets) {
+      if (simd::available(set)) {
+        EXPECT_EQ(simd::name_of(simd::active()), simd::name_of(set));
+        return;
+      }
+    }
+    FAIL() << "no instruction set available";
+  }
+  const auto wanted = simd::instruction_set_from_name(env);
+  ASSERT_TRUE(wanted.has_value()) << "FUZZYNAV_SIMD=" << env;
+  ASSERT_TRUE(simd::available(*wanted)) << env << " is not available on this CPU or build";
+  EXPECT_EQ(simd::name_of(simd::active()), env);
+}
+
+// Restores the instruction set in use when it goes out of scope.
+class KeepInstructionSet {
+ public:
+  KeepInstructionSet() : set_(simd::active()) {}
+  ~KeepInstructionSet() { simd::use(set_); }
+  KeepInstructionSet(const KeepInstructionSet&) = delete;
+  KeepInstructionSet& operator=(const KeepInstructionSet&) = delete;
+
+ private:
+  InstructionSet set_;
+};
+
+bool same_bits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b) ||
+         (std::isnan(a) && std::isnan(b));
+}
+
+// `rows` random rows (as run_random draws them) through `engine` once per available
+// instruction set, each from a fresh workspace; every output must have the bits of the first.
+void expect_same_bits_on_every_set(const fl::Engine& source, const CompileOptions& options,
+                                   std::uint64_t seed, int rows) {
+  const CompiledEngine engine = CompiledEngine::compile(source, options);
+  const auto specials = default_specials(source);
+  std::mt19937_64 rng(seed);
+  std::vector<double> inputs(static_cast<std::size_t>(rows) * engine.input_count());
+  for (std::size_t k = 0; k < inputs.size(); ++k) {
+    const std::size_t i = k % engine.input_count();
+    inputs[k] = draw(rng, engine.input_min(i), engine.input_max(i), specials[i]);
+  }
+  std::vector<double> first;
+  std::string first_set;
+  for (const InstructionSet set : kInstructionSets) {
+    if (!simd::use(set)) continue;
+    Workspace ws = engine.make_workspace();
+    std::vector<double> out(static_cast<std::size_t>(rows) * engine.output_count());
+    for (std::size_t r = 0; r < static_cast<std::size_t>(rows); ++r) {
+      engine.process(
+          std::span<const double>(inputs).subspan(r * engine.input_count(), engine.input_count()),
+          std::span<double>(out).subspan(r * engine.output_count(), engine.output_count()), ws);
+    }
+    if (first.empty()) {
+      first = out;
+      first_set = simd::name_of(set);
+      continue;
+    }
+    for (std::size_t k = 0; k < out.size(); ++k) {
+      ASSERT_TRUE(same_bits(out[k], first[k]))
+          << simd::name_of(set) << " vs " << first_set << ": row " << k / engine.output_count()
+          << " output " << k % engine.output_count() << ": " << out[k] << " vs " << first[k];
+    }
+  }
+}
+
+TEST(FuzzySimd, EveryInstructionSetGivesTheSameBits) {
+  const KeepInstructionSet keep;
+  std::string sets;
+  [[maybe_unused]] int count = 0;
+  for (const InstructionSet set : kInstructionSets) {
+    if (simd::available(set)) {
+      sets += std::string(simd::name_of(set)) + " ";
+      ++count;
+    }
+  }
+  RecordProperty("instruction_sets", sets);
+#if defined(__x86_64__)
+  ASSERT_GE(count, 2) << sets;  // scalar and SSE2 at least: something to compare
+#endif
+  for (const bool bit_exact : {false, true}) {
+    const CompileOptions options{bit_exact};
+    SCOPED_TRACE(bit_exact ? "bit-exact" : "default");
+    // The Debian examples, the benchmark's paper-like rule base and the planner's.
+    auto files = reference_examples();
+    const std::filesystem::path source_dir = FUZZYNAV_SOURCE_DIR;
+    files.push_back(source_dir / "tests/bench/engine/paper_like.fll");
+    for (const auto& entry : std::filesystem::directory_iterator(source_dir / "config/rules")) {
+      if (entry.path().extension() == ".fll") files.push_back(entry.path());
+    }
+    for (const auto& file : files) {
+      SCOPED_TRACE(file.string());
+      expect_same_bits_on_every_set(*fl_engine_from_file(file), options, 5, 300);
+    }
+    for (int i = 0; i < 63; ++i) {
+      SCOPED_TRACE("synthetic engine " + std::to_string(i));
+      expect_same_bits_on_every_set(*fl_engine_from_fll(synthetic_fll(i)), options,
+                                    2000 + static_cast<std::uint64_t>(i), 100);
+    }
+    for (std::size_t t = 0; t < kTNorms.size(); ++t) {
+      for (std::size_t s = 0; s < kSNorms.size(); ++s) {
+        SCOPED_TRACE(std::string(kTNorms[t]) + " / " + kSNorms[s]);
+        const std::string fll = centroid_fll(kTNorms[t], kSNorms[s], (t + s) % 2 == 0 ? 200 : 101);
+        expect_same_bits_on_every_set(*fl_engine_from_fll(fll), options, 300 + 9 * t + s, 60);
+      }
+    }
+    for (const bool infinite : {false, true}) {
+      expect_same_bits_on_every_set(*fl_engine_from_fll(fast_path_fll(infinite)), options,
+                                    infinite ? 13 : 14, 500);
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Modes, FuzzyDifferential, ::testing::Values(true, false),
