@@ -1,6 +1,7 @@
 # fuzzynav::planner — the planner interface, the paper's fuzzy planner, Khatib's APF, VFH+,
 # the shared command mapping, trap escape, the navigator (obstacle memory, subgoal search), and the YAML configuration + factory.
 add_library(fuzzynav_planner STATIC
+  planner.cpp
   perception.cpp
   command_mapping.cpp
   local_planner.cpp

@@ -8,7 +8,7 @@
 namespace fuzzynav::core {
 
 PlanResult ApfPlanner::plan(const Perception& perception, const PlannerInput& /*input*/,
-                            PlannerState& /*state*/, Diagnostics& diag) const noexcept {
+                            LocalState& /*state*/, Diagnostics& diag) const noexcept {
   const ApfParams& p = config().apf;
   // Attraction: -grad of k/2 |x - g|^2, with constant magnitude beyond the saturation distance.
   const double d = perception.goal_distance_m;

@@ -13,7 +13,7 @@ class ApfPlanner final : public LocalPlanner {
   std::string_view name() const noexcept override { return "apf"; }
 
  protected:
-  PlanResult plan(const Perception& perception, const PlannerInput& input, PlannerState& state,
+  PlanResult plan(const Perception& perception, const PlannerInput& input, LocalState& state,
                   Diagnostics& diag) const noexcept override;
 };
 

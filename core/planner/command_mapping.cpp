@@ -48,7 +48,7 @@ void for_each_return(const Perception& perception, Skip skip, Reach reach) noexc
 
 }  // namespace
 
-double step_dt_s(const PlannerState& state, std::int64_t now_ns,
+double step_dt_s(const LocalMemory& state, std::int64_t now_ns,
                  const CommandParams& params) noexcept {
   if (state.last_step_ns < 0) return std::clamp(params.first_step_dt_s, kMinStepDtS, kMaxStepDtS);
   // In double: the difference of two arbitrary stamps may not fit an int64.
@@ -109,7 +109,7 @@ double arc_braking_speed_fraction(const Perception& perception, const RobotLimit
 }
 
 Command map_command(const MotionRequest& request, const PlannerInput& input,
-                    const PlannerState& state, const CommandParams& params, double goal_distance_m,
+                    const LocalMemory& state, const CommandParams& params, double goal_distance_m,
                     double dt_s) noexcept {
   const RobotLimits& lim = input.limits;
   const double tau = std::clamp(finite_or(request.steering, 0.0), -1.0, 1.0);

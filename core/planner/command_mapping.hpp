@@ -5,6 +5,7 @@
 // [1 ms, 0.5 s] so a late or repeated step cannot produce a jump.
 #include <cstdint>
 
+#include "core/planner/local_state.hpp"
 #include "core/planner/perception.hpp"
 #include "core/planner/planner.hpp"
 #include "core/planner/planner_config.hpp"
@@ -20,7 +21,7 @@ inline constexpr double kMinStepDtS = 0.001;
 inline constexpr double kMaxStepDtS = 0.5;
 
 // Step duration for the acceleration limits.
-double step_dt_s(const PlannerState& state, std::int64_t now_ns,
+double step_dt_s(const LocalMemory& state, std::int64_t now_ns,
                  const CommandParams& params) noexcept;
 
 // Heading error (robot frame, rad) -> tau; |error| >= heading_full_turn_rad gives |tau| = 1.
@@ -40,7 +41,7 @@ double arc_braking_speed_fraction(const Perception& perception, const RobotLimit
 
 // The request is clamped (NaN -> 0); the result is always finite.
 Command map_command(const MotionRequest& request, const PlannerInput& input,
-                    const PlannerState& state, const CommandParams& params, double goal_distance_m,
+                    const LocalMemory& state, const CommandParams& params, double goal_distance_m,
                     double dt_s) noexcept;
 
 }  // namespace fuzzynav::core

@@ -16,7 +16,6 @@ namespace fuzzynav::core {
 
 namespace {
 
-constexpr std::size_t kSlotCount = 16;
 // Where the goal unit's floor is taken: a point off the way, half-way to the goal.
 constexpr double kFloorPosition = 0.5;
 
@@ -40,7 +39,7 @@ int FuzzyPlanner::FlatRegions::find(double x) const noexcept {
 
 namespace {
 
-using Evaluation = ReadingMemo::Evaluation;
+using Evaluation = FuzzyPlanner::Evaluation;
 
 // Whether `e` holds the result for the clamped inputs `x` in flat regions `region`.
 bool matches(const Evaluation& e, const int (&region)[2], const double (&x)[2]) noexcept {
@@ -55,31 +54,6 @@ Evaluation make_evaluation(const int (&region)[2], const double (&x)[2], double 
                     out,
                     {static_cast<std::int8_t>(region[0]), static_cast<std::int8_t>(region[1])}};
 }
-
-// The recent results of one single-output rule base, keyed by what decides its output: per
-// input the flat region, or the exact value outside any. A pure function of its inputs, so
-// entries stay valid across steps and callers.
-class ResultMemo {
- public:
-  static constexpr std::size_t kEntries = 8;
-
-  const double* find(const int (&region)[2], const double (&x)[2]) const noexcept {
-    for (std::size_t i = 0; i < used_; ++i) {
-      if (matches(entries_[i], region, x)) return &entries_[i].out;
-    }
-    return nullptr;
-  }
-  void add(const Evaluation& e) noexcept {
-    entries_[next_] = e;
-    next_ = (next_ + 1) % kEntries;
-    used_ = std::max(used_, next_ == 0 ? kEntries : next_);
-  }
-
- private:
-  std::array<Evaluation, kEntries> entries_{};
-  std::size_t next_ = 0;
-  std::size_t used_ = 0;
-};
 
 // Flat regions of one input variable: between consecutive term vertices (and the range
 // ends) every term is linear, so a term equal at both ends of such an interval is constant
@@ -243,15 +217,19 @@ FuzzyPlanner::BarrierBox barrier_box_of(const std::string& path, const char* off
 
 }  // namespace
 
-struct FuzzyPlanner::Slot {
-  std::atomic_flag busy;
-  fuzzy::Workspace l1;
-  fuzzy::Workspace l2;
-  fuzzy::Workspace g1;
-  fuzzy::Workspace g2;
-  ResultMemo m1;
-  ResultMemo m2;
-};
+const double* FuzzyPlanner::ResultMemo::find(const int (&region)[2],
+                                             const double (&x)[2]) const noexcept {
+  for (std::size_t i = 0; i < used_; ++i) {
+    if (matches(entries_[i], region, x)) return &entries_[i].out;
+  }
+  return nullptr;
+}
+
+void FuzzyPlanner::ResultMemo::add(const Evaluation& e) noexcept {
+  entries_[next_] = e;
+  next_ = (next_ + 1) % kEntries;
+  used_ = std::max(used_, next_ == 0 ? kEntries : next_);
+}
 
 FuzzyPlanner::RuleBase FuzzyPlanner::load(const std::string& path, const char* in0, const char* in1,
                                           const char* out0, const char* out1) {
@@ -294,22 +272,14 @@ FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options)
                   "attention")),
       options_(options),
       barrier_(
-          barrier_box_of(config.fuzzy.goal_level1_rules, "offset", "position", kFloorPosition)),
-      slots_(std::make_unique<Slot[]>(kSlotCount)) {
-  static std::atomic<std::uint64_t> next_id{1};
-  id_ = next_id.fetch_add(1, std::memory_order_relaxed);
-  for (std::size_t i = 0; i < kSlotCount; ++i) {
-    slots_[i].l1 = level1_.engine.make_workspace();
-    slots_[i].l2 = level2_.engine.make_workspace();
-    slots_[i].g1 = goal1_.engine.make_workspace();
-    slots_[i].g2 = goal2_.engine.make_workspace();
-  }
+          barrier_box_of(config.fuzzy.goal_level1_rules, "offset", "position", kFloorPosition)) {
   // The floor of the goal's dangerousness: a point far off the way, half-way to the goal.
   std::array<double, 2> in{};
   in[goal1_.in[0]] = goal1_.in_max[0];
   in[goal1_.in[1]] = kFloorPosition;
   std::array<double, 1> out{};
-  goal1_.engine.process(in, out, slots_[0].g1);
+  fuzzy::Workspace ws = goal1_.engine.make_workspace();
+  goal1_.engine.process(in, out, ws);
   if (!std::isfinite(out[0])) {
     throw fuzzy::LoadError(config.fuzzy.goal_level1_rules, 0,
                            "no rule fires for a point off the way to the goal");
@@ -318,6 +288,22 @@ FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options)
 }
 
 FuzzyPlanner::~FuzzyPlanner() = default;
+
+FuzzyPlanner::State::State(const FuzzyPlanner& maker)
+    : LocalState(maker),
+      workspaces{maker.level1_.engine.make_workspace(), maker.level2_.engine.make_workspace(),
+                 maker.goal1_.engine.make_workspace(), maker.goal2_.engine.make_workspace()} {}
+
+std::unique_ptr<LocalState> FuzzyPlanner::make_local_state() const {
+  return std::unique_ptr<LocalState>(new State(*this));
+}
+
+void FuzzyPlanner::reset_local(LocalState& state) const noexcept {
+  State& s = static_cast<State&>(state);
+  s.evaluations = {};
+  s.shared = {};
+  for (fuzzy::Workspace& ws : s.workspaces) ws.reset();
+}
 
 namespace {
 
@@ -336,7 +322,7 @@ void evaluate(const RuleBaseT& rb, double x0, double x1, std::span<double> out,
 // shared one (when allowed and the rule base is pure).
 template <typename RuleBaseT>
 double evaluate_once(const RuleBaseT& rb, double x0, double x1, bool reuse, Evaluation* local,
-                     ResultMemo& memo, fuzzy::Workspace& ws) noexcept {
+                     FuzzyPlanner::ResultMemo& memo, fuzzy::Workspace& ws) noexcept {
   std::array<double, 1> out{};
   if (!reuse || !rb.pure) {
     evaluate(rb, x0, x1, out, ws);
@@ -388,21 +374,13 @@ class WayFrame {
 }  // namespace
 
 PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& input,
-                              PlannerState& state, Diagnostics& diag) const noexcept {
+                              LocalState& local, Diagnostics& diag) const noexcept {
   PlanResult r;
-  if (state.memo_owner != id_) {  // another planner's results (other rule bases): forget them
-    for (ReadingMemo& m : state.memo) m.fuzzy = {};
-    state.memo_owner = id_;
-  }
-  Slot* slot = nullptr;
-  for (std::size_t i = 0; i < kSlotCount && slot == nullptr; ++i) {
-    if (!slots_[i].busy.test_and_set(std::memory_order_acquire)) slot = &slots_[i];
-  }
-  if (slot == nullptr) {  // more concurrent callers than slots: refuse rather than wait
-    r.fired = false;
-    return r;
-  }
-
+  State& state = static_cast<State&>(local);
+  fuzzy::Workspace& ws_level1 = state.workspaces[0];
+  fuzzy::Workspace& ws_level2 = state.workspaces[1];
+  fuzzy::Workspace& ws_goal1 = state.workspaces[2];
+  fuzzy::Workspace& ws_goal2 = state.workspaces[3];
   const FuzzyParams& p = config().fuzzy;
   const double radius_m = input.limits.radius_m;
   const bool reuse = options_.reuse_results;
@@ -414,11 +392,12 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
   bool fired = true;
   std::array<double, 1> out1{};
   for (const ObstaclePoint& o : perception.obstacles()) {
-    ReadingMemo* memo = o.reading < state.memo.size() ? &state.memo[o.reading] : nullptr;
+    std::array<Evaluation, 2>* memo =
+        o.reading < state.evaluations.size() ? &state.evaluations[o.reading] : nullptr;
     const double danger = evaluate_once(level1_, o.clearance_m, o.angle_rad, reuse,
-                                        memo ? &memo->fuzzy[0] : nullptr, slot->m1, slot->l1);
+                                        memo ? &(*memo)[0] : nullptr, state.shared[0], ws_level1);
     const double tau = evaluate_once(level2_, danger, o.angle_rad, reuse,
-                                     memo ? &memo->fuzzy[1] : nullptr, slot->m2, slot->l2);
+                                     memo ? &(*memo)[1] : nullptr, state.shared[1], ws_level2);
     if (!std::isfinite(danger) || !std::isfinite(tau)) {
       fired = false;
       break;
@@ -436,17 +415,16 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
     const double offset_m = std::abs(s.lateral_m) - radius_m;
     if (offset_m > barrier_.lo[0] && offset_m < barrier_.hi[0] && s.along > barrier_.lo[1] &&
         s.along < barrier_.hi[1]) {
-      evaluate(goal1_, offset_m, s.along, out1, slot->g1);
+      evaluate(goal1_, offset_m, s.along, out1, ws_goal1);
       if (std::isfinite(out1[0])) goal_danger = std::max(goal_danger, out1[0]);
     }
   }
 
   std::array<double, 2> out2{};
   if (fired) {
-    evaluate(goal2_, goal_danger, perception.goal_angle_rad, out2, slot->g2);
+    evaluate(goal2_, goal_danger, perception.goal_angle_rad, out2, ws_goal2);
     fired = std::isfinite(out2[goal2_.out[0]]) && std::isfinite(out2[goal2_.out[1]]);
   }
-  slot->busy.clear(std::memory_order_release);
   if (!fired) {
     r.fired = false;
     return r;

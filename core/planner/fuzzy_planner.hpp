@@ -17,7 +17,6 @@
 //   speed fraction = 1 - danger_speed_gain * D, then the shared braking governor and the
 //     turn and goal slow-downs of the command mapping.
 #include <array>
-#include <atomic>
 #include <cstdint>
 #include <memory>
 
@@ -31,7 +30,7 @@ class FuzzyPlanner final : public LocalPlanner {
   struct Options {
     // Reuse a rule base's result for inputs that give every one of its input terms the same
     // membership as an earlier evaluation (see FlatRegions), across readings within a step
-    // and per reading across steps (PlannerState::memo: a fixed sensor repeats its bearing,
+    // and per reading across steps (State::evaluations: a fixed sensor repeats its bearing,
     // a far point stays in "very_far", a stopped robot repeats its scan): same output to the
     // last bit, fewer evaluations. false: every point is evaluated (the reference for tests).
     bool reuse_results = true;
@@ -60,12 +59,50 @@ class FuzzyPlanner final : public LocalPlanner {
     double hi[2] = {0.0, 0.0};
   };
 
+  // The result of a two-input rule base: valid for inputs whose flat-region index (>= 0)
+  // equals `region`, or, outside any flat region (-1), that equal `in`; -2 matches nothing.
+  // An entry is used only for inputs it matches, so results are bit-identical to evaluating.
+  struct Evaluation {
+    double in[2] = {0.0, 0.0};
+    double out = 0.0;
+    std::int8_t region[2] = {-2, -2};
+  };
+
+  // The recent results of one single-output rule base, keyed by what decides its output: per
+  // input the flat region, or the exact value outside any. A pure function of its inputs, so
+  // entries stay valid across steps and readings.
+  class ResultMemo {
+   public:
+    static constexpr std::size_t kEntries = 8;
+    const double* find(const int (&region)[2], const double (&x)[2]) const noexcept;
+    void add(const Evaluation& e) noexcept;
+
+   private:
+    std::array<Evaluation, kEntries> entries_{};
+    std::size_t next_ = 0;
+    std::size_t used_ = 0;
+  };
+
+  // LocalState, the fuzzy engine's scratch and the memory of rule-base results, all of one
+  // robot: any number of threads may step one planner, each with its own states.
+  struct State final : LocalState {
+    // Per reading, the last level 1 and level 2 results (64 bytes per reading, 16 kB).
+    std::array<std::array<Evaluation, 2>, kMaxReadings> evaluations{};
+    // Level 1 and 2 results shared by the readings (inputs flat in both, e.g. far and behind)
+    // and by the navigator's memory points (which have no reading).
+    std::array<ResultMemo, 2> shared{};
+    // The compiled engines' scratch: level 1, level 2, goal layers 1 and 2.
+    std::array<fuzzy::Workspace, 4> workspaces;
+
+   private:
+    friend class FuzzyPlanner;
+    explicit State(const FuzzyPlanner& maker);
+  };
+
   // Loads and compiles the four rule bases; throws fuzzy::LoadError naming the file.
   explicit FuzzyPlanner(const PlannerConfig& config) : FuzzyPlanner(config, Options{}) {}
   FuzzyPlanner(const PlannerConfig& config, Options options);
   ~FuzzyPlanner() override;
-  FuzzyPlanner(const FuzzyPlanner&) = delete;
-  FuzzyPlanner& operator=(const FuzzyPlanner&) = delete;
 
   std::string_view name() const noexcept override { return "fuzzy"; }
 
@@ -82,7 +119,9 @@ class FuzzyPlanner final : public LocalPlanner {
   const BarrierBox& barrier_box() const noexcept { return barrier_; }
 
  protected:
-  PlanResult plan(const Perception& perception, const PlannerInput& input, PlannerState& state,
+  std::unique_ptr<LocalState> make_local_state() const override;
+  void reset_local(LocalState& state) const noexcept override;
+  PlanResult plan(const Perception& perception, const PlannerInput& input, LocalState& state,
                   Diagnostics& diag) const noexcept override;
 
  private:
@@ -96,9 +135,6 @@ class FuzzyPlanner final : public LocalPlanner {
     FlatRegions flat[2] = {};
     bool pure = false;  // output a function of the inputs alone (no lock-previous)
   };
-  // Scratch for one step; a small pool lets several threads step one planner (parallel
-  // simulator episodes) without locks: a slot is claimed with one atomic test-and-set.
-  struct Slot;
 
   static RuleBase load(const std::string& path, const char* in0, const char* in1, const char* out0,
                        const char* out1);
@@ -110,8 +146,6 @@ class FuzzyPlanner final : public LocalPlanner {
   Options options_;
   double goal_danger_floor_ = 0.0;  // goal layer 1 with nothing barring the way
   BarrierBox barrier_;
-  std::uint64_t id_ = 0;  // unique per instance: owner of the results in PlannerState::memo
-  std::unique_ptr<Slot[]> slots_;
 };
 
 }  // namespace fuzzynav::core

@@ -59,7 +59,7 @@ constexpr double kBlockedMinSteering = 0.6;
 // planners' own rules cannot see): turn decisively, keeping the current turn direction,
 // else the requested one, else towards the side with more room.
 double blocked_turn(double steering, const Perception& perception,
-                    const PlannerState& state) noexcept {
+                    const LocalState& state) noexcept {
   double sign = 0.0;
   if (std::abs(state.last_command.angular_radps) > 1e-3) {
     sign = state.last_command.angular_radps > 0.0 ? 1.0 : -1.0;
@@ -77,7 +77,7 @@ double blocked_turn(double steering, const Perception& perception,
 }
 
 // A stop is immediate (the robot's own controller ramps it): no acceleration limit applies.
-PlannerOutput stop(PlannerOutput out, PlannerStatus status, PlannerState& state,
+PlannerOutput stop(PlannerOutput out, PlannerStatus status, LocalState& state,
                    std::int64_t now_ns) noexcept {
   out.command = Command{};
   out.status = status;
@@ -90,8 +90,44 @@ PlannerOutput stop(PlannerOutput out, PlannerStatus status, PlannerState& state,
 
 }  // namespace
 
+LocalState::LocalState(const LocalPlanner& maker) noexcept : PlannerState(maker) {}
+
+LocalState::~LocalState() = default;
+
+std::unique_ptr<LocalState> LocalPlanner::make_local_state() const {
+  return std::unique_ptr<LocalState>(new LocalState(*this));
+}
+
+std::unique_ptr<PlannerState> LocalPlanner::make_state() const {
+  std::unique_ptr<LocalState> state = make_local_state();
+  if (config_.mode == TrapMode::kNavigator) {
+    state->navigation = std::make_unique<NavigationState>();
+  }
+  return state;
+}
+
+void LocalPlanner::new_goal(PlannerState& state, const Goal& /*goal*/,
+                            std::int64_t now_ns) const noexcept {
+  if (LocalState* s = own<LocalState>(state)) {
+    s->best_goal_distance_m = 1e300;
+    s->best_progress_ns = now_ns;
+  }
+}
+
+void LocalPlanner::stopped(PlannerState& state) const noexcept {
+  if (LocalState* s = own<LocalState>(state)) s->last_command = {};
+}
+
+void LocalPlanner::reset(PlannerState& state) const noexcept {
+  LocalState* s = own<LocalState>(state);
+  if (s == nullptr) return;
+  static_cast<LocalMemory&>(*s) = LocalMemory{};
+  if (s->navigation != nullptr) s->navigation->reset();
+  reset_local(*s);
+}
+
 MotionRequest LocalPlanner::escape_request(Perception& perception, const PlannerInput& input,
-                                           PlannerState& state) const noexcept {
+                                           LocalState& state) const noexcept {
   if (config_.trap.behaviour == EscapeBehaviour::kSideGoal) {
     // The planner's own avoidance, towards the goal turned away to the escape side (+1 keeps
     // the obstacle on the left: turn the goal right). Its diagnostics stay the real goal's.
@@ -108,9 +144,17 @@ MotionRequest LocalPlanner::escape_request(Perception& perception, const Planner
   return follow_boundary(perception, state, config_.trap, config_.command);
 }
 
-PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
+PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& any_state,
                                  std::int64_t now_ns) const noexcept {
   PlannerOutput out;
+  LocalState* own_state = own<LocalState>(any_state);
+  if (own_state == nullptr) {  // another planner's memory: refused, and left as it is
+    out.command = Command{};
+    out.status = PlannerStatus::kInvalidInput;
+    out.diag.mode = PlannerMode::kStopped;
+    return out;
+  }
+  LocalState& state = *own_state;
   if (input.inputs_stale) return stop(out, PlannerStatus::kStaleInput, state, now_ns);
   if (!pose_valid(input.pose) || !limits_valid(input.limits)) {
     return stop(out, PlannerStatus::kInvalidInput, state, now_ns);
@@ -125,7 +169,7 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& state,
   }
 
   Perception perception;
-  perceive(input, state.memo, perception);
+  perceive(input, state.bearings, perception);
   out.diag.point_count = perception.reading_count;
   out.diag.invalid_readings = perception.invalid_readings;
   out.diag.goal_distance_m = perception.goal_distance_m;

@@ -16,8 +16,9 @@
 //      once (turns in place a full turn, which re-senses the arcs that may have closed a gap),
 //      then stops; searches go on every replan period, and the memory fades, so a door that
 //      opens or a wrongly marked arc is found again by a later search.
-// The state is NavigationState, allocated by the caller (one per robot, 0.54 MB) and reached
-// through PlannerState::navigation; the step allocates nothing and is deterministic.
+// The state is NavigationState (one per robot, 0.54 MB), made with the planner's state in
+// mode navigator (LocalPlanner::make_state()) and owned by it (LocalState::navigation); the
+// step allocates nothing and is deterministic.
 #include <array>
 #include <cstdint>
 

@@ -5,7 +5,8 @@
 
 namespace fuzzynav::core {
 
-void perceive(const PlannerInput& input, std::span<ReadingMemo> memo, Perception& out) noexcept {
+void perceive(const PlannerInput& input, std::span<BearingMemo> bearings,
+              Perception& out) noexcept {
   out.point_count = 0;
   out.usable_readings = 0;
   out.invalid_readings = 0;
@@ -25,8 +26,8 @@ void perceive(const PlannerInput& input, std::span<ReadingMemo> memo, Perception
     if (r.range_m >= r.max_range_m) continue;  // nothing seen within reach
     ObstaclePoint& p = out.points[out.point_count++];
     geometry::Vec2 direction;
-    if (i < memo.size()) {  // a fixed sensor's bearing repeats every step: cos/sin once
-      ReadingMemo& m = memo[i];
+    if (i < bearings.size()) {  // a fixed sensor's bearing repeats every step: cos/sin once
+      BearingMemo& m = bearings[i];
       if (!(m.bearing_rad == r.bearing_rad)) {
         m.bearing_rad = r.bearing_rad;
         m.cos_bearing = std::cos(r.bearing_rad);

@@ -8,6 +8,7 @@
 #include <span>
 
 #include "core/geometry/frames.hpp"
+#include "core/planner/local_state.hpp"
 #include "core/planner/planner.hpp"
 
 namespace fuzzynav::core {
@@ -42,9 +43,9 @@ struct Perception {
   std::span<const ObstaclePoint> obstacles() const noexcept { return {points.data(), point_count}; }
 };
 
-// Fills `out` from the input (pose and goal must be finite; checked by the caller). `memo`
-// (PlannerState::memo) keeps the cos and sin of the first readings' bearings across steps.
-void perceive(const PlannerInput& input, std::span<ReadingMemo> memo, Perception& out) noexcept;
+// Fills `out` from the input (pose and goal must be finite; checked by the caller).
+// `bearings` (LocalState::bearings) keeps the cos and sin of the readings' bearings across steps.
+void perceive(const PlannerInput& input, std::span<BearingMemo> bearings, Perception& out) noexcept;
 
 // True when no obstacle point bars the straight way from the robot to the goal within
 // lookahead_m: none lies on that part of the way closer laterally than radius + margin.

@@ -5,11 +5,13 @@
 // frame, robot limits)  ──step──▶  PlannerOutput (command, status, diagnostics).
 // Every planner (the paper's fuzzy planner, Khatib's APF, VFH+) implements it. A step never
 // allocates, throws, reads a clock or does I/O: time is the `now_ns` argument and every bit of
-// memory between steps lives in the caller-owned PlannerState.
+// memory between steps lives in a PlannerState, made by the planner (make_state(), which
+// allocates) and owned by the caller, one per robot. The caller reports what happens between
+// steps through new_goal(), stopped() and reset(), which are real-time safe too.
 #include <array>
 #include <cstddef>
 #include <cstdint>
-#include <limits>
+#include <memory>
 #include <span>
 #include <string_view>
 
@@ -146,63 +148,76 @@ struct PlannerOutput {
   Diagnostics diag;
 };
 
-// Per-reading memory that spares recomputing what a reading repeats from one step to the next
-// (the cos and sin of a fixed sensor bearing; the fuzzy planner's level 1 and 2 results for a
-// point whose inputs fall in the same flat region or repeat exactly). Each entry is checked
-// against the inputs it was computed from, so results are bit-identical to recomputing.
-// 88 bytes per reading, 22.5 kB per robot.
-inline constexpr std::size_t kMemoReadings = kMaxReadings;
-struct ReadingMemo {
-  // The result of a two-input rule base: valid for inputs whose flat-region index (>= 0)
-  // equals `region`, or, outside any flat region (-1), that equal `in`; -2 matches nothing.
-  struct Evaluation {
-    double in[2] = {0.0, 0.0};
-    double out = 0.0;
-    std::int8_t region[2] = {-2, -2};
-  };
-  double bearing_rad = std::numeric_limits<double>::quiet_NaN();  // of the cached cos/sin
-  double cos_bearing = 1.0;
-  double sin_bearing = 0.0;
-  std::array<Evaluation, 2> fuzzy{};  // levels 1 and 2
-};
+class Planner;
 
-struct NavigationState;  // navigator.hpp
+// All memory a planner keeps between steps for one robot. Each planner has its own kind of
+// state (LocalState and the planners' own, local_state.hpp), made by Planner::make_state() and
+// owned by the caller; this base only records which planner instance made it (Planner::id()).
+// A planner refuses a state another one made: the memory of one planner (other rules, other
+// parameters) means nothing to another.
+class PlannerState {
+ public:
+  virtual ~PlannerState() = default;
+  PlannerState(const PlannerState&) = delete;
+  PlannerState& operator=(const PlannerState&) = delete;
 
-// All memory a planner keeps between steps, owned by the caller (one per robot).
-// Planners may only read and write the fields documented for them.
-struct PlannerState {
-  // mode navigator: the obstacle memory and way search of this robot, allocated by the caller
-  // (make_navigation_state()) and only pointed at here; a navigator step without one refuses
-  // with kInvalidInput. The navigator resets it itself on a new goal.
-  NavigationState* navigation = nullptr;
-  Command last_command;            // for acceleration limits
-  std::int64_t last_step_ns = -1;  // -1: first step
-  // Trap detection (progress to the goal stalls, or oscillation) and escape.
-  double best_goal_distance_m = 1e300;
-  std::int64_t best_progress_ns = 0;
-  double heading_integral_rad = 0.0;
-  std::uint32_t trap_events = 0;
-  bool escaping = false;
-  std::int8_t escape_side = 0;  // +1 follow the boundary on the left, -1 on the right
-  double escape_start_goal_distance_m = 0.0;
-  std::int64_t escape_start_ns = 0;
-  // VFH+ binary histogram with hysteresis (one bit per sector).
-  std::array<std::uint8_t, 128> vfh_binary{};
-  double vfh_previous_direction_rad = 0.0;
-  // Per-reading memory (perception: bearings; fuzzy: its rule-base results, valid only for
-  // the planner instance whose id is memo_owner; another one clears them first).
-  std::uint64_t memo_owner = 0;
-  std::array<ReadingMemo, kMemoReadings> memo{};
+  // The id of the planner that made this state.
+  std::uint64_t owner() const noexcept { return owner_; }
+
+ protected:
+  explicit PlannerState(const Planner& maker) noexcept;
+
+ private:
+  std::uint64_t owner_;
 };
 
 class Planner {
  public:
+  Planner() noexcept;  // takes the next unique id
   virtual ~Planner() = default;
+  Planner(const Planner&) = delete;
+  Planner& operator=(const Planner&) = delete;
+
+  // A fresh state for one robot. Allocates: call it off the real-time path (at start-up, or
+  // with a new configuration before it is handed to the control thread).
+  virtual std::unique_ptr<PlannerState> make_state() const = 0;
+
   // Real-time safe: no allocation, no exception, no clock, no I/O. Always returns a finite
-  // command; on any doubt it is a stop with a status saying why.
+  // command; on any doubt it is a stop with a status saying why. A state made by another
+  // planner gives a stop with kInvalidInput and is left untouched.
   virtual PlannerOutput step(const PlannerInput& input, PlannerState& state,
                              std::int64_t now_ns) const noexcept = 0;
+
+  // What the caller tells the planner about a robot between steps. Real-time safe, no
+  // allocation; a state made by another planner is left untouched.
+  // A new goal was set: progress towards it is measured anew (from now_ns).
+  virtual void new_goal(PlannerState& state, const Goal& goal,
+                        std::int64_t now_ns) const noexcept = 0;
+  // The caller commanded a stop instead of stepping the planner (stale or invalid input, no
+  // goal, shutdown): the next step ramps up from rest.
+  virtual void stopped(PlannerState& state) const noexcept = 0;
+  // Another robot takes the state over: everything is forgotten, as in a fresh make_state().
+  virtual void reset(PlannerState& state) const noexcept = 0;
+
   virtual std::string_view name() const noexcept = 0;
+
+  // Unique per planner instance in the process.
+  std::uint64_t id() const noexcept { return id_; }
+  bool owns(const PlannerState& state) const noexcept { return state.owner() == id_; }
+
+ protected:
+  // `state` as the planner's own state type S, or nullptr when another planner made it.
+  // Sound as long as only this planner's make_state() gives a state its id (the local
+  // planners' state types can be constructed by their planner only).
+  template <typename S>
+  S* own(PlannerState& state) const noexcept {
+    return owns(state) ? static_cast<S*>(&state) : nullptr;
+  }
+
+ private:
+  std::uint64_t id_;
 };
+
+inline PlannerState::PlannerState(const Planner& maker) noexcept : owner_(maker.id()) {}
 
 }  // namespace fuzzynav::core

@@ -31,7 +31,7 @@ std::int8_t choose_side(const Perception& p) noexcept {
 
 }  // namespace
 
-void reset_trap(PlannerState& state, std::int64_t now_ns) noexcept {
+void reset_trap(LocalMemory& state, std::int64_t now_ns) noexcept {
   state.best_goal_distance_m = 1e300;
   state.best_progress_ns = now_ns;
   state.heading_integral_rad = 0.0;
@@ -42,7 +42,7 @@ void reset_trap(PlannerState& state, std::int64_t now_ns) noexcept {
 namespace {
 
 // A fresh progress window from the current goal distance.
-void restart_window(PlannerState& state, double goal_distance_m, std::int64_t now_ns) noexcept {
+void restart_window(LocalMemory& state, double goal_distance_m, std::int64_t now_ns) noexcept {
   state.best_goal_distance_m = goal_distance_m;
   state.best_progress_ns = now_ns;
   state.heading_integral_rad = 0.0;
@@ -56,7 +56,7 @@ bool boundary_near(const Perception& p, const TrapParams& params) noexcept {
 
 }  // namespace
 
-bool update_trap(const Perception& perception, const PlannerInput& input, PlannerState& state,
+bool update_trap(const Perception& perception, const PlannerInput& input, LocalMemory& state,
                  const TrapParams& params, double barrier_margin_m, std::int64_t now_ns,
                  double dt_s) noexcept {
   const double d = perception.goal_distance_m;
@@ -108,7 +108,7 @@ bool update_trap(const Perception& perception, const PlannerInput& input, Planne
   return true;
 }
 
-MotionRequest follow_boundary(const Perception& perception, const PlannerState& state,
+MotionRequest follow_boundary(const Perception& perception, const LocalMemory& state,
                               const TrapParams& params, const CommandParams& command) noexcept {
   const double s = state.escape_side >= 0 ? 1.0 : -1.0;
   // The nearest point on the boundary side (and ahead of the robot's beam), and whether the

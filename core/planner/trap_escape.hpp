@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "core/planner/command_mapping.hpp"
+#include "core/planner/local_state.hpp"
 #include "core/planner/perception.hpp"
 #include "core/planner/planner.hpp"
 #include "core/planner/planner_config.hpp"
@@ -22,15 +23,15 @@ namespace fuzzynav::core {
 // Trapped = the goal distance has not dropped by progress_m for stall_time_s, or the robot
 // has turned more than spin_limit_rad net without such progress (loops, oscillation), and
 // some obstacle is near enough to follow.
-bool update_trap(const Perception& perception, const PlannerInput& input, PlannerState& state,
+bool update_trap(const Perception& perception, const PlannerInput& input, LocalMemory& state,
                  const TrapParams& params, double barrier_margin_m, std::int64_t now_ns,
                  double dt_s) noexcept;
 
 // Clears the trap bookkeeping (goal reached, no goal).
-void reset_trap(PlannerState& state, std::int64_t now_ns) noexcept;
+void reset_trap(LocalMemory& state, std::int64_t now_ns) noexcept;
 
 // Boundary following on side state.escape_side (+1: obstacle on the left).
-MotionRequest follow_boundary(const Perception& perception, const PlannerState& state,
+MotionRequest follow_boundary(const Perception& perception, const LocalMemory& state,
                               const TrapParams& params, const CommandParams& command) noexcept;
 
 }  // namespace fuzzynav::core

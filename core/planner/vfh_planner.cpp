@@ -10,9 +10,6 @@ namespace fuzzynav::core {
 
 namespace {
 
-constexpr std::size_t kMaxSectors = 128;
-static_assert(kMaxSectors <= std::tuple_size_v<decltype(PlannerState::vfh_binary)>);
-
 struct Sectors {
   int n = 72;
   double width_rad = geometry::kTwoPi / 72.0;
@@ -38,8 +35,19 @@ struct Candidate {
 
 }  // namespace
 
+std::unique_ptr<LocalState> VfhPlanner::make_local_state() const {
+  return std::unique_ptr<LocalState>(new State(*this));
+}
+
+void VfhPlanner::reset_local(LocalState& state) const noexcept {
+  State& s = static_cast<State&>(state);
+  s.binary = {};
+  s.previous_direction_rad = 0.0;
+}
+
 PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& input,
-                            PlannerState& state, Diagnostics& diag) const noexcept {
+                            LocalState& local, Diagnostics& diag) const noexcept {
+  State& state = static_cast<State&>(local);
   const VfhParams& p = config().vfh;
   Sectors sec;
   sec.n = std::clamp(p.sector_count, 8, static_cast<int>(kMaxSectors));
@@ -89,7 +97,7 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
   bool any_free = false;
   bool any_blocked = false;
   for (int k = 0; k < sec.n; ++k) {
-    std::uint8_t& b = state.vfh_binary[static_cast<std::size_t>(k)];
+    std::uint8_t& b = state.binary[static_cast<std::size_t>(k)];
     if (h[k] > p.threshold_high) b = 1;
     if (h[k] < p.threshold_low) b = 0;
     const double c = geometry::angle_diff(sec.centre(k), heading_rad);  // robot frame
@@ -101,8 +109,8 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
   const double target_rad = geometry::normalize_angle(heading_rad + perception.goal_angle_rad);
   const int k_target = sec.index(target_rad);
   const int k_heading = sec.index(heading_rad);
-  if (state.last_step_ns < 0) state.vfh_previous_direction_rad = heading_rad;
-  const int k_previous = sec.index(state.vfh_previous_direction_rad);
+  if (state.last_step_ns < 0) state.previous_direction_rad = heading_rad;
+  const int k_previous = sec.index(state.previous_direction_rad);
   PlanResult r;
   if (!any_free) {
     // Surrounded: stop and turn towards the goal until a valley opens.
@@ -154,7 +162,7 @@ PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& in
     }
   }
 
-  state.vfh_previous_direction_rad = best.direction_rad;  // world frame
+  state.previous_direction_rad = best.direction_rad;  // world frame
   const double turn_rad = geometry::angle_diff(best.direction_rad, heading_rad);
   r.request.steering = heading_to_steering(turn_rad, config().command);
   const double density = std::min(h[best.sector], p.speed_density);

@@ -107,26 +107,41 @@ ControlLoop::ControlLoop(const config::LoadedConfig& initial, transport::Inbox& 
       outbox_(outbox),
       robots_(inbox.robots().capacity()),
       events_(kEventQueueDepth) {
-  navigation_.reserve(robots_.size());
+  active_offer_ = make_offer(initial);
+}
+
+ControlLoop::~ControlLoop() {
+  delete offered_.load(std::memory_order_acquire);
+  delete retired_.load(std::memory_order_acquire);
+}
+
+std::unique_ptr<ControlLoop::Offer> ControlLoop::make_offer(
+    const config::LoadedConfig& config) const {
+  auto offer = std::make_unique<Offer>();
+  offer->config = &config;
+  offer->states.reserve(robots_.size());
   for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
-    navigation_.push_back(std::make_unique<core::NavigationState>());
-    robots_[slot].planner_state.navigation = navigation_[slot].get();
+    offer->states.push_back(config.planner->make_state());
   }
+  return offer;
 }
 
-void ControlLoop::reset_planner_state(std::size_t slot, RobotContext& r) noexcept {
-  r.planner_state = core::PlannerState{};
-  navigation_[slot]->reset();
-  r.planner_state.navigation = navigation_[slot].get();
-}
-
-bool ControlLoop::offer_config(const config::LoadedConfig* next) noexcept {
-  const config::LoadedConfig* expected = nullptr;
-  return offered_.compare_exchange_strong(expected, next, std::memory_order_acq_rel);
+bool ControlLoop::offer_config(const config::LoadedConfig* next) {
+  if (offer_pending()) {
+    return false;
+  }
+  std::unique_ptr<Offer> offer = make_offer(*next);
+  Offer* expected = nullptr;
+  if (!offered_.compare_exchange_strong(expected, offer.get(), std::memory_order_acq_rel)) {
+    return false;  // another thread offered meanwhile: ours is freed here
+  }
+  (void)offer.release();  // the control thread's now
+  return true;
 }
 
 const config::LoadedConfig* ControlLoop::take_retired() noexcept {
-  return retired_.exchange(nullptr, std::memory_order_acq_rel);
+  const std::unique_ptr<Offer> retired(retired_.exchange(nullptr, std::memory_order_acq_rel));
+  return retired != nullptr ? retired->config : nullptr;  // its planner states are freed here
 }
 
 bool ControlLoop::offer_pending() const noexcept {
@@ -152,17 +167,15 @@ void ControlLoop::invalid_sample(std::size_t slot, RobotContext& r, InputKind in
 }
 
 void ControlLoop::adopt_offered_config() noexcept {
-  const config::LoadedConfig* next = offered_.load(std::memory_order_acquire);
+  Offer* next = offered_.load(std::memory_order_acquire);
   if (next == nullptr || retired_.load(std::memory_order_acquire) != nullptr) {
     return;  // nothing offered, or the previous retiree is not collected yet
   }
-  retired_.store(active_, std::memory_order_release);
-  active_ = next;
+  // Planner state belongs to a planner: the new one starts from the fresh states it made.
+  retired_.store(active_offer_.release(), std::memory_order_release);
+  active_offer_.reset(next);
+  active_ = next->config;
   offered_.store(nullptr, std::memory_order_release);
-  // Planner state belongs to a planner: a different planner starts from scratch.
-  for (std::size_t slot = 0; slot < robots_.size(); ++slot) {
-    reset_planner_state(slot, robots_[slot]);
-  }
   stats_.add(&LoopStats::config_swaps);
   emit(robots_.size(), {.kind = LoopEventKind::kConfigSwapped});
 }
@@ -170,7 +183,7 @@ void ControlLoop::adopt_offered_config() noexcept {
 void ControlLoop::adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
                              std::int64_t now_ns) noexcept {
   r = RobotContext{};
-  reset_planner_state(slot, r);
+  planner().reset(planner_state(slot));
   r.slot_state = state;
   r.id = inbox_.robots().id(slot);  // stable: the slot is live and only we release it
   r.adopted_ns = now_ns;
@@ -274,8 +287,7 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
     const InputFault fault = validate_goal(*g);
     if (fault == InputFault::kNone) {
       r.goal = g->goal;
-      r.planner_state.best_goal_distance_m = 1e300;  // progress is measured per goal
-      r.planner_state.best_progress_ns = now_ns;
+      planner().new_goal(planner_state(slot), r.goal, now_ns);  // progress is measured per goal
       emit(slot, {.kind = LoopEventKind::kGoalSet, .stamp_ns = now_ns, .goal = g->goal});
     } else {
       invalid_sample(slot, r, InputKind::kGoal, fault, now_ns);
@@ -346,7 +358,7 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
 
   if (state != RobotState::kActive) {
     // A safe stop; the next planner step ramps up from rest.
-    r.planner_state.last_command = {};
+    planner().stopped(planner_state(slot));
     r.last_output = core::PlannerOutput{};
     r.last_output.status = state == RobotState::kStale ? core::PlannerStatus::kStaleInput
                                                        : (state == RobotState::kInvalidInput
@@ -364,7 +376,7 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
   input.goal = r.goal;
   input.limits = cfg.planner.limits;
   const core::PlannerStatus previous = r.last_output.status;
-  r.last_output = active_->planner->step(input, r.planner_state, now_ns);
+  r.last_output = planner().step(input, planner_state(slot), now_ns);
   core::Command command = r.last_output.command;
   bool safe_stop = false;
   if (!finite_command(command)) {  // defence in depth: the planner promises finite output
@@ -496,7 +508,7 @@ void ControlLoop::command_stop_all(std::int64_t now_ns, RobotState state) noexce
   for (std::size_t slot = 0; slot < n && slot < robots_.size(); ++slot) {
     RobotContext& r = robots_[slot];
     if (owns(slot, r) && r.last_input_ns >= 0) {
-      r.planner_state.last_command = {};
+      planner().stopped(planner_state(slot));
       publish_command(slot, r, {}, state, true, now_ns);
     }
   }

@@ -9,13 +9,14 @@
 //   timing (lateness, compute, slack) ──▶ histograms;  events_ ──▶ lock-free queue ──▶ logger
 // The cycle never allocates, locks, blocks or throws: state lives in fixed tables sized at
 // construction, the ports' reads and publishes are lock-free, and a new configuration
-// (SIGHUP) is handed over through an atomic pointer.
+// (SIGHUP) is handed over through an atomic pointer, with the planner states of every slot
+// made for it by the thread that offers it (and freed, after the swap, by the one that takes
+// the old configuration back).
 #include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
 
-#include "core/planner/navigator.hpp"
 #include "core/planner/planner.hpp"
 #include "server/config/daemon_config.hpp"
 #include "server/control/cycle_clock.hpp"
@@ -89,7 +90,6 @@ struct RobotContext {
   double linear_mps = 0.0;
   double angular_radps = 0.0;
   core::Goal goal;
-  core::PlannerState planner_state;
   core::PlannerOutput last_output;
   transport::RobotState state = transport::RobotState::kWaiting;
   std::uint64_t command_seq = 0;
@@ -122,8 +122,10 @@ class ControlLoop {
  public:
   // `initial` must outlive the loop (or be replaced through offer_config and retired), and so
   // must the ports; the loop reads the inbox's robots and is its only reader.
+  // Makes the initial planner's state for every slot (allocates).
   ControlLoop(const config::LoadedConfig& initial, transport::Inbox& inbox,
               transport::Outbox& outbox);
+  ~ControlLoop();
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
 
@@ -151,11 +153,13 @@ class ControlLoop {
   void command_stop_all(std::int64_t now_ns, transport::RobotState state) noexcept;
 
   // --- any thread ---
-  // Hands a new configuration to the control thread (taken at the next cycle start). False if
-  // a previous offer is still pending. The caller keeps ownership until take_retired() returns it.
-  bool offer_config(const config::LoadedConfig* next) noexcept;
+  // Hands a new configuration to the control thread (taken at the next cycle start), with a
+  // fresh state of its planner for every slot, made here (allocates; throws std::bad_alloc).
+  // False, with nothing made, if a previous offer is still pending. The caller keeps ownership
+  // of `next` until take_retired() returns it.
+  bool offer_config(const config::LoadedConfig* next);
   // The configuration the control thread let go of after a swap (nullptr if none); the caller
-  // deletes it (off the real-time thread).
+  // deletes it (off the real-time thread). The planner states that went with it are freed here.
   const config::LoadedConfig* take_retired() noexcept;
   [[nodiscard]] bool offer_pending() const noexcept;
 
@@ -185,8 +189,6 @@ class ControlLoop {
   void publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
                        transport::RobotState state, bool safe_stop, std::int64_t now_ns) noexcept;
   void publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
-  // A fresh planner state for the slot, pointing at the slot's navigation state (reset).
-  void reset_planner_state(std::size_t slot, RobotContext& r) noexcept;
   void adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
                   std::int64_t now_ns) noexcept;
   void forget_robot(std::size_t slot, RobotContext& r) noexcept;
@@ -197,15 +199,27 @@ class ControlLoop {
   // Queues `e` for the logger, robot_id set from `slot` (none: slot >= max_robots).
   void emit(std::size_t slot, LoopEvent e) noexcept;
 
-  const config::LoadedConfig* active_;
-  std::atomic<const config::LoadedConfig*> offered_{nullptr};
-  std::atomic<const config::LoadedConfig*> retired_{nullptr};
+  // A configuration with its planner's state for every slot: they are adopted and retired
+  // together.
+  struct Offer {
+    const config::LoadedConfig* config = nullptr;
+    std::vector<std::unique_ptr<core::PlannerState>> states;  // one per slot
+  };
+  // Allocates: never on the control thread.
+  [[nodiscard]] std::unique_ptr<Offer> make_offer(const config::LoadedConfig& config) const;
+  // The planner and the slot's state of the active configuration.
+  [[nodiscard]] const core::Planner& planner() const noexcept { return *active_->planner; }
+  [[nodiscard]] core::PlannerState& planner_state(std::size_t slot) noexcept {
+    return *active_offer_->states[slot];
+  }
+
+  const config::LoadedConfig* active_;  // active_offer_->config
+  std::unique_ptr<Offer> active_offer_;
+  std::atomic<Offer*> offered_{nullptr};  // owned; deleted by take_retired() or the destructor
+  std::atomic<Offer*> retired_{nullptr};
   transport::Inbox& inbox_;           // sonar, pose, goal in; the robot directory
   transport::Outbox& outbox_;         // commands, statuses out
   std::vector<RobotContext> robots_;  // sized once: max_robots
-  // mode navigator: each slot's obstacle memory and way search (core/planner/navigator.hpp),
-  // allocated once whatever the configured mode, so a reload to navigator needs no allocation.
-  std::vector<std::unique_ptr<core::NavigationState>> navigation_;
   realtime::SpscQueue<LoopEvent> events_;
 
   TimingHistogram compute_;

@@ -178,7 +178,7 @@ int Service::run() {
       notifier_.status(status_line());
       next_status_ns = now + kStatusPeriodNs;
     }
-    if (const config::LoadedConfig* retired = loop_->take_retired()) {
+    if (const config::LoadedConfig* retired = loop_->take_retired()) {  // frees its states
       configs_.release(retired);
     }
   }
@@ -218,6 +218,7 @@ void Service::reload() {
     warn_restart_only(configs_.current().config, next->config, *log_);
     const config::LoadedConfig* offered = configs_.add(std::move(next));
     const auto deadline = std::chrono::steady_clock::now() + kOfferTimeout;
+    // An accepted offer carries the new planner's state for every robot slot, made here.
     while (!loop_->offer_config(offered) && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }

@@ -1,8 +1,6 @@
 // In-process link: the planner is called directly, in lockstep with the simulation clock.
-#include <array>
 #include <memory>
 
-#include "core/planner/navigator.hpp"
 #include "sim_client/link/link.hpp"
 
 namespace fuzzynav::sim {
@@ -11,12 +9,10 @@ namespace {
 class InprocLink final : public PlannerLink {
  public:
   explicit InprocLink(const core::Planner& planner)
-      : planner_(planner), navigation_(std::make_unique<core::NavigationState>()) {}
+      : planner_(planner), state_(planner.make_state()) {}
 
   void start(const EpisodeSetup& setup) override {
-    state_ = core::PlannerState{};
-    navigation_->reset();
-    state_.navigation = navigation_.get();
+    planner_.reset(*state_);
     limits_ = setup.limits;
   }
 
@@ -29,7 +25,7 @@ class InprocLink final : public PlannerLink {
     input.angular_radps = robot.angular_radps;
     input.goal = goal;
     input.limits = limits_;
-    const core::PlannerOutput out = planner_.step(input, state_, sim_time_ns);
+    const core::PlannerOutput out = planner_.step(input, *state_, sim_time_ns);
     LinkCommand cmd;
     cmd.command = out.command;
     cmd.status = out.status;
@@ -45,8 +41,7 @@ class InprocLink final : public PlannerLink {
 
  private:
   const core::Planner& planner_;
-  core::PlannerState state_;
-  std::unique_ptr<core::NavigationState> navigation_;  // mode navigator's memory and search
+  std::unique_ptr<core::PlannerState> state_;  // one robot's, made by planner_
   core::RobotLimits limits_;
 };
 

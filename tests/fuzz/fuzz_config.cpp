@@ -12,13 +12,13 @@
 #include <cstdint>
 #include <exception>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 
 #include "core/fuzzy/load_error.hpp"
 #include "core/params/config_error.hpp"
 #include "core/params/yaml_loader.hpp"
-#include "core/planner/navigator.hpp"
 #include "core/planner/planner_factory.hpp"
 #include "server/config/daemon_config.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -91,12 +91,9 @@ void drive_planner(const fuzzynav::core::PlannerConfig& config) {
   input.readings = readings;
   input.goal = Goal{.x_m = 6.0, .y_m = 0.5, .tolerance_m = 0.3, .active = true};
   input.limits = config.limits;
-  static NavigationState navigation;  // mode navigator's memory
-  navigation.reset();
-  PlannerState state;
-  state.navigation = &navigation;
+  const std::unique_ptr<PlannerState> state = planner->make_state();
   for (int k = 0; k < 3; ++k) {
-    const PlannerOutput out = planner->step(input, state, std::int64_t{k} * 50'000'000);
+    const PlannerOutput out = planner->step(input, *state, std::int64_t{k} * 50'000'000);
     const Command& c = out.command;
     FUZZ_CHECK(
         std::isfinite(c.linear_mps) && std::isfinite(c.angular_radps) && std::isfinite(c.steering),

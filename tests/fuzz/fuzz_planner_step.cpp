@@ -20,7 +20,6 @@
 #include <string>
 #include <vector>
 
-#include "core/planner/navigator.hpp"
 #include "core/planner/planner_factory.hpp"
 #include "server/control/input_validation.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
@@ -39,11 +38,12 @@ constexpr int kMaxSteps = 8;
 
 struct Fixture {
   std::vector<std::unique_ptr<Planner>> planners;
+  std::vector<std::unique_ptr<PlannerState>> states;  // one per planner, reset per input
   std::array<RobotLimits, 3> limits;
 };
 
-const Fixture& fixture() {
-  static const Fixture f = [] {
+Fixture& fixture() {
+  static Fixture f = [] {
     Fixture fx;
     const PlannerConfig base =
         load_planner_config(std::string(FUZZYNAV_SOURCE_DIR) + "/config/planner.yaml");
@@ -53,6 +53,7 @@ const Fixture& fixture() {
         c.kind = kind;
         c.mode = mode;
         fx.planners.push_back(make_planner(c));
+        fx.states.push_back(fx.planners.back()->make_state());
       }
     }
     fx.limits[0] = base.limits;
@@ -200,10 +201,12 @@ extern "C" int LLVMFuzzerInitialize(int* /*argc*/, char*** /*argv*/) {
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  const Fixture& fx = fixture();
+  Fixture& fx = fixture();
   FuzzedDataProvider fdp(data, size);
-  const Planner& planner =
-      *fx.planners[fdp.ConsumeIntegralInRange<std::size_t>(0, fx.planners.size() - 1)];
+  const std::size_t pick = fdp.ConsumeIntegralInRange<std::size_t>(0, fx.planners.size() - 1);
+  const Planner& planner = *fx.planners[pick];
+  PlannerState& state = *fx.states[pick];
+  planner.reset(state);  // a new robot, as the daemon's slot
   const auto limits_pick = fdp.ConsumeIntegralInRange<std::size_t>(0, fx.limits.size());
   const RobotLimits limits =
       limits_pick < fx.limits.size() ? fx.limits[limits_pick] : fuzzed_limits(fdp);
@@ -214,10 +217,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
 
   static Cycle cycle;  // 30 KiB: not on the stack
   static std::array<RangeReading, kMaxReadings> validated{};
-  static NavigationState navigation;  // mode navigator's memory, reset per input
-  navigation.reset();
-  PlannerState state;
-  state.navigation = &navigation;
   for (int k = 0; k < steps && fdp.remaining_bytes() > 0; ++k) {
     cycle = Cycle{};
     decode(fdp, cycle);
@@ -236,7 +235,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       if (sonar_fault != control::InputFault::kNone ||
           control::validate_pose(cycle.pose) != control::InputFault::kNone ||
           control::validate_goal(cycle.goal) != control::InputFault::kNone) {
-        state.last_command = {};  // the daemon's safe stop
+        planner.stopped(state);  // the daemon's safe stop
         continue;
       }
       FUZZ_CHECK(n == cycle.sonar.reading_count && n >= 1 && n <= kMaxReadings,

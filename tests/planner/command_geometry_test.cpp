@@ -58,7 +58,7 @@ class CommandMapping : public ::testing::Test {
  protected:
   PlannerConfig config_ = testing::shipped_config(PlannerKind::kApf);
   PlannerInput input_;
-  PlannerState state_;
+  LocalMemory state_;
   void SetUp() override { input_.limits = config_.limits; }
 };
 
@@ -127,7 +127,7 @@ TEST_F(CommandMapping, AckermannFollowsItsCurvature) {
   EXPECT_NEAR(std::abs(sharp.angular_radps), 0.3, 1e-12);
   EXPECT_NEAR(sharp.angular_radps / sharp.linear_mps, std::tan(0.5) / 0.5, 1e-12);
   // An Ackermann robot cannot turn in place.
-  const Command stopped = map_command({1.0, 0.0}, input_, PlannerState{}, config_.command, 10, 0.1);
+  const Command stopped = map_command({1.0, 0.0}, input_, LocalMemory{}, config_.command, 10, 0.1);
   EXPECT_EQ(stopped.linear_mps, 0.0);
   EXPECT_EQ(stopped.angular_radps, 0.0);
 }

@@ -53,9 +53,9 @@ TEST_P(ExtremeInput, HugeFiniteHeadingGivesABoundedCommand) {
   for (const double theta : {1e300, -1e300, 3e9, -std::numeric_limits<double>::max()}) {
     PlannerInput in = make_input(ring, 5.0, 1.0, config);
     in.pose.theta_rad = theta;
-    PlannerState state;
+    const auto state = planner->make_state();
     for (int i = 0; i < 5; ++i) {
-      expect_bounded(planner->step(in, state, i * testing::kStepNs), config.limits);
+      expect_bounded(planner->step(in, *state, i * testing::kStepNs), config.limits);
     }
   }
 }
@@ -68,9 +68,9 @@ TEST_P(ExtremeInput, StampsAtTheInt64ExtremesGiveABoundedCommand) {
   const PlannerInput in = make_input(ring, 5.0, 0.0, config);
   constexpr std::int64_t kMin = std::numeric_limits<std::int64_t>::min();
   constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
-  PlannerState state;
+  const auto state = planner->make_state();
   for (const std::int64_t now : {kMin, kMin + 1, std::int64_t{0}, kMax, kMin, kMax}) {
-    expect_bounded(planner->step(in, state, now), config.limits);
+    expect_bounded(planner->step(in, *state, now), config.limits);
   }
 }
 
@@ -91,8 +91,8 @@ TEST_P(ExtremeInput, LimitsOutsideTheirBoundsAreRefused) {
     for (const double bad : {subnormal, 1e-6, 1e9}) {
       PlannerInput in = make_input(ring, 5.0, 1.0, config);
       in.limits.*field = bad;
-      PlannerState state;
-      const PlannerOutput out = planner->step(in, state, 0);
+      const auto state = planner->make_state();
+      const PlannerOutput out = planner->step(in, *state, 0);
       EXPECT_EQ(out.status, PlannerStatus::kInvalidInput) << bad;
       EXPECT_EQ(out.command.linear_mps, 0.0);
       EXPECT_EQ(out.command.angular_radps, 0.0);
@@ -119,9 +119,9 @@ TEST_P(ExtremeInput, LimitsAtTheirLowerBoundsHoldExactly) {
       auto ring = empty_ring(16);
       PlannerInput in = make_input(ring, 2.0, gy, config);
       in.limits = lim;
-      PlannerState state;
+      const auto state = planner->make_state();
       for (int i = 0; i < 20; ++i) {
-        const PlannerOutput out = planner->step(in, state, i * testing::kStepNs);
+        const PlannerOutput out = planner->step(in, *state, i * testing::kStepNs);
         EXPECT_LE(std::abs(out.command.linear_mps), lim.max_linear_mps) << i;
         EXPECT_LE(std::abs(out.command.angular_radps), lim.max_angular_radps) << i;
       }

@@ -1,8 +1,8 @@
 // The fuzzy planner's shortcuts (results reused across inputs in the same flat regions of a
-// rule base, per-reading memory across steps in PlannerState) against the reference path
-// that evaluates every point: same commands and diagnostics to the last bit on random scans,
-// fixed sensor layouts with noise, static scenes and a state handed between planners; flat
-// regions and the goal unit's barrier box derived from the rules.
+// rule base, per-reading memory across steps in FuzzyPlanner::State) against the reference
+// path that evaluates every point: same commands and diagnostics to the last bit on random
+// scans, fixed sensor layouts with noise and static scenes; the memory read back and refused
+// to another planner; flat regions and the goal unit's barrier box derived from the rules.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -126,8 +126,8 @@ TEST(FuzzyFastPath, FixedSensorsAndStaticScenesGiveTheReferenceBits) {
       auto layout = random_scan(rng, n);
       for (RangeReading& r : layout) r.valid = true;
       auto scan = layout;
-      PlannerState fast_state;
-      PlannerState reference_state;
+      const auto fast_state = fast.make_state();
+      const auto reference_state = reference.make_state();
       Pose2D pose{0.0, 0.0, 0.0};
       for (int step = 0; step < 300; ++step) {
         if (step % 5 != 4) {  // every 5th step: the same scan again
@@ -145,8 +145,8 @@ TEST(FuzzyFastPath, FixedSensorsAndStaticScenesGiveTheReferenceBits) {
         in.goal = Goal{5.0, 1.0, 0.3, true};
         in.limits = config.limits;
         const std::int64_t now_ns = step * kStepNs;
-        expect_same(fast.step(in, fast_state, now_ns), reference.step(in, reference_state, now_ns),
-                    step);
+        expect_same(fast.step(in, *fast_state, now_ns),
+                    reference.step(in, *reference_state, now_ns), step);
         if (::testing::Test::HasFatalFailure()) return;
       }
     }
@@ -155,41 +155,48 @@ TEST(FuzzyFastPath, FixedSensorsAndStaticScenesGiveTheReferenceBits) {
 
 // The per-reading memory is filled with level 1's and 2's results and read back: a forged
 // entry for exactly the current inputs shows up in the output (which is how the test knows
-// the shortcut is taken), and a state handed to a planner with other rules is not misled.
+// the shortcut is taken). The memory belongs to the planner that made the state: a planner
+// with other rules refuses it, and leaves it as it was.
 TEST(FuzzyFastPath, PerReadingMemoryIsUsedAndBelongsToOnePlanner) {
   PlannerConfig config = shipped_config(PlannerKind::kFuzzy, TrapMode::kPaper);
   const FuzzyPlanner planner(config);
   auto ring = testing::empty_ring(16);
   testing::see(ring, 0.0, 0.9);
   const PlannerInput in = testing::make_input(ring, 6.0, 0.0, config);
-  PlannerState state;
+  const auto made = planner.make_state();
+  auto& state = dynamic_cast<FuzzyPlanner::State&>(*made);
   const PlannerOutput first = planner.step(in, state, 0);
-  const ReadingMemo::Evaluation& level1 = state.memo[0].fuzzy[0];
+  const FuzzyPlanner::Evaluation& level1 = state.evaluations[0][0];
   EXPECT_EQ(static_cast<float>(level1.out), first.diag.point_danger[0]);
   EXPECT_EQ(level1.in[0], 0.9 - config.limits.radius_m);
-  EXPECT_EQ(state.memo[0].fuzzy[1].in[0], level1.out);  // level 2 reads level 1's danger
+  EXPECT_EQ(state.evaluations[0][1].in[0], level1.out);  // level 2 reads level 1's danger
 
-  PlannerState forged = state;
-  forged.memo[0].fuzzy[0].out = 0.5;
+  const auto twin_made = planner.make_state();  // the same history as `state`
+  auto& forged = dynamic_cast<FuzzyPlanner::State&>(*twin_made);
+  (void)planner.step(in, forged, 0);
+  forged.evaluations[0][0].out = 0.5;
   EXPECT_EQ(planner.step(in, forged, kStepNs).diag.point_danger[0], 0.5F);
   EXPECT_EQ(planner.step(in, state, kStepNs).diag.point_danger[0], first.diag.point_danger[0]);
 
-  // Other level-1 rules: the same state gives that planner's own results, as a fresh one.
+  // Other level-1 rules: that planner refuses the state (a stop), and gives its own results
+  // only with a state of its own.
   config.fuzzy.level1_rules = edited_rules(
       "obstacle_level1.fll", "distance is far and angle is forward then danger is safe",
       "distance is far and angle is forward then danger is dangerous");
   const FuzzyPlanner other(config);
-  const auto without_memo = [](PlannerState st) {
-    for (ReadingMemo& m : st.memo) m.fuzzy = {};
-    st.memo_owner = 0;
-    return st;
-  };
-  PlannerState cleared = without_memo(state);
-  const PlannerOutput expected = other.step(in, cleared, kStepNs);
-  EXPECT_NE(expected.diag.point_danger[0], first.diag.point_danger[0]);
-  expect_same(other.step(in, state, kStepNs), expected, 0);
-  cleared = without_memo(state);  // and back
-  expect_same(planner.step(in, state, 2 * kStepNs), planner.step(in, cleared, 2 * kStepNs), 1);
+  const PlannerOutput refused = other.step(in, state, 2 * kStepNs);
+  EXPECT_EQ(refused.status, PlannerStatus::kInvalidInput);
+  EXPECT_EQ(refused.command.linear_mps, 0.0);
+  EXPECT_EQ(refused.command.angular_radps, 0.0);
+  EXPECT_EQ(refused.diag.mode, PlannerMode::kStopped);
+  EXPECT_NE(other.step(in, *other.make_state(), 0).diag.point_danger[0],
+            first.diag.point_danger[0]);
+  // The refused step left the state as it was: the owner goes on as without it.
+  const auto reference_made = planner.make_state();
+  (void)planner.step(in, *reference_made, 0);
+  (void)planner.step(in, *reference_made, kStepNs);
+  expect_same(planner.step(in, state, 2 * kStepNs), planner.step(in, *reference_made, 2 * kStepNs),
+              0);
 }
 
 TEST(FuzzyFastPath, SameCommandsAsEvaluatingEveryPoint) {
@@ -199,8 +206,8 @@ TEST(FuzzyFastPath, SameCommandsAsEvaluatingEveryPoint) {
     const FuzzyPlanner reference(config, FuzzyPlanner::Options{false});
     std::mt19937_64 rng(42);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
-    PlannerState fast_state;
-    PlannerState reference_state;
+    const auto fast_state = fast.make_state();
+    const auto reference_state = reference.make_state();
     for (int step = 0; step < 1500; ++step) {
       const auto scan = random_scan(rng, step % 3 == 0 ? 16 : (step % 3 == 1 ? 64 : 180));
       PlannerInput in;
@@ -209,7 +216,7 @@ TEST(FuzzyFastPath, SameCommandsAsEvaluatingEveryPoint) {
       in.goal = Goal{4.0 * u(rng), 4.0 * u(rng), 0.3, true};
       in.limits = config.limits;
       const std::int64_t now_ns = step * kStepNs;
-      expect_same(fast.step(in, fast_state, now_ns), reference.step(in, reference_state, now_ns),
+      expect_same(fast.step(in, *fast_state, now_ns), reference.step(in, *reference_state, now_ns),
                   step);
       if (::testing::Test::HasFatalFailure()) return;
     }

@@ -172,13 +172,12 @@ class NavigatorStep : public ::testing::Test {
   NavigatorStep()
       : config(shipped_config(PlannerKind::kFuzzy, TrapMode::kNavigator)),
         planner(make_planner(config)),
-        navigation(std::make_unique<NavigationState>()) {
-    state.navigation = navigation.get();
-  }
+        state(testing::local_state(*planner)),
+        navigation(state->navigation.get()) {}
   PlannerConfig config;
   std::unique_ptr<Planner> planner;
-  std::unique_ptr<NavigationState> navigation;
-  PlannerState state;
+  std::unique_ptr<LocalState> state;  // mode navigator: it owns the NavigationState
+  NavigationState* navigation;
 };
 
 TEST_F(NavigatorStep, TheSubgoalLiesInTheGapAcrossTheWay) {
@@ -190,7 +189,7 @@ TEST_F(NavigatorStep, TheSubgoalLiesInTheGapAcrossTheWay) {
   in.readings = scan;
   in.pose = pose;
   PlannerOutput out;
-  for (int i = 0; i < 10; ++i) out = planner->step(in, state, i * kStepNs);
+  for (int i = 0; i < 10; ++i) out = planner->step(in, *state, i * kStepNs);
   ASSERT_EQ(out.status, PlannerStatus::kOk);
   ASSERT_TRUE(out.diag.has_subgoal);
   // The subgoal leads to the gap (y in [0.5, 1.5] at the wall), not straight into the wall.
@@ -214,7 +213,7 @@ TEST_F(NavigatorStep, AClosedBoxGivesNoPathAndThenAStop) {
   PlannerOutput out;
   int no_path = 0;
   for (int i = 0; i < 400; ++i) {
-    out = planner->step(in, state, i * kStepNs);
+    out = planner->step(in, *state, i * kStepNs);
     no_path += out.status == PlannerStatus::kNoPath ? 1 : 0;
   }
   EXPECT_GT(no_path, 300);
@@ -228,26 +227,41 @@ TEST_F(NavigatorStep, ANewGoalStartsAfresh) {
   PlannerInput in = make_input(kNoReadings, 4.0, 0.0, config);
   const std::vector<RangeReading> scan = scan_at(world, Pose2D{});
   in.readings = scan;
-  for (int i = 0; i < 5; ++i) (void)planner->step(in, state, i * kStepNs);
+  for (int i = 0; i < 5; ++i) (void)planner->step(in, *state, i * kStepNs);
   ASSERT_GT(navigation->memory.occupied_count(), 0U);
   ASSERT_GT(navigation->searches, 0U);
   in.goal.x_m = 4.1;  // within the goal's tolerance: the same goal, re-sent
   const std::uint32_t searches = navigation->searches;
-  (void)planner->step(in, state, 5 * kStepNs);
+  (void)planner->step(in, *state, 5 * kStepNs);
   EXPECT_GE(navigation->searches, searches) << "memory and way kept";
   EXPECT_GT(navigation->memory.occupied_count(), 0U);
   in.goal.x_m = -4.0;
-  (void)planner->step(in, state, 6 * kStepNs);
+  (void)planner->step(in, *state, 6 * kStepNs);
   EXPECT_EQ(navigation->searches, 1U) << "a new goal: the way and memory of the old are gone";
 }
 
-TEST_F(NavigatorStep, WithoutNavigationStateTheStepRefuses) {
-  PlannerState bare;
-  const std::vector<RangeReading> ring = empty_ring(16);
-  const PlannerInput in = make_input(ring, 4.0, 0.0, config);
-  const PlannerOutput out = planner->step(in, bare, 0);
-  EXPECT_EQ(out.status, PlannerStatus::kInvalidInput);
-  EXPECT_EQ(out.command.linear_mps, 0.0);
+TEST_F(NavigatorStep, TheStateOwnsItsNavigationStateAndResetForgetsIt) {
+  ASSERT_NE(navigation, nullptr);
+  PlannerConfig paper = config;
+  paper.mode = TrapMode::kPaper;
+  EXPECT_EQ(testing::local_state(*make_planner(paper))->navigation.get(), nullptr) << "paper";
+  const std::vector<Segment> world{{{2.0, -3.0}, {2.0, 3.0}}};
+  PlannerInput in = make_input(kNoReadings, 4.0, 0.0, config);
+  const std::vector<RangeReading> scan = scan_at(world, Pose2D{});
+  in.readings = scan;
+  for (int i = 0; i < 5; ++i) (void)planner->step(in, *state, i * kStepNs);
+  ASSERT_GT(navigation->searches, 0U);
+  planner->reset(*state);  // another robot: nothing of the first one's memory and way
+  EXPECT_EQ(state->navigation.get(), navigation) << "kept, not reallocated";
+  EXPECT_EQ(navigation->searches, 0U);
+  const auto fresh = testing::local_state(*planner);
+  for (int i = 0; i < 5; ++i) {
+    const PlannerOutput a = planner->step(in, *state, (100 + i) * kStepNs);
+    const PlannerOutput b = planner->step(in, *fresh, (100 + i) * kStepNs);
+    EXPECT_EQ(a.command.linear_mps, b.command.linear_mps) << i;
+    EXPECT_EQ(a.command.angular_radps, b.command.angular_radps) << i;
+    EXPECT_EQ(a.diag.searches, b.diag.searches) << i;
+  }
 }
 
 TEST_F(NavigatorStep, ZeroAllocationsOver10000Steps) {
@@ -261,7 +275,7 @@ TEST_F(NavigatorStep, ZeroAllocationsOver10000Steps) {
   PlannerInput bad = make_input(invalid, 55.0, 0.0, config);
   std::vector<RangeReading> scan = scan_at(world, Pose2D{});
   in.readings = scan;
-  (void)planner->step(in, state, 0);  // warm-up outside the scope
+  (void)planner->step(in, *state, 0);  // warm-up outside the scope
 
   std::uint32_t searches_before = navigation->searches;
   const fuzzynav::testing::AllocationScope scope;
@@ -277,7 +291,7 @@ TEST_F(NavigatorStep, ZeroAllocationsOver10000Steps) {
     }
     in.pose = pose;
     bad.pose = pose;
-    (void)planner->step(i % 97 == 0 ? bad : in, state, i * kStepNs);
+    (void)planner->step(i % 97 == 0 ? bad : in, *state, i * kStepNs);
   }
   EXPECT_EQ(scope.allocations(), 0U);
   EXPECT_GT(navigation->searches, searches_before + 100) << "searches ran during the steps";

@@ -20,7 +20,7 @@ class EveryPlanner : public ::testing::TestWithParam<PlannerKind> {
  protected:
   PlannerConfig config_ = shipped_config(GetParam());
   std::unique_ptr<Planner> planner_ = make_planner(config_);
-  PlannerState state_;
+  std::unique_ptr<LocalState> state_ = testing::local_state(*planner_);
 };
 
 INSTANTIATE_TEST_SUITE_P(Kinds, EveryPlanner,
@@ -36,8 +36,8 @@ TEST_P(EveryPlanner, ObstacleAheadLeftTurnsRight) {
   for (const Row row : {Row{0.39, 0.55}, Row{0.39, 0.8}, Row{0.2, 0.7}}) {
     auto ring = empty_ring();
     see(ring, row.bearing_rad, row.range_m);
-    PlannerState state;
-    const PlannerOutput out = step_n(*planner_, make_input(ring, 10.0, 0.0, config_), state, 5);
+    const auto state = testing::local_state(*planner_);
+    const PlannerOutput out = step_n(*planner_, make_input(ring, 10.0, 0.0, config_), *state, 5);
     EXPECT_EQ(out.status, PlannerStatus::kOk);
     EXPECT_LT(out.command.steering, -0.05)
         << "bearing " << row.bearing_rad << " range " << row.range_m;
@@ -51,10 +51,10 @@ TEST_P(EveryPlanner, ClearLineOfSightHeadsForGoal) {
     int sign;  // expected turn direction
   };
   for (const Row row : {Row{10, 0, 0}, Row{5, 5, 1}, Row{5, -5, -1}, Row{-3, 1, 1}}) {
-    PlannerState state;
+    const auto state = testing::local_state(*planner_);
     const auto ring = empty_ring();
     const PlannerOutput out =
-        step_n(*planner_, make_input(ring, row.gx, row.gy, config_), state, 10);
+        step_n(*planner_, make_input(ring, row.gx, row.gy, config_), *state, 10);
     EXPECT_EQ(out.status, PlannerStatus::kOk);
     EXPECT_EQ(out.diag.mode, PlannerMode::kGoalSeeking);
     if (row.sign == 0) {
@@ -77,10 +77,10 @@ TEST_P(EveryPlanner, AllReadingsInvalidOrNanStopWithStatus) {
       if (variant == 2) r.bearing_rad = inf;
       if (variant == 3) r.range_m = 0.0;  // below min range
     }
-    PlannerState state;
-    state.last_command = Command{0.5, 0.3, 0.1};
-    state.last_step_ns = 0;
-    const PlannerOutput out = planner_->step(make_input(ring, 5, 0, config_), state, 100'000'000);
+    const auto state = testing::local_state(*planner_);
+    state->last_command = Command{0.5, 0.3, 0.1};
+    state->last_step_ns = 0;
+    const PlannerOutput out = planner_->step(make_input(ring, 5, 0, config_), *state, 100'000'000);
     EXPECT_EQ(out.status, PlannerStatus::kInvalidInput) << variant;
     EXPECT_EQ(out.command.linear_mps, 0.0);
     EXPECT_EQ(out.command.angular_radps, 0.0);
@@ -89,7 +89,7 @@ TEST_P(EveryPlanner, AllReadingsInvalidOrNanStopWithStatus) {
   }
   // No readings at all is invalid too.
   const std::vector<RangeReading> none;
-  EXPECT_EQ(planner_->step(make_input(none, 5, 0, config_), state_, 0).status,
+  EXPECT_EQ(planner_->step(make_input(none, 5, 0, config_), *state_, 0).status,
             PlannerStatus::kInvalidInput);
 }
 
@@ -120,8 +120,8 @@ TEST_P(EveryPlanner, BadPoseLimitsStaleAndNoGoalStop) {
   for (const Row& row : rows) {
     PlannerInput in = make_input(ring, 5, 0, config_);
     row.mutate(in);
-    PlannerState state;
-    const PlannerOutput out = planner_->step(in, state, 0);
+    const auto state = testing::local_state(*planner_);
+    const PlannerOutput out = planner_->step(in, *state, 0);
     EXPECT_EQ(out.status, row.expected) << row.what;
     EXPECT_EQ(out.command.linear_mps, 0.0) << row.what;
     EXPECT_EQ(out.command.angular_radps, 0.0) << row.what;
@@ -131,7 +131,7 @@ TEST_P(EveryPlanner, BadPoseLimitsStaleAndNoGoalStop) {
 TEST_P(EveryPlanner, NanReadingAmongGoodOnesIsIgnored) {
   auto ring = empty_ring();
   ring[3].range_m = std::numeric_limits<double>::quiet_NaN();
-  const PlannerOutput out = step_n(*planner_, make_input(ring, 10, 0, config_), state_, 3);
+  const PlannerOutput out = step_n(*planner_, make_input(ring, 10, 0, config_), *state_, 3);
   EXPECT_EQ(out.status, PlannerStatus::kOk);
   EXPECT_EQ(out.diag.invalid_readings, 1U);
   EXPECT_EQ(out.diag.point_danger[3], 0.0F);
@@ -142,9 +142,9 @@ TEST_P(EveryPlanner, NanReadingAmongGoodOnesIsIgnored) {
 TEST_P(EveryPlanner, GoalReachedStops) {
   const auto ring = empty_ring();
   PlannerInput in = make_input(ring, 0.3, 0.2, config_);  // within the 0.5 m tolerance
-  state_.last_command = Command{0.8, 0.5, 0.2};
-  state_.last_step_ns = 0;
-  const PlannerOutput out = planner_->step(in, state_, 100'000'000);
+  state_->last_command = Command{0.8, 0.5, 0.2};
+  state_->last_step_ns = 0;
+  const PlannerOutput out = planner_->step(in, *state_, 100'000'000);
   EXPECT_EQ(out.status, PlannerStatus::kGoalReached);
   EXPECT_EQ(out.command.linear_mps, 0.0);
   EXPECT_EQ(out.command.angular_radps, 0.0);
@@ -156,10 +156,10 @@ TEST_P(EveryPlanner, CommandIsWithinLimitsAndFinite) {
   see(ring, 0.0, 0.35);
   see(ring, 0.4, 0.4);
   see(ring, -1.2, 0.5);
-  PlannerState state;
+  const auto state = testing::local_state(*planner_);
   for (int i = 0; i < 50; ++i) {
     const PlannerOutput out =
-        planner_->step(make_input(ring, 8, -3, config_), state, i * testing::kStepNs);
+        planner_->step(make_input(ring, 8, -3, config_), *state, i * testing::kStepNs);
     ASSERT_TRUE(std::isfinite(out.command.linear_mps));
     ASSERT_TRUE(std::isfinite(out.command.angular_radps));
     EXPECT_GE(out.command.linear_mps, 0.0);
@@ -178,27 +178,27 @@ TEST(FuzzyPlanner, GoalBehindAWallRaisesGoalDangerousness) {
     if (std::abs(r.bearing_rad) < 0.8) see(walled, r.bearing_rad, 1.5 / std::cos(r.bearing_rad));
   }
   const auto open = empty_ring(64);
-  PlannerState s1;
-  PlannerState s2;
-  const PlannerOutput blocked = planner->step(make_input(walled, 6, 0, config), s1, 0);
-  const PlannerOutput visible = planner->step(make_input(open, 6, 0, config), s2, 0);
+  const auto s1 = testing::local_state(*planner);
+  const auto s2 = testing::local_state(*planner);
+  const PlannerOutput blocked = planner->step(make_input(walled, 6, 0, config), *s1, 0);
+  const PlannerOutput visible = planner->step(make_input(open, 6, 0, config), *s2, 0);
   EXPECT_GT(blocked.diag.goal_danger, visible.diag.goal_danger + 0.4);
   EXPECT_LT(blocked.diag.goal_attention, visible.diag.goal_attention - 0.4);
   // A wall that is not across the way (beside it) does not raise it as much.
   auto beside = empty_ring(64);
   see(beside, kPi / 2, 1.0);
-  PlannerState s3;
-  const PlannerOutput side = planner->step(make_input(beside, 6, 0, config), s3, 0);
+  const auto s3 = testing::local_state(*planner);
+  const PlannerOutput side = planner->step(make_input(beside, 6, 0, config), *s3, 0);
   EXPECT_LT(side.diag.goal_danger, blocked.diag.goal_danger - 0.4);
   // And a barrier closer to the robot is at least as dangerous as one mid-way.
   auto near = empty_ring(64);
   see(near, 0.0, 0.6);
   auto middle = empty_ring(64);
   see(middle, 0.0, 3.0);
-  PlannerState s4;
-  PlannerState s5;
-  EXPECT_GE(planner->step(make_input(near, 6, 0, config), s4, 0).diag.goal_danger,
-            planner->step(make_input(middle, 6, 0, config), s5, 0).diag.goal_danger);
+  const auto s4 = testing::local_state(*planner);
+  const auto s5 = testing::local_state(*planner);
+  EXPECT_GE(planner->step(make_input(near, 6, 0, config), *s4, 0).diag.goal_danger,
+            planner->step(make_input(middle, 6, 0, config), *s5, 0).diag.goal_danger);
 }
 
 TEST(FuzzyPlanner, PointBehindHasLowDangerousness) {
@@ -209,10 +209,10 @@ TEST(FuzzyPlanner, PointBehindHasLowDangerousness) {
     see(behind, kPi, range_m);
     auto ahead = empty_ring();
     see(ahead, 0.0, range_m);
-    PlannerState s1;
-    PlannerState s2;
-    const PlannerOutput b = planner->step(make_input(behind, 5, 0, config), s1, 0);
-    const PlannerOutput a = planner->step(make_input(ahead, 5, 0, config), s2, 0);
+    const auto s1 = testing::local_state(*planner);
+    const auto s2 = testing::local_state(*planner);
+    const PlannerOutput b = planner->step(make_input(behind, 5, 0, config), *s1, 0);
+    const PlannerOutput a = planner->step(make_input(ahead, 5, 0, config), *s2, 0);
     EXPECT_LT(b.diag.point_danger[8], 0.25F) << range_m;  // reading 8 of 16 looks back
     EXPECT_GT(a.diag.point_danger[0], b.diag.point_danger[8] + 0.1F) << range_m;
   }
@@ -226,8 +226,8 @@ TEST(FuzzyPlanner, CorridorKeepsTheRobotCentred) {
     const double s = std::sin(r.bearing_rad);
     if (std::abs(s) > 0.3) see(ring, r.bearing_rad, 0.5 / std::abs(s));  // walls at y = +-0.5
   }
-  PlannerState state;
-  const PlannerOutput out = step_n(*planner, make_input(ring, 10, 0, config), state, 5);
+  const auto state = testing::local_state(*planner);
+  const PlannerOutput out = step_n(*planner, make_input(ring, 10, 0, config), *state, 5);
   EXPECT_EQ(out.status, PlannerStatus::kOk);
   EXPECT_NEAR(out.command.steering, 0.0, 0.05);
   EXPECT_GT(out.command.linear_mps, 0.0);

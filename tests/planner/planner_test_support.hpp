@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "core/planner/local_state.hpp"
 #include "core/planner/planner_factory.hpp"
 
 namespace fuzzynav::core::testing {
@@ -48,6 +49,15 @@ inline void see(std::vector<RangeReading>& ring, double bearing_rad, double rang
     }
   }
   ring[best].range_m = range_m;
+}
+
+// A fresh state made by `planner` (every planner here is a LocalPlanner), as the LocalState
+// it is, so that tests can set and read its fields.
+inline std::unique_ptr<LocalState> local_state(const Planner& planner) {
+  std::unique_ptr<PlannerState> state = planner.make_state();
+  LocalState& local = dynamic_cast<LocalState&>(*state);  // throws std::bad_cast otherwise
+  (void)state.release();
+  return std::unique_ptr<LocalState>(&local);
 }
 
 // Robot at the origin heading +x, goal at (gx, gy).

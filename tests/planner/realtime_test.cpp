@@ -33,13 +33,13 @@ TEST_P(RealTime, ZeroAllocationsPerStep) {
   for (RangeReading& r : invalid) r.valid = false;
   PlannerInput in = make_input(ring, 6.0, 0.0, config);
   PlannerInput bad = make_input(invalid, 6.0, 0.0, config);
-  PlannerState state;
-  (void)planner->step(in, state, 0);  // warm up outside the scope (nothing should be lazy)
+  const auto state = planner->make_state();
+  (void)planner->step(in, *state, 0);  // warm up outside the scope (nothing should be lazy)
 
   std::uint32_t trapped = 0;
   const fuzzynav::testing::AllocationScope scope;
   for (int i = 1; i <= 2000; ++i) {
-    const PlannerOutput out = planner->step(i % 97 == 0 ? bad : in, state, i * kStepNs);
+    const PlannerOutput out = planner->step(i % 97 == 0 ? bad : in, *state, i * kStepNs);
     trapped += out.status == PlannerStatus::kTrapped ? 1U : 0U;
   }
   EXPECT_EQ(scope.allocations(), 0U);

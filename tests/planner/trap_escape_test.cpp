@@ -28,12 +28,12 @@ TEST(TrapEscape, StalledProgressTriggersEscapeInEscapeModeOnly) {
     const auto planner = make_planner(config);
     const auto ring = u_trap();
     const PlannerInput in = make_input(ring, 6.0, 0.0, config);  // the robot never moves
-    PlannerState state;
+    const auto state = testing::local_state(*planner);
     const int stall_steps = static_cast<int>(config.trap.stall_time_s * 1e9 / kStepNs);
     PlannerOutput out;
     int first_trapped = -1;
     for (int i = 0; i <= stall_steps + 5; ++i) {
-      out = planner->step(in, state, i * kStepNs);
+      out = planner->step(in, *state, i * kStepNs);
       if (out.status == PlannerStatus::kTrapped && first_trapped < 0) first_trapped = i;
     }
     if (mode == TrapMode::kEscape) {
@@ -43,11 +43,11 @@ TEST(TrapEscape, StalledProgressTriggersEscapeInEscapeModeOnly) {
       EXPECT_EQ(out.status, PlannerStatus::kTrapped);
       EXPECT_EQ(out.diag.mode, PlannerMode::kEscaping);
       EXPECT_EQ(out.diag.trap_events, 1U);
-      EXPECT_TRUE(state.escaping);
-      EXPECT_NE(state.escape_side, 0);
+      EXPECT_TRUE(state->escaping);
+      EXPECT_NE(state->escape_side, 0);
     } else {
       EXPECT_EQ(first_trapped, -1);
-      EXPECT_EQ(state.trap_events, 0U);
+      EXPECT_EQ(state->trap_events, 0U);
     }
   }
 }
@@ -56,12 +56,12 @@ TEST(TrapEscape, ProgressPostponesDetection) {
   const PlannerConfig config = shipped_config(PlannerKind::kApf);
   const auto planner = make_planner(config);
   const auto ring = empty_ring();
-  PlannerState state;
+  const auto state = planner->make_state();
   // The robot creeps towards the goal by more than progress_m every stall period.
   for (int i = 0; i < 400; ++i) {
     PlannerInput in = make_input(ring, 100.0, 0.0, config);
     in.pose.x_m = 0.05 * i;  // 0.5 m/s at 10 Hz
-    EXPECT_NE(planner->step(in, state, i * kStepNs).status, PlannerStatus::kTrapped) << i;
+    EXPECT_NE(planner->step(in, *state, i * kStepNs).status, PlannerStatus::kTrapped) << i;
   }
 }
 
@@ -80,8 +80,8 @@ Perception wall_on_left(const PlannerConfig& config, double clearance_m, double 
   return p;
 }
 
-PlannerState escaping_state(double trap_goal_distance_m) {
-  PlannerState state;
+LocalMemory escaping_state(double trap_goal_distance_m) {
+  LocalMemory state;
   state.escaping = true;
   state.escape_side = 1;
   state.escape_start_goal_distance_m = trap_goal_distance_m;
@@ -98,7 +98,7 @@ TEST(TrapEscape, LeavesWhenCloserAndTheNearWayIsClear) {
   in.limits = config.limits;
   Perception p = wall_on_left(config, 0.3, 5.0);
   // Closer than at the trap and nothing on the way: leave, with a fresh progress window.
-  PlannerState state = escaping_state(6.0);
+  LocalMemory state = escaping_state(6.0);
   EXPECT_FALSE(update_trap(p, in, state, config.trap, 0.1, kStepNs, 0.1));
   EXPECT_FALSE(state.escaping);
   EXPECT_EQ(state.best_goal_distance_m, 5.0);
@@ -124,7 +124,7 @@ TEST(TrapEscape, TimeoutAndLostBoundaryHandBackToThePlanner) {
   PlannerInput in;
   in.limits = config.limits;
   const Perception p = wall_on_left(config, 0.3, 6.0);  // not closer: no leave
-  PlannerState state = escaping_state(6.0);
+  LocalMemory state = escaping_state(6.0);
   const auto ns = [](double s) { return static_cast<std::int64_t>(s * 1e9); };
   EXPECT_TRUE(
       update_trap(p, in, state, config.trap, 0.1, ns(config.trap.escape_timeout_s - 1), 0.1));
@@ -148,7 +148,7 @@ TEST(TrapEscape, StallInTheOpenStartsNoEscapeAndRepeatedTrapsAlternateSides) {
   const double stall_s = config.trap.stall_time_s + 1;
   // No boundary near: the stall restarts the window instead of escaping.
   const Perception open = wall_on_left(config, 10.0 * config.trap.follow_clearance_m, 6.0);
-  PlannerState state;
+  LocalMemory state;
   EXPECT_FALSE(update_trap(open, in, state, config.trap, 0.1, 0, 0.1));
   state.last_step_ns = 0;
   EXPECT_FALSE(update_trap(open, in, state, config.trap, 0.1, ns(stall_s), 0.1));
@@ -176,7 +176,7 @@ TEST(TrapEscape, BoundaryFollowingKeepsTheWallOnItsSide) {
   p.points[0].clearance_m = 0.6 - config.limits.radius_m;
   p.points[0].angle_rad = testing::kPi / 2;
   p.point_count = 1;
-  PlannerState state;
+  LocalMemory state;
   state.escape_side = 1;
   const MotionRequest r = follow_boundary(p, state, config.trap, config.command);
   EXPECT_GT(r.speed_fraction, 0.0);
@@ -210,14 +210,14 @@ TEST(TrapEscape, SideGoalEscapeTurnsTheGoalToTheEscapeSide) {
     see(ring, 2.6, 0.8);  // a boundary behind on the left, so the escape goes on
     const PlannerInput in = make_input(ring, 6.0, 0.0, config);  // goal dead ahead
     for (const std::int8_t side : {std::int8_t{1}, std::int8_t{-1}}) {
-      PlannerState state;
-      state.escaping = true;
-      state.escape_side = side;
-      state.escape_start_goal_distance_m = 6.0;  // not closer: no leave
-      state.escape_start_ns = 0;
-      state.best_goal_distance_m = 6.0;
-      state.last_step_ns = 0;
-      const PlannerOutput out = planner->step(in, state, kStepNs);
+      const auto state = testing::local_state(*planner);
+      state->escaping = true;
+      state->escape_side = side;
+      state->escape_start_goal_distance_m = 6.0;  // not closer: no leave
+      state->escape_start_ns = 0;
+      state->best_goal_distance_m = 6.0;
+      state->last_step_ns = 0;
+      const PlannerOutput out = planner->step(in, *state, kStepNs);
       EXPECT_EQ(out.status, PlannerStatus::kTrapped) << to_string(kind);
       EXPECT_EQ(out.diag.mode, PlannerMode::kEscaping);
       EXPECT_LT(side * out.command.angular_radps, 0.0) << to_string(kind) << " side " << +side;

@@ -27,6 +27,21 @@ constexpr std::int64_t kMs = 1'000'000;
 class CountingPlanner final : public core::Planner {
  public:
   explicit CountingPlanner(std::unique_ptr<const core::Planner> inner) : inner_(std::move(inner)) {}
+  // The inner planner's states, and its hooks.
+  std::unique_ptr<core::PlannerState> make_state() const override { return inner_->make_state(); }
+  void new_goal(core::PlannerState& state, const core::Goal& goal,
+                std::int64_t now_ns) const noexcept override {
+    ++goals;
+    inner_->new_goal(state, goal, now_ns);
+  }
+  void stopped(core::PlannerState& state) const noexcept override {
+    ++stops;
+    inner_->stopped(state);
+  }
+  void reset(core::PlannerState& state) const noexcept override {
+    ++resets;
+    inner_->reset(state);
+  }
   core::PlannerOutput step(const core::PlannerInput& input, core::PlannerState& state,
                            std::int64_t now_ns) const noexcept override {
     ++steps;
@@ -40,6 +55,9 @@ class CountingPlanner final : public core::Planner {
   std::string_view name() const noexcept override { return "counting"; }
   mutable int steps = 0;
   mutable int bad_readings_seen = 0;
+  mutable int goals = 0;
+  mutable int stops = 0;
+  mutable int resets = 0;
 
  private:
   std::unique_ptr<const core::Planner> inner_;
@@ -77,6 +95,9 @@ TEST(ControlLoop, RobotAppearsWithFirstSampleAndIsPlannedWithAGoal) {
   EXPECT_EQ(f.command().state, RobotState::kNoGoal);  // no goal yet: safe stop
   EXPECT_TRUE(f.command().safe_stop);
   EXPECT_EQ(f.planner->steps, 0);
+  EXPECT_EQ(f.planner->resets, 1);  // the slot's state, for the robot that took it
+  EXPECT_EQ(f.planner->stops, 1);   // the safe stop: the first step will ramp up from rest
+  EXPECT_EQ(f.planner->goals, 0);
 
   f.ports.send(goal_sample("r1", 5.0, 0.0), 30 * kMs);
   f.feed(40 * kMs, 2);
@@ -89,6 +110,7 @@ TEST(ControlLoop, RobotAppearsWithFirstSampleAndIsPlannedWithAGoal) {
   EXPECT_EQ(c.sonar_stamp_ns, 2000);
   EXPECT_GT(c.command.linear_mps, 0.0);  // goal straight ahead, free space
   EXPECT_EQ(f.planner->steps, 1);
+  EXPECT_EQ(f.planner->goals, 1);
   EXPECT_EQ(f.ports.writer.status_count[0], 1U);  // the first status goes out when it appears
 }
 

@@ -84,10 +84,19 @@ TEST(Episode, NoProgressEndsStuckWithOneTrapEvent) {
   const World world = parse_world("start 0 0 0\ngoal 6 0\ntimeout 200\n", "still.txt");
   class Stopper final : public core::Planner {
    public:
+    struct State final : core::PlannerState {
+      explicit State(const Stopper& maker) : core::PlannerState(maker) {}
+    };
+    std::unique_ptr<core::PlannerState> make_state() const override {
+      return std::make_unique<State>(*this);
+    }
     core::PlannerOutput step(const core::PlannerInput&, core::PlannerState&,
                              std::int64_t) const noexcept override {
       return {};  // always stop
     }
+    void new_goal(core::PlannerState&, const core::Goal&, std::int64_t) const noexcept override {}
+    void stopped(core::PlannerState&) const noexcept override {}
+    void reset(core::PlannerState&) const noexcept override {}
     std::string_view name() const noexcept override { return "stop"; }
   };
   const ObstacleMap map(world);

@@ -11,7 +11,6 @@
 #include <vector>
 
 #include "core/planner/fuzzy_planner.hpp"
-#include "core/planner/navigator.hpp"
 #include "core/planner/planner_factory.hpp"
 
 namespace fuzzynav::core::bench {
@@ -49,23 +48,24 @@ inline std::unique_ptr<const Planner> make_bench_planner(PlannerConfig config, P
   return make_planner(config);
 }
 
-// Steps at 10 Hz towards a fixed goal on the ring re-noised every step, with a small pose
-// change that keeps the trap detector in its normal (progressing) branch. drive: the robot
-// moves 5 cm per step instead (mode navigator: the memory rolls, searches meet new cells),
-// back to the start every 10 m.
+// Steps `planner` at 10 Hz towards a fixed goal on the ring re-noised every step, with a small
+// pose change that keeps the trap detector in its normal (progressing) branch. drive: the
+// robot moves 5 cm per step instead (mode navigator: the memory rolls, searches meet new
+// cells), back to the start every 10 m.
 class BenchScenario {
  public:
-  BenchScenario(std::size_t readings, bool near, const RobotLimits& limits, bool drive = false)
-      : clean_(cluttered_ring(readings, near)),
+  BenchScenario(const Planner& planner, std::size_t readings, bool near, const RobotLimits& limits,
+                bool drive = false)
+      : planner_(planner),
+        state_(planner.make_state()),
+        clean_(cluttered_ring(readings, near)),
         ring_(clean_),
-        navigation_(std::make_unique<NavigationState>()),
         drive_(drive) {
     in_.readings = ring_;
     in_.goal = Goal{drive ? 30.0 : 6.0, 2.0, 0.5, true};
     in_.limits = limits;
-    state_.navigation = navigation_.get();
   }
-  PlannerOutput step(const Planner& planner) {
+  PlannerOutput step() {
     now_ns_ += 100'000'000;
     const std::int64_t k = now_ns_ / 100'000'000;
     in_.pose.x_m = drive_ ? 0.05 * static_cast<double>(k % 200)
@@ -75,15 +75,15 @@ class BenchScenario {
       ring_[i].range_m =
           clean_[i].range_m + 0.01 * (static_cast<double>(noise_ >> 11) * 0x1p-53 - 0.5) * 2.0;
     }
-    return planner.step(in_, state_, now_ns_);
+    return planner_.step(in_, *state_, now_ns_);
   }
 
  private:
+  const Planner& planner_;
+  std::unique_ptr<PlannerState> state_;  // in mode navigator with its memory and search
   std::vector<RangeReading> clean_;
   std::vector<RangeReading> ring_;
   PlannerInput in_;
-  PlannerState state_;
-  std::unique_ptr<NavigationState> navigation_;  // mode navigator's memory and search
   bool drive_ = false;
   std::int64_t now_ns_ = 0;
   std::uint64_t noise_ = 1;  // LCG state

@@ -28,9 +28,10 @@ const std::string kConfig = std::string(FUZZYNAV_SOURCE_DIR) + "/config/planner.
 void bm_step(benchmark::State& bench, PlannerKind kind, bool reference = false, bool near = false) {
   const PlannerConfig config = load_planner_config(kConfig);
   const auto planner = bench::make_bench_planner(config, kind, reference);  // mode paper
-  bench::BenchScenario scenario(static_cast<std::size_t>(bench.range(0)), near, config.limits);
+  bench::BenchScenario scenario(*planner, static_cast<std::size_t>(bench.range(0)), near,
+                                config.limits);
   for (auto _ : bench) {
-    PlannerOutput out = scenario.step(*planner);
+    PlannerOutput out = scenario.step();
     benchmark::DoNotOptimize(out);
   }
   bench.SetItemsProcessed(bench.iterations() * bench.range(0));
@@ -57,10 +58,10 @@ void bm_navigator(benchmark::State& bench) {
   const PlannerConfig config = load_planner_config(kConfig);
   const auto planner =
       bench::make_bench_planner(config, PlannerKind::kFuzzy, false, TrapMode::kNavigator);
-  bench::BenchScenario scenario(static_cast<std::size_t>(bench.range(0)), false, config.limits,
-                                true);
+  bench::BenchScenario scenario(*planner, static_cast<std::size_t>(bench.range(0)), false,
+                                config.limits, true);
   for (auto _ : bench) {
-    PlannerOutput out = scenario.step(*planner);
+    PlannerOutput out = scenario.step();
     benchmark::DoNotOptimize(out);
   }
   bench.SetItemsProcessed(bench.iterations() * bench.range(0));
@@ -162,14 +163,14 @@ void print_navigator_percentiles(int steps) {
       "wall p50 [us] | wall p99 [us] | steps |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|\n");
   for (const std::size_t readings : {16U, 72U, 180U}) {
-    bench::BenchScenario scenario(readings, false, config.limits, true);
-    for (int i = 0; i < 500; ++i) (void)scenario.step(*planner);  // warm-up
+    bench::BenchScenario scenario(*planner, readings, false, config.limits, true);
+    for (int i = 0; i < 500; ++i) (void)scenario.step();  // warm-up
     std::vector<double> cpu(static_cast<std::size_t>(steps));
     std::vector<double> wall(static_cast<std::size_t>(steps));
     for (std::size_t i = 0; i < cpu.size(); ++i) {
       const double c0 = thread_cpu_us();
       const auto w0 = std::chrono::steady_clock::now();
-      PlannerOutput out = scenario.step(*planner);
+      PlannerOutput out = scenario.step();
       const auto w1 = std::chrono::steady_clock::now();
       cpu[i] = thread_cpu_us() - c0;
       benchmark::DoNotOptimize(out);

@@ -44,11 +44,12 @@ int main(int argc, char** argv) {
                              : mode == "escape" ? TrapMode::kEscape
                                                 : TrapMode::kNavigator;
   const auto planner = bench::make_bench_planner(config, kind, every_point, trap_mode);
-  bench::BenchScenario scenario(readings, near, config.limits, trap_mode == TrapMode::kNavigator);
+  bench::BenchScenario scenario(*planner, readings, near, config.limits,
+                                trap_mode == TrapMode::kNavigator);
   std::uint64_t sum = 0;  // FNV-1a over the outputs' bits
   auto mix = [&sum](std::uint64_t v) { sum = (sum ^ v) * 1099511628211ULL; };
   for (std::int64_t k = 1; k <= steps; ++k) {
-    const PlannerOutput out = scenario.step(*planner);
+    const PlannerOutput out = scenario.step();
     mix(std::bit_cast<std::uint64_t>(out.command.linear_mps));
     mix(std::bit_cast<std::uint64_t>(out.command.angular_radps));
     mix(std::bit_cast<std::uint64_t>(out.command.steering));
