@@ -4,7 +4,8 @@
 // their own states from it (FuzzyPlanner::State, VfhPlanner::State). Only the planner makes
 // them (LocalPlanner::make_state()).
 //
-// What make_state() allocates per robot (x86-64, shipped rules):
+// What make_state() allocates per robot (x86-64, shipped rules; sizeof bounds checked and
+// the totals printed by tests/planner/planner_state_test.cpp):
 //   APF: LocalState 6.2 kB;  VFH+: VfhPlanner::State 6.4 kB;
 //   fuzzy: FuzzyPlanner::State 24.8 kB (of it the per-reading evaluations 16 kB), and the
 //   buffers of its four fuzzy::Workspace 4.6 kB: 29.4 kB.

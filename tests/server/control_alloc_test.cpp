@@ -46,23 +46,21 @@ struct BarnDrive {
   std::vector<transport::PoseSample> poses;
 };
 
-void expect_allocation_free_cycles(core::PlannerKind kind) {
-  const BarnDrive drive;
-  const auto& scans = drive.scans;
-  const auto& poses = drive.poses;
-  const config::LoadedConfig loaded = server::testing::shipped_config(kind);
-  server::testing::ServicePorts ports(4);
-  ControlLoop loop(loaded, ports.inbox, ports.outbox);
-  ports.send(drive.goal(), 0);
-  const std::int64_t period = loaded.config.loop.period_ns;
-  CycleClock schedule(0, period, loaded.config.loop.budget_ns);
-
+// Runs `cycles` periodic cycles of `loop` on the drive's sweeps and returns the allocations
+// made on this thread inside them; `before_cycle(i)` runs off the count (other threads' work,
+// e.g. a reload's offer).
+template <typename BeforeCycle>
+std::uint64_t counted_cycles(ControlLoop& loop, server::testing::ServicePorts& ports,
+                             const BarnDrive& drive, const config::LoopConfig& timing, int cycles,
+                             BeforeCycle before_cycle) {
+  CycleClock schedule(0, timing.period_ns, timing.budget_ns);
   std::uint64_t allocations = 0;
-  for (int i = 0; i < kCycles; ++i) {
+  for (int i = 0; i < cycles; ++i) {
+    before_cycle(i);
     const std::size_t k = static_cast<std::size_t>(i) % kSweeps;
     const std::int64_t wake = schedule.next_slot_ns() + 20'000;
-    ports.send(scans[k], wake - 1'000'000);  // as the DDS listener would, off the count
-    ports.send(poses[k], wake - 1'000'000);
+    ports.send(drive.scans[k], wake - 1'000'000);  // as the DDS listener would, off the count
+    ports.send(drive.poses[k], wake - 1'000'000);
     {
       const fuzzynav::testing::AllocationScope scope;
       loop.cycle(wake);
@@ -74,6 +72,17 @@ void expect_allocation_free_cycles(core::PlannerKind kind) {
     while (loop.events().pop(event)) {  // the logger thread's work, off the count
     }
   }
+  return allocations;
+}
+
+void expect_allocation_free_cycles(core::PlannerKind kind) {
+  const BarnDrive drive;
+  const config::LoadedConfig loaded = server::testing::shipped_config(kind);
+  server::testing::ServicePorts ports(4);
+  ControlLoop loop(loaded, ports.inbox, ports.outbox);
+  ports.send(drive.goal(), 0);
+  const std::uint64_t allocations =
+      counted_cycles(loop, ports, drive, loaded.config.loop, kCycles, [](int) {});
   EXPECT_EQ(allocations, 0U);
   EXPECT_EQ(loop.stats().cycles, static_cast<std::uint64_t>(kCycles));
   EXPECT_GE(ports.writer.command_count[0], static_cast<std::size_t>(kCycles));
@@ -158,6 +167,33 @@ TEST(ControlLoopAllocation, TenThousandCyclesWithApfAllocateNothing) {
 
 TEST(ControlLoopAllocation, TenThousandCyclesWithVfhAllocateNothing) {
   expect_allocation_free_cycles(core::PlannerKind::kVfh);
+}
+
+// Reloads while a robot drives: the states of the new planner come with its offer (made on
+// the offering thread, off the count), and the control thread adopts them, and lets the old
+// ones go, without an allocation: APF -> fuzzy (mode navigator, as shipped) -> VFH+ -> APF.
+TEST(ControlLoopAllocation, ConfigurationSwapsAllocateNothingOnTheControlThread) {
+  const BarnDrive drive;
+  const config::LoadedConfig apf = server::testing::shipped_config(core::PlannerKind::kApf);
+  const config::LoadedConfig fuzzy = server::testing::shipped_config(core::PlannerKind::kFuzzy);
+  const config::LoadedConfig vfh = server::testing::shipped_config(core::PlannerKind::kVfh);
+  const config::LoadedConfig* order[] = {&fuzzy, &vfh, &apf};
+  server::testing::ServicePorts ports(4);
+  ControlLoop loop(apf, ports.inbox, ports.outbox);
+  ports.send(drive.goal(), 0);
+  std::size_t next = 0;
+  const std::uint64_t allocations =
+      counted_cycles(loop, ports, drive, apf.config.loop, 1100, [&](int i) {
+        if (i % 300 == 299 && next < std::size(order)) {  // the reload and collector threads
+          (void)loop.take_retired();
+          ASSERT_TRUE(loop.offer_config(order[next++]));
+        }
+      });
+  EXPECT_EQ(allocations, 0U);
+  EXPECT_EQ(loop.stats().config_swaps, 3U);
+  // Mid-way along the drive, planned by the last planner with the states made for it.
+  EXPECT_EQ(ports.writer.last_command[0].planner_status, core::PlannerStatus::kOk);
+  EXPECT_EQ(ports.writer.last_command[0].state, transport::RobotState::kActive);
 }
 
 }  // namespace

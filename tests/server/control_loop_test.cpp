@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include "tests/server/control_test_support.hpp"
 #include "tests/server/service_ports.hpp"
@@ -61,6 +64,36 @@ class CountingPlanner final : public core::Planner {
 
  private:
   std::unique_ptr<const core::Planner> inner_;
+};
+
+// Stops every robot; its states record the thread that frees them.
+class TracingPlanner final : public core::Planner {
+ public:
+  struct State final : core::PlannerState {
+    explicit State(const TracingPlanner& maker) : core::PlannerState(maker), planner(maker) {}
+    ~State() override {
+      const std::lock_guard lock(planner.mutex);
+      planner.freed_on.push_back(std::this_thread::get_id());
+    }
+    const TracingPlanner& planner;
+  };
+  std::unique_ptr<core::PlannerState> make_state() const override {
+    const std::lock_guard lock(mutex);
+    made_on.push_back(std::this_thread::get_id());
+    return std::make_unique<State>(*this);
+  }
+  core::PlannerOutput step(const core::PlannerInput& /*input*/, core::PlannerState& /*state*/,
+                           std::int64_t /*now_ns*/) const noexcept override {
+    return {};
+  }
+  void new_goal(core::PlannerState& /*state*/, const core::Goal& /*goal*/,
+                std::int64_t /*now_ns*/) const noexcept override {}
+  void stopped(core::PlannerState& /*state*/) const noexcept override {}
+  void reset(core::PlannerState& /*state*/) const noexcept override {}
+  std::string_view name() const noexcept override { return "tracing"; }
+  mutable std::mutex mutex;
+  mutable std::vector<std::thread::id> made_on;
+  mutable std::vector<std::thread::id> freed_on;
 };
 
 struct Fixture {
@@ -279,6 +312,60 @@ TEST(ControlLoop, OfferedConfigIsAdoptedAtTheNextCycleAndTheOldOneRetired) {
   EXPECT_FALSE(f.loop->offer_pending());
   EXPECT_EQ(f.loop->take_retired(), &f.loaded);
   EXPECT_EQ(f.loop->stats().config_swaps, 1U);
+}
+
+TEST(ControlLoop, ASwappedInPlannerStepsWithStatesOfItsOwn) {
+  Fixture f;  // APF
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
+  f.feed(0, 1, 5.0);  // nothing in sight
+  f.loop->cycle(1 * kMs);
+  ASSERT_EQ(f.command().planner_status, core::PlannerStatus::kOk);
+  for (const core::PlannerKind kind : {core::PlannerKind::kFuzzy, core::PlannerKind::kVfh}) {
+    config::LoadedConfig next = shipped_config(kind);
+    ASSERT_TRUE(f.loop->offer_config(&next));  // its planner's states are made here
+    f.feed(10 * kMs, 2, 5.0);
+    f.loop->cycle(11 * kMs);
+    const transport::CommandSample& c = f.command();
+    EXPECT_EQ(c.state, RobotState::kActive);
+    // Another planner's state would be refused (invalid_input): the swap brought fresh ones.
+    EXPECT_EQ(c.planner_status, core::PlannerStatus::kOk) << core::to_string(kind);
+    EXPECT_GT(c.command.linear_mps, 0.0);
+    EXPECT_EQ(f.loop->take_retired(), &f.loaded);  // and frees the old states
+    EXPECT_EQ(f.loop->take_retired(), nullptr);
+    // Back to the first configuration, with states made anew.
+    ASSERT_TRUE(f.loop->offer_config(&f.loaded));
+    f.feed(20 * kMs, 3, 5.0);
+    f.loop->cycle(21 * kMs);
+    EXPECT_EQ(f.command().planner_status, core::PlannerStatus::kOk);
+    EXPECT_EQ(f.loop->take_retired(), &next);
+  }
+  EXPECT_EQ(f.loop->stats().config_swaps, 4U);
+}
+
+TEST(ControlLoop, StatesAreMadeByTheOfferingThreadAndFreedByTheCollectingOne) {
+  config::LoadedConfig first = shipped_config(core::PlannerKind::kApf);
+  config::LoadedConfig second = shipped_config(core::PlannerKind::kApf);
+  auto* first_planner = new TracingPlanner;
+  auto* second_planner = new TracingPlanner;
+  first.planner.reset(first_planner);
+  second.planner.reset(second_planner);
+  ServicePorts ports(4);
+  const auto me = std::this_thread::get_id();
+  {
+    ControlLoop loop(first, ports.inbox, ports.outbox);
+    const std::size_t slots = first_planner->made_on.size();
+    EXPECT_GE(slots, 4U);  // one per slot, made by the constructor
+    ASSERT_TRUE(loop.offer_config(&second));
+    EXPECT_EQ(second_planner->made_on, std::vector<std::thread::id>(slots, me));
+    std::thread control([&loop] { loop.cycle(0); });  // adopts the offer
+    control.join();
+    EXPECT_EQ(loop.stats().config_swaps, 1U);
+    EXPECT_TRUE(first_planner->freed_on.empty()) << "the control thread freed a state";
+    EXPECT_EQ(loop.take_retired(), &first);
+    EXPECT_EQ(first_planner->freed_on, std::vector<std::thread::id>(slots, me));
+    EXPECT_TRUE(second_planner->freed_on.empty());
+  }
+  EXPECT_EQ(second_planner->freed_on.size(), second_planner->made_on.size()) << "the active ones";
 }
 
 TEST(ControlLoop, RunStopsEveryRobotOnExit) {
