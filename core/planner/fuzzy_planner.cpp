@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "core/fuzzy/importer.hpp"
@@ -164,11 +165,9 @@ bool antecedent_support(const fl::Expression* e, const fl::InputVariable* v, dou
   return left || right;
 }
 
-FuzzyPlanner::BarrierBox barrier_box_of(const std::string& path, const char* offset_name,
+FuzzyPlanner::BarrierBox barrier_box_of(fl::Engine& engine, const char* offset_name,
                                         const char* position_name, double position_floor) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const fuzzy::ImportedEngine imported = fuzzy::import_file(path);
-  fl::Engine& engine = *imported.engine;
   fl::InputVariable* v[2] = {engine.getInputVariable(offset_name),
                              engine.getInputVariable(position_name)};
   v[0]->setValue(v[0]->getMaximum());
@@ -215,6 +214,18 @@ FuzzyPlanner::BarrierBox barrier_box_of(const std::string& path, const char* off
   return box;
 }
 
+// The compiled engine of a rule file; compile errors name the file and line, as
+// CompiledEngine::load_file's do.
+fuzzy::CompiledEngine compile_rules(const std::string& path, const fl::Engine& engine,
+                                    const std::string& text) {
+  try {
+    return fuzzy::CompiledEngine::compile(engine);
+  } catch (const fuzzy::LoadError& e) {
+    const std::size_t line = fuzzy::find_line(text, e.token(), e.context());
+    throw fuzzy::LoadError(path, line, e.message(), e.token(), e.context());
+  }
+}
+
 }  // namespace
 
 const double* FuzzyPlanner::ResultMemo::find(const int (&region)[2],
@@ -231,9 +242,18 @@ void FuzzyPlanner::ResultMemo::add(const Evaluation& e) noexcept {
   used_ = std::max(used_, next_ == 0 ? kEntries : next_);
 }
 
-FuzzyPlanner::RuleBase FuzzyPlanner::load(const std::string& path, const char* in0, const char* in1,
+struct FuzzyPlanner::Rules {
+  RuleBase level1;
+  RuleBase level2;
+  RuleBase goal1;
+  RuleBase goal2;
+  BarrierBox barrier;
+};
+
+FuzzyPlanner::RuleBase FuzzyPlanner::load(const std::string& path, const fl::Engine& engine,
+                                          const std::string& text, const char* in0, const char* in1,
                                           const char* out0, const char* out1) {
-  RuleBase rb{fuzzy::CompiledEngine::load_file(path)};
+  RuleBase rb{compile_rules(path, engine, text)};
   const char* inputs[2] = {in0, in1};
   const char* outputs[2] = {out0, out1};
   try {
@@ -252,27 +272,46 @@ FuzzyPlanner::RuleBase FuzzyPlanner::load(const std::string& path, const char* i
                                " and the outputs it names");
   }
   // The terms, for the flat regions (the compiled engine keeps only flat arrays).
-  const fuzzy::ImportedEngine imported = fuzzy::import_file(path);
   rb.pure = true;
-  for (std::size_t o = 0; o < imported.engine->numberOfOutputVariables(); ++o) {
-    rb.pure = rb.pure && !imported.engine->getOutputVariable(o)->isLockPreviousValue();
+  for (std::size_t o = 0; o < engine.numberOfOutputVariables(); ++o) {
+    rb.pure = rb.pure && !engine.getOutputVariable(o)->isLockPreviousValue();
   }
   for (int i = 0; i < 2; ++i) {
-    rb.flat[i] = flat_regions_of(*imported.engine->getInputVariable(inputs[i]));
+    rb.flat[i] = flat_regions_of(*engine.getInputVariable(inputs[i]));
   }
   return rb;
 }
 
+FuzzyPlanner::Rules FuzzyPlanner::load_rules(const FuzzyParams& params) {
+  const auto load_file = [](const std::string& path, const char* in0, const char* in1,
+                            const char* out0, const char* out1) {
+    const fuzzy::ImportedEngine file = fuzzy::import_file(path);
+    return load(path, *file.engine, file.text, in0, in1, out0, out1);
+  };
+  RuleBase level1 = load_file(params.level1_rules, "distance", "angle", "danger", nullptr);
+  RuleBase level2 = load_file(params.level2_rules, "danger", "angle", "steering", nullptr);
+  // Goal layer 1's imported engine also gives the barrier box.
+  const fuzzy::ImportedEngine goal1_file = fuzzy::import_file(params.goal_level1_rules);
+  RuleBase goal1 = load(params.goal_level1_rules, *goal1_file.engine, goal1_file.text, "offset",
+                        "position", "goal_danger", nullptr);
+  RuleBase goal2 = load_file(params.goal_level2_rules, "goal_danger", "goal_angle", "goal_steering",
+                             "attention");
+  const BarrierBox barrier =
+      barrier_box_of(*goal1_file.engine, "offset", "position", kFloorPosition);
+  return Rules{std::move(level1), std::move(level2), std::move(goal1), std::move(goal2), barrier};
+}
+
 FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options)
+    : FuzzyPlanner(config, options, load_rules(config.fuzzy)) {}
+
+FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options, Rules rules)
     : LocalPlanner(config),
-      level1_(load(config.fuzzy.level1_rules, "distance", "angle", "danger", nullptr)),
-      level2_(load(config.fuzzy.level2_rules, "danger", "angle", "steering", nullptr)),
-      goal1_(load(config.fuzzy.goal_level1_rules, "offset", "position", "goal_danger", nullptr)),
-      goal2_(load(config.fuzzy.goal_level2_rules, "goal_danger", "goal_angle", "goal_steering",
-                  "attention")),
+      level1_(std::move(rules.level1)),
+      level2_(std::move(rules.level2)),
+      goal1_(std::move(rules.goal1)),
+      goal2_(std::move(rules.goal2)),
       options_(options),
-      barrier_(
-          barrier_box_of(config.fuzzy.goal_level1_rules, "offset", "position", kFloorPosition)) {
+      barrier_(rules.barrier) {
   // The floor of the goal's dangerousness: a point far off the way, half-way to the goal.
   std::array<double, 2> in{};
   in[goal1_.in[0]] = goal1_.in_max[0];

@@ -19,9 +19,14 @@
 #include <array>
 #include <cstdint>
 #include <memory>
+#include <string>
 
 #include "core/fuzzy/compiled_engine.hpp"
 #include "core/planner/local_planner.hpp"
+
+namespace fl {
+class Engine;
+}
 
 namespace fuzzynav::core {
 
@@ -99,7 +104,7 @@ class FuzzyPlanner final : public LocalPlanner {
     explicit State(const FuzzyPlanner& maker);
   };
 
-  // Loads and compiles the four rule bases; throws fuzzy::LoadError naming the file.
+  // Imports each rule file once and compiles it; throws fuzzy::LoadError "FILE:LINE: what".
   explicit FuzzyPlanner(const PlannerConfig& config) : FuzzyPlanner(config, Options{}) {}
   FuzzyPlanner(const PlannerConfig& config, Options options);
   ~FuzzyPlanner() override;
@@ -135,9 +140,14 @@ class FuzzyPlanner final : public LocalPlanner {
     FlatRegions flat[2] = {};
     bool pure = false;  // output a function of the inputs alone (no lock-previous)
   };
+  // The four rule bases and what is derived from them, each file imported once.
+  struct Rules;
 
-  static RuleBase load(const std::string& path, const char* in0, const char* in1, const char* out0,
-                       const char* out1);
+  FuzzyPlanner(const PlannerConfig& config, Options options, Rules rules);
+  static Rules load_rules(const FuzzyParams& params);
+  // Compiles `engine` (imported from `path`) and derives its flat regions.
+  static RuleBase load(const std::string& path, const fl::Engine& engine, const std::string& text,
+                       const char* in0, const char* in1, const char* out0, const char* out1);
 
   RuleBase level1_;
   RuleBase level2_;

@@ -10,6 +10,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <string>
 
 #include "core/planner/fuzzy_planner.hpp"
 #include "tests/planner/planner_test_support.hpp"
@@ -76,8 +77,10 @@ void expect_same(const PlannerOutput& a, const PlannerOutput& b, int step) {
   ASSERT_EQ(a.diag.point_danger, b.diag.point_danger) << step;
 }
 
-// A rule file of the shipped set with `from` replaced by `to`, written to the test's folder.
-std::string edited_rules(const std::string& name, const std::string& from, const std::string& to) {
+// A rule file of the shipped set with `from` replaced by `to`, written to the test's folder as
+// prefix + name (tests that ctest runs in parallel use different prefixes).
+std::string edited_rules(const std::string& name, const std::string& from, const std::string& to,
+                         const std::string& prefix = "edited_") {
   std::ifstream in(std::string(FUZZYNAV_SOURCE_DIR) + "/config/rules/" + name);
   std::stringstream text;
   text << in.rdbuf();
@@ -85,7 +88,7 @@ std::string edited_rules(const std::string& name, const std::string& from, const
   const auto at = s.find(from);
   EXPECT_NE(at, std::string::npos) << from;
   if (at != std::string::npos) s.replace(at, from.size(), to);
-  const std::string path = std::string(FUZZYNAV_BINARY_DIR) + "/edited_" + name;
+  const std::string path = std::string(FUZZYNAV_BINARY_DIR) + "/" + prefix + name;
   std::ofstream(path) << s;
   return path;
 }
@@ -110,6 +113,23 @@ TEST(FuzzyFastPath, BarrierBoxComesFromTheGoalRules) {
       edited_rules("goal_level1.fll", "term: near_goal Trapezoid 0.650 0.850 1.000 1.100",
                    "term: near_goal Trapezoid 0.650 0.850 1.000 1.050");
   EXPECT_EQ(FuzzyPlanner(config).barrier_box().hi[1], 1.05);
+}
+
+// Each rule file is imported once, and the errors still name the file and the line: one the
+// importer refuses (an unknown term class) and one the compiler refuses (a Function term).
+TEST(FuzzyFastPath, BadRuleFilesNameTheirFileAndLine) {
+  PlannerConfig config = shipped_config(PlannerKind::kFuzzy);
+  for (const char* term : {"term: near Blob 1 2", "term: near Function x*x"}) {
+    config.fuzzy.goal_level1_rules =
+        edited_rules("goal_level1.fll", "term: near Triangle 0.000 0.150 0.400", term, "bad_");
+    try {
+      const FuzzyPlanner planner(config);
+      ADD_FAILURE() << "loaded with " << term;
+    } catch (const fuzzy::LoadError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(what.rfind(config.fuzzy.goal_level1_rules + ":16: ", 0), 0U) << what;
+    }
+  }
 }
 
 // Sonar rings that stay fixed on the robot (bearings repeat every step, so the per-reading
