@@ -338,7 +338,7 @@ std::unique_ptr<LocalState> FuzzyPlanner::make_local_state() const {
 }
 
 void FuzzyPlanner::reset_local(LocalState& state) const noexcept {
-  State& s = static_cast<State&>(state);
+  auto& s = static_cast<State&>(state);
   s.evaluations = {};
   s.shared = {};
   for (fuzzy::Workspace& ws : s.workspaces) ws.reset();
@@ -415,7 +415,7 @@ class WayFrame {
 PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& input,
                               LocalState& local, Diagnostics& diag) const noexcept {
   PlanResult r;
-  State& state = static_cast<State&>(local);
+  auto& state = static_cast<State&>(local);
   fuzzy::Workspace& ws_level1 = state.workspaces[0];
   fuzzy::Workspace& ws_level2 = state.workspaces[1];
   fuzzy::Workspace& ws_goal1 = state.workspaces[2];

@@ -108,18 +108,18 @@ std::unique_ptr<PlannerState> LocalPlanner::make_state() const {
 
 void LocalPlanner::new_goal(PlannerState& state, const Goal& /*goal*/,
                             std::int64_t now_ns) const noexcept {
-  if (LocalState* s = own<LocalState>(state)) {
+  if (auto* s = own<LocalState>(state)) {
     s->best_goal_distance_m = 1e300;
     s->best_progress_ns = now_ns;
   }
 }
 
 void LocalPlanner::stopped(PlannerState& state) const noexcept {
-  if (LocalState* s = own<LocalState>(state)) s->last_command = {};
+  if (auto* s = own<LocalState>(state)) s->last_command = {};
 }
 
 void LocalPlanner::reset(PlannerState& state) const noexcept {
-  LocalState* s = own<LocalState>(state);
+  auto* s = own<LocalState>(state);
   if (s == nullptr) return;
   static_cast<LocalMemory&>(*s) = LocalMemory{};
   if (s->navigation != nullptr) s->navigation->reset();
@@ -147,7 +147,7 @@ MotionRequest LocalPlanner::escape_request(Perception& perception, const Planner
 PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& any_state,
                                  std::int64_t now_ns) const noexcept {
   PlannerOutput out;
-  LocalState* own_state = own<LocalState>(any_state);
+  auto* own_state = own<LocalState>(any_state);
   if (own_state == nullptr) {  // another planner's memory: refused, and left as it is
     out.command = Command{};
     out.status = PlannerStatus::kInvalidInput;

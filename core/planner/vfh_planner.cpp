@@ -40,14 +40,14 @@ std::unique_ptr<LocalState> VfhPlanner::make_local_state() const {
 }
 
 void VfhPlanner::reset_local(LocalState& state) const noexcept {
-  State& s = static_cast<State&>(state);
+  auto& s = static_cast<State&>(state);
   s.binary = {};
   s.previous_direction_rad = 0.0;
 }
 
 PlanResult VfhPlanner::plan(const Perception& perception, const PlannerInput& input,
                             LocalState& local, Diagnostics& diag) const noexcept {
-  State& state = static_cast<State&>(local);
+  auto& state = static_cast<State&>(local);
   const VfhParams& p = config().vfh;
   Sectors sec;
   sec.n = std::clamp(p.sector_count, 8, static_cast<int>(kMaxSectors));

@@ -73,6 +73,7 @@ TEST_P(PlannerThreads, ThirtyTwoThreadsStepOneFuzzyPlannerAsOneThreadDoes) {
   std::vector<std::vector<Step>> together(kThreads);
   std::latch start(kThreads);
   std::vector<std::thread> threads;
+  threads.reserve(kThreads);
   for (int robot = 0; robot < kThreads; ++robot) {
     threads.emplace_back([&, robot] {
       start.arrive_and_wait();  // all at once

@@ -55,7 +55,7 @@ inline void see(std::vector<RangeReading>& ring, double bearing_rad, double rang
 // it is, so that tests can set and read its fields.
 inline std::unique_ptr<LocalState> local_state(const Planner& planner) {
   std::unique_ptr<PlannerState> state = planner.make_state();
-  LocalState& local = dynamic_cast<LocalState&>(*state);  // throws std::bad_cast otherwise
+  auto& local = dynamic_cast<LocalState&>(*state);  // throws std::bad_cast otherwise
   (void)state.release();
   return std::unique_ptr<LocalState>(&local);
 }

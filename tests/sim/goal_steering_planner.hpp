@@ -25,7 +25,7 @@ class GoalSteeringPlanner final : public core::Planner {
   core::PlannerOutput step(const core::PlannerInput& in, core::PlannerState& any_state,
                            std::int64_t now_ns) const noexcept override {
     core::PlannerOutput out;
-    State* state = own<State>(any_state);
+    auto* state = own<State>(any_state);
     if (state == nullptr) {
       out.status = core::PlannerStatus::kInvalidInput;
       return out;
@@ -49,10 +49,10 @@ class GoalSteeringPlanner final : public core::Planner {
   void new_goal(core::PlannerState& /*state*/, const core::Goal& /*goal*/,
                 std::int64_t /*now_ns*/) const noexcept override {}
   void stopped(core::PlannerState& state) const noexcept override {
-    if (State* s = own<State>(state)) s->last_command = {};
+    if (auto* s = own<State>(state)) s->last_command = {};
   }
   void reset(core::PlannerState& state) const noexcept override {
-    if (State* s = own<State>(state)) {
+    if (auto* s = own<State>(state)) {
       s->last_command = {};
       s->last_step_ns = -1;
     }
