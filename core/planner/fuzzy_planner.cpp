@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <utility>
 #include <vector>
 
 #include "core/fuzzy/importer.hpp"
@@ -16,7 +17,6 @@ namespace fuzzynav::core {
 
 namespace {
 
-constexpr std::size_t kSlotCount = 16;
 // Where the goal unit's floor is taken: a point off the way, half-way to the goal.
 constexpr double kFloorPosition = 0.5;
 
@@ -40,7 +40,7 @@ int FuzzyPlanner::FlatRegions::find(double x) const noexcept {
 
 namespace {
 
-using Evaluation = ReadingMemo::Evaluation;
+using Evaluation = FuzzyPlanner::Evaluation;
 
 // Whether `e` holds the result for the clamped inputs `x` in flat regions `region`.
 bool matches(const Evaluation& e, const int (&region)[2], const double (&x)[2]) noexcept {
@@ -55,31 +55,6 @@ Evaluation make_evaluation(const int (&region)[2], const double (&x)[2], double 
                     out,
                     {static_cast<std::int8_t>(region[0]), static_cast<std::int8_t>(region[1])}};
 }
-
-// The recent results of one single-output rule base, keyed by what decides its output: per
-// input the flat region, or the exact value outside any. A pure function of its inputs, so
-// entries stay valid across steps and callers.
-class ResultMemo {
- public:
-  static constexpr std::size_t kEntries = 8;
-
-  const double* find(const int (&region)[2], const double (&x)[2]) const noexcept {
-    for (std::size_t i = 0; i < used_; ++i) {
-      if (matches(entries_[i], region, x)) return &entries_[i].out;
-    }
-    return nullptr;
-  }
-  void add(const Evaluation& e) noexcept {
-    entries_[next_] = e;
-    next_ = (next_ + 1) % kEntries;
-    used_ = std::max(used_, next_ == 0 ? kEntries : next_);
-  }
-
- private:
-  std::array<Evaluation, kEntries> entries_{};
-  std::size_t next_ = 0;
-  std::size_t used_ = 0;
-};
 
 // Flat regions of one input variable: between consecutive term vertices (and the range
 // ends) every term is linear, so a term equal at both ends of such an interval is constant
@@ -190,11 +165,9 @@ bool antecedent_support(const fl::Expression* e, const fl::InputVariable* v, dou
   return left || right;
 }
 
-FuzzyPlanner::BarrierBox barrier_box_of(const std::string& path, const char* offset_name,
+FuzzyPlanner::BarrierBox barrier_box_of(fl::Engine& engine, const char* offset_name,
                                         const char* position_name, double position_floor) {
   constexpr double kInf = std::numeric_limits<double>::infinity();
-  const fuzzy::ImportedEngine imported = fuzzy::import_file(path);
-  fl::Engine& engine = *imported.engine;
   fl::InputVariable* v[2] = {engine.getInputVariable(offset_name),
                              engine.getInputVariable(position_name)};
   v[0]->setValue(v[0]->getMaximum());
@@ -241,21 +214,46 @@ FuzzyPlanner::BarrierBox barrier_box_of(const std::string& path, const char* off
   return box;
 }
 
+// The compiled engine of a rule file; compile errors name the file and line, as
+// CompiledEngine::load_file's do.
+fuzzy::CompiledEngine compile_rules(const std::string& path, const fl::Engine& engine,
+                                    const std::string& text) {
+  try {
+    return fuzzy::CompiledEngine::compile(engine);
+  } catch (const fuzzy::LoadError& e) {
+    const std::size_t line = fuzzy::find_line(text, e.token(), e.context());
+    throw fuzzy::LoadError(path, line, e.message(), e.token(), e.context());
+  }
+}
+
 }  // namespace
 
-struct FuzzyPlanner::Slot {
-  std::atomic_flag busy;
-  fuzzy::Workspace l1;
-  fuzzy::Workspace l2;
-  fuzzy::Workspace g1;
-  fuzzy::Workspace g2;
-  ResultMemo m1;
-  ResultMemo m2;
+const double* FuzzyPlanner::ResultMemo::find(const int (&region)[2],
+                                             const double (&x)[2]) const noexcept {
+  for (std::size_t i = 0; i < used_; ++i) {
+    if (matches(entries_[i], region, x)) return &entries_[i].out;
+  }
+  return nullptr;
+}
+
+void FuzzyPlanner::ResultMemo::add(const Evaluation& e) noexcept {
+  entries_[next_] = e;
+  next_ = (next_ + 1) % kEntries;
+  used_ = std::max(used_, next_ == 0 ? kEntries : next_);
+}
+
+struct FuzzyPlanner::Rules {
+  RuleBase level1;
+  RuleBase level2;
+  RuleBase goal1;
+  RuleBase goal2;
+  BarrierBox barrier;
 };
 
-FuzzyPlanner::RuleBase FuzzyPlanner::load(const std::string& path, const char* in0, const char* in1,
+FuzzyPlanner::RuleBase FuzzyPlanner::load(const std::string& path, const fl::Engine& engine,
+                                          const std::string& text, const char* in0, const char* in1,
                                           const char* out0, const char* out1) {
-  RuleBase rb{fuzzy::CompiledEngine::load_file(path)};
+  RuleBase rb{compile_rules(path, engine, text)};
   const char* inputs[2] = {in0, in1};
   const char* outputs[2] = {out0, out1};
   try {
@@ -274,42 +272,53 @@ FuzzyPlanner::RuleBase FuzzyPlanner::load(const std::string& path, const char* i
                                " and the outputs it names");
   }
   // The terms, for the flat regions (the compiled engine keeps only flat arrays).
-  const fuzzy::ImportedEngine imported = fuzzy::import_file(path);
   rb.pure = true;
-  for (std::size_t o = 0; o < imported.engine->numberOfOutputVariables(); ++o) {
-    rb.pure = rb.pure && !imported.engine->getOutputVariable(o)->isLockPreviousValue();
+  for (std::size_t o = 0; o < engine.numberOfOutputVariables(); ++o) {
+    rb.pure = rb.pure && !engine.getOutputVariable(o)->isLockPreviousValue();
   }
   for (int i = 0; i < 2; ++i) {
-    rb.flat[i] = flat_regions_of(*imported.engine->getInputVariable(inputs[i]));
+    rb.flat[i] = flat_regions_of(*engine.getInputVariable(inputs[i]));
   }
   return rb;
 }
 
+FuzzyPlanner::Rules FuzzyPlanner::load_rules(const FuzzyParams& params) {
+  const auto load_file = [](const std::string& path, const char* in0, const char* in1,
+                            const char* out0, const char* out1) {
+    const fuzzy::ImportedEngine file = fuzzy::import_file(path);
+    return load(path, *file.engine, file.text, in0, in1, out0, out1);
+  };
+  RuleBase level1 = load_file(params.level1_rules, "distance", "angle", "danger", nullptr);
+  RuleBase level2 = load_file(params.level2_rules, "danger", "angle", "steering", nullptr);
+  // Goal layer 1's imported engine also gives the barrier box.
+  const fuzzy::ImportedEngine goal1_file = fuzzy::import_file(params.goal_level1_rules);
+  RuleBase goal1 = load(params.goal_level1_rules, *goal1_file.engine, goal1_file.text, "offset",
+                        "position", "goal_danger", nullptr);
+  RuleBase goal2 = load_file(params.goal_level2_rules, "goal_danger", "goal_angle", "goal_steering",
+                             "attention");
+  const BarrierBox barrier =
+      barrier_box_of(*goal1_file.engine, "offset", "position", kFloorPosition);
+  return Rules{std::move(level1), std::move(level2), std::move(goal1), std::move(goal2), barrier};
+}
+
 FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options)
+    : FuzzyPlanner(config, options, load_rules(config.fuzzy)) {}
+
+FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options, Rules rules)
     : LocalPlanner(config),
-      level1_(load(config.fuzzy.level1_rules, "distance", "angle", "danger", nullptr)),
-      level2_(load(config.fuzzy.level2_rules, "danger", "angle", "steering", nullptr)),
-      goal1_(load(config.fuzzy.goal_level1_rules, "offset", "position", "goal_danger", nullptr)),
-      goal2_(load(config.fuzzy.goal_level2_rules, "goal_danger", "goal_angle", "goal_steering",
-                  "attention")),
+      level1_(std::move(rules.level1)),
+      level2_(std::move(rules.level2)),
+      goal1_(std::move(rules.goal1)),
+      goal2_(std::move(rules.goal2)),
       options_(options),
-      barrier_(
-          barrier_box_of(config.fuzzy.goal_level1_rules, "offset", "position", kFloorPosition)),
-      slots_(std::make_unique<Slot[]>(kSlotCount)) {
-  static std::atomic<std::uint64_t> next_id{1};
-  id_ = next_id.fetch_add(1, std::memory_order_relaxed);
-  for (std::size_t i = 0; i < kSlotCount; ++i) {
-    slots_[i].l1 = level1_.engine.make_workspace();
-    slots_[i].l2 = level2_.engine.make_workspace();
-    slots_[i].g1 = goal1_.engine.make_workspace();
-    slots_[i].g2 = goal2_.engine.make_workspace();
-  }
+      barrier_(rules.barrier) {
   // The floor of the goal's dangerousness: a point far off the way, half-way to the goal.
   std::array<double, 2> in{};
   in[goal1_.in[0]] = goal1_.in_max[0];
   in[goal1_.in[1]] = kFloorPosition;
   std::array<double, 1> out{};
-  goal1_.engine.process(in, out, slots_[0].g1);
+  fuzzy::Workspace ws = goal1_.engine.make_workspace();
+  goal1_.engine.process(in, out, ws);
   if (!std::isfinite(out[0])) {
     throw fuzzy::LoadError(config.fuzzy.goal_level1_rules, 0,
                            "no rule fires for a point off the way to the goal");
@@ -318,6 +327,22 @@ FuzzyPlanner::FuzzyPlanner(const PlannerConfig& config, Options options)
 }
 
 FuzzyPlanner::~FuzzyPlanner() = default;
+
+FuzzyPlanner::State::State(const FuzzyPlanner& maker)
+    : LocalState(maker),
+      workspaces{maker.level1_.engine.make_workspace(), maker.level2_.engine.make_workspace(),
+                 maker.goal1_.engine.make_workspace(), maker.goal2_.engine.make_workspace()} {}
+
+std::unique_ptr<LocalState> FuzzyPlanner::make_local_state() const {
+  return std::unique_ptr<LocalState>(new State(*this));
+}
+
+void FuzzyPlanner::reset_local(LocalState& state) const noexcept {
+  auto& s = static_cast<State&>(state);
+  s.evaluations = {};
+  s.shared = {};
+  for (fuzzy::Workspace& ws : s.workspaces) ws.reset();
+}
 
 namespace {
 
@@ -336,7 +361,7 @@ void evaluate(const RuleBaseT& rb, double x0, double x1, std::span<double> out,
 // shared one (when allowed and the rule base is pure).
 template <typename RuleBaseT>
 double evaluate_once(const RuleBaseT& rb, double x0, double x1, bool reuse, Evaluation* local,
-                     ResultMemo& memo, fuzzy::Workspace& ws) noexcept {
+                     FuzzyPlanner::ResultMemo& memo, fuzzy::Workspace& ws) noexcept {
   std::array<double, 1> out{};
   if (!reuse || !rb.pure) {
     evaluate(rb, x0, x1, out, ws);
@@ -388,21 +413,13 @@ class WayFrame {
 }  // namespace
 
 PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& input,
-                              PlannerState& state, Diagnostics& diag) const noexcept {
+                              LocalState& local, Diagnostics& diag) const noexcept {
   PlanResult r;
-  if (state.memo_owner != id_) {  // another planner's results (other rule bases): forget them
-    for (ReadingMemo& m : state.memo) m.fuzzy = {};
-    state.memo_owner = id_;
-  }
-  Slot* slot = nullptr;
-  for (std::size_t i = 0; i < kSlotCount && slot == nullptr; ++i) {
-    if (!slots_[i].busy.test_and_set(std::memory_order_acquire)) slot = &slots_[i];
-  }
-  if (slot == nullptr) {  // more concurrent callers than slots: refuse rather than wait
-    r.fired = false;
-    return r;
-  }
-
+  auto& state = static_cast<State&>(local);
+  fuzzy::Workspace& ws_level1 = state.workspaces[0];
+  fuzzy::Workspace& ws_level2 = state.workspaces[1];
+  fuzzy::Workspace& ws_goal1 = state.workspaces[2];
+  fuzzy::Workspace& ws_goal2 = state.workspaces[3];
   const FuzzyParams& p = config().fuzzy;
   const double radius_m = input.limits.radius_m;
   const bool reuse = options_.reuse_results;
@@ -414,11 +431,12 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
   bool fired = true;
   std::array<double, 1> out1{};
   for (const ObstaclePoint& o : perception.obstacles()) {
-    ReadingMemo* memo = o.reading < state.memo.size() ? &state.memo[o.reading] : nullptr;
+    std::array<Evaluation, 2>* memo =
+        o.reading < state.evaluations.size() ? &state.evaluations[o.reading] : nullptr;
     const double danger = evaluate_once(level1_, o.clearance_m, o.angle_rad, reuse,
-                                        memo ? &memo->fuzzy[0] : nullptr, slot->m1, slot->l1);
+                                        memo ? &(*memo)[0] : nullptr, state.shared[0], ws_level1);
     const double tau = evaluate_once(level2_, danger, o.angle_rad, reuse,
-                                     memo ? &memo->fuzzy[1] : nullptr, slot->m2, slot->l2);
+                                     memo ? &(*memo)[1] : nullptr, state.shared[1], ws_level2);
     if (!std::isfinite(danger) || !std::isfinite(tau)) {
       fired = false;
       break;
@@ -436,17 +454,16 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
     const double offset_m = std::abs(s.lateral_m) - radius_m;
     if (offset_m > barrier_.lo[0] && offset_m < barrier_.hi[0] && s.along > barrier_.lo[1] &&
         s.along < barrier_.hi[1]) {
-      evaluate(goal1_, offset_m, s.along, out1, slot->g1);
+      evaluate(goal1_, offset_m, s.along, out1, ws_goal1);
       if (std::isfinite(out1[0])) goal_danger = std::max(goal_danger, out1[0]);
     }
   }
 
   std::array<double, 2> out2{};
   if (fired) {
-    evaluate(goal2_, goal_danger, perception.goal_angle_rad, out2, slot->g2);
+    evaluate(goal2_, goal_danger, perception.goal_angle_rad, out2, ws_goal2);
     fired = std::isfinite(out2[goal2_.out[0]]) && std::isfinite(out2[goal2_.out[1]]);
   }
-  slot->busy.clear(std::memory_order_release);
   if (!fired) {
     r.fired = false;
     return r;
