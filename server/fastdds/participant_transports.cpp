@@ -1,8 +1,9 @@
 #include "server/fastdds/participant_transports.hpp"
 
-#include <algorithm>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+
+#include <algorithm>
 #include <memory>
 
 #include "server/transport/transport_options.hpp"

@@ -136,9 +136,9 @@ TEST(InputValidation, GoalNeedsFiniteFieldsAndAPositiveTolerance) {
 }
 
 TEST(InputValidation, EveryFaultHasAText) {
-  for (const InputFault f : {InputFault::kNone, InputFault::kNoReadings, InputFault::kOversized,
-                             InputFault::kNonFinite, InputFault::kNegative, InputFault::kOutOfRange,
-                             InputFault::kBadTolerance}) {
+  for (const InputFault f :
+       {InputFault::kNone, InputFault::kNoReadings, InputFault::kOversized, InputFault::kNonFinite,
+        InputFault::kNegative, InputFault::kOutOfRange, InputFault::kBadTolerance}) {
     EXPECT_NE(to_string(f), "unknown");
     EXPECT_FALSE(to_string(f).empty());
   }

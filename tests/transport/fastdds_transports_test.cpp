@@ -1,11 +1,11 @@
 // dds.shared_memory: false on a Fast DDS participant (server/fastdds/participant_transports.hpp):
 // the shipped profile's SHM transport goes, UDP stays; the built-in set becomes UDPv4; a
 // participant with nothing but shared memory is refused with the profile file's name.
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <gtest/gtest.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <memory>
 #include <string>
 
