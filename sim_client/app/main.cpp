@@ -71,7 +71,7 @@ struct RunOptions {
   std::string mode;
   std::string sensor;
   std::string link = "inproc";
-  std::string backend = "fastdds";
+  std::string backend;  // empty: the config's dds.backend (fastdds without a config)
   std::string robot_id = "robot1";
   bool no_goal = false;
   std::string daemon_config;
@@ -254,7 +254,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"paper", "escape", "navigator"}));
   run->add_option("--sensor", ro.sensor, "ring16 | lidarN (default: sim.yaml's sensor)");
   run->add_option("--link", ro.link, "inproc | dds")->check(CLI::IsMember({"inproc", "dds"}));
-  run->add_option("--backend", ro.backend, "DDS backend: fastdds | cyclonedds")
+  run->add_option("--backend", ro.backend,
+                  "DDS backend: fastdds | cyclonedds (default: the config's dds.backend)")
       ->check(CLI::IsMember({"fastdds", "cyclonedds"}));
   run->add_option("--robot-id", ro.robot_id, "robot id on DDS");
   run->add_flag("--no-goal", ro.no_goal, "DDS: do not publish the goal (fuzzynav-ctl goal does)");

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstdlib>
+#include <iostream>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -61,6 +62,8 @@ void DdsLink::start(const EpisodeSetup& setup) {
     o.max_robots = 4;  // we only read our own commands
     transport_ = transport::make_transport(o);
     transport_->start();
+    std::cerr << "fuzzynav-sim: dds link: " << o.backend << " on domain " << o.domain_id
+              << ", robot " << options_.robot_id << (o.security.enabled ? ", secured" : "") << '\n';
   }
   // The clock starts only once the daemon is there: its sonar/pose readers and command writer,
   // and its goal reader when we publish the goal.
@@ -75,7 +78,8 @@ void DdsLink::start(const EpisodeSetup& setup) {
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   if (!discovered()) {
-    throw std::runtime_error("dds link: no fuzzynavd discovered within " +
+    throw std::runtime_error("dds link (" + transport_->options().backend +
+                             "): no fuzzynavd discovered within " +
                              std::to_string(options_.discovery_timeout_s) + " s on domain " +
                              std::to_string(transport_->options().domain_id) + " (topics " +
                              transport_->options().topic_prefix + "/*)");

@@ -69,7 +69,7 @@ class PlannerLink {
 std::unique_ptr<PlannerLink> make_inproc_link(const core::Planner& planner);
 
 struct DdsLinkOptions {
-  std::string backend = "fastdds";  // fastdds | cyclonedds
+  std::string backend;  // fastdds | cyclonedds; empty: the config's dds.backend
   std::string robot_id = "robot1";
   bool publish_goal = true;           // false (--no-goal): the goal comes from fuzzynav-ctl
   std::string config_path;            // fuzzynavd.yaml (QoS profiles, topic names); empty: default

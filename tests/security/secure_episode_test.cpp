@@ -11,6 +11,7 @@
 #include <chrono>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -54,6 +55,11 @@ struct Pairing {
   // of a Cyclone daemon, one of them now and then fails the PKI-DH handshake (README
   // "Security": mixed vendors) and its goal is lost.
   int robots = 2;
+  // Attempts per client process. Mixed vendors only: once a handshake with a Cyclone peer has
+  // failed (a lost message under load is enough), Fast DDS 2.9 starts the next one itself with
+  // DH+MODP, which Cyclone cannot read, and that client never authenticates; a new process is
+  // a new handshake. One vendor gets one attempt.
+  int attempts = 1;
 };
 
 class SecureEpisode : public ::testing::TestWithParam<Pairing> {};
@@ -104,31 +110,50 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
                      }
                    })};
 
+  const int attempts = GetParam().attempts;
   for (const std::string& robot : robots) {
-    ChildProcess ctl({bin("fuzzynav-ctl"), "--config", operator_config, "goal", robot, "10", "0",
-                      "--tolerance", "0.5", "--timeout", "30"},
-                     logs_at(dir.file("ctl_" + robot)));
-    const auto ctl_rc = ctl.wait_exit(40s);
-    ASSERT_TRUE(ctl_rc.has_value()) << "fuzzynav-ctl goal hung";
-    ASSERT_EQ(*ctl_rc, 0) << ctl.err() << "\ndaemon:\n" << daemon->err();
+    std::optional<int> ctl_rc;
+    std::string ctl_err;
+    for (int attempt = 1; attempt <= attempts && ctl_rc != 0; ++attempt) {
+      ChildProcess ctl({bin("fuzzynav-ctl"), "--config", operator_config, "goal", robot, "10", "0",
+                        "--tolerance", "0.5", "--timeout", "30"},
+                       logs_at(dir.file("ctl_" + robot + "_" + std::to_string(attempt))));
+      ctl_rc = ctl.wait_exit(40s);
+      ASSERT_TRUE(ctl_rc.has_value()) << "fuzzynav-ctl goal hung";
+      ctl_err = ctl.err();
+    }
+    ASSERT_EQ(*ctl_rc, 0) << ctl_err << "\ndaemon:\n" << daemon->err();
   }
 
   // Both robots at once, each with its own identity and partition.
-  std::vector<std::unique_ptr<ChildProcess>> sims;
-  for (const std::string& robot : robots) {
+  auto start_sim = [&](const std::string& robot, int attempt) {
     const std::string config = write_file(dir, robot + ".yaml", dds_section(clients, robot));
-    sims.push_back(std::make_unique<ChildProcess>(
+    return std::make_unique<ChildProcess>(
         std::vector<std::string>{bin("fuzzynav-sim"), "run", "--world",
                                  src("config/worlds/open_field.txt"), "--link", "dds", "--robot-id",
                                  robot, "--no-goal", "--dds-config", config, "--json",
                                  dir.file(robot + ".json")},
-        logs_at(dir.file("sim_" + robot))));
+        logs_at(dir.file("sim_" + robot + "_" + std::to_string(attempt))));
+  };
+  std::vector<std::unique_ptr<ChildProcess>> sims;
+  for (const std::string& robot : robots) {
+    sims.push_back(start_sim(robot, 1));
   }
   for (std::size_t i = 0; i < sims.size(); ++i) {
+    auto sim_rc = sims[i]->wait_exit(90s);
+    // Only a robot that never found the daemon is started again (mixed vendors, see Pairing).
+    for (int attempt = 2; attempt <= attempts && sim_rc == 1 &&
+                          sims[i]->err().find("no fuzzynavd discovered") != std::string::npos;
+         ++attempt) {
+      sims[i] = start_sim(robots[i], attempt);
+      sim_rc = sims[i]->wait_exit(90s);
+    }
     ChildProcess& sim = *sims[i];
-    const auto sim_rc = sim.wait_exit(90s);
     ASSERT_TRUE(sim_rc.has_value()) << robots[i] << ": the episode did not end";
     EXPECT_EQ(*sim_rc, 0) << sim.err();
+    // The robot speaks the vendor its --dds-config names (no command-line default overrides it).
+    EXPECT_NE(sim.err().find(std::string("dds link: ") + clients + " on domain"), std::string::npos)
+        << sim.err();
     EXPECT_NE(sim.out().find("reached"), std::string::npos)
         << robots[i] << ": " << sim.out() << sim.err() << "\ndaemon:\n"
         << daemon->err();
@@ -156,7 +181,7 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Pairing{"fastdds", "fastdds", "fastdds", "fastdds"},
                       Pairing{"cyclonedds", "cyclonedds", "cyclonedds", "fastdds"},
                       // mixed vendors, the pairing whose handshake works
-                      Pairing{"cyclonedds", "fastdds", "fastdds", "fastdds", 1}),
+                      Pairing{"cyclonedds", "fastdds", "fastdds", "fastdds", 1, 2}),
     [](const auto& p) {
       return std::string(p.param.daemon) + "_daemon_" + p.param.clients + "_clients";
     });
