@@ -67,6 +67,8 @@ std::string_view to_string(LoopEventKind k) noexcept {
       return "robot table full, no stale robot to evict: a new robot was refused";
     case LoopEventKind::kRobotEvicted:
       return "robot evicted (table full; least recently heard stale robot)";
+    case LoopEventKind::kSeqRegressed:
+      return "seq went backwards";
   }
   return "unknown";
 }
@@ -166,6 +168,32 @@ void ControlLoop::invalid_sample(std::size_t slot, RobotContext& r, InputKind in
        {.kind = LoopEventKind::kInvalidSample, .stamp_ns = now_ns, .input = input, .fault = fault});
 }
 
+bool ControlLoop::takes_in(std::size_t slot, SeqTrack& track, InputKind input,
+                           std::int64_t receive_ns, std::uint64_t seq,
+                           std::int64_t now_ns) noexcept {
+  if (receive_ns == track.seen_ns) {
+    return false;  // looked at in an earlier cycle
+  }
+  track.seen_ns = receive_ns;
+  if (track.seen && seq == track.last) {
+    ++track.repeats;
+    stats_.add(&LoopStats::seq_repeats);
+    return false;
+  }
+  if (track.seen && seq < track.last) {
+    stats_.add(&LoopStats::seq_regressions);
+    emit(slot, {.kind = LoopEventKind::kSeqRegressed,
+                .stamp_ns = now_ns,
+                .input = input,
+                .count = track.last,
+                .seq = seq});
+  }
+  track.seen = true;
+  track.last = seq;
+  track.repeats = 0;
+  return true;
+}
+
 void ControlLoop::adopt_offered_config() noexcept {
   Offer* next = offered_.load(std::memory_order_acquire);
   if (next == nullptr || retired_.load(std::memory_order_acquire) != nullptr) {
@@ -246,8 +274,11 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
   bool fresh_input = false;
   // A sample whose id is not the slot owner's was written for the slot's previous robot just
   // before it was recycled: never taken in.
+  // A sample repeating its stream's seq (a stuck or replayed sensor) is looked at once and not
+  // taken in: it neither freshens the robot nor reaches the planner.
   if (const transport::SonarSample* s = inbox_.latest_sonar(slot);
-      s != nullptr && s->receive_ns != r.sonar_rx_ns && s->robot_id == r.id) {
+      s != nullptr && s->robot_id == r.id &&
+      takes_in(slot, r.sonar_track, InputKind::kSonar, s->receive_ns, s->seq, now_ns)) {
     r.sonar_rx_ns = s->receive_ns;
     fresh_input = true;
     std::size_t count = 0;
@@ -264,7 +295,8 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
     }
   }
   if (const transport::PoseSample* p = inbox_.latest_pose(slot);
-      p != nullptr && p->receive_ns != r.pose_rx_ns && p->robot_id == r.id) {
+      p != nullptr && p->robot_id == r.id &&
+      takes_in(slot, r.pose_track, InputKind::kPose, p->receive_ns, p->seq, now_ns)) {
     r.pose_rx_ns = p->receive_ns;
     fresh_input = true;
     const InputFault fault = validate_pose(*p);
@@ -330,10 +362,17 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
   if ((sonar_stale && !r.sonar_stale && r.have_sonar) ||
       (pose_stale && !r.pose_stale && r.have_pose)) {
     ++r.stale_events;
+    const SeqTrack& track = sonar_stale ? r.sonar_track : r.pose_track;
     emit(slot, {.kind = LoopEventKind::kInputStale,
                 .stamp_ns = now_ns,
                 .input = sonar_stale ? InputKind::kSonar : InputKind::kPose,
-                .age_ns = now_ns - (sonar_stale ? r.sonar_rx_ns : r.pose_rx_ns)});
+                .age_ns = now_ns - (sonar_stale ? r.sonar_rx_ns : r.pose_rx_ns),
+                .count = track.repeats,
+                .seq = track.last});
+    if (track.repeats > 0) {
+      r.last_error.assign(sonar_stale ? "sonar seq stuck: a repeated seq is not fresh input"
+                                      : "pose seq stuck: a repeated seq is not fresh input");
+    }
   } else if (!sonar_stale && !pose_stale && (r.sonar_stale || r.pose_stale) && r.have_sonar &&
              r.have_pose) {
     emit(slot, {.kind = LoopEventKind::kInputFresh, .stamp_ns = now_ns});

@@ -60,6 +60,15 @@ class SystemClock final : public MonotonicClock {
                      std::int64_t deadline_ns) noexcept override;
 };
 
+// The seq of one input stream of one robot: a stuck or replayed sensor repeats it, a restarted
+// one starts it again lower.
+struct SeqTrack {
+  std::int64_t seen_ns = -1;  // receive stamp of the newest sample looked at; -1: none yet
+  bool seen = false;
+  std::uint64_t last = 0;     // its seq, valid sample or not
+  std::uint64_t repeats = 0;  // samples with seq == last since it last moved on
+};
+
 // Per-robot state, owned by the control thread.
 struct RobotContext {
   // The directory slot state (claim generation) this context belongs to; 0: none. A different
@@ -69,9 +78,12 @@ struct RobotContext {
   std::int64_t adopted_ns = -1;  // when this context took the slot
   bool active = false;
   // Receive stamps (service clock) of the newest samples already taken in; -1: none yet.
+  // Staleness is judged from these: a sample repeating the previous seq is not taken in.
   std::int64_t sonar_rx_ns = -1;
   std::int64_t pose_rx_ns = -1;
   std::int64_t goal_rx_ns = -1;
+  SeqTrack sonar_track;
+  SeqTrack pose_track;
   std::int64_t last_input_ns = -1;
   std::int64_t last_step_ns = -1;  // event mode: a robot not stepped for a period is due
   std::uint64_t sonar_seq = 0;
@@ -113,9 +125,11 @@ struct LoopStats {
   std::uint64_t invalid_samples = 0;
   std::uint64_t events_dropped = 0;
   std::uint64_t config_swaps = 0;
-  std::uint64_t robots_expired = 0;  // silent for robots.expire_timeout_s: slot freed
-  std::uint64_t robots_evicted = 0;  // table full: the least recently heard stale robot
-  std::uint64_t robots_refused = 0;  // table full and nobody stale: the newcomer waits
+  std::uint64_t robots_expired = 0;   // silent for robots.expire_timeout_s: slot freed
+  std::uint64_t robots_evicted = 0;   // table full: the least recently heard stale robot
+  std::uint64_t robots_refused = 0;   // table full and nobody stale: the newcomer waits
+  std::uint64_t seq_repeats = 0;      // sonar or pose samples repeating their seq: not taken in
+  std::uint64_t seq_regressions = 0;  // seq went backwards: counted, taken as a restart
 };
 
 class ControlLoop {
@@ -196,6 +210,11 @@ class ControlLoop {
   [[nodiscard]] bool owns(std::size_t slot, const RobotContext& r) const noexcept;
   void invalid_sample(std::size_t slot, RobotContext& r, InputKind input, InputFault fault,
                       std::int64_t now_ns) noexcept;
+  // Whether the newest sample of a stream (received at `receive_ns`) is to be taken in: not
+  // looked at before, and its seq moves the stream on. Counts repeats and regressions, and
+  // reports a regression.
+  bool takes_in(std::size_t slot, SeqTrack& track, InputKind input, std::int64_t receive_ns,
+                std::uint64_t seq, std::int64_t now_ns) noexcept;
   // Queues `e` for the logger, robot_id set from `slot` (none: slot >= max_robots).
   void emit(std::size_t slot, LoopEvent e) noexcept;
 

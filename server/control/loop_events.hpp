@@ -12,7 +12,7 @@ namespace fuzzynav::server::control {
 enum class LoopEventKind : std::uint8_t {
   kRobotAppeared,
   kRobotExpired,  // age_ns: since last heard; its slot is free again
-  kInputStale,    // input (sonar or pose), age_ns
+  kInputStale,    // input (sonar or pose), age_ns; count: repeats of seq (stuck sensor)
   kInputFresh,
   kInvalidSample,  // input, fault
   kGoalSet,        // goal (active false: cleared)
@@ -25,8 +25,9 @@ enum class LoopEventKind : std::uint8_t {
   kConfigSwapped,
   kRobotTableFull,  // a new robot was refused: every slot live, none stale enough to evict
   kRobotEvicted,    // age_ns: since last heard; its slot went to a new robot
+  kSeqRegressed,    // input; count: the previous seq, seq: the new one (taken as a restart)
 };
-inline constexpr std::size_t kLoopEventKindCount = 15;
+inline constexpr std::size_t kLoopEventKindCount = 16;
 
 std::string_view to_string(LoopEventKind k) noexcept;
 
@@ -43,6 +44,7 @@ struct LoopEvent {
   std::int64_t compute_ns = 0;
   std::int64_t lateness_ns = 0;
   std::uint64_t count = 0;
+  std::uint64_t seq = 0;
   core::Goal goal{};
   transport::RobotId robot_id{};  // set by the loop from the event's slot
 };

@@ -105,8 +105,18 @@ void EventLogger::log(const control::LoopEvent& e, std::uint64_t suppressed) {
                     static_cast<double>(e.age_ns) / 1e9, more);
       break;
     case LoopEventKind::kInputStale:
-      logger_->warn("robot {}: {} ({}, {:.0f} ms old): safe stop{}", id, what,
-                    control::to_string(e.input), static_cast<double>(e.age_ns) / 1e6, more);
+      if (e.count > 0) {
+        logger_->warn("robot {}: {} ({}, {:.0f} ms old; seq {} repeated {} times): safe stop{}", id,
+                      what, control::to_string(e.input), static_cast<double>(e.age_ns) / 1e6, e.seq,
+                      e.count, more);
+      } else {
+        logger_->warn("robot {}: {} ({}, {:.0f} ms old): safe stop{}", id, what,
+                      control::to_string(e.input), static_cast<double>(e.age_ns) / 1e6, more);
+      }
+      break;
+    case LoopEventKind::kSeqRegressed:
+      logger_->warn("robot {}: {} on {} ({} after {}): counted, taken as a sensor restart{}", id,
+                    what, control::to_string(e.input), e.seq, e.count, more);
       break;
     case LoopEventKind::kInvalidSample:
       logger_->warn("robot {}: {} on {}: {}{}", id, what, control::to_string(e.input),

@@ -150,13 +150,23 @@ int Service::run() {
   WatchdogGate watchdog(notifier_.watchdog_interval_ns());
   bool ready = false;
   std::int64_t next_status_ns = 0;
+  bool reload_wanted = false;
   while (true) {
     const SignalEvent signal = wait_for_signal(kSupervisorTick);
     if (signal == SignalEvent::kStop) {
       log_->info("stop requested: commanding a stop to every robot");
       break;
     }
-    if (signal == SignalEvent::kReload && !reloading_.exchange(true)) {
+    // A SIGHUP during a reload is not lost: another reload follows it, which reads the file
+    // as it is then (several in a row coalesce into one more).
+    if (signal == SignalEvent::kReload) {
+      if (!reload_wanted && reloading_.load()) {
+        log_->info("reload requested while one runs: one more follows it");
+      }
+      reload_wanted = true;
+    }
+    if (reload_wanted && !reloading_.exchange(true)) {
+      reload_wanted = false;
       if (reload_thread_.joinable()) {
         reload_thread_.join();
       }
@@ -243,10 +253,11 @@ std::string Service::status_line() const {
   const control::LoopStats s = loop_->stats();
   const transport::EventCounters t = transport_->counters();
   return fmt::format(
-      "cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}, robots expired {}, "
-      "evicted {}, refused {}, identity mismatches {}",
-      s.cycles, s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples, s.robots_expired,
-      s.robots_evicted, s.robots_refused, t.identity_mismatches);
+      "cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}, seq repeats {}, "
+      "seq regressions {}, robots expired {}, evicted {}, refused {}, identity mismatches {}",
+      s.cycles, s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples, s.seq_repeats,
+      s.seq_regressions, s.robots_expired, s.robots_evicted, s.robots_refused,
+      t.identity_mismatches);
 }
 
 }  // namespace

@@ -53,10 +53,14 @@ inline std::string write_daemon_config(const TempDir& dir, int domain,
     planner = "planner.yaml";
   }
   const std::string path = dir.file("fuzzynavd.yaml");
-  std::ofstream(path) << "planner:\n  config: " << planner << "\n"
+  // Written beside and renamed over: a daemon reloading meanwhile reads the old file or the new
+  // one, never half of one.
+  const std::string part = path + ".part";
+  std::ofstream(part) << "planner:\n  config: " << planner << "\n"
                       << "dds:\n  domain_id: " << domain
                       << "\n  fastdds_profiles: " << src("config/qos/fastdds_profiles.xml") << "\n"
                       << extra;
+  std::filesystem::rename(part, path);
   return path;
 }
 

@@ -24,15 +24,21 @@
 namespace fuzzynav::testing {
 namespace {
 
+std::size_t count_of(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
 TEST(Daemon, StoppedSonarMeansStopWithinStaleTimeoutPlusTwoPeriodsAndStatusSaysStale) {
   constexpr int kDomain = domains::kDaemon[0];
   TempDir dir("stale");
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
   FakeRobot robot(kDomain, "stale_bot");
   Operator op(kDomain);
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(5.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
 
   const std::int64_t stale_ns = 500'000'000;  // config defaults: stale 0.5 s, period 50 ms
   const std::int64_t period_ns = 50'000'000;
@@ -82,9 +88,7 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
   FakeRobot robot(kDomain, "bad_bot");
   Operator op(kDomain);
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(5.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
 
   const double kNan = std::numeric_limits<double>::quiet_NaN();
   const double kInf = std::numeric_limits<double>::infinity();
@@ -149,9 +153,7 @@ TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZeroAndWritesTheTimingReport)
   auto daemon =
       start_daemon(dir, write_daemon_config(dir, kDomain, "loop:\n  timing_report: timing.json\n"));
   FakeRobot robot(kDomain, "term_bot");
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(5.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
   const CommandSample* before = robot.command();
   ASSERT_NE(before, nullptr);
   EXPECT_GT(before->command.linear_mps, 0.0);
@@ -190,9 +192,7 @@ TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {
   auto daemon = start_daemon(dir, config);
   FakeRobot robot(kDomain, "hup_bot");
   Operator op(kDomain);
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(5.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
   const auto before = op.status("hup_bot", 0, 3s);
   ASSERT_TRUE(before.has_value());
 
@@ -235,6 +235,105 @@ TEST(Daemon, SighupWithAValidConfigSwapsIt) {
   daemon->signal(SIGHUP);
   EXPECT_TRUE(wait_until(
       [&] { return daemon->err().find("configuration swapped") != std::string::npos; }, 10s))
+      << daemon->err();
+  EXPECT_TRUE(daemon->running());
+}
+
+// Whether the robot's sonar may fall silent for `silence` (pose still coming every 50 ms)
+// without the daemon calling it stale; the sonar resumes afterwards.
+bool survives_sonar_silence(FakeRobot& robot, std::chrono::milliseconds silence) {
+  bool stale = false;
+  const auto end = std::chrono::steady_clock::now() + silence;
+  while (std::chrono::steady_clock::now() < end) {
+    robot.send(nullptr);
+    std::this_thread::sleep_for(50ms);
+    const CommandSample* c = robot.command();
+    stale = stale || (c != nullptr && c->state == RobotState::kStale);
+  }
+  return !stale;
+}
+
+TEST(Daemon, SighupWithABrokenConfigFileKeepsTheOldOneAndNamesFileAndLine) {
+  constexpr int kDomain = domains::kDaemon[6];
+  TempDir dir("hup_yaml");
+  const std::string config = write_daemon_config(dir, kDomain);
+  auto daemon = start_daemon(dir, config);
+  FakeRobot robot(kDomain, "yaml_bot");
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
+
+  // A value out of its bounds on line 4, then YAML that does not parse.
+  for (const std::string& broken : {std::string("dds:\n  domain_id: ") + std::to_string(kDomain) +
+                                        "\ninputs:\n  sonar_stale_timeout_s: -3\n",
+                                    std::string("inputs: [unclosed\n")}) {
+    std::ofstream(config) << broken;
+    const std::size_t failures_before = count_of(daemon->err(), "reload failed");
+    daemon->signal(SIGHUP);
+    ASSERT_TRUE(
+        wait_until([&] { return count_of(daemon->err(), "reload failed") > failures_before; }, 10s))
+        << daemon->err();
+    EXPECT_NE(daemon->err().find("fuzzynavd.yaml:"), std::string::npos) << daemon->err();
+    EXPECT_TRUE(daemon->running());
+    EXPECT_TRUE(robot.drive_until(RobotState::kActive, 3s)) << "the old configuration was lost";
+  }
+  if (daemon->err().find("fuzzynavd.yaml:4:") == std::string::npos) {
+    ADD_FAILURE() << "the out-of-bounds value's line is not named:\n" << daemon->err();
+  }
+  EXPECT_EQ(daemon->err().find("configuration swapped"), std::string::npos);
+  // Still the old stale timeout (0.5 s), not a broken one.
+  EXPECT_FALSE(survives_sonar_silence(robot, 1500ms));
+}
+
+TEST(Daemon, SighupWithARestartOnlyKeyWarnsAndAppliesTheRest) {
+  constexpr int kDomain = domains::kDaemon[8];
+  TempDir dir("hup_restart");
+  const std::string config = write_daemon_config(dir, kDomain);
+  auto daemon = start_daemon(dir, config);
+  FakeRobot robot(kDomain, "restart_bot");
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
+  write_daemon_config(dir, kDomain, "loop:\n  period_s: 0.02\n  deadline_budget_s: 0.015\n");
+  daemon->signal(SIGHUP);
+  ASSERT_TRUE(wait_until(
+      [&] { return daemon->err().find("takes effect at the next restart") != std::string::npos; },
+      10s))
+      << daemon->err();
+  EXPECT_NE(daemon->err().find("loop period/budget"), std::string::npos) << daemon->err();
+  EXPECT_TRUE(wait_until(
+      [&] { return daemon->err().find("configuration swapped") != std::string::npos; }, 10s));
+  EXPECT_TRUE(robot.drive_until(RobotState::kActive, 3s));
+  EXPECT_TRUE(daemon->running());
+}
+
+TEST(Daemon, SighupsInARowEndWithTheLastFileAndItsValueTakesEffect) {
+  constexpr int kDomain = domains::kDaemon[9];
+  TempDir dir("hup_row");
+  const std::string config = write_daemon_config(dir, kDomain);
+  auto daemon = start_daemon(dir, config);
+  FakeRobot robot(kDomain, "row_bot");
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
+  // Shipped: 0.5 s. A silence of 1.5 s is stale.
+  EXPECT_FALSE(survives_sonar_silence(robot, 1500ms));
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 5s));
+
+  // A first file and a SIGHUP, then the final file and two more SIGHUPs at once: those arrive
+  // while the first reload runs, and the file the daemon ends with is the last one.
+  write_daemon_config(dir, kDomain, "inputs:\n  sonar_stale_timeout_s: 0.8\n");
+  daemon->signal(SIGHUP);
+  write_daemon_config(dir, kDomain, "inputs:\n  sonar_stale_timeout_s: 3.0\n");
+  daemon->signal(SIGHUP);
+  daemon->signal(SIGHUP);
+  // Every reload that started has ended: as many "applied" lines as reloads begun, and at
+  // least two (the first, and the one that read the final file).
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const std::string err = daemon->err();
+        return count_of(err, "reload: ") >= 2 && count_of(err, " applied (planner") >= 2;
+      },
+      20s))
+      << daemon->err();
+  std::this_thread::sleep_for(500ms);  // a last coalesced reload, if one was still due
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 5s));
+  EXPECT_TRUE(survives_sonar_silence(robot, 1500ms))
+      << "the final file's stale timeout (3 s) did not take effect:\n"
       << daemon->err();
   EXPECT_TRUE(daemon->running());
 }

@@ -29,9 +29,7 @@ TEST(DaemonEventMode, EachScanIsAnsweredAtOnceAndTheWatchdogStillStopsAStaleRobo
                                                  "  pose_stale_timeout_s: 2.0\n");
   auto daemon = start_daemon(dir, config);
   FakeRobot robot(kDomain, "event_bot");
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(5.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
 
   constexpr int kScans = 20;
   std::vector<std::int64_t> reaction_ns;

@@ -49,9 +49,7 @@ TEST(FaultInjection, RobotStampsJumpingAnHourNeitherStaleNorFreshenTheRobot) {
   TempDir dir("stamps");
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain));
   FakeRobot robot(kDomain, "clock_bot");
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(50.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon, 50.0));
   constexpr std::int64_t kHourNs = 3'600'000'000'000;
   int not_active = 0;
   int seen = 0;
@@ -94,9 +92,7 @@ TEST(FaultInjection, TenKilohertzGoalFloodKeepsTheLoopOnItsDeadlines) {
   auto daemon = start_daemon(dir, write_daemon_config(dir, kDomain),
                              {"NOTIFY_SOCKET=" + dir.file("notify.sock")});
   FakeRobot robot(kDomain, "flood_bot");
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(50.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon, 50.0));
   const long overruns_before = status_figure(sock.collect(1200ms), "overruns");
   ASSERT_GE(overruns_before, 0);
   // 10 kHz for 2 s from an operator of its own (as a separate process would), the robot

@@ -48,9 +48,7 @@ TEST(DaemonRobotChurn, TenThousandIdsKeepMemoryBoundedRecycleSlotsAndTheLiveRobo
                                                  "  expire_timeout_s: 0.6\n");
   auto daemon = start_daemon(dir, config, {"NOTIFY_SOCKET=" + dir.file("notify.sock")});
   FakeRobot robot(kDomain, "live_bot");
-  ASSERT_TRUE(robot.wait_for_daemon()) << daemon->err();
-  robot.send_goal(50.0, 0.0);
-  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon->err();
+  ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon, 50.0));
   RawSonarWriter flood(kDomain, src("config/qos/fastdds_profiles.xml"));
   ASSERT_TRUE(wait_until([&] { return flood.matched(); }, 10s));
 

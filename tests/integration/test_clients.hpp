@@ -82,13 +82,17 @@ class FakeRobot {
         },
         15s);
   }
+  // Each call is a new sample of a live sensor: the scan goes out with the next seq (the
+  // daemon does not take in a sample repeating its stream's seq).
   void send(const SonarSample* scan, bool with_pose = true) {
     ++seq_;
     if (with_pose) {
       (void)transport_->outbox().publish(pose(id_, seq_));
     }
     if (scan != nullptr) {
-      (void)transport_->outbox().publish(*scan);
+      SonarSample s = *scan;
+      s.seq = seq_;
+      (void)transport_->outbox().publish(s);
     }
   }
   void send_ring(double range_m = 3.0) {
@@ -124,6 +128,14 @@ class FakeRobot {
 };
 
 // A test-owned operator: reads fuzzynav/status.
+// The robot finds `daemon`, gets a goal `goal_x_m` ahead and is planned on; call it inside
+// ASSERT_NO_FATAL_FAILURE.
+inline void drive_to_active(FakeRobot& robot, const ChildProcess& daemon, double goal_x_m = 5.0) {
+  ASSERT_TRUE(robot.wait_for_daemon()) << daemon.err();
+  robot.send_goal(goal_x_m, 0.0);
+  ASSERT_TRUE(robot.drive_until(RobotState::kActive, 10s)) << daemon.err();
+}
+
 class Operator {
  public:
   explicit Operator(int domain) {

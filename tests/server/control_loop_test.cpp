@@ -108,6 +108,15 @@ struct Fixture {
     ports.send(sonar_ring("r1", seq, range_m), t);
     ports.send(pose_sample("r1", seq, 0.0, 0.0), t);
   }
+  // feed() for seq first..last, one period apart from t, each followed by a cycle 1 ms later;
+  // returns the next period's start.
+  std::int64_t drive(std::int64_t t, std::uint64_t first, std::uint64_t last) {
+    for (std::uint64_t seq = first; seq <= last; ++seq, t += loaded.config.loop.period_ns) {
+      feed(t, seq);
+      loop->cycle(t + 1 * kMs);
+    }
+    return t;
+  }
   const transport::CommandSample& command() {
     ports.drain();
     return ports.writer.last_command[0];
@@ -152,11 +161,7 @@ TEST(ControlLoop, StaleSonarStopsTheRobotWithinTheTimeoutAndFlagsIt) {
   f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
   const std::int64_t period = f.loaded.config.loop.period_ns;
   const std::int64_t stale = f.loaded.config.inputs.sonar_stale_ns;
-  std::int64_t t = 0;
-  for (std::uint64_t seq = 1; seq <= 10; ++seq, t += period) {
-    f.feed(t, seq);
-    f.loop->cycle(t + 1 * kMs);
-  }
+  std::int64_t t = f.drive(0, 1, 10);
   EXPECT_EQ(f.command().state, RobotState::kActive);
   const std::int64_t last_sonar = t - period;
   // Pose keeps coming, sonar does not.
@@ -177,6 +182,77 @@ TEST(ControlLoop, StaleSonarStopsTheRobotWithinTheTimeoutAndFlagsIt) {
   EXPECT_EQ(f.loop->robot(0).stale_events, 1U);
   EXPECT_TRUE(f.ports.writer.last_status[0].sonar_stale);
   EXPECT_EQ(f.ports.writer.last_status[0].state.view(), "stale");
+}
+
+TEST(ControlLoop, ASonarRepeatingItsSeqIsNotFreshInputAndGoesStale) {
+  Fixture f;
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
+  const std::int64_t period = f.loaded.config.loop.period_ns;
+  const std::int64_t stale = f.loaded.config.inputs.sonar_stale_ns;
+  std::int64_t t = f.drive(0, 1, 10);
+  ASSERT_EQ(f.command().state, RobotState::kActive);
+  const int steps = f.planner->steps;
+  const std::int64_t last_new_sonar = t - period;
+  // A stuck sensor: new samples on the wire every period, all with seq 10 (and other ranges,
+  // so a repeat is recognised by its seq alone); the pose keeps moving on.
+  std::int64_t stopped_at = -1;
+  for (std::uint64_t seq = 11; seq < 40; ++seq, t += period) {
+    f.ports.send(sonar_ring("r1", 10, 1.0 + 0.01 * static_cast<double>(seq)), t);
+    f.ports.send(pose_sample("r1", seq, 0.0, 0.0), t);
+    f.loop->cycle(t + 1 * kMs);
+    if (f.command().state == RobotState::kStale && stopped_at < 0) {
+      stopped_at = t + 1 * kMs;
+    }
+  }
+  ASSERT_GE(stopped_at, 0) << "a repeated seq kept the robot fresh";
+  EXPECT_LE(stopped_at - last_new_sonar, stale + 2 * period);
+  EXPECT_GE(stopped_at - last_new_sonar, stale);
+  EXPECT_TRUE(f.command().safe_stop);
+  // Repeats reached the planner for at most the cycles before the stale verdict, with the
+  // last scan taken in (seq 10), never with a repeat's ranges.
+  EXPECT_LE(f.planner->steps - steps, static_cast<int>(stale / period) + 2);
+  EXPECT_EQ(f.command().sonar_seq, 10U);
+  EXPECT_EQ(f.loop->stats().seq_repeats, 29U);
+  EXPECT_EQ(f.loop->stats().seq_regressions, 0U);
+  EXPECT_EQ(f.ports.writer.last_status[0].state.view(), "stale");
+  f.loop->cycle(t + 2 * kMs);  // a status with the verdict's text
+  f.ports.drain();
+  EXPECT_NE(f.ports.writer.last_status[0].last_error.view().find("sonar seq stuck"),
+            std::string_view::npos)
+      << f.ports.writer.last_status[0].last_error.view();
+
+  // The sensor moves on again: fresh at once.
+  f.feed(t, 40);
+  f.loop->cycle(t + 1 * kMs);
+  EXPECT_EQ(f.command().state, RobotState::kActive);
+}
+
+TEST(ControlLoop, ASeqGoingBackwardsIsCountedAndTakenAsASensorRestart) {
+  Fixture f;
+  f.ports.send(goal_sample("r1", 5.0, 0.0), 0);
+  const std::int64_t period = f.loaded.config.loop.period_ns;
+  std::int64_t t = f.drive(0, 100, 105);
+  ASSERT_EQ(f.command().sonar_seq, 105U);
+  // The robot's driver restarts: both streams begin again at 1.
+  for (std::uint64_t seq = 1; seq <= 3; ++seq, t += period) {
+    f.feed(t, seq);
+    f.loop->cycle(t + 1 * kMs);
+    EXPECT_EQ(f.command().state, RobotState::kActive) << "seq " << seq;
+    EXPECT_EQ(f.command().sonar_seq, seq);
+  }
+  EXPECT_EQ(f.loop->stats().seq_regressions, 2U);  // sonar and pose, once each
+  EXPECT_EQ(f.loop->stats().seq_repeats, 0U);
+  // Reported as an event naming the seqs.
+  LoopEvent e;
+  bool found = false;
+  while (f.loop->events().pop(e)) {
+    if (e.kind == LoopEventKind::kSeqRegressed && e.input == InputKind::kSonar) {
+      found = true;
+      EXPECT_EQ(e.count, 105U);
+      EXPECT_EQ(e.seq, 1U);
+    }
+  }
+  EXPECT_TRUE(found);
 }
 
 TEST(ControlLoop, InvalidSamplesAreCountedAndNeverReachThePlanner) {

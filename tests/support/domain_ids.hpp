@@ -15,7 +15,7 @@ struct Block {
 };
 
 inline constexpr Block kTransportLoopback{151, 3};
-inline constexpr Block kDaemon{161, 8};
+inline constexpr Block kDaemon{161, 12};
 inline constexpr Block kClosedLoop{174, 1};
 inline constexpr Block kEventMode{175, 1};
 inline constexpr Block kRobotChurn{176, 1};
