@@ -145,6 +145,40 @@ TEST(Daemon, InvalidSampleStreamGivesSafeCommandsRisingCountersAndTheDaemonStays
   // Valid input again: planning resumes.
   EXPECT_TRUE(robot.drive_until(RobotState::kActive, 5s));
   EXPECT_TRUE(daemon->running());
+
+  // Goals with a NaN or infinite coordinate or a tolerance that is not positive: each is
+  // counted and refused, and the robot drives on to the goal it had, with finite commands.
+  const auto before_goals = op.status("bad_bot", 0, 3s);
+  ASSERT_TRUE(before_goals.has_value());
+  previous_invalid = before_goals->invalid_samples;
+  std::uint64_t goal_seq = 100;
+  for (const core::Goal& bad : {core::Goal{kNan, 0.0, 0.3, true}, core::Goal{1.0, kInf, 0.3, true},
+                                core::Goal{-kInf, kNan, 0.3, true}, core::Goal{1.0, 0.0, 0.0, true},
+                                core::Goal{1.0, 0.0, -0.3, true}}) {
+    GoalSample g = goal("bad_bot", 0.0, 0.0);
+    g.seq = ++goal_seq;
+    g.goal = bad;
+    (void)robot.transport().outbox().publish(g);
+    std::optional<StatusSample> counted;
+    EXPECT_TRUE(wait_until(
+        [&] {
+          robot.send_ring();
+          std::this_thread::sleep_for(60ms);
+          counted = op.status("bad_bot", 0, 200ms);
+          return counted.has_value() && counted->invalid_samples > previous_invalid;
+        },
+        5s))
+        << "goal (" << bad.x_m << ", " << bad.y_m << ") tolerance " << bad.tolerance_m;
+    ASSERT_TRUE(counted.has_value());
+    previous_invalid = counted->invalid_samples;
+    EXPECT_TRUE(counted->goal_active);
+    EXPECT_TRUE(std::isfinite(counted->goal_distance_m));
+    const CommandSample* c = robot.command();
+    ASSERT_NE(c, nullptr);
+    EXPECT_TRUE(std::isfinite(c->command.linear_mps) && std::isfinite(c->command.angular_radps));
+    EXPECT_EQ(c->state, RobotState::kActive) << "the goal it had was lost";
+  }
+  EXPECT_TRUE(daemon->running());
 }
 
 TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZeroAndWritesTheTimingReport) {
