@@ -37,6 +37,7 @@ namespace transport = server::transport;
 namespace {
 
 constexpr double kTargetMarginUs = 30.0;
+constexpr double kMaxLostFraction = 0.001;      // 0.1 % of the measured probes
 constexpr std::size_t kWarmup = 100;            // at most; a short run warms up on a fifth
 constexpr std::int64_t kPeriodNs = 10'000'000;  // the daemon's period (event: its watchdog)
 constexpr int kDdsPriority = 70;
@@ -103,7 +104,17 @@ struct PathResult {
   // forward: scan sent -> responder stamp; back: responder stamp -> command received.
   Distribution forward;
   Distribution back;
+  // Probes whose echo never came: none within the echo timeout (or the publish was refused),
+  // or the command that came echoed a later scan. Both stand in `latency` at the echo timeout
+  // (a censored sample, so they push the percentiles up), and a row with more than
+  // kMaxLostFraction of them meets no target.
   std::uint64_t lost = 0;
+  std::uint64_t overtaken = 0;
+  std::uint64_t attempted = 0;
+  [[nodiscard]] double lost_fraction() const noexcept {
+    return attempted == 0 ? 1.0
+                          : static_cast<double>(lost + overtaken) / static_cast<double>(attempted);
+  }
   std::string error;
 };
 
@@ -169,8 +180,9 @@ class Prober {
     scan_.seq = k + 1;
     const std::int64_t sent = monotonic_ns();
     scan_.stamp_ns = sent;
+    r_.attempted += record ? 1 : 0;
     if (!t_.outbox().publish(scan_)) {
-      r_.lost += record ? 1 : 0;
+      lose(record, r_.lost);
       return;
     }
     const std::int64_t give_up = sent + kEchoTimeoutNs;
@@ -179,8 +191,12 @@ class Prober {
         slot_ = t_.inbox().robots().find(kRobot);
       }
       const transport::CommandSample* c = slot_ ? t_.inbox().latest_command(*slot_) : nullptr;
-      if (c != nullptr && c->sonar_seq >= scan_.seq) {
-        if (c->sonar_seq == scan_.seq && record) {
+      if (c != nullptr && c->sonar_seq > scan_.seq) {
+        lose(record, r_.overtaken);
+        return;
+      }
+      if (c != nullptr && c->sonar_seq == scan_.seq) {
+        if (record) {
           r_.latency.add(c->receive_ns - sent);
           r_.forward.add(c->stamp_ns - sent);
           r_.back.add(c->receive_ns - c->stamp_ns);
@@ -189,7 +205,7 @@ class Prober {
       }
       std::this_thread::sleep_for(std::chrono::microseconds(10));
     }
-    r_.lost += record ? 1 : 0;
+    lose(record, r_.lost);
   }
 
   [[nodiscard]] PathResult& result() noexcept { return r_; }
@@ -197,6 +213,14 @@ class Prober {
  private:
   static constexpr const char* kRobot = "bench_e2e";
   static constexpr std::int64_t kEchoTimeoutNs = 4 * kPeriodNs + 200'000'000;
+
+  // A measured probe without its echo: counted, and in the latency at the echo timeout.
+  void lose(bool record, std::uint64_t& counter) {
+    if (record) {
+      ++counter;
+      r_.latency.add(kEchoTimeoutNs);
+    }
+  }
 
   void publish_pose() {
     ++pose_.seq;
@@ -408,8 +432,8 @@ Report run_e2e(const BenchOptions& options) {
   t.title = "e2e reaction latency (scan published -> echoing command received), " +
             std::to_string(options.samples) + " samples per row, " +
             std::to_string(options.readings) + " readings per scan, daemon period 10 ms";
-  t.header = {"backend",  "transport", "path",       "samples", "lost",
-              "p50 (us)", "p99 (us)",  "p99.9 (us)", "max (us)"};
+  t.header = {"backend",  "transport", "path",     "samples",    "lost",    "overtaken",
+              "lost (%)", "p50 (us)",  "p99 (us)", "p99.9 (us)", "max (us)"};
   Table split;
   split.title =
       "where the time goes: scan sent -> responder's stamp (pong: its reader listener; "
@@ -422,8 +446,9 @@ Report run_e2e(const BenchOptions& options) {
                   "from stamp p50 (us)",
                   "from stamp p99 (us)"};
   Table v;
-  v.title = "target: event p99 <= raw p99 + 30 us";
-  v.header = {"backend", "transport", "raw p99 (us)", "event p99 (us)", "margin (us)", "verdict"};
+  v.title = "target: event p99 <= raw p99 + 30 us, each with at most 0.1 % of probes lost";
+  v.header = {"backend",     "transport", "raw p99 (us)", "event p99 (us)",
+              "margin (us)", "lost (%)",  "verdict"};
   Json rows = Json::array();
   const int base_domain = options.domain_id >= 0 ? options.domain_id : auto_domain("e2e", 9);
   int run = 0;
@@ -441,10 +466,13 @@ Report run_e2e(const BenchOptions& options) {
     paths.push_back(std::move(event));
     double raw_p99 = std::nan("");
     double event_p99 = std::nan("");
+    double raw_lost = 1.0;
+    double event_lost = 1.0;
     for (const PathResult& p : paths) {
       const Percentiles pc = percentiles(p.latency);
       t.rows.push_back({s.backend, s.transport, p.name, std::to_string(pc.count),
-                        std::to_string(p.lost), fmt_num(pc.p50_us), fmt_num(pc.p99_us),
+                        std::to_string(p.lost), std::to_string(p.overtaken),
+                        fmt_num(100.0 * p.lost_fraction()), fmt_num(pc.p50_us), fmt_num(pc.p99_us),
                         fmt_num(pc.p999_us), fmt_num(pc.max_us)});
       const Percentiles fw = percentiles(p.forward);
       const Percentiles bk = percentiles(p.back);
@@ -455,8 +483,10 @@ Report run_e2e(const BenchOptions& options) {
       }
       if (p.name == "raw DDS echo") {
         raw_p99 = pc.p99_us;
+        raw_lost = p.lost_fraction();
       } else if (p.name == "fuzzynavd event") {
         event_p99 = pc.p99_us;
+        event_lost = p.lost_fraction();
       }
       std::string stem = s.backend + "_" + s.transport + "_" + p.name;
       std::replace(stem.begin(), stem.end(), ' ', '_');
@@ -469,14 +499,18 @@ Report run_e2e(const BenchOptions& options) {
       row["to_stamp_us"] = to_json(fw);
       row["from_stamp_us"] = to_json(bk);
       row["lost"] = p.lost;
+      row["overtaken"] = p.overtaken;
+      row["attempted"] = p.attempted;
       row["error"] = p.error;
       rows.push(row);
     }
     const double margin = event_p99 - raw_p99;
-    const bool met = std::isfinite(margin) && margin <= kTargetMarginUs;
+    const double lost = std::max(raw_lost, event_lost);
+    const bool met = std::isfinite(margin) && margin <= kTargetMarginUs && lost <= kMaxLostFraction;
     report.targets_met = report.targets_met && met;
     v.rows.push_back({s.backend, s.transport, fmt_num(raw_p99), fmt_num(event_p99), fmt_num(margin),
-                      met ? "met" : "NOT met"});
+                      fmt_num(100.0 * lost),
+                      met ? "met" : (lost > kMaxLostFraction ? "NOT met (losses)" : "NOT met")});
   }
   report.tables.push_back(t);
   report.tables.push_back(split);
