@@ -55,7 +55,9 @@ endfunction()
 fuzzynav_bench_smoke(loop "\\| 10 ms \\| fuzzynavd \\| [0-9]*[1-9]" loop --seconds 2 --periods-ms 10)
 fuzzynav_bench_smoke(e2e "\\| fastdds \\| shm \\| fuzzynavd event \\| [1-9]"
   e2e --backend fastdds --transports shm --samples 100)
-fuzzynav_bench_smoke(scale "largest N with no deadline miss and no stale input: [1-9]"
+# scale: the 4-robot window's row with all 4 active (its verdict may be "not clean" on a busy
+# CI machine; the smoke test checks the mode runs and measures, not the figure's value).
+fuzzynav_bench_smoke(scale "\\| 4 \\| 4 \\| [0-9]+ \\|"
   scale --start-robots 4 --max-robots 4 --seconds 1)
 fuzzynav_bench_smoke(memory "\\| 4 robots at 20 Hz \\| [1-9]" memory --robots 4 --seconds 1)
 fuzzynav_bench_smoke(soak "\\| loop cycles \\| [1-9]"

@@ -474,6 +474,15 @@ std::uint64_t Fleet::commands_received() const noexcept {
   return shards_.front()->robot->counters().received[static_cast<std::size_t>(Topic::kCommand)];
 }
 
+std::uint64_t Fleet::command_seq_sum(std::size_t n) {
+  std::uint64_t sum = 0;
+  for (std::size_t i = 0; i < std::min(n, ids_.size()); ++i) {
+    const transport::CommandSample* c = command(i);
+    sum += c == nullptr ? 0 : c->seq;
+  }
+  return sum;
+}
+
 std::uint64_t Fleet::outbox_retries() const noexcept {
   std::uint64_t n = 0;
   for (const auto& shard : shards_) {

@@ -44,7 +44,7 @@ struct BenchOptions {
   std::size_t linear_from = 512;  // scale: N doubles up to here, then grows by step_robots
   std::size_t step_robots = 256;  // scale: 0 keeps doubling
   std::size_t robots_per_shard = 0;     // scale, memory: robots per robot-role participant; 0: one
-  int attempts = 2;                     // scale: windows per step before it counts as failed
+  int attempts = 1;                     // scale: windows per step before it counts as failed
   bool shipped_qos = false;             // scale, memory: Fast DDS profiles exactly as shipped
   bool no_dds_deadline = false;         // scale, memory: Fast DDS profiles without DEADLINE QoS
   std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
@@ -191,6 +191,9 @@ class Fleet {
   [[nodiscard]] server::transport::Transport& operator_transport() noexcept { return *operator_; }
   // Commands received (every shard receives all of them: shard 0's count).
   [[nodiscard]] std::uint64_t commands_received() const noexcept;
+  // The sum over robots [0, n) of the newest command's seq (0 for none yet): the daemon numbers
+  // each robot's commands 1, 2, ..., so between two readings it sent their difference.
+  [[nodiscard]] std::uint64_t command_seq_sum(std::size_t n);
   [[nodiscard]] std::uint64_t outbox_retries() const noexcept;
 
  private:

@@ -94,7 +94,9 @@ int main(int argc, char** argv) {
       ->add_option("--dds-priority", o.dds_priority,
                    "SCHED_FIFO priority of every other thread (default 70; 0: SCHED_OTHER)")
       ->check(CLI::Range(0, 97));
-  scale->add_option("--attempts", o.attempts, "windows per step before it counts as failed")
+  scale
+      ->add_option("--attempts", o.attempts,
+                   "windows per step before it counts as failed (default 1; retries are reported)")
       ->check(CLI::Range(1, 10));
   scale->add_flag("--shipped-qos", o.shipped_qos,
                   "Fast DDS profiles as shipped (default resource limits: 10 instances)");

@@ -1,7 +1,8 @@
 // scale: N robots (keyed instances from robot-role transports) at 20 Hz against one daemon
 // at 20 Hz; N doubles from start_robots up to --linear-from, then grows by --step-robots,
-// until a deadline miss or a stale input appears in a window of S seconds (30 s in the full
-// run). The largest N with none, the daemon's CPU per robot (utime + stime over the window /
+// until a window of S seconds (30 s in the full run) is not clean: an overrun, a stale
+// verdict, a DDS deadline miss or a lost command. The largest clean N, the daemon's CPU per
+// robot (utime + stime over the window /
 // N), the load generator's own CPU and lateness, and where the CPU went per thread.
 // memory: the daemon's VmRSS idle, and with N robots (the largest the scale run allows).
 #include <unistd.h>
@@ -90,12 +91,32 @@ struct Window {
   std::int64_t hwm_kb = 0;
   std::uint64_t late_ticks = 0;
   std::uint64_t unqueued = 0;
-  std::uint64_t commands = 0;
+  std::uint64_t commands = 0;       // received in the window
+  std::uint64_t commands_sent = 0;  // numbered by the daemon in the window
+  // Commands the daemon sent in the window that never arrived: a lower bound (the received
+  // count covers a little more than the window), so a positive figure is a certain loss.
+  std::uint64_t lost_commands = 0;
   double bench_cpu_s = 0.0;
   std::map<std::string, double> daemon_threads_s;  // CPU seconds per thread name in the window
   std::map<std::string, double> bench_threads_s;
   [[nodiscard]] bool clean() const {
-    return overruns == 0 && skipped == 0 && stale_events == 0 && active_at_start == robots;
+    return overruns == 0 && skipped == 0 && stale_events == 0 && dds_deadline == 0 &&
+           lost_commands == 0 && active_at_start == robots;
+  }
+  // Why a window is not clean ("clean" when it is).
+  [[nodiscard]] std::string verdict() const {
+    std::string why;
+    const auto add = [&](bool bad, const char* what) {
+      if (bad) {
+        why += (why.empty() ? "" : ", ") + std::string(what);
+      }
+    };
+    add(active_at_start != robots, "not all active");
+    add(overruns > 0 || skipped > 0, "overrun");
+    add(stale_events > 0, "stale");
+    add(dds_deadline > 0, "DDS deadline missed");
+    add(lost_commands > 0, "commands lost");
+    return why.empty() ? "clean" : why;
   }
   [[nodiscard]] double cpu_percent_per_robot() const {
     return robots == 0 ? 0.0 : 100.0 * cpu_s / seconds / static_cast<double>(robots);
@@ -195,14 +216,20 @@ Window run_window(DaemonRun& daemon, Fleet& fleet, std::size_t first_new, std::s
   const std::uint64_t late0 = late_ticks();
   const std::uint64_t unq0 = unqueued.load();
   const std::uint64_t cmd0 = fleet.commands_received();
+  const std::uint64_t seq0 = fleet.command_seq_sum(n);
   const std::int64_t t0 = monotonic_ns();
   sleep_interruptible(seconds);
+  const std::uint64_t seq1 = fleet.command_seq_sum(n);
   const ProcSample p1 = proc_sample(daemon.pid());
   const ProcSample b1 = proc_sample(getpid());
   w.daemon_threads_s = thread_cpu_delta(dt0, thread_cpu_s(daemon.pid()));
   w.bench_threads_s = thread_cpu_delta(bt0, thread_cpu_s(getpid()));
   w.seconds = static_cast<double>(monotonic_ns() - t0) / 1e9;
   w.commands = fleet.commands_received() - cmd0;
+  // Received is counted from before the first seq reading to after the second: it holds every
+  // command numbered in between, and perhaps a few more.
+  w.commands_sent = seq1 - seq0;
+  w.lost_commands = w.commands_sent > w.commands ? w.commands_sent - w.commands : 0;
   w.late_ticks = late_ticks() - late0;
   w.unqueued = unqueued.load() - unq0;
   w.bench_cpu_s = b1.cpu_s - b0.cpu_s;
@@ -232,19 +259,26 @@ std::vector<std::string> window_row(const Window& w) {
           fmt_num(100.0 * w.cpu_s / std::max(w.seconds, 1e-9), 1),
           fmt_num(w.cpu_percent_per_robot(), 3),
           std::to_string(w.rss_kb),
-          std::to_string(w.commands) + " / " +
-              fmt_num(w.seconds * kRobotRateHz * static_cast<double>(w.robots), 0),
+          std::to_string(w.commands) + " / " + std::to_string(w.commands_sent),
+          std::to_string(w.lost_commands),
           fmt_num(100.0 * w.bench_cpu_s / std::max(w.seconds, 1e-9), 1),
           std::to_string(w.late_ticks) + " / " + std::to_string(w.unqueued),
-          w.clean() ? "clean" : "miss/stale"};
+          w.verdict()};
 }
 
-const std::vector<std::string> kWindowHeader = {"robots",       "active",
-                                                "overruns",     "skipped",
-                                                "stale",        "DDS deadline",
-                                                "daemon CPU %", "CPU % per robot",
-                                                "RSS (kB)",     "commands recv / expected",
-                                                "bench CPU %",  "bench late ticks / unqueued",
+const std::vector<std::string> kWindowHeader = {"robots",
+                                                "active",
+                                                "overruns",
+                                                "skipped",
+                                                "stale",
+                                                "DDS deadline",
+                                                "daemon CPU %",
+                                                "CPU % per robot",
+                                                "RSS (kB)",
+                                                "commands recv / sent",
+                                                "commands lost",
+                                                "bench CPU %",
+                                                "bench late ticks / unqueued",
                                                 "verdict"};
 
 Json window_json(const Window& w) {
@@ -257,6 +291,9 @@ Json window_json(const Window& w) {
   j["stale_events"] = w.stale_events;
   j["invalid_samples"] = w.invalid;
   j["dds_deadline_missed"] = w.dds_deadline;
+  j["commands_received"] = w.commands;
+  j["commands_sent"] = w.commands_sent;
+  j["commands_lost"] = w.lost_commands;
   j["daemon_cpu_s"] = w.cpu_s;
   j["cpu_percent_per_robot"] = w.cpu_percent_per_robot();
   j["rss_kb"] = w.rss_kb;
@@ -307,6 +344,7 @@ Report run_scale(const BenchOptions& options) {
     return grown > max_n && n < max_n ? max_n : grown;
   };
   Window last_clean;
+  int retries = 0;
   for (std::size_t n = std::min(options.start_robots, max_n); n <= max_n && !g_stop_requested;
        n = next_n(n)) {
     std::printf("scale: %zu robots ...\n", n);
@@ -315,13 +353,16 @@ Report run_scale(const BenchOptions& options) {
     previous = n;
     t.rows.push_back(window_row(w));
     steps.push(window_json(w));
-    // This shared VM stalls now and then for tens of ms, every thread at once (the robots'
-    // own SCHED_FIFO clock is late in the same window): a step gets a second window before
-    // it counts as failed, and both are in the table.
+    // One window decides (--attempts 1, the default). With --attempts K a failed step gets
+    // up to K-1 more windows; every window is in the table and each retry is named in the
+    // notes, so a figure that needed one says so.
     for (int attempt = 1; !w.clean() && attempt < options.attempts && !g_stop_requested;
          ++attempt) {
       std::printf("scale: %zu robots again (attempt %d)\n", n, attempt + 1);
       std::fflush(stdout);
+      report.notes.push_back("retry: " + std::to_string(n) + " robots, window " +
+                             std::to_string(attempt + 1) + " after " + w.verdict());
+      ++retries;
       w = run_window(daemon, fleet, n, n, options.seconds);
       t.rows.push_back(window_row(w));
       steps.push(window_json(w));
@@ -360,9 +401,11 @@ Report run_scale(const BenchOptions& options) {
   const bool met = largest_clean >= kTargetRobots;
   report.targets_met = met;
   report.notes.push_back(
-      "largest N with no deadline miss and no stale input: " + std::to_string(largest_clean) +
-      " (target >= 1000: " + (met ? "met" : "NOT met") + "), daemon CPU per robot " +
-      fmt_num(cpu_per_robot, 3) + " % of one core");
+      "largest clean N (one window with 0 overruns, 0 stale verdicts, 0 DDS deadline misses, "
+      "no command lost" +
+      (retries > 0 ? ", after " + std::to_string(retries) + " retried window(s)" : std::string()) +
+      "): " + std::to_string(largest_clean) + " (target >= 1000: " + (met ? "met" : "NOT met") +
+      "), daemon CPU per robot " + fmt_num(cpu_per_robot, 3) + " % of one core");
   if (limited_by_bench) {
     report.notes.push_back(
         "the failing step also had late or unqueued publications on the "
@@ -374,6 +417,7 @@ Report run_scale(const BenchOptions& options) {
   j["rate_hz"] = kRobotRateHz;
   j["seconds_per_step"] = options.seconds;
   j["largest_clean_robots"] = static_cast<std::uint64_t>(largest_clean);
+  j["retried_windows"] = static_cast<std::int64_t>(retries);
   j["cpu_percent_per_robot"] = cpu_per_robot;
   j["target_robots"] = static_cast<std::uint64_t>(kTargetRobots);
   j["target_met"] = met;
