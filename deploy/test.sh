@@ -3,7 +3,8 @@
 # on the release build but the system test, then
 #   - the system test (ctest label system): fuzzynavd.service under systemd in a container,
 #   - the unit tests again under AddressSanitizer + UBSan,
-#   - the threaded tests (mailboxes, control loop, both DDS backends in one process) under
+#   - the threaded tests (mailboxes, control loop, both DDS backends in one process) and the
+#     daemon's integration tests (fuzzynavd and fuzzynav-ctl built with TSan) under
 #     ThreadSanitizer, with the suppressions of tests/tsan.supp (library-internal reports only),
 #   - the libFuzzer targets (clang, ASan + UBSan; tests/fuzz): each runs a fixed number of
 #     inputs from a fixed seed on a fresh corpus (the same verdict on every machine) and replays

@@ -125,7 +125,8 @@ int run_status(Transport& t, const std::string& robot, bool json, bool watch, do
   while (!g_interrupted.load()) {
     bool round = false;
     for (std::size_t slot = 0; slot < t.inbox().robots().size(); ++slot) {
-      if (!robot.empty() && t.inbox().robots().id(slot).view() != robot) {
+      if (!t.inbox().robots().live(slot) ||
+          (!robot.empty() && t.inbox().robots().id(slot).view() != robot)) {
         continue;
       }
       const StatusSample* s = t.inbox().latest_status(slot);

@@ -70,6 +70,11 @@ class RobotDirectory {
     index_.insert(*slot, robot_id);
     const std::uint32_t previous = states_[*slot].load(std::memory_order_relaxed);
     states_[*slot].store((previous | 1U) + 2U, std::memory_order_release);  // next generation
+    // A never-used slot joins [0, size()) only now, its id and state written: a thread that
+    // walks the slots below size() never meets an id being written.
+    if (*slot == size_.load(std::memory_order_relaxed)) {
+      size_.store(*slot + 1, std::memory_order_release);
+    }
     return slot;
   }
 
@@ -111,8 +116,7 @@ class RobotDirectory {
     if (n == capacity_) {
       return std::nullopt;
     }
-    size_.store(n + 1, std::memory_order_release);
-    return n;
+    return n;  // find_or_claim moves size_ on once the slot is written
   }
 
   std::size_t capacity_;
