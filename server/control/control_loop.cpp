@@ -452,6 +452,9 @@ void ControlLoop::publish_command(std::size_t slot, RobotContext& r, const core:
     if (state == RobotState::kActive || state == RobotState::kGoalReached) {
       r.latency.record(now_ns - r.sonar_rx_ns);
       reaction_.record(now_ns - r.sonar_rx_ns);
+      if (window_.open) {
+        window_.reaction.record(now_ns - r.sonar_rx_ns);
+      }
     }
   } else {
     emit(slot, {.kind = LoopEventKind::kOutboxFull, .stamp_ns = now_ns});
@@ -573,6 +576,21 @@ CycleOutcome ControlLoop::complete_triggered_cycle(std::int64_t trigger_ns, std:
 }
 
 void ControlLoop::record_outcome(const CycleOutcome& o, std::int64_t end_ns) noexcept {
+  if (const std::uint64_t wanted = mark_requests_.load(std::memory_order_acquire);
+      wanted != marks_taken_.load(std::memory_order_relaxed)) {
+    const bool open = wanted % 2 == 1;
+    if (open && !window_.open) {
+      window_ = TimingWindow{};  // a fresh window; fixed-size, no allocation
+    }
+    window_.open = open;
+    marks_taken_.store(wanted, std::memory_order_release);
+  }
+  if (window_.open) {
+    ++window_.cycles;
+    window_.overruns += o.overrun ? 1 : 0;
+    window_.lateness.record(o.lateness_ns);
+    window_.compute.record(o.compute_ns);
+  }
   lateness_.record(o.lateness_ns);
   compute_.record(o.compute_ns);
   if (o.slack_ns >= 0) {

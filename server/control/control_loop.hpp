@@ -114,6 +114,16 @@ struct RobotContext {
   TimingHistogram latency;  // sonar receive -> command hand-off
 };
 
+// The loop's timing between two marks (ControlLoop::request_mark).
+struct TimingWindow {
+  bool open = false;
+  std::uint64_t cycles = 0;
+  std::uint64_t overruns = 0;
+  TimingHistogram lateness;
+  TimingHistogram compute;
+  TimingHistogram reaction;
+};
+
 // Loop-wide counters, readable from any thread as one snapshot (STATUS= lines, tests).
 struct LoopStats {
   std::uint64_t cycles = 0;
@@ -177,6 +187,14 @@ class ControlLoop {
   const config::LoadedConfig* take_retired() noexcept;
   [[nodiscard]] bool offer_pending() const noexcept;
 
+  // Opens (an odd number of calls) or closes (even) the timing window: from the cycle that
+  // ends after the call, lateness, compute time and reaction are also recorded into the
+  // window's own histograms while it is open, so a benchmark compares the loop with a
+  // reference over the same seconds. Wait-free; marks_taken() tells when the loop took it.
+  void request_mark() noexcept { mark_requests_.fetch_add(1, std::memory_order_release); }
+  [[nodiscard]] std::uint64_t marks_taken() const noexcept {
+    return marks_taken_.load(std::memory_order_acquire);
+  }
   // Cycles completed (the watchdog checks that it moves).
   [[nodiscard]] std::uint64_t progress() const noexcept { return stats_.get(&LoopStats::cycles); }
   [[nodiscard]] LoopStats stats() const noexcept { return stats_.snapshot(); }
@@ -191,6 +209,7 @@ class ControlLoop {
   // Every robot: sonar receive -> command hand-off to the outbox, planned commands only.
   [[nodiscard]] const TimingHistogram& reaction_histogram() const noexcept { return reaction_; }
   [[nodiscard]] std::uint32_t consecutive_misses() const noexcept { return consecutive_misses_; }
+  [[nodiscard]] const TimingWindow& window() const noexcept { return window_; }
 
  private:
   void run_periodic(const std::atomic<bool>& stop, MonotonicClock& clock) noexcept;
@@ -245,6 +264,9 @@ class ControlLoop {
   TimingHistogram lateness_;
   TimingHistogram slack_;  // only non-negative slack is recorded; overruns are counted
   TimingHistogram reaction_;
+  TimingWindow window_;
+  std::atomic<std::uint64_t> mark_requests_{0};
+  std::atomic<std::uint64_t> marks_taken_{0};
   std::uint32_t consecutive_misses_ = 0;
   bool overrun_stop_ = false;
 

@@ -59,6 +59,18 @@ std::string timing_report_json(const ControlLoop& loop) {
   out += ",\"compute\":" + histogram_json(loop.compute_histogram());
   out += ",\"slack\":" + histogram_json(loop.slack_histogram());
   out += ",\"reaction\":" + histogram_json(loop.reaction_histogram());
+  if (loop.marks_taken() > 0) {
+    const TimingWindow& w = loop.window();
+    out += ",\"window\":{";
+    append_number(out, "marks", static_cast<long long>(loop.marks_taken()));
+    out += std::string(",\"open\":") + (w.open ? "true" : "false") + ',';
+    append_number(out, "cycles", static_cast<long long>(w.cycles));
+    out += ',';
+    append_number(out, "overruns", static_cast<long long>(w.overruns));
+    out += ",\"lateness\":" + histogram_json(w.lateness);
+    out += ",\"compute\":" + histogram_json(w.compute);
+    out += ",\"reaction\":" + histogram_json(w.reaction) + "}";
+  }
   out += "}\n";
   return out;
 }

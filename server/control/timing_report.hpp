@@ -7,7 +7,9 @@
 //   {"cycles":N,"event_cycles":N,"overruns":N,"skipped_slots":N,
 //    "lateness":{"count":N,"max_ns":N,"p50_ns":N,"p99_ns":N,"p999_ns":N,
 //                "buckets":[[upper_edge_ns,count],...]},          // non-empty buckets only
-//    "compute":{...},"slack":{...},"reaction":{...}}
+//    "compute":{...},"slack":{...},"reaction":{...},
+//    "window":{"marks":N,"open":B,"cycles":N,"overruns":N,          // after a SIGUSR1 only
+//              "lateness":{...},"compute":{...},"reaction":{...}}}
 #include <string>
 
 #include "server/control/control_loop.hpp"

@@ -151,11 +151,16 @@ int Service::run() {
   bool ready = false;
   std::int64_t next_status_ns = 0;
   bool reload_wanted = false;
+  std::uint64_t timing_marks = 0;
   while (true) {
     const SignalEvent signal = wait_for_signal(kSupervisorTick);
     if (signal == SignalEvent::kStop) {
       log_->info("stop requested: commanding a stop to every robot");
       break;
+    }
+    if (signal == SignalEvent::kTimingMark) {
+      loop_->request_mark();
+      log_->info("timing window {} (SIGUSR1)", ++timing_marks % 2 == 1 ? "opened" : "closed");
     }
     // A SIGHUP during a reload is not lost: another reload follows it, which reads the file
     // as it is then (several in a row coalesce into one more).

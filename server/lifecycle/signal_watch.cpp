@@ -16,6 +16,7 @@ sigset_t service_signals() {
   sigaddset(&set, SIGTERM);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGHUP);
+  sigaddset(&set, SIGUSR1);
   return set;
 }
 }  // namespace
@@ -39,6 +40,9 @@ SignalEvent wait_for_signal(std::chrono::milliseconds timeout) {
   }
   if (sig == SIGHUP) {
     return SignalEvent::kReload;
+  }
+  if (sig == SIGUSR1) {
+    return SignalEvent::kTimingMark;
   }
   return SignalEvent::kNone;  // timeout or EINTR
 }

@@ -191,6 +191,16 @@ TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZeroAndWritesTheTimingReport)
   const CommandSample* before = robot.command();
   ASSERT_NE(before, nullptr);
   EXPECT_GT(before->command.linear_mps, 0.0);
+  // A timing window of about 0.5 s (20 Hz: some 10 cycles) between two SIGUSR1.
+  daemon->signal(SIGUSR1);
+  ASSERT_TRUE(wait_until(
+      [&] { return daemon->err().find("timing window opened") != std::string::npos; }, 5s));
+  EXPECT_TRUE(robot.drive_until(RobotState::kActive, 1s));
+  std::this_thread::sleep_for(500ms);
+  daemon->signal(SIGUSR1);
+  ASSERT_TRUE(wait_until(
+      [&] { return daemon->err().find("timing window closed") != std::string::npos; }, 5s));
+  std::this_thread::sleep_for(200ms);  // the loop takes the mark at its next cycle's end
 
   daemon->signal(SIGTERM);
   const auto rc = daemon->wait_exit(10s);
@@ -217,6 +227,13 @@ TEST(Daemon, SigtermSendsAStopToEveryRobotThenExitsZeroAndWritesTheTimingReport)
     EXPECT_LE(report[h]["p999_ns"].as<std::int64_t>(), report[h]["max_ns"].as<std::int64_t>());
   }
   EXPECT_GT(report["reaction"]["count"].as<std::uint64_t>(), 0U);
+  const YAML::Node window = report["window"];
+  ASSERT_TRUE(window.IsDefined()) << "no timing window after two SIGUSR1";
+  EXPECT_FALSE(window["open"].as<bool>());
+  const auto window_cycles = window["cycles"].as<std::uint64_t>();
+  EXPECT_GE(window_cycles, 8U);
+  EXPECT_LT(window_cycles, cycles);
+  EXPECT_EQ(window["lateness"]["count"].as<std::uint64_t>(), window_cycles);
 }
 
 TEST(Daemon, SighupWithABrokenRuleFileKeepsTheOldRulesLogsAndMissesNoCycle) {

@@ -111,5 +111,50 @@ TEST(TimingReport, LoopReportCountsEveryCycleAndIsWrittenToAFile) {
   EXPECT_THROW(write_timing_report("/nonexistent_dir/x.json", loop), std::runtime_error);
 }
 
+TEST(TimingReport, AWindowBetweenTwoMarksHoldsOnlyTheCyclesBetweenThem) {
+  config::LoadedConfig loaded = shipped_config(core::PlannerKind::kApf);
+  ServicePorts ports(4);
+  ControlLoop loop(loaded, ports.inbox, ports.outbox);
+  CycleClock schedule(0, 50 * kMs, 40 * kMs);
+  ports.send(goal_sample("r1", 5.0, 0.0), 0);
+  const auto run = [&](int first, int last, std::int64_t late_ns) {
+    for (int k = first; k <= last; ++k) {
+      const std::int64_t t = k * 50 * kMs;
+      ports.send(sonar_ring("r1", static_cast<std::uint64_t>(k + 1), 2.0), t);
+      ports.send(pose_sample("r1", static_cast<std::uint64_t>(k + 1), 0.0, 0.0), t);
+      loop.cycle(t + late_ns);
+      (void)loop.complete_cycle(schedule, t + late_ns, t + late_ns + 2 * kMs);
+    }
+  };
+  run(0, 9, 5 * kMs);  // before the window: 5 ms late
+  EXPECT_EQ(YAML::Load(timing_report_json(loop))["window"].IsDefined(), false);
+  loop.request_mark();
+  EXPECT_EQ(loop.marks_taken(), 0U);  // taken by the loop at its next cycle's end
+  run(10, 29, kMs);                   // the window: 1 ms late
+  EXPECT_EQ(loop.marks_taken(), 1U);
+  EXPECT_TRUE(loop.window().open);
+  loop.request_mark();
+  run(30, 39, 7 * kMs);  // after it: 7 ms late; the first of these cycles closes it
+  const YAML::Node j = YAML::Load(timing_report_json(loop));
+  EXPECT_EQ(j["cycles"].as<std::uint64_t>(), 40U);
+  const YAML::Node w = j["window"];
+  ASSERT_TRUE(w.IsDefined());
+  EXPECT_EQ(w["marks"].as<std::uint64_t>(), 2U);
+  EXPECT_FALSE(w["open"].as<bool>());
+  EXPECT_EQ(w["cycles"].as<std::uint64_t>(), 20U);
+  EXPECT_EQ(w["lateness"]["count"].as<std::uint64_t>(), 20U);
+  EXPECT_EQ(w["lateness"]["max_ns"].as<std::int64_t>(), kMs) << "a cycle outside the window";
+  EXPECT_EQ(w["compute"]["count"].as<std::uint64_t>(), 20U);
+  EXPECT_GT(w["reaction"]["count"].as<std::uint64_t>(), 0U);
+  EXPECT_EQ(j["lateness"]["max_ns"].as<std::int64_t>(), 7 * kMs);
+
+  // A third mark opens a fresh window.
+  loop.request_mark();
+  run(40, 44, 3 * kMs);
+  EXPECT_TRUE(loop.window().open);
+  EXPECT_EQ(loop.window().cycles, 5U);
+  EXPECT_EQ(loop.window().lateness.max_ns(), 3 * kMs);
+}
+
 }  // namespace
 }  // namespace fuzzynav::server::control

@@ -45,6 +45,14 @@ std::optional<DaemonTiming> read_timing_report(const std::string& path) {
     t.lateness = histogram_from(root["lateness"], path, "lateness");
     t.compute = histogram_from(root["compute"], path, "compute");
     t.reaction = histogram_from(root["reaction"], path, "reaction");
+    if (const YAML::Node w = root["window"]; w && !w["open"].as<bool>()) {
+      DaemonTiming::Window win;
+      win.cycles = w["cycles"].as<std::uint64_t>();
+      win.overruns = w["overruns"].as<std::uint64_t>();
+      win.lateness = histogram_from(w["lateness"], path, "window.lateness");
+      win.compute = histogram_from(w["compute"], path, "window.compute");
+      t.window = std::move(win);
+    }
     return t;
   } catch (const YAML::Exception& e) {
     throw std::runtime_error(path + ": not a fuzzynavd timing report: " + e.what());

@@ -24,6 +24,14 @@ struct DaemonTiming {
   Distribution lateness;
   Distribution compute;
   Distribution reaction;
+  // The window between two SIGUSR1 marks, when the report has a closed one.
+  struct Window {
+    std::uint64_t cycles = 0;
+    std::uint64_t overruns = 0;
+    Distribution lateness;
+    Distribution compute;
+  };
+  std::optional<Window> window;
 };
 
 // nullopt when the file is missing; throws std::runtime_error (naming the file) when it is

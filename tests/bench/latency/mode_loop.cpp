@@ -4,6 +4,8 @@
 // The daemon's figures come from its loop.timing_report, written at its clean exit: every
 // bucket of its lateness and compute histograms over its whole run (p99.9 and the SVG); the
 // status topic's p50/p99/max are the fallback if the report is missing.
+#include <signal.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -34,6 +36,20 @@ Distribution at_daemon_resolution(const Distribution& d) {
 }
 
 constexpr double kTargetRatio = 1.2;
+
+// Opens or closes the daemon's timing window. Its loop takes the mark at the next cycle's end,
+// within one period (10 ms at most here): 50 ms leaves room for a scheduling delay.
+void mark_window(DaemonRun& daemon) {
+  (void)::kill(daemon.pid(), SIGUSR1);
+  sleep_interruptible(0.05);
+}
+
+std::uint64_t window_cycles(const std::optional<DaemonTiming>& timing, std::uint64_t fallback) {
+  if (!timing) {
+    return fallback;
+  }
+  return timing->window ? timing->window->cycles : timing->cycles;
+}
 
 struct DaemonFigures {
   Percentiles lateness;
@@ -103,10 +119,14 @@ Report run_loop(const BenchOptions& options) {
     }
     const FleetCounters before = fleet_counters(fleet);
     const auto period_us = static_cast<std::int64_t>(std::llround(period_ms * 1000.0));
+    // The daemon's figures are taken over cyclictest's run: SIGUSR1 opens its timing window
+    // here and closes it once cyclictest has finished (loop.timing_report's "window").
+    mark_window(daemon);
     Cyclictest cyclic(fifo ? options.priority : 0, period_us, seconds,
                       std::max<std::int64_t>(20000, 4 * period_us), dir.file(tag + "_cyclictest"));
     sleep_interruptible(static_cast<double>(seconds));
     const CyclictestResult ct = cyclic.finish(15.0);
+    mark_window(daemon);
     sleep_interruptible(0.7);  // one more status (2 Hz) after the window
     const FleetCounters after = fleet_counters(fleet);
     DaemonFigures daemon_fig;
@@ -119,10 +139,19 @@ Report run_loop(const BenchOptions& options) {
     robot.stop();
     (void)daemon.stop();
     const std::optional<DaemonTiming> timing = read_timing_report(ds.timing_report);
-    if (timing) {
+    if (timing && timing->window) {
+      daemon_fig.lateness = percentiles(timing->window->lateness);
+      daemon_fig.compute = percentiles(timing->window->compute);
+      daemon_fig.source = "timing report, cyclictest's window";
+      report.histograms.emplace_back("fuzzynavd_lateness_" + tag, timing->window->lateness);
+      report.histograms.emplace_back("fuzzynavd_compute_" + tag, timing->window->compute);
+    } else if (timing) {
       daemon_fig.lateness = percentiles(timing->lateness);
       daemon_fig.compute = percentiles(timing->compute);
-      daemon_fig.source = "timing report";
+      daemon_fig.source = "timing report, whole run (no window)";
+      report.notes.push_back("WARNING: " + tag +
+                             ": the daemon's report has no closed timing window: figures of "
+                             "its whole run, not cyclictest's window");
       report.histograms.emplace_back("fuzzynavd_lateness_" + tag, timing->lateness);
       report.histograms.emplace_back("fuzzynavd_compute_" + tag, timing->compute);
     } else if (s == nullptr) {
@@ -144,17 +173,19 @@ Report run_loop(const BenchOptions& options) {
     const std::string period_label = fmt_num(period_ms, period_ms < 1 ? 2 : 0) + " ms";
     t.rows.push_back({period_label, "fuzzynavd", fmt_num(lateness.p50_us), fmt_num(lateness.p99_us),
                       fmt_num(lateness.p999_us), fmt_num(lateness.max_us),
-                      std::to_string(timing ? timing->cycles : after.cycles), fmt_num(ratio, 2),
+                      std::to_string(window_cycles(timing, after.cycles)), fmt_num(ratio, 2),
                       met ? "met" : "NOT met"});
     t.rows.push_back({period_label, "cyclictest", fmt_num(cp.p50_us), fmt_num(cp.p99_us),
                       fmt_num(cp.p999_us), fmt_num(cp.max_us), std::to_string(cp.count), "", ""});
     t.rows.push_back({period_label, "cyclictest, daemon buckets", fmt_num(cq.p50_us),
                       fmt_num(cq.p99_us), fmt_num(cq.p999_us), fmt_num(cq.max_us),
                       std::to_string(cq.count), "1.00", ""});
-    c.rows.push_back({period_label, fmt_num(compute.p50_us), fmt_num(compute.p99_us),
-                      fmt_num(compute.p999_us), fmt_num(compute.max_us),
-                      std::to_string(timing ? timing->overruns : after.overruns),
-                      std::to_string(timing ? timing->skipped_slots : after.skipped_slots)});
+    c.rows.push_back(
+        {period_label, fmt_num(compute.p50_us), fmt_num(compute.p99_us), fmt_num(compute.p999_us),
+         fmt_num(compute.max_us),
+         std::to_string(timing && timing->window ? timing->window->overruns
+                                                 : (timing ? timing->overruns : after.overruns)),
+         std::to_string(timing ? timing->skipped_slots : after.skipped_slots)});
     if (!ct.error.empty()) {
       report.notes.push_back(period_label + ": " + ct.error);
       report.targets_met = false;
@@ -171,6 +202,7 @@ Report run_loop(const BenchOptions& options) {
     run["daemon_compute_us"] = to_json(compute);
     run["daemon_figures_from"] = daemon_fig.source;
     run["daemon_cycles"] = timing ? timing->cycles : after.cycles;
+    run["daemon_window_cycles"] = window_cycles(timing, after.cycles);
     run["daemon_overruns"] = timing ? timing->overruns : after.overruns;
     run["daemon_skipped_slots"] = timing ? timing->skipped_slots : after.skipped_slots;
     run["cycles_before_window"] = before.cycles;
@@ -184,11 +216,11 @@ Report run_loop(const BenchOptions& options) {
   report.tables.push_back(t);
   report.tables.push_back(c);
   report.notes.push_back(
-      "daemon figures are its TimingHistogram over its whole run, from its loop.timing_report "
-      "(discovery included; buckets of <= 25 % width, upper edges reported, capped by the exact "
-      "max); cyclictest's are 1 us buckets over the window; the p99 ratio uses cyclictest's "
-      "samples "
-      "put in the daemon's buckets (same resolution on both sides)");
+      "daemon figures are its TimingHistogram over cyclictest's run (a SIGUSR1 before "
+      "cyclictest starts opens the daemon's timing window, one after it ends closes it; "
+      "buckets of <= 25 % width, upper edges reported, capped by the exact max); "
+      "cyclictest's are 1 us buckets; the p99 ratio uses cyclictest's samples put in the "
+      "daemon's buckets (same resolution on both sides)");
   Json& j = report.json;
   j["mode"] = "loop";
   j["backend"] = options.backend;
