@@ -25,3 +25,11 @@ fuzzynav_add_gtest(NAME test_integration_fault_injection LABEL integration TIMEO
   SOURCES fault_injection_test.cpp
   LIBS fuzzynav::transport fuzzynav::test_support)
 add_dependencies(test_integration_fault_injection fuzzynavd fuzzynav-sim)
+# An oversized scan on the wire from a raw Cyclone DDS writer, against a daemon on each backend.
+if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
+  fuzzynav_add_gtest(NAME test_integration_oversized_scan LABEL integration TIMEOUT 120
+    SOURCES oversized_scan_test.cpp raw_sonar_writer_cyclonedds.cpp
+    LIBS fuzzynav::transport fuzzynav::transport_cyclonedds fuzzynav::idl_cyclonedds
+         fuzzynav::test_support)
+  add_dependencies(test_integration_oversized_scan fuzzynavd)
+endif()

@@ -26,12 +26,14 @@ inline constexpr Block kTransportInterop{200, 8};  // two per pairing
 inline constexpr Block kLiveliness{210, 4};
 inline constexpr Block kWireConformance{220, 1};
 inline constexpr Block kCycloneConfig{229, 1};
+inline constexpr Block kOversizedScan{230, 2};  // one per daemon backend
 
 namespace detail {
 inline constexpr std::array kBlocks = {kTransportLoopback, kDaemon,          kClosedLoop,
                                        kEventMode,         kRobotChurn,      kFaultInjection,
                                        kSecurityTransport, kSecurityEpisode, kTransportInterop,
-                                       kLiveliness,        kWireConformance, kCycloneConfig};
+                                       kLiveliness,        kWireConformance, kCycloneConfig,
+                                       kOversizedScan};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {
