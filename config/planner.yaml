@@ -74,4 +74,5 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   subgoal_lookahead_m: 1.0
   blocked_check_m: 2.0
   speed_clearance_m: 0.6
-  side_margin_m: 0.04      # braking governor in this mode
+  side_margin_m: 0.04      # braking governor in this mode: a sonar cone's return (anywhere
+  beam_side_margin_m: 0.02 #   on its arc) and a narrow beam's (lidar: its bearing is exact)

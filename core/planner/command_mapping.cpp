@@ -32,16 +32,36 @@ double fraction_for_free_travel(double free_m, const RobotLimits& limits,
                   std::sqrt(2.0 * limits.max_linear_accel_mps2 * room_m) / limits.max_linear_mps);
 }
 
-// reach(q) for every obstacle point that skip(o) keeps: the perceived point and, for a cone,
-// both edges (the return may come from anywhere across it: assume the worst of the three).
+// Half-width of the band swept by the disc that a point must stay out of: the radius plus a
+// margin for how well the point's place is known. A sonar return (a cone) may come from
+// anywhere across its arc, so its margin is wider than a narrow beam's; a memory point was
+// fused from the scan's kind of readings (from cones if any reading has one).
+double band_of(const ObstaclePoint& o, const Perception& perception, const RobotLimits& limits,
+               const CommandParams& params) noexcept {
+  const bool beam =
+      o.half_cone_rad == 0.0 && (o.reading != kMemoryPoint || !perception.cone_readings);
+  return limits.radius_m + (beam ? params.beam_side_margin_m : params.side_margin_m);
+}
+
+// The widest band of any point (for the cheap skip tests).
+double widest_band(const RobotLimits& limits, const CommandParams& params) noexcept {
+  return limits.radius_m + std::max(params.side_margin_m, params.beam_side_margin_m);
+}
+
+// reach(q, band) for every obstacle point that skip(o) keeps: the perceived point and, for a
+// cone, both edges (the return may come from anywhere across it: assume the worst of the
+// three), with the point's band (band_of).
 template <typename Skip, typename Reach>
-void for_each_return(const Perception& perception, Skip skip, Reach reach) noexcept {
+void for_each_return(const Perception& perception, const RobotLimits& limits,
+                     const CommandParams& params, Skip skip, Reach reach) noexcept {
   for (const ObstaclePoint& o : perception.obstacles()) {
     if (skip(o)) continue;
-    reach(o.position_m);
+    const double band_m = band_of(o, perception, limits, params);
+    reach(o.position_m, band_m);
     if (o.half_cone_rad == 0.0) continue;
     for (const double side : {-1.0, 1.0}) {
-      reach(geometry::reading_point(o.mount_m, o.bearing_rad + side * o.half_cone_rad, o.range_m));
+      reach(geometry::reading_point(o.mount_m, o.bearing_rad + side * o.half_cone_rad, o.range_m),
+            band_m);
     }
   }
 }
@@ -62,18 +82,19 @@ double heading_to_steering(double heading_error_rad, const CommandParams& params
 
 double braking_speed_fraction(const Perception& perception, const RobotLimits& limits,
                               const CommandParams& params) noexcept {
-  const double band_m = limits.radius_m + params.side_margin_m;
+  const double widest_m = widest_band(limits, params);
   double free_m = 1e300;  // travel before the disc (plus side margin) touches a point
   const double enough_m = stopping_horizon_m(limits, params);
   // Points that cannot be closer are skipped (a point of the band is at least
   // sqrt(|q|^2 - band^2) ahead, |q| >= range - |mount|); a narrow beam's edges are its axis.
   for_each_return(
-      perception,
+      perception, limits, params,
       [&](const ObstaclePoint& o) {
         const double reach_m = std::max(0.0, o.range_m - o.mount_m.norm());
-        return reach_m * reach_m - band_m * band_m >= (enough_m + band_m) * (enough_m + band_m);
+        return reach_m * reach_m - widest_m * widest_m >=
+               (enough_m + widest_m) * (enough_m + widest_m);
       },
-      [&](const geometry::Vec2& q) {
+      [&](const geometry::Vec2& q, double band_m) {
         if (q.x() <= 0.0 || std::abs(q.y()) >= band_m) return;
         free_m = std::min(free_m, q.x() - std::sqrt(band_m * band_m - q.y() * q.y()));
       });
@@ -85,12 +106,12 @@ double arc_braking_speed_fraction(const Perception& perception, const RobotLimit
   if (!std::isfinite(curvature) || std::abs(curvature) < 1e-3) {
     return braking_speed_fraction(perception, limits, params);
   }
-  const double band_m = limits.radius_m + params.side_margin_m;
+  const double widest_m = widest_band(limits, params);
   const double radius_of_arc = 1.0 / curvature;  // signed: centre at (0, R)
   const double r_abs = std::abs(radius_of_arc);
   const double enough_m = stopping_horizon_m(limits, params);
   double free_m = 1e300;  // arc length before the disc touches a point
-  const auto reach = [&](const geometry::Vec2& q) {
+  const auto reach = [&](const geometry::Vec2& q, double band_m) {
     // Lateral distance from the arc the centre follows, and the arc length to the point.
     const geometry::Vec2 d{q.x(), q.y() - radius_of_arc};
     const double lateral = std::abs(d.norm() - r_abs);
@@ -103,8 +124,8 @@ double arc_braking_speed_fraction(const Perception& perception, const RobotLimit
     free_m = std::min(free_m, std::max(0.0, s));
   };
   for_each_return(
-      perception, [&](const ObstaclePoint& o) { return o.distance_m - band_m > enough_m + band_m; },
-      reach);
+      perception, limits, params,
+      [&](const ObstaclePoint& o) { return o.distance_m - widest_m > enough_m + widest_m; }, reach);
   return fraction_for_free_travel(free_m, limits, params);
 }
 

@@ -235,6 +235,7 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& any_st
   CommandParams braking_params = config_.command;
   if (config_.mode == TrapMode::kNavigator) {
     braking_params.side_margin_m = config_.navigator.side_margin_m;
+    braking_params.beam_side_margin_m = config_.navigator.beam_side_margin_m;
   }
   const double braking = braking_speed_fraction(perception, input.limits, braking_params);
   plan_result.request.speed_fraction = std::min(plan_result.request.speed_fraction, braking);

@@ -66,7 +66,4 @@ NavigationResult navigate(const NavigatorParams& params, const PlannerInput& inp
                           Perception& perception, NavigationState& nav, std::int64_t now_ns,
                           double dt_s) noexcept;
 
-// Index an obstacle point carries when it comes from the memory, not from a reading.
-inline constexpr std::uint16_t kMemoryPoint = 0xFFFF;
-
 }  // namespace fuzzynav::core

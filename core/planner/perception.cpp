@@ -10,6 +10,7 @@ void perceive(const PlannerInput& input, std::span<BearingMemo> bearings,
   out.point_count = 0;
   out.usable_readings = 0;
   out.invalid_readings = 0;
+  out.cone_readings = false;
   out.min_clearance_m = 1e300;
   out.reading_count = std::min(input.readings.size(), kMaxReadings);
   const double radius = input.limits.radius_m;
@@ -23,6 +24,8 @@ void perceive(const PlannerInput& input, std::span<BearingMemo> bearings,
       continue;
     }
     ++out.usable_readings;
+    out.cone_readings =
+        out.cone_readings || (std::isfinite(r.cone_width_rad) && r.cone_width_rad > 0.0);
     if (r.range_m >= r.max_range_m) continue;  // nothing seen within reach
     ObstaclePoint& p = out.points[out.point_count++];
     geometry::Vec2 direction;

@@ -20,13 +20,16 @@ struct ObstaclePoint {
   double distance_m;          // from the robot centre
   double clearance_m;         // distance - radius; <= 0 means contact
   double angle_rad;           // bearing from the robot centre, (-pi, pi]
-  std::uint16_t reading;      // index of the reading it came from
+  std::uint16_t reading;      // index of the reading it came from (kMemoryPoint: the navigator's)
   // The reading itself: a sonar return may come from anywhere across its cone.
   geometry::Vec2 mount_m;
   double bearing_rad;
   double range_m;
   double half_cone_rad;
 };
+
+// ObstaclePoint::reading of a point the navigator adds from its obstacle memory.
+inline constexpr std::uint16_t kMemoryPoint = 0xFFFF;
 
 // points beyond point_count are uninitialised (`Perception p{};` zeroes them, for tests).
 struct Perception {
@@ -35,6 +38,7 @@ struct Perception {
   std::size_t reading_count = 0;     // readings considered (at most kMaxReadings)
   std::size_t usable_readings = 0;   // valid, obstacle or "nothing seen"
   std::size_t invalid_readings = 0;  // invalid flag, NaN/inf, or below min range
+  bool cone_readings = false;        // a usable reading has a cone (sonar), not a narrow beam
   double min_clearance_m = 1e300;
   geometry::Vec2 goal_m{0.0, 0.0};  // goal in the robot frame
   double goal_distance_m = 0.0;

@@ -117,6 +117,9 @@ std::vector<Field> fields() {
       real<&C::command, &CommandParams::side_margin_m>(
           "command.side_margin_m", "m", 0.0, 2.0,
           "braking governor: half-width of the swept band beyond the radius"),
+      real<&C::command, &CommandParams::beam_side_margin_m>(
+          "command.beam_side_margin_m", "m", 0.0, 2.0,
+          "braking governor: the same for a narrow beam's point (no cone)"),
       real<&C::command, &CommandParams::stop_margin_m>(
           "command.stop_margin_m", "m", 0.0, 2.0,
           "braking governor: stop this short of a point in the band"),
@@ -256,6 +259,9 @@ std::vector<Field> fields() {
       real<&C::navigator, &NavigatorParams::side_margin_m>(
           "navigator.side_margin_m", "m", 0.0, 2.0,
           "braking governor's side margin in this mode (command.side_margin_m in the others)"),
+      real<&C::navigator, &NavigatorParams::beam_side_margin_m>(
+          "navigator.beam_side_margin_m", "m", 0.0, 2.0,
+          "... for narrow beams in this mode (command.beam_side_margin_m in the others)"),
   };
 }
 

@@ -30,6 +30,9 @@ struct CommandParams {
   // Braking governor: speed is capped so the robot can stop (at its linear acceleration
   // limit) before touching any point in the band its disc sweeps straight ahead.
   double side_margin_m = 0.05;  // the swept band is radius + this wide on each side
+  // ... for a narrow beam's point (no cone: its bearing is exact), and for the navigator's
+  // memory points when the scan has no cones either (the memory was fused from beams).
+  double beam_side_margin_m = 0.05;
   double stop_margin_m = 0.03;  // stop this short of the point
 };
 
@@ -107,6 +110,7 @@ struct NavigatorParams {
   // already keeps to the middle of gaps, so the governor need not refuse a gap the search
   // found passable.
   double side_margin_m = 0.035;
+  double beam_side_margin_m = 0.02;  // ... for narrow beams (command.beam_side_margin_m otherwise)
 };
 
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.

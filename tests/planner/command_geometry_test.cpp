@@ -1,8 +1,10 @@
 // Geometry (angles, frames) and the shared command mapping, as tables.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "core/geometry/frames.hpp"
 #include "core/planner/command_mapping.hpp"
@@ -195,6 +197,68 @@ TEST(BrakingGovernor, CapsSpeedToStoppingDistance) {
   EXPECT_DOUBLE_EQ(braking_speed_fraction(one_point(bearing, 0.45, 0.0, lim.radius_m), lim, cp),
                    1.0);
   EXPECT_LT(braking_speed_fraction(one_point(bearing, 0.45, 1.6, lim.radius_m), lim, cp), 1.0);
+}
+
+// The band's margin follows how well a point's place is known: a narrow beam's point gets
+// beam_side_margin_m, a sonar cone's side_margin_m, and a memory point the margin of the
+// scan's readings (cones if any reading has one). Straight ahead and on an arc alike.
+TEST(BrakingGovernor, BeamsConesAndMemoryPointsHaveTheirOwnMargin) {
+  const PlannerConfig config = testing::shipped_config(PlannerKind::kFuzzy);
+  const RobotLimits& lim = config.limits;
+  CommandParams cp = config.command;
+  cp.side_margin_m = 0.06;
+  cp.beam_side_margin_m = 0.01;
+  // A point 0.2 m ahead (within the stopping distance), 0.03 m outside the beam band: inside
+  // the cone band.
+  const double lateral = lim.radius_m + 0.04;
+  const double range = std::hypot(0.2, lateral);
+  const double bearing = std::atan2(lateral, 0.2);
+  const auto governor = [&](const Perception& p) {
+    return std::make_pair(braking_speed_fraction(p, lim, cp),
+                          arc_braking_speed_fraction(p, lim, cp, -0.01));
+  };
+  Perception beam = one_point(bearing, range, 0.0, lim.radius_m);
+  EXPECT_EQ(governor(beam), std::make_pair(1.0, 1.0)) << "a beam outside its band";
+  // The same place as a cone reading (a cone of almost zero width: the same three points).
+  Perception cone = one_point(bearing, range, 1e-9, lim.radius_m);
+  cone.cone_readings = true;
+  EXPECT_LT(governor(cone).first, 1.0);
+  EXPECT_LT(governor(cone).second, 1.0);
+  // A memory point: a beam's margin when the scan has only beams, a cone's when it has cones.
+  Perception memory = one_point(bearing, range, 0.0, lim.radius_m);
+  memory.points[0].reading = kMemoryPoint;
+  EXPECT_EQ(governor(memory), std::make_pair(1.0, 1.0));
+  memory.cone_readings = true;
+  EXPECT_LT(governor(memory).first, 1.0);
+  EXPECT_LT(governor(memory).second, 1.0);
+  // Equal margins: every kind of point is judged alike (the other modes' default).
+  cp.beam_side_margin_m = cp.side_margin_m;
+  EXPECT_LT(governor(beam).first, 1.0);
+}
+
+// perceive() says whether the scan has cones.
+TEST(Perceive, SaysWhetherTheScanHasCones) {
+  const PlannerConfig config = testing::shipped_config(PlannerKind::kFuzzy);
+  std::array<RangeReading, 2> readings{};
+  for (RangeReading& r : readings) {
+    r.valid = true;
+    r.range_m = 2.0;
+    r.min_range_m = 0.1;
+    r.max_range_m = 5.0;
+  }
+  PlannerInput input;
+  input.limits = config.limits;
+  input.goal = Goal{5.0, 0.0, 0.3, true};
+  input.readings = readings;
+  Perception p{};
+  perceive(input, {}, p);
+  EXPECT_FALSE(p.cone_readings);
+  readings[1].cone_width_rad = 0.4;
+  perceive(input, {}, p);
+  EXPECT_TRUE(p.cone_readings);
+  readings[1].valid = false;  // an invalid reading's cone does not count
+  perceive(input, {}, p);
+  EXPECT_FALSE(p.cone_readings);
 }
 
 }  // namespace
