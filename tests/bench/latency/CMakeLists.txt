@@ -41,8 +41,9 @@ fuzzynav_add_gtest(NAME bench_latency_tools_test LABEL unit
 
 # bench-smoke: each mode for a few seconds against the real daemon, so the tool keeps working
 # (the figures come from full runs: README, Benchmarks). A run passes when the tool exits 0
-# and prints a non-zero figure in its table (tests/bench/run_smoke.cmake); the targets are
-# reported, never asserted (timings are not tests).
+# and prints a non-zero figure in its table (loop, e2e: in a verdict row;
+# tests/bench/run_smoke.cmake); the targets are reported, never asserted (timings are not
+# tests).
 set(_smoke_out ${PROJECT_BINARY_DIR}/bench_latency_smoke)
 function(fuzzynav_bench_smoke name regex)
   add_test(NAME bench_latency_${name}_smoke
@@ -52,9 +53,13 @@ function(fuzzynav_bench_smoke name regex)
   set_tests_properties(bench_latency_${name}_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
     RUN_SERIAL TRUE)
 endfunction()
-fuzzynav_bench_smoke(loop "\\| 10 ms \\| fuzzynavd \\| [0-9]*[1-9]" loop --seconds 2 --periods-ms 10)
-fuzzynav_bench_smoke(e2e "\\| fastdds \\| shm \\| fuzzynavd event \\| [1-9]"
-  e2e --backend fastdds --transports shm --samples 100)
+# loop and e2e: two runs, so the median path is taken; the line matched is the verdict row, its
+# median (loop: the p99 ratio after the row's empty cells; e2e: the margin, which may be
+# negative) a non-zero figure, not n/a.
+fuzzynav_bench_smoke(loop "\\| 10 ms \\| median of 2 \\| verdict[^|]*\\|(  \\|)+ [0-9.]*[1-9]"
+  loop --seconds 2 --periods-ms 10 --repeat 2)
+fuzzynav_bench_smoke(e2e "\\| fastdds \\| shm \\| median of 2 \\|  \\|  \\| -?[0-9.]*[1-9]"
+  e2e --backend fastdds --transports shm --samples 100 --repeat 2)
 # scale: the 4-robot window's row with all 4 active (its verdict may be "not clean" on a busy
 # CI machine; the smoke test checks the mode runs and measures, not the figure's value).
 fuzzynav_bench_smoke(scale "\\| 4 \\| 4 \\| [0-9]+ \\|"

@@ -49,6 +49,7 @@ struct BenchOptions {
   bool no_dds_deadline = false;         // scale, memory: Fast DDS profiles without DEADLINE QoS
   std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
   std::vector<double> periods_ms;       // loop: (empty: 10 and 1)
+  int repeat = 5;                       // loop, e2e: complete runs per verdict (the median decides)
 };
 
 // Everything the generated fuzzynavd.yaml sets.

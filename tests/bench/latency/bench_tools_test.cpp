@@ -1,9 +1,11 @@
 // The figures of fuzzynav-bench are only as good as its arithmetic: nearest-rank percentiles,
-// cyclictest's histogram parse and the JSON it writes.
+// cyclictest's histogram parse, the JSON it writes and the median of repeated runs.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
+#include <vector>
 
 #include "tests/bench/latency/cyclictest.hpp"
 #include "tests/bench/latency/distribution.hpp"
@@ -39,6 +41,60 @@ TEST(Distribution, WeightedValuesAndEmpty) {
   const Percentiles none = percentiles(Distribution{});
   EXPECT_TRUE(std::isnan(none.p99_us));
   EXPECT_EQ(none.count, 0U);
+}
+
+TEST(RunSpread, MedianOfOddAndEvenRunCounts) {
+  const RunSpread odd = run_spread({1.3, 0.9, 1.1, 2.0, 1.0});
+  EXPECT_DOUBLE_EQ(odd.median, 1.1);
+  EXPECT_DOUBLE_EQ(odd.min, 0.9);
+  EXPECT_DOUBLE_EQ(odd.max, 2.0);
+  EXPECT_EQ(odd.failed, 0U);
+  ASSERT_EQ(odd.values.size(), 5U);
+  EXPECT_DOUBLE_EQ(odd.values[0], 1.3);  // run order kept
+  const RunSpread even = run_spread({-4.0, 12.0, 2.0, 30.0});
+  EXPECT_DOUBLE_EQ(even.median, 7.0);  // mean of the middle two
+  EXPECT_DOUBLE_EQ(even.min, -4.0);
+  EXPECT_DOUBLE_EQ(even.max, 30.0);
+  const RunSpread one = run_spread({0.8});
+  EXPECT_DOUBLE_EQ(one.median, 0.8);
+  EXPECT_DOUBLE_EQ(one.min, 0.8);
+  EXPECT_DOUBLE_EQ(one.max, 0.8);
+  EXPECT_TRUE(std::isnan(run_spread({}).median));
+}
+
+TEST(RunSpread, NanRunsCountAsInfinityNeverSkipped) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  // Skipping the NaN would give 1.0 (met at <= 1.2); as +infinity it moves the median up.
+  const RunSpread odd = run_spread({1.0, nan, 1.3});
+  EXPECT_DOUBLE_EQ(odd.median, 1.3);
+  EXPECT_EQ(odd.failed, 1U);
+  EXPECT_DOUBLE_EQ(odd.min, 1.0);
+  EXPECT_EQ(odd.max, inf);
+  EXPECT_TRUE(std::isnan(odd.values[1]));
+  // Even N with a failed run in the middle pair: the median is +infinity, within no target.
+  const RunSpread even = run_spread({1.0, nan});
+  EXPECT_EQ(even.median, inf);
+  EXPECT_EQ(run_spread({0.5, nan, 0.7, nan}).median, inf);
+  EXPECT_DOUBLE_EQ(run_spread({0.5, 0.6, nan, 0.7}).median, 0.65);
+  const RunSpread all = run_spread({nan, nan});
+  EXPECT_EQ(all.median, inf);
+  EXPECT_EQ(all.min, inf);
+  EXPECT_EQ(all.failed, 2U);
+  EXPECT_EQ(run_spread({nan}).median, inf);
+  // A majority of good runs still decides.
+  EXPECT_DOUBLE_EQ(run_spread({nan, 1.0, 1.1, 0.9, 1.2}).median, 1.1);
+}
+
+TEST(RunSpread, PrintedAndWrittenWithEveryRun) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const RunSpread s = run_spread({1.05, nan, 0.98});
+  EXPECT_EQ(fmt_spread(s, 2), "min 0.98, max n/a; runs 1.05, n/a, 0.98");
+  Json j = Json::object();
+  add_spread(j, s);
+  EXPECT_EQ(j.dump(),
+            "{\"median\":1.05,\"min\":0.98,\"max\":null,\"failed_runs\":1,"
+            "\"values\":[1.05,null,0.98]}\n");
 }
 
 TEST(Cyclictest, ParsesHistogramMaxAndOverflows) {

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "core/util/xml_escape.hpp"
 
@@ -57,7 +58,34 @@ Percentiles percentiles(const Distribution& d) noexcept {
   return p;
 }
 
-namespace {}  // namespace
+RunSpread run_spread(std::vector<double> values) {
+  RunSpread r;
+  r.values = std::move(values);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (r.values.empty()) {
+    r.median = r.min = r.max = nan;
+    return r;
+  }
+  std::vector<double> sorted;
+  sorted.reserve(r.values.size());
+  for (const double v : r.values) {
+    const bool failed = std::isnan(v);
+    r.failed += failed ? 1 : 0;
+    sorted.push_back(failed ? std::numeric_limits<double>::infinity() : v);
+  }
+  std::sort(sorted.begin(), sorted.end());
+  const std::size_t n = sorted.size();
+  r.min = sorted.front();
+  r.max = sorted.back();
+  if (n % 2 == 1) {
+    r.median = sorted[n / 2];
+  } else {
+    const double lo = sorted[n / 2 - 1];
+    const double hi = sorted[n / 2];
+    r.median = std::isinf(hi) ? hi : (lo + hi) / 2.0;  // a failed middle run: +infinity
+  }
+  return r;
+}
 
 std::string histogram_svg(const Distribution& d, const std::string& title) {
   constexpr int kWidth = 720;

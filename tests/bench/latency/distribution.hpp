@@ -2,6 +2,7 @@
 // A latency distribution in nanoseconds, kept as (value, count) pairs so that exact samples
 // (e2e), cyclictest's 1 us histogram and the daemon's bucket histogram all fit one type.
 // Percentiles are nearest rank, as the daemon's TimingHistogram computes them.
+#include <cstddef>
 #include <cstdint>
 #include <map>
 #include <string>
@@ -36,6 +37,20 @@ struct Percentiles {
   std::uint64_t count = 0;
 };
 [[nodiscard]] Percentiles percentiles(const Distribution& d) noexcept;
+
+// The verdict figure of a measurement repeated N times (loop's p99 ratio, e2e's p99 margin:
+// lower is better): the median of the N per-run figures, with their spread. A run without a
+// figure (NaN: nothing measured, a failed cyclictest) is never skipped: it counts as
+// +infinity, so it can only move the median up, towards failing the target; a median that
+// falls on it is +infinity, within no target. Even N: the mean of the two middle figures.
+struct RunSpread {
+  std::vector<double> values;  // per run, in run order, NaN kept as given
+  double median = 0.0;         // NaN only when there are no runs at all
+  double min = 0.0;            // +infinity when every run is NaN
+  double max = 0.0;            // +infinity when any run is NaN
+  std::size_t failed = 0;      // runs whose figure is NaN
+};
+[[nodiscard]] RunSpread run_spread(std::vector<double> values);
 
 // An SVG bar chart of `d` (x: microseconds, y: log10 count), self-contained.
 [[nodiscard]] std::string histogram_svg(const Distribution& d, const std::string& title);

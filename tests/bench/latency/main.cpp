@@ -2,6 +2,10 @@
 // against the real daemon (a child process on its own DDS domain) over the real transport.
 //   fuzzynav-bench loop|e2e|scale|memory|soak [--seconds S] [--json OUT] [--md OUT]
 //                  [--svg-dir DIR] [--backend fastdds|cyclonedds] ...
+//   fuzzynav-bench loop|e2e ... [--repeat N]
+// loop and e2e measure everything N times (default 5, 1..50), each run complete and
+// independent, and decide each verdict by the median of the N runs' figures, printing one row
+// per run and a verdict row with the median and the spread (min, max, every run's figure).
 // Prints the figures (Markdown) on stdout; exit 0 when the run completed (whether or not the
 // targets were met: the report says), 1 on a set-up failure, 2 on bad flags.
 #include <CLI/CLI.hpp>
@@ -40,6 +44,14 @@ CLI::Option* add_common(CLI::App& app, BenchOptions& o, bool both_backends = fal
   return backend;
 }
 
+// loop and e2e: on this VM one p99 is decided by host stalls, so their verdicts take the
+// median over repeated runs.
+void add_repeat(CLI::App& app, BenchOptions& o) {
+  app.add_option("--repeat", o.repeat,
+                 "complete runs per verdict; the median of their figures decides (default 5)")
+      ->check(CLI::Range(1, 50));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,6 +80,7 @@ int main(int argc, char** argv) {
                                   "loop next to cyclictest (same priority and period)");
   add_common(*loop, o);
   loop->add_option("--periods-ms", o.periods_ms, "loop periods, ms (default: 10 1)");
+  add_repeat(*loop, o);
   modes["loop"] = fuzzynav::bench::run_loop;
 
   auto* e2e = app.add_subcommand("e2e",
@@ -81,6 +94,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 97));
   e2e->add_option("--transports", o.transports, "udp and/or shm (default: both)")
       ->check(CLI::IsMember({"udp", "shm"}));
+  add_repeat(*e2e, o);
   modes["e2e"] = fuzzynav::bench::run_e2e;
 
   auto* scale = app.add_subcommand("scale",

@@ -9,7 +9,14 @@
 //  - event: fuzzynavd with loop.trigger event (a cycle starts when a scan arrives).
 // The raw echo and the event-triggered daemon run side by side and are probed alternately, scan
 // by scan, so that both see the same machine load; the periodic daemon runs after them.
-// Target: event p99 <= raw p99 + 30 us.
+// Target: event p99 <= raw p99 + 30 us, with at most 0.1 % of either path's probes lost.
+// --repeat N (default 5): every setup is measured N times (repeat 1 of every setup, then
+// repeat 2, ...; raw and event of one setup always in the same run). The tables have one row
+// per run; the verdict table adds per setup a verdict row: the median of the N runs' margins
+// (event p99 - raw p99) beside their spread, met only when that median is within 30 us AND no
+// run lost more than 0.1 % (losses count, never dropped). A run without a margin (NaN: a path
+// measured nothing) counts as +infinity. Each path gets a fresh DDS domain, the 9 ids from
+// --domain (or the pid's range) taken in turn.
 #include <pthread.h>
 #include <sched.h>
 #include <sys/prctl.h>
@@ -117,6 +124,14 @@ struct PathResult {
   }
   std::string error;
 };
+
+// One run of one setup: raw, periodic and event, in that order.
+struct SetupRun {
+  std::vector<PathResult> paths;
+};
+
+// DDS domain ids of one e2e invocation (auto_domain gives each pid 9 of them).
+constexpr int kDomains = 9;
 
 // `forget`: drop Fast DDS' loaded profiles first (only while no participant of ours is alive).
 transport::TransportOptions client_options(const Setup& s, int domain, bool forget = true,
@@ -300,7 +315,7 @@ std::string daemon_error(DaemonRun& daemon, const std::string& trigger) {
 // load the machine has meanwhile hits both paths alike.
 std::pair<PathResult, PathResult> run_raw_and_event(const BenchOptions& options, const Setup& s,
                                                     const WorkDir& dir, int domain,
-                                                    const CpuPlan& cpus) {
+                                                    const CpuPlan& cpus, const std::string& tag) {
   const AffinityRestore restore{cpus};
   std::pair<PathResult, PathResult> out;
   out.first.name = "raw DDS echo";
@@ -312,9 +327,8 @@ std::pair<PathResult, PathResult> run_raw_and_event(const BenchOptions& options,
   testing::ChildProcess pong(
       {self_dir() + "/fuzzynav-bench", "pong", "--backend", s.backend, "--qos", s.qos_file,
        "--domain", std::to_string(domain), "--prefix", kRawPrefix},
-      testing::logs_at(dir.file("pong_" + s.backend + "_" + s.transport)));
-  DaemonRun daemon(o, daemon_settings(options, s, "event"), dir,
-                   "e2e_" + s.backend + "_" + s.transport + "_event");
+      testing::logs_at(dir.file("pong_" + tag)));
+  DaemonRun daemon(o, daemon_settings(options, s, "event"), dir, "e2e_" + tag + "_event");
   cpus.for_client();
   auto to_daemon = transport::make_transport(client_options(s, domain));
   auto to_pong = transport::make_transport(client_options(s, domain, false, kRawPrefix));
@@ -350,14 +364,13 @@ std::pair<PathResult, PathResult> run_raw_and_event(const BenchOptions& options,
 }
 
 PathResult run_periodic(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
-                        const CpuPlan& cpus) {
+                        const CpuPlan& cpus, const std::string& tag) {
   const AffinityRestore restore{cpus};
   BenchOptions o = options;
   o.backend = s.backend;
   o.domain_id = domain;
   cpus.for_responder();
-  DaemonRun daemon(o, daemon_settings(options, s, "periodic"), dir,
-                   "e2e_" + s.backend + "_" + s.transport + "_periodic");
+  DaemonRun daemon(o, daemon_settings(options, s, "periodic"), dir, "e2e_" + tag + "_periodic");
   cpus.for_client();
   auto t = transport::make_transport(client_options(s, domain));
   t->start();
@@ -428,93 +441,153 @@ Report run_e2e(const BenchOptions& options) {
       }
     }
   }
+  const int repeat = std::max(1, options.repeat);
+  // Repeats outermost: each repeat measures every setup again (raw and event of a setup side
+  // by side, probed alternately, as always), so a setup's runs are spread over the whole
+  // measurement and one stretch of host stalls hits one run of each setup.
+  std::vector<std::vector<SetupRun>> runs(setups.size());
+  const int base_domain = options.domain_id >= 0 ? options.domain_id : auto_domain("e2e", kDomains);
+  int path_number = 0;
+  for (int r = 1; r <= repeat && !g_stop_requested.load(); ++r) {
+    for (std::size_t i = 0; i < setups.size() && !g_stop_requested.load(); ++i) {
+      const Setup& s = setups[i];
+      std::printf("e2e: %s %s run %d of %d ...\n", s.backend.c_str(), s.transport.c_str(), r,
+                  repeat);
+      std::fflush(stdout);
+      // A fresh domain per path: no endpoint of the path just before lingers in discovery.
+      // The 9 ids of this pid are reused in turn (every responder exits cleanly on SIGTERM).
+      SetupRun run;
+      const std::string tag = s.backend + "_" + s.transport + "_r" + std::to_string(r);
+      auto [raw, event] =
+          run_raw_and_event(options, s, dir, base_domain + path_number++ % kDomains, cpus, tag);
+      run.paths.push_back(std::move(raw));
+      run.paths.push_back(
+          run_periodic(options, s, dir, base_domain + path_number++ % kDomains, cpus, tag));
+      run.paths.push_back(std::move(event));
+      runs[i].push_back(std::move(run));
+    }
+  }
   Table t;
   t.title = "e2e reaction latency (scan published -> echoing command received), " +
             std::to_string(options.samples) + " samples per row, " +
-            std::to_string(options.readings) + " readings per scan, daemon period 10 ms";
-  t.header = {"backend",  "transport", "path",     "samples",    "lost",    "overtaken",
-              "lost (%)", "p50 (us)",  "p99 (us)", "p99.9 (us)", "max (us)"};
+            std::to_string(options.readings) + " readings per scan, daemon period 10 ms, " +
+            std::to_string(repeat) + " runs per setup";
+  t.header = {"backend",   "transport", "run",      "path",     "samples",    "lost",
+              "overtaken", "lost (%)",  "p50 (us)", "p99 (us)", "p99.9 (us)", "max (us)"};
   Table split;
   split.title =
       "where the time goes: scan sent -> responder's stamp (pong: its reader listener; "
       "fuzzynavd: the control cycle's wake-up) -> command received";
   split.header = {"backend",
                   "transport",
+                  "run",
                   "path",
                   "to stamp p50 (us)",
                   "to stamp p99 (us)",
                   "from stamp p50 (us)",
                   "from stamp p99 (us)"};
   Table v;
-  v.title = "target: event p99 <= raw p99 + 30 us, each with at most 0.1 % of probes lost";
-  v.header = {"backend",     "transport", "raw p99 (us)", "event p99 (us)",
-              "margin (us)", "lost (%)",  "verdict"};
-  Json rows = Json::array();
-  const int base_domain = options.domain_id >= 0 ? options.domain_id : auto_domain("e2e", 9);
-  int run = 0;
-  for (const Setup& s : setups) {
-    if (g_stop_requested.load()) {
-      break;
+  v.title =
+      "target: event p99 <= raw p99 + 30 us, each with at most 0.1 % of probes lost; the "
+      "verdict is the median of the runs' margins, and no run may lose more than 0.1 %";
+  v.header = {"backend",        "transport",   "run",      "raw p99 (us)",
+              "event p99 (us)", "margin (us)", "lost (%)", "spread of the margins",
+              "verdict"};
+  Json per_setup = Json::array();
+  for (std::size_t i = 0; i < setups.size(); ++i) {
+    if (runs[i].empty()) {
+      continue;  // stopped before this setup was measured
     }
-    std::printf("e2e: %s %s ...\n", s.backend.c_str(), s.transport.c_str());
-    std::fflush(stdout);
-    // A fresh domain per path: no endpoint of an earlier run lingers in discovery.
-    std::vector<PathResult> paths;
-    auto [raw, event] = run_raw_and_event(options, s, dir, base_domain + run++, cpus);
-    paths.push_back(std::move(raw));
-    paths.push_back(run_periodic(options, s, dir, base_domain + run++, cpus));
-    paths.push_back(std::move(event));
-    double raw_p99 = std::nan("");
-    double event_p99 = std::nan("");
-    double raw_lost = 1.0;
-    double event_lost = 1.0;
-    for (const PathResult& p : paths) {
-      const Percentiles pc = percentiles(p.latency);
-      t.rows.push_back({s.backend, s.transport, p.name, std::to_string(pc.count),
-                        std::to_string(p.lost), std::to_string(p.overtaken),
-                        fmt_num(100.0 * p.lost_fraction()), fmt_num(pc.p50_us), fmt_num(pc.p99_us),
-                        fmt_num(pc.p999_us), fmt_num(pc.max_us)});
-      const Percentiles fw = percentiles(p.forward);
-      const Percentiles bk = percentiles(p.back);
-      split.rows.push_back({s.backend, s.transport, p.name, fmt_num(fw.p50_us), fmt_num(fw.p99_us),
-                            fmt_num(bk.p50_us), fmt_num(bk.p99_us)});
-      if (!p.error.empty()) {
-        report.notes.push_back(s.backend + " " + s.transport + " " + p.name + ": " + p.error);
+    const Setup& s = setups[i];
+    std::vector<double> margins;
+    double worst_lost = 0.0;
+    Json run_json = Json::array();
+    for (std::size_t k = 0; k < runs[i].size(); ++k) {
+      const std::string n = std::to_string(k + 1);
+      double raw_p99 = std::nan("");
+      double event_p99 = std::nan("");
+      double raw_lost = 1.0;
+      double event_lost = 1.0;
+      Json paths = Json::array();
+      for (const PathResult& p : runs[i][k].paths) {
+        const Percentiles pc = percentiles(p.latency);
+        t.rows.push_back({s.backend, s.transport, n, p.name, std::to_string(pc.count),
+                          std::to_string(p.lost), std::to_string(p.overtaken),
+                          fmt_num(100.0 * p.lost_fraction()), fmt_num(pc.p50_us),
+                          fmt_num(pc.p99_us), fmt_num(pc.p999_us), fmt_num(pc.max_us)});
+        const Percentiles fw = percentiles(p.forward);
+        const Percentiles bk = percentiles(p.back);
+        split.rows.push_back({s.backend, s.transport, n, p.name, fmt_num(fw.p50_us),
+                              fmt_num(fw.p99_us), fmt_num(bk.p50_us), fmt_num(bk.p99_us)});
+        if (!p.error.empty()) {
+          report.notes.push_back(s.backend + " " + s.transport + " run " + n + " " + p.name + ": " +
+                                 p.error);
+        }
+        if (p.name == "raw DDS echo") {
+          raw_p99 = pc.p99_us;
+          raw_lost = p.lost_fraction();
+        } else if (p.name == "fuzzynavd event") {
+          event_p99 = pc.p99_us;
+          event_lost = p.lost_fraction();
+        }
+        std::string stem = s.backend + "_" + s.transport + "_r" + n + "_" + p.name;
+        std::replace(stem.begin(), stem.end(), ' ', '_');
+        report.histograms.emplace_back(stem, p.latency);
+        Json path = Json::object();
+        path["path"] = p.name;
+        path["latency_us"] = to_json(pc);
+        path["to_stamp_us"] = to_json(fw);
+        path["from_stamp_us"] = to_json(bk);
+        path["lost"] = p.lost;
+        path["overtaken"] = p.overtaken;
+        path["attempted"] = p.attempted;
+        path["error"] = p.error;
+        paths.push(path);
       }
-      if (p.name == "raw DDS echo") {
-        raw_p99 = pc.p99_us;
-        raw_lost = p.lost_fraction();
-      } else if (p.name == "fuzzynavd event") {
-        event_p99 = pc.p99_us;
-        event_lost = p.lost_fraction();
-      }
-      std::string stem = s.backend + "_" + s.transport + "_" + p.name;
-      std::replace(stem.begin(), stem.end(), ' ', '_');
-      report.histograms.emplace_back(stem, p.latency);
-      Json row = Json::object();
-      row["backend"] = s.backend;
-      row["transport"] = s.transport;
-      row["path"] = p.name;
-      row["latency_us"] = to_json(pc);
-      row["to_stamp_us"] = to_json(fw);
-      row["from_stamp_us"] = to_json(bk);
-      row["lost"] = p.lost;
-      row["overtaken"] = p.overtaken;
-      row["attempted"] = p.attempted;
-      row["error"] = p.error;
-      rows.push(row);
+      const double margin = event_p99 - raw_p99;  // NaN when either path measured nothing
+      const double lost = std::max(raw_lost, event_lost);
+      worst_lost = std::max(worst_lost, lost);
+      margins.push_back(margin);
+      const bool within = std::isfinite(margin) && margin <= kTargetMarginUs;
+      v.rows.push_back({s.backend, s.transport, n, fmt_num(raw_p99), fmt_num(event_p99),
+                        fmt_num(margin), fmt_num(100.0 * lost), "",
+                        lost > kMaxLostFraction ? "losses" : (within ? "within" : "over")});
+      Json run = Json::object();
+      run["run"] = static_cast<std::uint64_t>(k + 1);
+      run["raw_p99_us"] = raw_p99;
+      run["event_p99_us"] = event_p99;
+      run["margin_us"] = margin;
+      run["lost_fraction"] = lost;
+      run["paths"] = paths;
+      run_json.push(run);
     }
-    const double margin = event_p99 - raw_p99;
-    const double lost = std::max(raw_lost, event_lost);
-    const bool met = std::isfinite(margin) && margin <= kTargetMarginUs && lost <= kMaxLostFraction;
+    // Losses are counted, never dropped: one run beyond 0.1 % fails the setup.
+    const RunSpread spread = run_spread(margins);
+    const bool losses = worst_lost > kMaxLostFraction;
+    const bool met = std::isfinite(spread.median) && spread.median <= kTargetMarginUs && !losses;
     report.targets_met = report.targets_met && met;
-    v.rows.push_back({s.backend, s.transport, fmt_num(raw_p99), fmt_num(event_p99), fmt_num(margin),
-                      fmt_num(100.0 * lost),
-                      met ? "met" : (lost > kMaxLostFraction ? "NOT met (losses)" : "NOT met")});
+    const std::string verdict = met ? "met" : (losses ? "NOT met (losses)" : "NOT met");
+    v.rows.push_back({s.backend, s.transport, "median of " + std::to_string(margins.size()), "", "",
+                      fmt_num(spread.median), fmt_num(100.0 * worst_lost) + " (worst run)",
+                      fmt_spread(spread), verdict});
+    Json setup = Json::object();
+    setup["backend"] = s.backend;
+    setup["transport"] = s.transport;
+    setup["runs"] = run_json;
+    add_spread(setup, spread);
+    setup["worst_lost_fraction"] = worst_lost;
+    setup["verdict"] = verdict;
+    setup["target_met"] = met;
+    per_setup.push(setup);
   }
   report.tables.push_back(t);
   report.tables.push_back(split);
   report.tables.push_back(v);
+  report.notes.push_back(
+      "each run measures every path again (raw and event side by side); the verdict row's "
+      "median margin decides, a run's lost (%) counts even when its margin is fine (the "
+      "median row shows the worst run's), and a run without a margin (n/a) counts as "
+      "+infinity, so it can only push the median towards NOT met");
   if (dds_fifo) {
     leave_fifo();
   }
@@ -526,7 +599,9 @@ Report run_e2e(const BenchOptions& options) {
   j["target_margin_us"] = kTargetMarginUs;
   j["dds_sched_fifo_priority"] = dds_fifo ? dds_priority : 0;
   j["responder_cpu"] = static_cast<std::int64_t>(cpus.responder_cpu());  // -1: unpinned
-  j["rows"] = rows;
+  j["max_lost_fraction"] = kMaxLostFraction;
+  j["repeat"] = repeat;
+  j["setups"] = per_setup;
   return report;
 }
 

@@ -89,6 +89,18 @@ Json to_json(const Percentiles& p) {
   return j;
 }
 
+void add_spread(Json& j, const RunSpread& s) {
+  j["median"] = s.median;
+  j["min"] = s.min;
+  j["max"] = s.max;
+  j["failed_runs"] = static_cast<std::uint64_t>(s.failed);
+  Json values = Json::array();
+  for (const double v : s.values) {
+    values.push(v);
+  }
+  j["values"] = values;
+}
+
 std::string fmt_num(double v, int decimals) {
   if (!std::isfinite(v)) {
     return "n/a";
@@ -96,6 +108,15 @@ std::string fmt_num(double v, int decimals) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
+}
+
+std::string fmt_spread(const RunSpread& s, int decimals) {
+  std::string out =
+      "min " + fmt_num(s.min, decimals) + ", max " + fmt_num(s.max, decimals) + "; runs";
+  for (std::size_t i = 0; i < s.values.size(); ++i) {
+    out += (i == 0 ? " " : ", ") + fmt_num(s.values[i], decimals);
+  }
+  return out;
 }
 
 std::string Report::markdown() const {

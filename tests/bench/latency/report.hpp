@@ -50,6 +50,9 @@ class Json {
 };
 
 [[nodiscard]] Json to_json(const Percentiles& p);
+// A repeated measurement's spread as members of `j`: median, min, max (null where not finite),
+// failed_runs (NaN figures, counted as +infinity) and values (per run, in run order).
+void add_spread(Json& j, const RunSpread& s);
 
 struct Table {
   std::string title;
@@ -70,6 +73,9 @@ struct Report {
 
 // Figures for tables: fixed decimals, "n/a" for NaN.
 [[nodiscard]] std::string fmt_num(double v, int decimals = 1);
+// A spread for a verdict row: "min 0.98, max 1.31; runs 1.05, 0.98, 1.31" (n/a: a run without
+// a figure).
+[[nodiscard]] std::string fmt_spread(const RunSpread& s, int decimals = 1);
 
 // Writes the Markdown, JSON and SVG outputs that were asked for; throws on I/O errors.
 void write_outputs(const Report& report, const std::string& md_path, const std::string& json_path,
