@@ -4,10 +4,17 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
 
-# fuzzynav_add_gtest(NAME <name> LABEL <unit|integration|bench-smoke> SOURCES ... LIBS ...)
-# One GoogleTest binary; every TEST becomes one ctest test carrying the label.
+# fuzzynav_add_gtest(NAME <name> LABEL <unit|integration|bench-smoke> [SANITIZERS]
+#                    SOURCES ... LIBS ...)
+# One GoogleTest binary; every TEST becomes one ctest test carrying the label. Unit tests, and
+# integration tests marked SANITIZERS, are what the asan preset builds (target
+# sanitizer_tests) and runs: the daemon and its tools as processes too (their targets are
+# dependencies of the integration tests that start them).
 function(fuzzynav_add_gtest)
-  cmake_parse_arguments(T "" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "SANITIZERS" "NAME;LABEL;TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(T_LABEL STREQUAL "unit" OR T_SANITIZERS)
+    set_property(GLOBAL APPEND PROPERTY FUZZYNAV_SANITIZER_TARGETS ${T_NAME})
+  endif()
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()
@@ -26,5 +33,16 @@ endfunction()
 foreach(part support fuzzy planner sim realtime transport server integration interop security deploy bench fuzz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
+  endif()
+endforeach()
+
+# What the asan preset builds and runs (ctest labels unit and integration; an integration
+# binary not built here shows as <name>_NOT_BUILT without a label, so the preset skips it).
+get_property(_sanitizer_targets GLOBAL PROPERTY FUZZYNAV_SANITIZER_TARGETS)
+add_custom_target(sanitizer_tests)
+add_dependencies(sanitizer_tests ${_sanitizer_targets})
+foreach(_tool fuzzynav-fis fuzzynavd fuzzynav-ctl fuzzynav-sim)  # unit tests run them too
+  if(TARGET ${_tool})
+    add_dependencies(sanitizer_tests ${_tool})
   endif()
 endforeach()

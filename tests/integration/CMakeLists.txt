@@ -1,19 +1,21 @@
 # Loopback DDS integration tests (label integration). Each test uses its own DDS domain id so
-# ctest -j2 can run them side by side; every wait is bounded.
+# ctest -j2 can run them side by side; every wait is bounded. SANITIZERS: also built and run
+# under ASan + UBSan by the asan preset (the churn test's 10,000 ids are left to the release
+# and TSan runs: under ASan its timing bounds would measure the sanitizer).
 if(NOT FUZZYNAV_WITH_MIDDLEWARE)
   return()
 endif()
 # The daemon as a process: these need the executables built first.
-fuzzynav_add_gtest(NAME test_integration_daemon LABEL integration TIMEOUT 120
+fuzzynav_add_gtest(NAME test_integration_daemon LABEL integration SANITIZERS TIMEOUT 120
   SOURCES daemon_test.cpp raw_sonar_writer.cpp
   LIBS fuzzynav::transport fuzzynav::idl_fastdds fuzzynav::test_support)
 add_dependencies(test_integration_daemon fuzzynavd fuzzynav-ctl)
-fuzzynav_add_gtest(NAME test_integration_closed_loop LABEL integration TIMEOUT 240
+fuzzynav_add_gtest(NAME test_integration_closed_loop LABEL integration SANITIZERS TIMEOUT 240
   SOURCES closed_loop_test.cpp
   LIBS fuzzynav::transport fuzzynav::test_support)
 add_dependencies(test_integration_closed_loop fuzzynavd fuzzynav-sim)
 # Event-triggered mode, slot expiry and fault injection (domains 175-189).
-fuzzynav_add_gtest(NAME test_integration_event_mode LABEL integration TIMEOUT 60
+fuzzynav_add_gtest(NAME test_integration_event_mode LABEL integration SANITIZERS TIMEOUT 60
   SOURCES event_mode_test.cpp
   LIBS fuzzynav::transport fuzzynav::test_support)
 add_dependencies(test_integration_event_mode fuzzynavd)
@@ -21,13 +23,13 @@ fuzzynav_add_gtest(NAME test_integration_robot_churn LABEL integration TIMEOUT 9
   SOURCES robot_churn_test.cpp raw_sonar_writer.cpp
   LIBS fuzzynav::transport fuzzynav::idl_fastdds fuzzynav::test_support)
 add_dependencies(test_integration_robot_churn fuzzynavd)
-fuzzynav_add_gtest(NAME test_integration_fault_injection LABEL integration TIMEOUT 90
+fuzzynav_add_gtest(NAME test_integration_fault_injection LABEL integration SANITIZERS TIMEOUT 90
   SOURCES fault_injection_test.cpp
   LIBS fuzzynav::transport fuzzynav::test_support)
 add_dependencies(test_integration_fault_injection fuzzynavd fuzzynav-sim)
 # An oversized scan on the wire from a raw Cyclone DDS writer, against a daemon on each backend.
 if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
-  fuzzynav_add_gtest(NAME test_integration_oversized_scan LABEL integration TIMEOUT 120
+  fuzzynav_add_gtest(NAME test_integration_oversized_scan LABEL integration SANITIZERS TIMEOUT 120
     SOURCES oversized_scan_test.cpp raw_sonar_writer_cyclonedds.cpp
     LIBS fuzzynav::transport fuzzynav::transport_cyclonedds fuzzynav::idl_cyclonedds
          fuzzynav::test_support)

@@ -11,7 +11,6 @@
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <regex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -210,12 +209,20 @@ class NotifySocket {
 // The newest "NAME N" figure of the daemon's STATUS= lines; -1 when none.
 inline long status_figure(const std::vector<NotifySocket::Message>& messages,
                           const std::string& name) {
+  // Plain string search rather than std::regex: GCC 12 with -fsanitize=address warns
+  // (maybe-uninitialized, a false positive inside <regex>'s std::function) and warnings are
+  // errors.
   long value = -1;
-  const std::regex re(name + " ([0-9]+)");
+  const std::string key = name + " ";
   for (const auto& m : messages) {
-    std::smatch match;
-    if (m.text.find("STATUS=") != std::string::npos && std::regex_search(m.text, match, re)) {
-      value = std::stol(match[1]);
+    if (m.text.find("STATUS=") == std::string::npos) continue;
+    for (std::size_t at = m.text.find(key); at != std::string::npos;
+         at = m.text.find(key, at + 1)) {
+      const std::size_t digits = at + key.size();
+      if (digits < m.text.size() && m.text[digits] >= '0' && m.text[digits] <= '9') {
+        value = std::stol(m.text.substr(digits));
+        break;
+      }
     }
   }
   return value;

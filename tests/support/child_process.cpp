@@ -1,11 +1,13 @@
 #include "tests/support/child_process.hpp"
 
+#include <errno.h>
 #include <fcntl.h>
 #include <signal.h>
-#include <spawn.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -21,7 +23,7 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, ChildLogs logs,
   std::vector<char*> args;
   args.reserve(argv.size() + 1);
   for (const auto& a : argv) {
-    args.push_back(const_cast<char*>(a.c_str()));  // posix_spawn does not modify them
+    args.push_back(const_cast<char*>(a.c_str()));  // exec does not modify them
   }
   args.push_back(nullptr);
   std::vector<char*> envp;
@@ -32,33 +34,67 @@ ChildProcess::ChildProcess(const std::vector<std::string>& argv, ChildLogs logs,
     envp.push_back(const_cast<char*>(e.c_str()));
   }
   envp.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, logs_.out.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (logs_.err.empty()) {
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-  } else {
-    posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, logs_.err.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  }
-  // Its own process group: signals meant for the test's group (a terminal's ^C, a runner
-  // stopping a neighbour) do not stop the child behind the test's back. A clean signal mask:
-  // the test may block signals.
-  posix_spawnattr_t attr;
-  posix_spawnattr_init(&attr);
+  // fork + exec rather than posix_spawn, for what posix_spawn cannot set: the child dies with
+  // the test (PR_SET_PDEATHSIG), so a test process that aborts (a sanitizer report, a ctest
+  // timeout's SIGKILL) leaves no daemon behind on its DDS domain to answer the next test.
+  // Everything the child needs is prepared here; between fork and exec it makes only
+  // async-signal-safe calls. An exec failure comes back through a close-on-exec pipe.
+  // (PR_SET_PDEATHSIG fires when the spawning thread ends: start children from the thread
+  // that owns them, as the tests do.)
+  const char* out_path = logs_.out.c_str();
+  const char* err_path = logs_.err.empty() ? nullptr : logs_.err.c_str();
   sigset_t none;
   sigemptyset(&none);
-  posix_spawnattr_setsigmask(&attr, &none);
-  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP | POSIX_SPAWN_SETSIGMASK);
-  posix_spawnattr_setpgroup(&attr, 0);
-  const int rc = posix_spawnp(&pid_, args[0], &actions, &attr, args.data(), envp.data());
-  posix_spawnattr_destroy(&attr);
-  posix_spawn_file_actions_destroy(&actions);
-  if (rc != 0) {
-    pid_ = -1;
-    throw std::runtime_error("cannot start " + argv[0]);
+  int report[2];
+  if (::pipe2(report, O_CLOEXEC) != 0) {
+    throw std::runtime_error("cannot start " + argv[0] + ": no pipe");
   }
+  const pid_t parent = ::getpid();
+  pid_ = ::fork();
+  if (pid_ == 0) {
+    ::close(report[0]);
+    const auto fail = [&](int error) {
+      (void)!::write(report[1], &error, sizeof error);
+      ::_exit(127);
+    };
+    if (::prctl(PR_SET_PDEATHSIG, SIGKILL) != 0 || ::getppid() != parent) {
+      ::_exit(127);  // the test is already gone
+    }
+    // Its own process group: signals meant for the test's group (a terminal's ^C, a runner
+    // stopping a neighbour) do not stop the child behind the test's back. A clean signal mask:
+    // the test may block signals.
+    (void)::setpgid(0, 0);
+    (void)::sigprocmask(SIG_SETMASK, &none, nullptr);
+    const int out_fd = ::open(out_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out_fd < 0 || ::dup2(out_fd, STDOUT_FILENO) < 0) fail(errno);
+    const int err_fd =
+        err_path == nullptr ? STDOUT_FILENO : ::open(err_path, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (err_fd < 0 || ::dup2(err_fd, STDERR_FILENO) < 0) fail(errno);
+    if (out_fd > STDERR_FILENO) ::close(out_fd);
+    if (err_fd > STDERR_FILENO) ::close(err_fd);
+    ::execvpe(args[0], args.data(), envp.data());
+    fail(errno);
+  }
+  ::close(report[1]);
+  if (pid_ < 0) {
+    ::close(report[0]);
+    pid_ = -1;
+    throw std::runtime_error("cannot start " + argv[0] + ": fork failed");
+  }
+  int error = 0;
+  ssize_t got = 0;
+  do {
+    got = ::read(report[0], &error, sizeof error);
+  } while (got < 0 && errno == EINTR);
+  ::close(report[0]);
+  if (got > 0) {  // exec failed: reap the child, as posix_spawn would have reported it
+    int status = 0;
+    (void)::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(error));
+  }
+  // The group is also set here: a signal to the group right after the constructor reaches it.
+  (void)::setpgid(pid_, pid_);
 }
 
 ChildProcess::~ChildProcess() {

@@ -18,6 +18,6 @@ if(TARGET fuzzynav_transport_cyclonedds)
     SOURCES cyclonedds_wire_test.cpp ${PROJECT_SOURCE_DIR}/server/cyclonedds/wire.cpp
     LIBS fuzzynav::transport_core fuzzynav::idl_cyclonedds fuzzynav::alloc_counter)
 endif()
-fuzzynav_add_gtest(NAME test_transport_loopback LABEL integration TIMEOUT 120
+fuzzynav_add_gtest(NAME test_transport_loopback LABEL integration SANITIZERS TIMEOUT 120
   SOURCES transport_loopback_test.cpp
   LIBS fuzzynav::transport fastrtps)
