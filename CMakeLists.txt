@@ -60,6 +60,8 @@ set(FUZZYNAV_BARN_DIR ${_barn} CACHE PATH "Folder of the BARN world files (tests
 set(FUZZYNAV_INCLUDE_ROOT ${PROJECT_SOURCE_DIR})
 
 add_subdirectory(core)
+# The MCAP recording layer (issue 20) has no middleware: the daemon and the simulator link it.
+add_subdirectory(server/record)
 add_subdirectory(sim_client)
 if(FUZZYNAV_WITH_MIDDLEWARE)
   add_subdirectory(idl)

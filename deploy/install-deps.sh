@@ -16,6 +16,8 @@ packages=(
   # core libraries
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev libsystemd-dev
   libfuzzylite-dev fuzzylite
+  # recording (server/record, issue 20): MCAP chunks compressed with zstd, CRC-32 from zlib
+  libzstd-dev zlib1g-dev
   # tests and benchmarks (tshark: the RTPS wire conformance test; DEBIAN_FRONTEND=noninteractive
   # below answers wireshark-common/install-setuid with its default, no; rt-tests: cyclictest,
   # the wake-up lateness reference of fuzzynav-bench loop)

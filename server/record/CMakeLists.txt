@@ -1,0 +1,12 @@
+# fuzzynav::record — the MCAP file-format layer of issue 20: an MCAP writer (chunked, zstd,
+# summary and indexes), a plain-CDR serializer and ROS 2 message types with their ros2msg
+# schemas. No middleware: fuzzynavd and fuzzynav-sim both link it, so the top-level
+# CMakeLists.txt adds this folder in every build (FUZZYNAV_WITH_MIDDLEWARE ON or OFF).
+pkg_check_modules(ZSTD REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
+
+add_library(fuzzynav_record STATIC mcap_writer.cpp ros2_schemas.cpp)
+add_library(fuzzynav::record ALIAS fuzzynav_record)
+target_include_directories(fuzzynav_record PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
+target_link_libraries(fuzzynav_record PRIVATE PkgConfig::ZSTD ZLIB::ZLIB fuzzynav::options)
+set_target_properties(fuzzynav_record PROPERTIES POSITION_INDEPENDENT_CODE ON)

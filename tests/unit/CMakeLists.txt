@@ -1,0 +1,8 @@
+# Unit tests of libraries without a test folder of their own (label unit).
+# The MCAP writer (server/record, issue 20); its test reads the files back with zlib's CRC-32
+# and libzstd's decompressor.
+pkg_check_modules(ZSTD_TEST REQUIRED IMPORTED_TARGET libzstd)
+find_package(ZLIB REQUIRED)
+fuzzynav_add_gtest(NAME test_mcap_writer LABEL unit
+  SOURCES mcap_writer_test.cpp
+  LIBS fuzzynav::record PkgConfig::ZSTD_TEST ZLIB::ZLIB)
