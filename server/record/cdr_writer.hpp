@@ -27,7 +27,9 @@ class CdrWriter {
   // Starts a new message: only the encapsulation header stays.
   void reset() {
     buf_.clear();
-    for (std::uint8_t b : {0x00, 0x01, 0x00, 0x00}) buf_.push_back(b);
+    for (std::uint8_t b : {0x00, 0x01, 0x00, 0x00}) {
+      buf_.push_back(b);
+    }
   }
 
   void write_bool(bool v) { buf_.push_back(v ? 1 : 0); }
@@ -52,9 +54,13 @@ class CdrWriter {
   // A fixed-size array T[N]: its elements, no length.
   template <typename T>
   void write_array(std::span<const T> values) {
-    if (values.empty()) return;
+    if (values.empty()) {
+      return;
+    }
     align(sizeof(T));
-    for (const T& v : values) put(v);
+    for (const T& v : values) {
+      put(v);
+    }
   }
 
   // A sequence T[] (or T[<=N]): the element count, then the elements.

@@ -11,8 +11,8 @@
 
 #include <array>
 #include <cerrno>
-#include <cstring>
 #include <limits>
+#include <system_error>
 #include <utility>
 #include <vector>
 
@@ -56,11 +56,15 @@ void put_string(Bytes& out, std::string_view s) {
 }
 
 void patch_u32(Bytes& out, std::size_t at, std::uint32_t value) {
-  for (std::size_t i = 0; i < 4; ++i) out[at + i] = static_cast<std::uint8_t>(value >> (8 * i));
+  for (std::size_t i = 0; i < 4; ++i) {
+    out[at + i] = static_cast<std::uint8_t>(value >> (8 * i));
+  }
 }
 
 void patch_u64(Bytes& out, std::size_t at, std::uint64_t value) {
-  for (std::size_t i = 0; i < 8; ++i) out[at + i] = static_cast<std::uint8_t>(value >> (8 * i));
+  for (std::size_t i = 0; i < 8; ++i) {
+    out[at + i] = static_cast<std::uint8_t>(value >> (8 * i));
+  }
 }
 
 // Starts a record (opcode and a length placeholder); returns where its length is.
@@ -86,8 +90,9 @@ std::uint32_t crc_update(std::uint32_t crc, const std::uint8_t* data, std::size_
   return crc;
 }
 
+// errno's text (thread-safe, unlike strerror).
 std::string errno_text(int error_number) {
-  return std::strerror(error_number);
+  return std::generic_category().message(error_number);
 }
 
 }  // namespace
@@ -135,8 +140,12 @@ struct McapWriter::State {
   std::uint64_t start_time = 0, end_time = 0;
 
   ~State() {
-    if (zstd != nullptr) ZSTD_freeCCtx(zstd);
-    if (fd >= 0) ::close(fd);
+    if (zstd != nullptr) {
+      ZSTD_freeCCtx(zstd);
+    }
+    if (fd >= 0) {
+      ::close(fd);
+    }
   }
 
   static void require_open(const std::unique_ptr<State>& s, const char* what) {
@@ -149,7 +158,9 @@ struct McapWriter::State {
   // An I/O error closes the file: what is on disk stays (readable to its last complete
   // chunk); the writer is then closed.
   [[noreturn]] void fail(const std::string& what, int error_number) {
-    if (fd >= 0) ::close(fd);
+    if (fd >= 0) {
+      ::close(fd);
+    }
     fd = -1;
     throw McapError(what, path, error_number);
   }
@@ -159,19 +170,29 @@ struct McapWriter::State {
     std::array<iovec, 4> iov{};
     std::size_t count = 0;
     for (const auto& part : parts) {
-      if (part.empty()) continue;
-      if (count == iov.size()) throw std::logic_error("McapWriter: too many parts");
+      if (part.empty()) {
+        continue;
+      }
+      if (count == iov.size()) {
+        throw std::logic_error("McapWriter: too many parts");
+      }
       iov[count++] = {const_cast<std::uint8_t*>(part.data()), part.size()};
-      if (in_data_section) data_crc = crc_update(data_crc, part.data(), part.size());
+      if (in_data_section) {
+        data_crc = crc_update(data_crc, part.data(), part.size());
+      }
     }
     std::size_t first = 0;
     while (first < count) {
       const ssize_t n = ::writev(fd, &iov[first], static_cast<int>(count - first));
       if (n < 0) {
-        if (errno == EINTR) continue;
+        if (errno == EINTR) {
+          continue;
+        }
         fail("cannot write", errno);
       }
-      if (n == 0) fail("cannot write (no progress)", EIO);
+      if (n == 0) {
+        fail("cannot write (no progress)", EIO);
+      }
       offset += static_cast<std::uint64_t>(n);
       auto left = static_cast<std::size_t>(n);
       while (first < count && left >= iov[first].iov_len) {
@@ -217,7 +238,9 @@ struct McapWriter::State {
 
   // Compresses the chunk being filled and writes it with its message indexes.
   void write_chunk() {
-    if (chunk_messages == 0) return;
+    if (chunk_messages == 0) {
+      return;
+    }
     const std::uint32_t crc =
         crc_update(static_cast<std::uint32_t>(::crc32(0, nullptr, 0)), chunk.data(), chunk.size());
     std::span<const std::uint8_t> payload(chunk);
@@ -255,7 +278,9 @@ struct McapWriter::State {
     tail.clear();
     for (std::size_t i = 0; i < channels.size(); ++i) {
       auto& index = channels[i].index;
-      if (index.empty()) continue;
+      if (index.empty()) {
+        continue;
+      }
       const auto id = static_cast<std::uint16_t>(i + 1);
       ci.message_index_offsets.emplace_back(id, ci.chunk_start + ci.chunk_length + tail.size());
       const auto mi = begin_record(tail, kMessageIndex);
@@ -366,7 +391,7 @@ struct McapWriter::State {
     put(out, summary_start);
     put(out, summary_offset_start);
     // The summary CRC covers the summary, the summary offsets and the footer up to this field.
-    const std::size_t crc_from = static_cast<std::size_t>(summary_start - offset);
+    const auto crc_from = static_cast<std::size_t>(summary_start - offset);
     put(out, crc_update(static_cast<std::uint32_t>(::crc32(0, nullptr, 0)), out.data() + crc_from,
                         out.size() - crc_from));
     put_bytes(out, kMagic.data(), kMagic.size());
@@ -396,7 +421,9 @@ void McapWriter::open(const std::string& path, const McapOptions& options) {
   s_->options = options;
   if (options.compression == McapCompression::zstd) {
     s_->zstd = ZSTD_createCCtx();
-    if (s_->zstd == nullptr) throw McapError("cannot create a zstd context for", path, ENOMEM);
+    if (s_->zstd == nullptr) {
+      throw McapError("cannot create a zstd context for", path, ENOMEM);
+    }
     const std::size_t r =
         ZSTD_CCtx_setParameter(s_->zstd, ZSTD_c_compressionLevel, options.zstd_level);
     if (ZSTD_isError(r) != 0) {
@@ -405,7 +432,9 @@ void McapWriter::open(const std::string& path, const McapOptions& options) {
     }
   }
   s_->fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (s_->fd < 0) throw McapError("cannot create", path, errno);
+  if (s_->fd < 0) {
+    throw McapError("cannot create", path, errno);
+  }
   s_->data_crc = static_cast<std::uint32_t>(::crc32(0, nullptr, 0));
   Bytes out;
   put_bytes(out, kMagic.data(), kMagic.size());
@@ -490,7 +519,9 @@ void McapWriter::write(std::uint16_t channel_id, std::uint32_t sequence, std::ui
   ++s.chunk_messages;
   ++channel.message_count;
   ++s.stats.message_count;
-  if (s.chunk.size() >= s.options.chunk_size) s.write_chunk();
+  if (s.chunk.size() >= s.options.chunk_size) {
+    s.write_chunk();
+  }
 }
 
 void McapWriter::flush() {
@@ -499,10 +530,14 @@ void McapWriter::flush() {
 }
 
 void McapWriter::close() {
-  if (!s_ || s_->fd < 0) return;
+  if (!s_ || s_->fd < 0) {
+    return;
+  }
   s_->write_end();
   const int fd = std::exchange(s_->fd, -1);
-  if (::close(fd) != 0) throw McapError("cannot close", s_->path, errno);
+  if (::close(fd) != 0) {
+    throw McapError("cannot close", s_->path, errno);
+  }
 }
 
 bool McapWriter::is_open() const {

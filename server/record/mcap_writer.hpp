@@ -33,7 +33,7 @@ struct McapOptions {
   McapCompression compression = McapCompression::zstd;
   int zstd_level = 3;
   // A chunk is closed and written once its uncompressed records reach this size.
-  std::size_t chunk_size = 1024 * 1024;
+  std::size_t chunk_size = std::size_t{1024} * 1024;
 };
 
 // An I/O failure: what failed, on which path, with errno's text (strerror).

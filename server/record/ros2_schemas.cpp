@@ -54,7 +54,9 @@ std::string compose_ros2msg(
     std::initializer_list<std::pair<std::string_view, std::string_view>> dependencies) {
   std::string out(msg_text);
   for (const auto& [type, text] : dependencies) {
-    if (!out.empty() && out.back() != '\n') out += '\n';
+    if (!out.empty() && out.back() != '\n') {
+      out += '\n';
+    }
     out += kSeparator;
     out += "MSG: ";
     out += type;

@@ -81,17 +81,23 @@ inline void serialize(CdrWriter& w, const Header& m) {
   w.write_string(m.frame_id);
 }
 inline void serialize(CdrWriter& w, const Vector3& m) {
-  for (double v : {m.x, m.y, m.z}) w.write(v);
+  for (double v : {m.x, m.y, m.z}) {
+    w.write(v);
+  }
 }
 inline void serialize(CdrWriter& w, const Twist& m) {
   serialize(w, m.linear);
   serialize(w, m.angular);
 }
 inline void serialize(CdrWriter& w, const Point& m) {
-  for (double v : {m.x, m.y, m.z}) w.write(v);
+  for (double v : {m.x, m.y, m.z}) {
+    w.write(v);
+  }
 }
 inline void serialize(CdrWriter& w, const Quaternion& m) {
-  for (double v : {m.x, m.y, m.z, m.w}) w.write(v);
+  for (double v : {m.x, m.y, m.z, m.w}) {
+    w.write(v);
+  }
 }
 inline void serialize(CdrWriter& w, const Pose& m) {
   serialize(w, m.position);

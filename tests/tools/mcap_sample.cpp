@@ -76,7 +76,7 @@ int run(int argc, char** argv) {
   CLI::App app{"Writes a sample MCAP file (ros2 profile) for the independent reader tests"};
   std::string out;
   std::uint32_t cycles = 500;
-  std::size_t chunk_size = 32 * 1024;
+  std::size_t chunk_size = std::size_t{32} * 1024;
   std::string compression = "zstd";
   std::uint32_t kill_after = 0;
   app.add_option("OUT", out, "the MCAP file to write")->required();
@@ -116,7 +116,9 @@ int run(int argc, char** argv) {
     const std::uint64_t t = kStartNs + i * kCycleNs;
     const ros2::Time stamp = ros2::time_from_ns(t);
     auto emit = [&](Stream& s, const auto& message) {
-      if (i % s.period != 0) return;
+      if (i % s.period != 0) {
+        return;
+      }
       w.write(s.channel, s.sequence++, t, t - s.publish_lag_ns, ros2::encode(cdr, message));
     };
     emit(clock, stamp);
@@ -130,7 +132,9 @@ int run(int argc, char** argv) {
       ros2::PoseStamped pose;
       pose.header.stamp = stamp;
       pose.header.frame_id = "map";
-      for (std::uint32_t k = 0; k < j % 4; ++k) pose.header.frame_id += "/g";
+      for (std::uint32_t k = 0; k < j % 4; ++k) {
+        pose.header.frame_id += "/g";
+      }
       pose.pose.position = {0.5 * j, -0.25 * j, 0.0};
       pose.pose.orientation = {0.0, 0.0, 0.6, 0.8};
       emit(goal, pose);

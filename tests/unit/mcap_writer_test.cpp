@@ -8,7 +8,6 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -16,6 +15,7 @@
 #include <zstd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -23,6 +23,7 @@
 #include <map>
 #include <set>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "server/record/cdr_writer.hpp"
@@ -49,7 +50,9 @@ class Cursor {
   T get() {
     need(sizeof(T));
     std::uint64_t v = 0;
-    for (std::size_t i = 0; i < sizeof(T); ++i) v |= std::uint64_t{p_[i]} << (8 * i);
+    for (std::size_t i = 0; i < sizeof(T); ++i) {
+      v |= std::uint64_t{p_[i]} << (8 * i);
+    }
     p_ += sizeof(T);
     return static_cast<T>(v);
   }
@@ -86,7 +89,9 @@ class Cursor {
 
  private:
   void need(std::size_t n) const {
-    if (left() < n) throw std::runtime_error("record shorter than its fields");
+    if (left() < n) {
+      throw std::runtime_error("record shorter than its fields");
+    }
   }
   const std::uint8_t* p_;
   const std::uint8_t* end_;
@@ -164,7 +169,9 @@ Parsed parse_mcap(const Bytes& file) {
     }
     const std::uint8_t op = file[pos];
     std::uint64_t len = 0;
-    for (int i = 0; i < 8; ++i) len |= std::uint64_t{file[pos + 1 + i]} << (8 * i);
+    for (int i = 0; i < 8; ++i) {
+      len |= std::uint64_t{file[pos + 1 + i]} << (8 * i);
+    }
     if (len > file.size() - pos - 9) {
       out.stopped = "record " + std::to_string(op) + " cut at " + std::to_string(pos);
       break;
@@ -174,7 +181,9 @@ Parsed parse_mcap(const Bytes& file) {
       EXPECT_EQ(op, 0x01) << "the first record is the Header";
       first = false;
     }
-    if (op != 0x07) last_chunk = kNone;
+    if (op != 0x07) {
+      last_chunk = kNone;
+    }
     switch (op) {
       case 0x01:
         out.profile = c.string();
@@ -257,7 +266,9 @@ Parsed parse_mcap(const Bytes& file) {
       }
       case 0x07: {
         EXPECT_NE(last_chunk, kNone) << "a message index not after a chunk";
-        if (last_chunk == kNone) break;
+        if (last_chunk == kNone) {
+          break;
+        }
         auto& ck = out.chunks[last_chunk];
         const auto channel = c.get<std::uint16_t>();
         Cursor entries(c.take(c.get<std::uint32_t>()));
@@ -277,7 +288,9 @@ Parsed parse_mcap(const Bytes& file) {
           ++count;
         }
         std::size_t expected = 0;
-        for (const auto& [off, m] : last_chunk_messages) expected += m.channel == channel;
+        for (const auto& [off, m] : last_chunk_messages) {
+          expected += m.channel == channel ? 1 : 0;
+        }
         EXPECT_EQ(count, expected) << "one entry per message of the channel";
         break;
       }
@@ -291,11 +304,17 @@ Parsed parse_mcap(const Bytes& file) {
         ADD_FAILURE() << "unexpected record " << int{op} << " in the data section at " << pos;
     }
     pos += 9 + len;
-    if (op == 0x0F) break;
+    if (op == 0x0F) {
+      break;
+    }
   }
-  if (!out.data_end) return out;
+  if (!out.data_end) {
+    return out;
+  }
   // Each chunk has a message index for every channel that has messages in it.
-  for (const auto& ck : out.chunks) EXPECT_FALSE(ck.message_index_offsets.empty());
+  for (const auto& ck : out.chunks) {
+    EXPECT_FALSE(ck.message_index_offsets.empty());
+  }
 
   // --- summary, from the footer -------------------------------------------------------------
   constexpr std::size_t kFooterLen = 9 + 20;
@@ -419,8 +438,10 @@ Bytes read_file(const std::filesystem::path& p) {
 
 // Deterministic payloads of varying length.
 Bytes payload(std::uint32_t i, std::uint16_t channel) {
-  Bytes b(5 + (i * 7 + channel) % 61);
-  for (std::size_t k = 0; k < b.size(); ++k) b[k] = static_cast<std::uint8_t>(i * 31 + k + channel);
+  Bytes b(5 + static_cast<std::size_t>((i * 7 + channel) % 61));
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    b[k] = static_cast<std::uint8_t>(std::size_t{i} * 31 + k + channel);
+  }
   return b;
 }
 
@@ -433,7 +454,9 @@ std::vector<Message> write_sample(McapWriter& w, std::uint32_t n) {
   std::vector<Message> written;
   for (std::uint32_t i = 0; i < n; ++i) {
     for (int c = 0; c < 3; ++c) {
-      if (c == 2 && i % 5 != 0) continue;  // a sparse channel: absent from some chunks
+      if (c == 2 && i % 5 != 0) {
+        continue;  // a sparse channel: absent from some chunks
+      }
       Message m{ch[c], i, 1'000'000'000ULL + i * 10'000'000ULL + c, 1'000'000'000ULL + i, {}};
       m.data = payload(i, ch[c]);
       w.write(m.channel, m.sequence, m.log_time, m.publish_time, m.data);
@@ -561,7 +584,9 @@ TEST_F(McapWriterTest, MessageLargerThanAChunk) {
   w.open(file("a.mcap"), o);
   const auto c = w.add_channel(0, "/raw", "octets");  // schema 0: none
   Bytes big(100'000);
-  for (std::size_t i = 0; i < big.size(); ++i) big[i] = static_cast<std::uint8_t>(i * i);
+  for (std::size_t i = 0; i < big.size(); ++i) {
+    big[i] = static_cast<std::uint8_t>(i * i);
+  }
   w.write(c, 7, 1, 2, big);
   w.write(c, 8, 3, 4, {});
   w.close();
@@ -604,13 +629,13 @@ TEST_F(McapWriterTest, TruncatedFilesYieldEveryCompleteChunk) {
                                 ck.offset + ck.length - 1,
                                 ck.offset + ck.length,
                                 ck.offset + ck.length + ck.message_index_length};
-    for (std::size_t k = 0; k < std::size(cuts); ++k) {
-      const Bytes cut(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(cuts[k]));
+    for (unsigned long k : cuts) {
+      const Bytes cut(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(k));
       const Parsed t = parse_mcap(cut);
-      ASSERT_FALSE(HasFailure()) << "cut at " << cuts[k];
+      ASSERT_FALSE(HasFailure()) << "cut at " << k;
       EXPECT_FALSE(t.data_end);
-      const std::size_t expect = before + (cuts[k] >= ck.offset + ck.length ? per_chunk[i] : 0);
-      ASSERT_EQ(t.messages.size(), expect) << "cut at " << cuts[k];
+      const std::size_t expect = before + (k >= ck.offset + ck.length ? per_chunk[i] : 0);
+      ASSERT_EQ(t.messages.size(), expect) << "cut at " << k;
       EXPECT_TRUE(std::equal(t.messages.begin(), t.messages.end(), written.begin()));
     }
     before += per_chunk[i];
@@ -634,9 +659,13 @@ TEST_F(McapWriterTest, SigkilledWriterLeavesCompleteChunks) {
     w.open(path, o);
     write_sample(w, 333);
     const auto st = w.statistics();
-    if (st.messages_on_disk >= st.message_count) ::_exit(5);  // a chunk is being filled
+    if (st.messages_on_disk >= st.message_count) {
+      ::_exit(5);  // a chunk is being filled
+    }
     const std::uint64_t counts[2] = {st.messages_on_disk, st.chunk_count};
-    if (::write(fds[1], counts, sizeof counts) != sizeof counts) ::_exit(3);
+    if (::write(fds[1], counts, sizeof counts) != sizeof counts) {
+      ::_exit(3);
+    }
     ::raise(SIGKILL);
     ::_exit(4);
   }
@@ -669,7 +698,9 @@ TEST_F(McapWriterTest, BadPathThrowsWithPathAndErrnoText) {
     EXPECT_EQ(e.path(), path);
     EXPECT_EQ(e.error_number(), ENOENT);
     EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find(std::strerror(ENOENT)), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(std::generic_category().message(ENOENT)),
+              std::string::npos)
+        << e.what();
   }
   EXPECT_FALSE(w.is_open());
   EXPECT_THROW(w.write(1, 0, 0, 0, {}), std::logic_error);
@@ -677,7 +708,9 @@ TEST_F(McapWriterTest, BadPathThrowsWithPathAndErrnoText) {
 }
 
 TEST_F(McapWriterTest, DiskFullAtOpenThrows) {
-  if (::access("/dev/full", W_OK) != 0) GTEST_SKIP() << "no /dev/full";
+  if (::access("/dev/full", W_OK) != 0) {
+    GTEST_SKIP() << "no /dev/full";
+  }
   McapWriter w;
   try {
     w.open("/dev/full");
@@ -710,7 +743,9 @@ TEST_F(McapWriterTest, WriteErrorMidStreamThrowsAndKeepsCompleteChunks) {
       ::_exit(10);  // never full
     } catch (const McapError& e) {
       const bool named = std::string(e.what()).find(path) != std::string::npos;
-      if (e.error_number() != EFBIG || !named || w.is_open()) ::_exit(11);
+      if (e.error_number() != EFBIG || !named || w.is_open()) {
+        ::_exit(11);
+      }
     }
     try {
       w.write(1, 0, 0, 0, {});
