@@ -76,3 +76,6 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   speed_clearance_m: 0.6
   side_margin_m: 0.04      # braking governor in this mode: a sonar cone's return (anywhere
   beam_side_margin_m: 0.02 #   on its arc) and a narrow beam's (lidar: its bearing is exact)
+  memory_side_margin_m: 0.02 # ... and a memory cell fused from sonar cones
+  blocked_turn_to_way_s: 2.0 # governor blocks the way: turn towards the subgoal first (a gap is
+  blocked_aligned_rad: 0.4 #   entered straight) this long, unless facing it within this; then away

@@ -35,17 +35,22 @@ double fraction_for_free_travel(double free_m, const RobotLimits& limits,
 // Half-width of the band swept by the disc that a point must stay out of: the radius plus a
 // margin for how well the point's place is known. A sonar return (a cone) may come from
 // anywhere across its arc, so its margin is wider than a narrow beam's; a memory point was
-// fused from the scan's kind of readings (from cones if any reading has one).
+// fused from the scan's kind of readings: from cones if any reading has one (its own margin:
+// a fused cell is placed better than one cone's arc), else from beams.
 double band_of(const ObstaclePoint& o, const Perception& perception, const RobotLimits& limits,
                const CommandParams& params) noexcept {
-  const bool beam =
-      o.half_cone_rad == 0.0 && (o.reading != kMemoryPoint || !perception.cone_readings);
-  return limits.radius_m + (beam ? params.beam_side_margin_m : params.side_margin_m);
+  if (o.reading == kMemoryPoint) {
+    return limits.radius_m +
+           (perception.cone_readings ? params.memory_side_margin_m : params.beam_side_margin_m);
+  }
+  return limits.radius_m +
+         (o.half_cone_rad == 0.0 ? params.beam_side_margin_m : params.side_margin_m);
 }
 
 // The widest band of any point (for the cheap skip tests).
 double widest_band(const RobotLimits& limits, const CommandParams& params) noexcept {
-  return limits.radius_m + std::max(params.side_margin_m, params.beam_side_margin_m);
+  return limits.radius_m +
+         std::max({params.side_margin_m, params.beam_side_margin_m, params.memory_side_margin_m});
 }
 
 // reach(q, band) for every obstacle point that skip(o) keeps: the perceived point and, for a

@@ -54,6 +54,8 @@ bool pose_valid(const Pose2D& p) noexcept {
 // Below this braking speed fraction the way ahead counts as blocked.
 constexpr double kBlockedSpeedFraction = 0.05;
 constexpr double kBlockedMinSteering = 0.6;
+// mode navigator: a blocked spell ends when the governor allows this much again.
+constexpr double kUnblockedSpeedFraction = 0.5;
 
 // Blocked ahead, a balanced steering would leave the robot standing still (a deadlock the
 // planners' own rules cannot see): turn decisively, keeping the current turn direction,
@@ -74,6 +76,24 @@ double blocked_turn(double steering, const Perception& perception,
     sign = left <= right ? 1.0 : -1.0;  // fewer / farther points on the left: turn left
   }
   return sign * std::max(std::abs(steering), kBlockedMinSteering);
+}
+
+// mode navigator, blocked: towards the subgoal first (a gap is entered straight), for up to
+// blocked_turn_to_way_s of the spell, unless the robot already faces it within
+// blocked_aligned_rad; then away, as blocked_turn does in the other modes (it keeps turning
+// the way the robot turns, so a turn towards the subgoal that did not free the way goes on
+// past it).
+double navigator_blocked_turn(double steering, const Perception& perception, LocalState& state,
+                              const NavigatorParams& params, std::int64_t now_ns) noexcept {
+  if (state.blocked_since_ns < 0) state.blocked_since_ns = now_ns;
+  const double blocked_s =
+      (static_cast<double>(now_ns) - static_cast<double>(state.blocked_since_ns)) * 1e-9;
+  if (blocked_s >= 0.0 && blocked_s < params.blocked_turn_to_way_s &&
+      std::abs(perception.goal_angle_rad) > params.blocked_aligned_rad) {
+    return (perception.goal_angle_rad > 0.0 ? 1.0 : -1.0) *
+           std::max(std::abs(steering), kBlockedMinSteering);
+  }
+  return blocked_turn(steering, perception, state);
 }
 
 // A stop is immediate (the robot's own controller ramps it): no acceleration limit applies.
@@ -236,11 +256,18 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& any_st
   if (config_.mode == TrapMode::kNavigator) {
     braking_params.side_margin_m = config_.navigator.side_margin_m;
     braking_params.beam_side_margin_m = config_.navigator.beam_side_margin_m;
+    braking_params.memory_side_margin_m = config_.navigator.memory_side_margin_m;
   }
   const double braking = braking_speed_fraction(perception, input.limits, braking_params);
   plan_result.request.speed_fraction = std::min(plan_result.request.speed_fraction, braking);
   if (braking < kBlockedSpeedFraction) {
-    plan_result.request.steering = blocked_turn(plan_result.request.steering, perception, state);
+    plan_result.request.steering =
+        config_.mode == TrapMode::kNavigator && navigation.have_subgoal
+            ? navigator_blocked_turn(plan_result.request.steering, perception, state,
+                                     config_.navigator, now_ns)
+            : blocked_turn(plan_result.request.steering, perception, state);
+  } else if (braking >= kUnblockedSpeedFraction) {
+    state.blocked_since_ns = -1;
   }
   out.command =
       map_command(plan_result.request, input, state, config_.command, goal_distance_m, dt_s);

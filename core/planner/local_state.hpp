@@ -43,6 +43,8 @@ struct LocalMemory {
   std::int8_t escape_side = 0;  // +1 follow the boundary on the left, -1 on the right
   double escape_start_goal_distance_m = 0.0;
   std::int64_t escape_start_ns = 0;
+  // mode navigator: when the braking governor began blocking the way ahead (-1: it does not).
+  std::int64_t blocked_since_ns = -1;
   // Perception's per-reading bearings (24 bytes per reading, 6 kB).
   std::array<BearingMemo, kMaxReadings> bearings{};
 };

@@ -208,9 +208,10 @@ void ObstacleMemory::update(std::span<const RangeReading> readings, const Pose2D
       const double reach = hits ? range : std::min(range - (nothing ? 0.0 : res), clear_range_m_);
       if (!hits && reach <= 0.0) continue;
       const double half = std::clamp(0.5 * r.cone_width_rad, 0.0, 1.5);
-      // Sub-rays across the cone, at most one cell apart at the far end.
+      // Sub-rays across the cone, at most one cell apart at the far end; an odd number, so the
+      // axis (a hit's full weight) is one of them even where the arc spans less than a cell.
       const int rays =
-          half > 0.0 ? std::min(64, 1 + static_cast<int>(std::ceil(2.0 * half * reach / res))) : 1;
+          half > 0.0 ? std::min(63, 1 + 2 * static_cast<int>(std::ceil(half * reach / res))) : 1;
       const double mx = pose.x_m + c * r.mount_x_m - s * r.mount_y_m;
       const double my = pose.y_m + s * r.mount_x_m + c * r.mount_y_m;
       for (int q = 0; q < rays; ++q) {

@@ -262,6 +262,15 @@ std::vector<Field> fields() {
       real<&C::navigator, &NavigatorParams::beam_side_margin_m>(
           "navigator.beam_side_margin_m", "m", 0.0, 2.0,
           "... for narrow beams in this mode (command.beam_side_margin_m in the others)"),
+      real<&C::navigator, &NavigatorParams::memory_side_margin_m>(
+          "navigator.memory_side_margin_m", "m", 0.0, 2.0,
+          "... for memory points fused from sonar cones"),
+      real<&C::navigator, &NavigatorParams::blocked_turn_to_way_s>(
+          "navigator.blocked_turn_to_way_s", "s", 0.0, 60.0,
+          "way ahead blocked by the governor: turn towards the subgoal this long, then away"),
+      real<&C::navigator, &NavigatorParams::blocked_aligned_rad>(
+          "navigator.blocked_aligned_rad", "rad", 0.0, 3.1416,
+          "... unless the subgoal's bearing is already within this"),
   };
 }
 

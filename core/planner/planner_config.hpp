@@ -33,6 +33,9 @@ struct CommandParams {
   // ... for a narrow beam's point (no cone: its bearing is exact), and for the navigator's
   // memory points when the scan has no cones either (the memory was fused from beams).
   double beam_side_margin_m = 0.05;
+  // ... for the navigator's memory points when the scan has cones (set from the navigator's
+  // own key; no other mode has memory points).
+  double memory_side_margin_m = 0.05;
   double stop_margin_m = 0.03;  // stop this short of the point
 };
 
@@ -111,6 +114,14 @@ struct NavigatorParams {
   // found passable.
   double side_margin_m = 0.035;
   double beam_side_margin_m = 0.02;  // ... for narrow beams (command.beam_side_margin_m otherwise)
+  // ... for memory points fused from sonar cones: a cell is placed better than one cone's arc
+  // (several cones and viewpoints agree on it).
+  double memory_side_margin_m = 0.02;
+  // When the governor blocks the way ahead, the robot turns in place towards the subgoal first
+  // (for up to blocked_turn_to_way_s, unless already within blocked_aligned_rad of it): a gap
+  // is entered straight; only then does it turn away, as in the other modes.
+  double blocked_turn_to_way_s = 2.0;
+  double blocked_aligned_rad = 0.4;
 };
 
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.

@@ -78,6 +78,18 @@ TEST_F(Memory, ASonarMarksTheInnerArcAndFreesTheCone) {
   EXPECT_LT(memory.log_odds(at(1.0, 0.15)), 0.0) << "inside the cone: free";
 }
 
+TEST_F(Memory, ACloseSonarReturnIsMarkedToo) {
+  // Near the sensor a cone's arc spans less than a cell: its axis must still mark the cell
+  // (with sub-rays only at the two edges, whose weight is 0, nothing near would ever be an
+  // obstacle, and a dropout beside a wall then hides the wall from the governor).
+  RangeReading sonar = beam(0.0, 0.15);
+  sonar.cone_width_rad = 0.4363;  // 25 degrees
+  sonar.mount_x_m = 0.2;
+  const std::vector<RangeReading> scan{sonar};
+  for (int i = 0; i < 4; ++i) memory.update(scan, Pose2D{}, 0.1);
+  EXPECT_TRUE(memory.occupied(at(0.35, 0.0)));
+}
+
 TEST_F(Memory, ObstaclesFadeWhenUnseenAndTheWindowRolls) {
   const std::vector<RangeReading> hit{beam(0.0, 2.0)};
   for (int i = 0; i < 4; ++i) memory.update(hit, Pose2D{}, 0.1);
@@ -262,6 +274,58 @@ TEST_F(NavigatorStep, TheStateOwnsItsNavigationStateAndResetForgetsIt) {
     EXPECT_EQ(a.command.angular_radps, b.command.angular_radps) << i;
     EXPECT_EQ(a.diag.searches, b.diag.searches) << i;
   }
+}
+
+TEST_F(NavigatorStep, ABlockedRobotTurnsTowardsTheSubgoalFirstThenAway) {
+  // A wall ahead whose end is on the left: the way leads left, round the end, to the goal
+  // straight ahead. The governor stops 0.35 m short of a point, so the wall 0.3 m beyond the
+  // disc blocks the way ahead.
+  config.command.stop_margin_m = 0.35;
+  const std::vector<Segment> world{{{0.6, -3.0}, {0.6, 0.5}}};
+  const std::vector<RangeReading> scan = scan_at(world, Pose2D{});
+  PlannerInput in = make_input(kNoReadings, 4.0, 0.0, config);
+  in.readings = scan;
+  std::int64_t t = 0;
+  const auto step = [&](const Planner& p, LocalState& s) {
+    const PlannerOutput out = p.step(in, s, t);
+    t += kStepNs;
+    return out;
+  };
+  const auto remember_the_wall = [&](const Planner& p, LocalState& s) {
+    PlannerOutput out;
+    for (int i = 0; i < 20; ++i) out = step(p, s);
+    return out;
+  };
+  const std::unique_ptr<Planner> blocked = make_planner(config);
+  const auto robot = testing::local_state(*blocked);
+  PlannerOutput out = remember_the_wall(*blocked, *robot);
+  ASSERT_TRUE(out.diag.has_subgoal);
+  ASSERT_GT(std::atan2(out.diag.subgoal_y_m, out.diag.subgoal_x_m),
+            config.navigator.blocked_aligned_rad);
+  // The robot was turning right (away from the way) when the block began.
+  robot->last_command.angular_radps = -1.0;
+  robot->blocked_since_ns = -1;
+  out = step(*blocked, *robot);
+  EXPECT_EQ(out.command.linear_mps, 0.0) << "blocked";
+  EXPECT_GT(out.command.steering, 0.0) << "towards the subgoal, against the turn it was in";
+  // Still blocked after blocked_turn_to_way_s: it turns on the way it turns (away).
+  robot->last_command.angular_radps = -1.0;
+  robot->blocked_since_ns =
+      t - static_cast<std::int64_t>((config.navigator.blocked_turn_to_way_s + 0.1) * 1e9);
+  out = step(*blocked, *robot);
+  EXPECT_EQ(out.command.linear_mps, 0.0);
+  EXPECT_LT(out.command.steering, 0.0);
+
+  // Facing the subgoal already (within blocked_aligned_rad): the turn it is in goes on.
+  config.navigator.blocked_aligned_rad = 3.0;
+  const std::unique_ptr<Planner> aligned = make_planner(config);
+  const auto facing = testing::local_state(*aligned);
+  ASSERT_TRUE(remember_the_wall(*aligned, *facing).diag.has_subgoal);
+  facing->last_command.angular_radps = -1.0;
+  facing->blocked_since_ns = -1;
+  out = step(*aligned, *facing);
+  EXPECT_EQ(out.command.linear_mps, 0.0);
+  EXPECT_LT(out.command.steering, 0.0);
 }
 
 TEST_F(NavigatorStep, ZeroAllocationsOver10000Steps) {
