@@ -10,3 +10,12 @@ add_library(fuzzynav::record ALIAS fuzzynav_record)
 target_include_directories(fuzzynav_record PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
 target_link_libraries(fuzzynav_record PRIVATE PkgConfig::ZSTD ZLIB::ZLIB fuzzynav::options)
 set_target_properties(fuzzynav_record PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# Record/replay of planner cycles (issue 20): the MCAP reader, fuzzynav_msgs/msg/PlannerCycle
+# and the recorded planner configuration; fuzzynav-sim --record and fuzzynav-replay link it.
+add_library(fuzzynav_record_cycles STATIC mcap_reader.cpp planner_cycle.cpp recorded_config.cpp)
+add_library(fuzzynav::record_cycles ALIAS fuzzynav_record_cycles)
+target_include_directories(fuzzynav_record_cycles PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
+target_link_libraries(fuzzynav_record_cycles
+  PUBLIC fuzzynav::record fuzzynav::planner
+  PRIVATE PkgConfig::ZSTD ZLIB::ZLIB fuzzynav::options)

@@ -16,24 +16,12 @@
 #include <utility>
 #include <vector>
 
+#include "server/record/mcap_records.hpp"
+
 namespace fuzzynav::record {
 namespace {
 
-enum Opcode : std::uint8_t {
-  kHeader = 0x01,
-  kFooter = 0x02,
-  kSchema = 0x03,
-  kChannel = 0x04,
-  kMessage = 0x05,
-  kChunk = 0x06,
-  kMessageIndex = 0x07,
-  kChunkIndex = 0x08,
-  kStatistics = 0x0B,
-  kSummaryOffset = 0x0E,
-  kDataEnd = 0x0F,
-};
-
-constexpr std::array<std::uint8_t, 8> kMagic = {0x89, 'M', 'C', 'A', 'P', 0x30, '\r', '\n'};
+using namespace mcap;  // NOLINT(google-build-using-namespace): the opcodes
 
 using Bytes = std::vector<std::uint8_t>;
 
@@ -136,6 +124,11 @@ struct McapWriter::State {
   Bytes compressed, head, tail;  // reused buffers
 
   std::vector<ChunkIndex> chunk_indexes;
+  struct MetadataIndex {
+    std::uint64_t offset = 0, length = 0;
+    std::string name;
+  };
+  std::vector<MetadataIndex> metadata_indexes;
   McapStatistics stats;
   std::uint64_t start_time = 0, end_time = 0;
 
@@ -343,7 +336,7 @@ struct McapWriter::State {
       put(out, static_cast<std::uint16_t>(schemas.size()));
       put(out, static_cast<std::uint32_t>(channels.size()));
       put(out, std::uint32_t{0});  // attachments
-      put(out, std::uint32_t{0});  // metadata
+      put(out, static_cast<std::uint32_t>(metadata_indexes.size()));
       put(out, static_cast<std::uint32_t>(chunk_indexes.size()));
       put(out, start_time);
       put(out, end_time);
@@ -372,6 +365,15 @@ struct McapWriter::State {
         put_string(out, options.compression == McapCompression::zstd ? "zstd" : "");
         put(out, ci.compressed_size);
         put(out, ci.uncompressed_size);
+        end_record(out, at);
+      }
+    });
+    group(kMetadataIndex, [&] {
+      for (const auto& mi : metadata_indexes) {
+        const auto at = begin_record(out, kMetadataIndex);
+        put(out, mi.offset);
+        put(out, mi.length);
+        put_string(out, mi.name);
         end_record(out, at);
       }
     });
@@ -485,6 +487,25 @@ std::uint16_t McapWriter::add_channel(std::uint16_t schema_id, std::string_view 
   s_->stats.channel_count = id;
   s_->stats.bytes_on_disk = s_->offset;
   return id;
+}
+
+void McapWriter::add_metadata(std::string_view name, const Metadata& metadata) {
+  State::require_open(s_, "add_metadata");
+  Bytes out;
+  const auto at = begin_record(out, kMetadata);
+  put_string(out, name);
+  const std::size_t map_at = out.size();
+  put(out, std::uint32_t{0});
+  for (const auto& [key, value] : metadata) {
+    put_string(out, key);
+    put_string(out, value);
+  }
+  patch_u32(out, map_at, static_cast<std::uint32_t>(out.size() - map_at - 4));
+  end_record(out, at);
+  const std::uint64_t record_offset = s_->offset;
+  s_->write_all(out, true);
+  s_->metadata_indexes.push_back({record_offset, out.size(), std::string(name)});
+  s_->stats.bytes_on_disk = s_->offset;
 }
 
 void McapWriter::write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,

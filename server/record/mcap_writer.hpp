@@ -77,6 +77,9 @@ class McapWriter {
                             std::string_view message_encoding, const Metadata& metadata = {});
   void write(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
              std::uint64_t publish_time_ns, std::span<const std::uint8_t> data);
+  // A Metadata record (name and string pairs), written to the data section at once (outside
+  // any chunk) and listed by a Metadata Index in the summary.
+  void add_metadata(std::string_view name, const Metadata& metadata);
   // Ends the chunk being filled now (if any) and writes it: what was written so far survives
   // a crash.
   void flush();

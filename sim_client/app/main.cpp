@@ -1,7 +1,7 @@
 // fuzzynav-sim: run one episode, or bench many, against the planners of core/.
 //   fuzzynav-sim run --world FILE [--planner fuzzy|apf|vfh] [--mode paper|escape|navigator]
 //                    [--sensor ring16|lidarN] [--link inproc|dds] [--seed N] [--json OUT] [--svg
-//                    OUT]
+//                    OUT] [--record OUT.mcap]
 //   fuzzynav-sim bench --worlds DIR|FILE... [--planners fuzzy,apf,vfh] [--sensors ...]
 //                      [--jobs N] [--out DIR]
 #include <unistd.h>
@@ -18,6 +18,7 @@
 #include "sim_client/app/bench.hpp"
 #include "sim_client/app/sim_config.hpp"
 #include "sim_client/link/link.hpp"
+#include "sim_client/link/recording_link.hpp"
 #include "sim_client/report/episode_report.hpp"
 #include "sim_client/report/svg.hpp"
 
@@ -80,6 +81,7 @@ struct RunOptions {
   std::string json;
   std::string svg;
   std::string colour = "speed";
+  std::string record;  // MCAP file of every planner cycle (inproc only)
 };
 
 int run_command(const Common& common, const RunOptions& o) {
@@ -104,8 +106,12 @@ int run_command(const Common& common, const RunOptions& o) {
   std::unique_ptr<PlannerLink> link;
   if (o.link == "inproc") {
     planner = core::make_planner(pc);
-    link = make_inproc_link(*planner);
+    link = o.record.empty() ? make_inproc_link(*planner)
+                            : make_recording_inproc_link(*planner, pc, o.record, o.robot_id);
   } else {
+    if (!o.record.empty()) {
+      throw std::invalid_argument("--record needs --link inproc (the daemon records DDS runs)");
+    }
     DdsLinkOptions d;
     d.backend = o.backend;
     d.robot_id = o.robot_id;
@@ -268,6 +274,9 @@ int main(int argc, char** argv) {
   });
   run->add_option("--json", ro.json, "write the episode (with its path) as JSON");
   run->add_option("--svg", ro.svg, "draw the episode as SVG");
+  run->add_option(
+      "--record", ro.record,
+      "record every planner cycle to this MCAP file (inproc; fuzzynav-replay reads it)");
   run->add_option("--svg-colour", ro.colour, "path colour: speed | danger")
       ->check(CLI::IsMember({"speed", "danger"}));
 

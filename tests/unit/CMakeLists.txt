@@ -6,3 +6,8 @@ find_package(ZLIB REQUIRED)
 fuzzynav_add_gtest(NAME test_mcap_writer LABEL unit
   SOURCES mcap_writer_test.cpp
   LIBS fuzzynav::record PkgConfig::ZSTD_TEST ZLIB::ZLIB)
+# Record/replay of planner cycles (issue 20): PlannerCycle round trips, the MCAP reader, the
+# Metadata record, the replay's divergence report.
+fuzzynav_add_gtest(NAME test_planner_cycle LABEL unit
+  SOURCES planner_cycle_test.cpp
+  LIBS fuzzynav::replay fuzzynav::record_cycles)
