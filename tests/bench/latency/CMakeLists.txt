@@ -26,7 +26,7 @@ endif()
 
 add_executable(fuzzynav-bench
   main.cpp distribution.cpp report.cpp bench_env.cpp cyclictest.cpp daemon_timing.cpp
-  mode_loop.cpp mode_e2e.cpp mode_scale.cpp mode_soak.cpp)
+  mode_loop.cpp mode_e2e.cpp mode_fleet.cpp mode_scale.cpp mode_soak.cpp)
 target_include_directories(fuzzynav-bench PRIVATE ${FUZZYNAV_INCLUDE_ROOT})
 target_compile_definitions(fuzzynav-bench PRIVATE FUZZYNAV_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   ${_pong_defs})
@@ -58,8 +58,19 @@ endfunction()
 # negative) a non-zero figure, not n/a.
 fuzzynav_bench_smoke(loop "\\| 10 ms \\| median of 2 \\| verdict[^|]*\\|(  \\|)+ [0-9.]*[1-9]"
   loop --seconds 2 --periods-ms 10 --repeat 2)
-fuzzynav_bench_smoke(e2e "\\| fastdds \\| shm \\| median of 2 \\|  \\|  \\| -?[0-9.]*[1-9]"
-  e2e --backend fastdds --transports shm --samples 100 --repeat 2)
+# e2e: the event verdict row and, after it, the fleet-load verdict row (20 robots, a process of
+# their own: short), each with a non-zero median margin.
+fuzzynav_bench_smoke(e2e
+  "\\| fastdds \\| shm \\| median of 2 \\|  \\|  \\| -?[0-9.]*[1-9].*\\| fastdds \\| shm \\| fleet: median of 2 \\|  \\|  \\| -?[0-9.]*[1-9]"
+  e2e --backend fastdds --transports shm --samples 100 --repeat 2 --fleet-robots 20)
+# A stop ends the tool: SIGTERM 6 s into an e2e run with a fleet row (3,000 samples: the stop
+# lands in a path that is measuring); exit 0 on its own within 45 s, no process of the run
+# left (tests/bench/sigterm_smoke.sh).
+add_test(NAME bench_latency_e2e_sigterm_smoke
+  COMMAND bash ${PROJECT_SOURCE_DIR}/tests/bench/sigterm_smoke.sh $<TARGET_FILE:fuzzynav-bench>
+          e2e --backend fastdds --transports shm --samples 3000 --repeat 1 --fleet-robots 20)
+set_tests_properties(bench_latency_e2e_sigterm_smoke PROPERTIES LABELS bench-smoke TIMEOUT 120
+  RUN_SERIAL TRUE)
 # scale: the 4-robot window's row with all 4 active (its verdict may be "not clean" on a busy
 # CI machine; the smoke test checks the mode runs and measures, not the figure's value).
 fuzzynav_bench_smoke(scale "\\| 4 \\| 4 \\| [0-9]+ \\|"

@@ -2,12 +2,15 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <semaphore.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
+#include <cstdlib>
 #include <ctime>
 #include <filesystem>
 #include <fstream>
@@ -29,13 +32,42 @@ constexpr auto kOutboxRetryPause = std::chrono::microseconds(50);
 
 namespace {
 
+// After a stop request the tool winds down (each child gets SIGTERM, then SIGKILL after 5 s);
+// if it has not exited this long after the request, the stop watchdog ends the process.
+constexpr int kStopGraceS = 30;
+sem_t g_stop_sem;
+
 void on_stop_signal(int /*sig*/) {
   g_stop_requested.store(true);
+  (void)sem_post(&g_stop_sem);  // async-signal-safe
+}
+
+// A stop must end the tool even when its own threads cannot run: under SCHED_FIFO a thread
+// of the middleware that spins (see mode_fleet.cpp) starves every thread of its priority or
+// below on its CPU, the one that polls g_stop_requested included. This thread waits on the
+// semaphore at the highest FIFO priority it may have (SCHED_OTHER otherwise, which the kernel's
+// real-time throttling still lets run), and _exits the process if the tool has not stopped
+// within the grace time; the children die with it (PR_SET_PDEATHSIG).
+void stop_watchdog() {
+  (void)set_thread_fifo(sched_get_priority_max(SCHED_FIFO));
+  while (sem_wait(&g_stop_sem) != 0) {
+  }
+  const std::int64_t until = monotonic_ns() + std::int64_t{kStopGraceS} * 1'000'000'000;
+  timespec ts{};
+  ts.tv_sec = until / 1'000'000'000;
+  ts.tv_nsec = until % 1'000'000'000;
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+  std::fprintf(stderr, "fuzzynav-bench: still running %d s after the stop request: exiting\n",
+               kStopGraceS);
+  std::_Exit(128 + SIGTERM);
 }
 
 }  // namespace
 
 void install_stop_handler() {
+  (void)sem_init(&g_stop_sem, 0, 0);
+  std::thread(stop_watchdog).detach();
   struct sigaction sa {};
   sa.sa_handler = on_stop_signal;
   sigemptyset(&sa.sa_mask);

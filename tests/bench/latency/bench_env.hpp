@@ -50,6 +50,8 @@ struct BenchOptions {
   std::vector<std::string> transports;  // e2e: udp, shm (empty: both where possible)
   std::vector<double> periods_ms;       // loop: (empty: 10 and 1)
   int repeat = 5;                       // loop, e2e: complete runs per verdict (the median decides)
+  std::size_t fleet_robots = 500;       // e2e: robots of the fleet-load row; 0: no such row
+  double fleet_rate_hz = 20.0;          // e2e: their pose + sonar rate
 };
 
 // Everything the generated fuzzynavd.yaml sets.

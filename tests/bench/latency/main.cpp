@@ -3,6 +3,10 @@
 //   fuzzynav-bench loop|e2e|scale|memory|soak [--seconds S] [--json OUT] [--md OUT]
 //                  [--svg-dir DIR] [--backend fastdds|cyclonedds] ...
 //   fuzzynav-bench loop|e2e ... [--repeat N]
+//   fuzzynav-bench e2e ... [--samples N] [--transports udp|shm ...] [--fleet-robots N]
+//                  [--fleet-rate-hz R]
+// e2e adds a fleet-load row per setup: the event-mode reaction p99 of one robot while N other
+// robots (default 500; 0: no row) publish at R Hz (default 20) to the same daemon.
 // loop and e2e measure everything N times (default 5, 1..50), each run complete and
 // independent, and decide each verdict by the median of the N runs' figures, printing one row
 // per run and a verdict row with the median and the spread (min, max, every run's figure).
@@ -94,6 +98,13 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 97));
   e2e->add_option("--transports", o.transports, "udp and/or shm (default: both)")
       ->check(CLI::IsMember({"udp", "shm"}));
+  e2e->add_option("--fleet-robots", o.fleet_robots,
+                  "robots of the fleet-load row, publishing to the event-mode daemon while one "
+                  "more is probed (default 500; 0: no fleet row)")
+      ->check(CLI::Range(0, 100000));
+  e2e->add_option("--fleet-rate-hz", o.fleet_rate_hz,
+                  "pose + sonar rate of each fleet robot, Hz (default 20)")
+      ->check(CLI::Range(0.1, 1000.0));
   add_repeat(*e2e, o);
   modes["e2e"] = fuzzynav::bench::run_e2e;
 
@@ -151,6 +162,19 @@ int main(int argc, char** argv) {
   pong->add_option("--qos", pong_qos)->required();
   pong->add_option("--domain", o.domain_id)->required();
   pong->add_option("--prefix", pong_prefix);
+  // The fleet load of e2e's fleet row: a second process of the tool, not for direct use.
+  auto* fleet = app.add_subcommand("fleet", "")->group("");
+  std::string fleet_config;
+  std::string fleet_status;
+  int fleet_priority = 0;
+  fleet->add_option("--backend", o.backend)->check(CLI::IsMember({"fastdds", "cyclonedds"}));
+  fleet->add_option("--config", fleet_config)->required();
+  fleet->add_option("--status-file", fleet_status)->required();
+  fleet->add_option("--robots", o.fleet_robots)->check(CLI::Range(1, 100000));
+  fleet->add_option("--rate-hz", o.fleet_rate_hz)->check(CLI::Range(0.1, 1000.0));
+  fleet->add_option("--readings", o.readings)->check(CLI::Range(1, 256));
+  fleet->add_option("--seconds", o.seconds, "lifetime bound, s")->check(CLI::Range(1.0, 86400.0));
+  fleet->add_option("--fifo-priority", fleet_priority)->check(CLI::Range(0, 97));
 
   try {
     app.parse(argc, argv);
@@ -167,6 +191,9 @@ int main(int argc, char** argv) {
   try {
     if (o.mode == "pong") {
       return fuzzynav::bench::run_pong(o, pong_qos, pong_prefix);
+    }
+    if (o.mode == "fleet") {
+      return fuzzynav::bench::run_fleet_load(o, fleet_config, fleet_status, fleet_priority);
     }
     const Report report = modes.at(o.mode)(o);
     const std::string md = report.markdown();

@@ -17,6 +17,22 @@
 // run lost more than 0.1 % (losses count, never dropped). A run without a margin (NaN: a path
 // measured nothing) counts as +infinity. Each path gets a fresh DDS domain, the 9 ids from
 // --domain (or the pid's range) taken in turn.
+// Fleet load (--fleet-robots N, default 500; 0: no such row; --fleet-rate-hz R, default 20):
+// in every setup, once per repeat right after its raw/event pair, an event-mode daemon (the
+// event path's settings, robots.max_robots N + 4; Fast DDS: every endpoint's instance limit
+// raised as far, the probe's included; loop.period_s 1/R, as a daemon serving robots at R Hz
+// is set) serves N other robots publishing pose + sonar at R Hz with goals (a process of its
+// own, `fuzzynav-bench fleet`, SCHED_FIFO 10 below the measuring priority, on the client's CPUs,
+// its clock spreading the robots over 10 slices of the period), while the probing robot
+// measures with the event path's probe code (same loss and overtaken counting). Before
+// probing, the fleet's robots must be Active in the daemon's statuses (up to 20 s); the row reports
+// how many were, before and after, and the fleet clock's health (slices run / late / skipped, pairs
+// not queued, the rate reached). Its reference is the raw echo p99 of the same setup and run,
+// measured without the fleet: the fleet verdict row is the median over the repeats of (fleet
+// event p99 - raw p99) with its spread, against the same 30 us target, with the same 0.1 %
+// loss rule and every fleet robot Active in every run. It is a separate verdict line and
+// counts in targets_met like the event one (the issue asks the daemon to hold the target
+// under a fleet's load, not only to show the figure); the clock's health is shown, not judged.
 #include <pthread.h>
 #include <sched.h>
 #include <sys/prctl.h>
@@ -27,7 +43,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -48,6 +66,7 @@ constexpr double kMaxLostFraction = 0.001;      // 0.1 % of the measured probes
 constexpr std::size_t kWarmup = 100;            // at most; a short run warms up on a fifth
 constexpr std::int64_t kPeriodNs = 10'000'000;  // the daemon's period (event: its watchdog)
 constexpr int kDdsPriority = 70;
+constexpr std::int64_t kEchoTimeoutNs = 4 * kPeriodNs + 200'000'000;  // a probe's echo, at most
 // The raw echo's topics (<prefix>/sonar, <prefix>/cmd): beside the daemon's on one domain.
 constexpr const char* kRawPrefix =
     "fuzzynav_raw";  // below a soak's 75: a soak beside it keeps its inputs flowing
@@ -125,9 +144,32 @@ struct PathResult {
   std::string error;
 };
 
-// One run of one setup: raw, periodic and event, in that order.
+constexpr const char* kFleetPath = "fuzzynavd event, fleet load";
+constexpr std::size_t kFleetSlices = 10;  // the fleet's period in slices (phases spread)
+constexpr double kFleetActiveTimeoutS = 20.0;
+constexpr int kFleetPriorityBelow = 10;  // the fleet process: SCHED_FIFO this far below
+
+// The fleet-load row of one run: the event-mode probe while the fleet publishes.
+struct FleetRun {
+  PathResult probe;
+  std::size_t robots = 0;
+  std::size_t active = 0;        // fleet robots Active (newest status) when the probing began
+  std::size_t active_after = 0;  // ... when it ended
+  // The fleet's clock over the probing: slices run, slices late (the next one already due
+  // when a slice's publications were done), slots skipped, robots' pose + sonar pairs that
+  // could not be queued within their slice, and the rate the robots reached (Hz per robot).
+  std::uint64_t ticks = 0;
+  std::uint64_t late_ticks = 0;
+  std::uint64_t skipped_slots = 0;
+  std::uint64_t unqueued = 0;
+  double rate_hz = 0.0;
+  [[nodiscard]] bool all_active() const noexcept { return robots > 0 && active == robots; }
+};
+
+// One run of one setup: raw, periodic and event, in that order; the fleet row beside them.
 struct SetupRun {
   std::vector<PathResult> paths;
+  std::optional<FleetRun> fleet;
 };
 
 // DDS domain ids of one e2e invocation (auto_domain gives each pid 9 of them).
@@ -227,7 +269,6 @@ class Prober {
 
  private:
   static constexpr const char* kRobot = "bench_e2e";
-  static constexpr std::int64_t kEchoTimeoutNs = 4 * kPeriodNs + 200'000'000;
 
   // A measured probe without its echo: counted, and in the latency at the echo timeout.
   void lose(bool record, std::uint64_t& counter) {
@@ -363,6 +404,107 @@ std::pair<PathResult, PathResult> run_raw_and_event(const BenchOptions& options,
   return out;
 }
 
+// The event-mode daemon (room for the fleet, the probe and a few more) serving a fleet of
+// --fleet-robots robots at --fleet-rate-hz, while the probing robot measures as the event path
+// does. The fleet is a process of its own (`fuzzynav-bench fleet`, SCHED_OTHER, on the client's
+// CPUs): see mode_fleet.cpp for why it must not share the probe's process or priority.
+// Everything it starts stops on every way out; a failure is the row's error, not the run's.
+FleetRun run_fleet_event(const BenchOptions& options, const Setup& s, const WorkDir& dir,
+                         int domain, const CpuPlan& cpus, const std::string& tag,
+                         int fleet_priority) {
+  FleetRun out;
+  out.probe.name = kFleetPath;
+  const std::size_t n = options.fleet_robots;
+  out.robots = n;
+  const std::size_t slots = n + 4;
+  try {
+    const AffinityRestore restore{cpus};
+    // Fast DDS' default resource limits hold 10 instances: every endpoint gets room for all.
+    Setup fs = s;
+    if (s.backend == "fastdds") {
+      fs.qos_file = derived_fastdds_profiles(dir, s.transport == "udp", slots);
+    }
+    BenchOptions o = options;
+    o.backend = s.backend;
+    o.domain_id = domain;
+    DaemonSettings ds = daemon_settings(options, fs, "event");
+    ds.max_robots = slots;
+    // The watchdog period of a daemon serving robots at R Hz is 1/R (as the scale mode sets it):
+    // with the event path's 10 ms, every fleet robot would be stepped and commanded 5 times
+    // per scan at 20 Hz, a load no deployment of such a fleet has.
+    ds.period_s = 1.0 / options.fleet_rate_hz;
+    ds.budget_s = 0.8 * ds.period_s;
+    cpus.for_responder();
+    DaemonRun daemon(o, ds, dir, "e2e_" + tag + "_fleet");
+    // The fleet on the client's CPUs: tried on every CPU, it took the daemon's idle time
+    // at the price of the daemon's latency (p99 12.9 ms against 1.3 ms) and still stalled.
+    cpus.for_client();
+    // The fleet's lifetime is bounded too: discovery, activation and every probe timing out.
+    const double lifetime_s = 60.0 + kFleetActiveTimeoutS +
+                              static_cast<double>(options.samples + warmup_of(options.samples)) *
+                                  (static_cast<double>(kEchoTimeoutNs) / 1e9 + 0.01);
+    const std::string status_file = dir.file("fleet_" + tag + ".status");
+    std::filesystem::remove(status_file);
+    testing::ChildProcess fleet(
+        {self_dir() + "/fuzzynav-bench", "fleet", "--backend", s.backend, "--config",
+         daemon.config_path(), "--status-file", status_file, "--robots", std::to_string(n),
+         "--rate-hz", fmt_num(options.fleet_rate_hz, 3), "--readings",
+         std::to_string(options.readings), "--seconds", fmt_num(lifetime_s, 0), "--fifo-priority",
+         std::to_string(fleet_priority)},
+        testing::logs_at(dir.file("fleet_" + tag)));
+    transport::TransportOptions po = client_options(fs, domain);
+    po.max_robots = slots;  // its command reader takes the whole fleet's commands (one topic)
+    auto probe = transport::make_transport(po);
+    probe->start();
+    if (!wait_matched(*probe, 20.0)) {
+      out.probe.error = daemon_error(daemon, "event");
+      probe->stop();
+      return out;
+    }
+    // Every fleet robot Active in the daemon's statuses, up to the timeout (the fleet's own
+    // discovery included); the fleet process exiting early is its error.
+    const std::int64_t active_by =
+        monotonic_ns() + static_cast<std::int64_t>(kFleetActiveTimeoutS * 1e9);
+    std::optional<FleetLoadStatus> before;
+    while (!g_stop_requested.load() && fleet.running()) {
+      before = read_fleet_status(status_file);
+      if ((before && before->active == n) || monotonic_ns() >= active_by) {
+        break;
+      }
+      sleep_interruptible(0.2);
+    }
+    if (!fleet.running()) {
+      out.probe.error = "the fleet process exited early (log: " + dir.file("fleet_" + tag) +
+                        ".*): " + fleet.err().substr(0, 300);
+      probe->stop();
+      return out;
+    }
+    out.active = before ? before->active : 0;
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    before = read_fleet_status(status_file);
+    out.probe = measure(*probe, kFleetPath, options.samples, options.readings, 0, true);
+    std::this_thread::sleep_for(std::chrono::milliseconds(250));  // one more status line
+    const std::optional<FleetLoadStatus> after = read_fleet_status(status_file);
+    if (before && after) {
+      out.ticks = after->ticks - before->ticks;
+      out.late_ticks = after->late - before->late;
+      out.skipped_slots = after->skipped - before->skipped;
+      out.unqueued = after->unqueued - before->unqueued;
+      // Over the status lines' own interval (which spans the probing).
+      out.rate_hz = static_cast<double>(after->published - before->published) /
+                    static_cast<double>(n) /
+                    std::max(static_cast<double>(after->stamp_ns - before->stamp_ns) / 1e9, 1e-9);
+      out.active_after = after->active;
+    }
+    probe->stop();
+    fleet.kill_group();
+    (void)daemon.stop();
+  } catch (const std::exception& e) {
+    out.probe.error = std::string("fleet run failed: ") + e.what();
+  }
+  return out;
+}
+
 PathResult run_periodic(const BenchOptions& options, const Setup& s, const WorkDir& dir, int domain,
                         const CpuPlan& cpus, const std::string& tag) {
   const AffinityRestore restore{cpus};
@@ -441,6 +583,11 @@ Report run_e2e(const BenchOptions& options) {
       }
     }
   }
+  const bool with_fleet = options.fleet_robots > 0;
+  // The fleet process' threads: SCHED_FIFO below the measuring priority (which every thread of
+  // the bench, the pong and the daemon share), so the fleet keeps its rate against the host's
+  // other work but never delays the probe; SCHED_OTHER when the bench runs without FIFO.
+  const int fleet_priority = dds_fifo ? std::max(1, dds_priority - kFleetPriorityBelow) : 0;
   const int repeat = std::max(1, options.repeat);
   // Repeats outermost: each repeat measures every setup again (raw and event of a setup side
   // by side, probed alternately, as always), so a setup's runs are spread over the whole
@@ -461,6 +608,10 @@ Report run_e2e(const BenchOptions& options) {
       auto [raw, event] =
           run_raw_and_event(options, s, dir, base_domain + path_number++ % kDomains, cpus, tag);
       run.paths.push_back(std::move(raw));
+      if (with_fleet && !g_stop_requested.load()) {
+        run.fleet = run_fleet_event(options, s, dir, base_domain + path_number++ % kDomains, cpus,
+                                    tag, fleet_priority);
+      }
       run.paths.push_back(
           run_periodic(options, s, dir, base_domain + path_number++ % kDomains, cpus, tag));
       run.paths.push_back(std::move(event));
@@ -486,10 +637,32 @@ Report run_e2e(const BenchOptions& options) {
                   "to stamp p99 (us)",
                   "from stamp p50 (us)",
                   "from stamp p99 (us)"};
+  Table fl;
+  fl.title = "fleet load: fuzzynavd event serving " + std::to_string(options.fleet_robots) +
+             " other robots (pose + sonar at " + fmt_num(options.fleet_rate_hz) +
+             " Hz, goals set, phases spread over " + std::to_string(kFleetSlices) +
+             " slices of the period) while the probing robot measures as the event path does; "
+             "reference: the raw DDS echo p99 of the same setup and run, measured beside the "
+             "event path WITHOUT the fleet";
+  fl.header = {"backend",
+               "transport",
+               "run",
+               "fleet robots",
+               "active before / after",
+               "fleet rate (Hz)",
+               "clock slices / late / skipped",
+               "unqueued",
+               "raw p99, no fleet (us)",
+               "fleet event p99 (us)",
+               "margin (us)",
+               "lost (%)"};
   Table v;
   v.title =
       "target: event p99 <= raw p99 + 30 us, each with at most 0.1 % of probes lost; the "
-      "verdict is the median of the runs' margins, and no run may lose more than 0.1 %";
+      "verdict is the median of the runs' margins, and no run may lose more than 0.1 %" +
+      (with_fleet ? std::string("; the fleet row: the same target for the fleet event p99 - "
+                                "that run's raw p99 (no fleet), and every fleet robot Active")
+                  : std::string());
   v.header = {"backend",        "transport",   "run",      "raw p99 (us)",
               "event p99 (us)", "margin (us)", "lost (%)", "spread of the margins",
               "verdict"};
@@ -501,15 +674,29 @@ Report run_e2e(const BenchOptions& options) {
     const Setup& s = setups[i];
     std::vector<double> margins;
     double worst_lost = 0.0;
+    std::vector<double> fleet_margins;
+    double fleet_worst_lost = 0.0;
+    bool fleet_all_active = true;
     Json run_json = Json::array();
     for (std::size_t k = 0; k < runs[i].size(); ++k) {
       const std::string n = std::to_string(k + 1);
+      const std::optional<FleetRun>& fleet = runs[i][k].fleet;
       double raw_p99 = std::nan("");
       double event_p99 = std::nan("");
+      double fleet_p99 = std::nan("");
       double raw_lost = 1.0;
       double event_lost = 1.0;
+      double fleet_lost = 1.0;
       Json paths = Json::array();
+      std::vector<const PathResult*> measured;
       for (const PathResult& p : runs[i][k].paths) {
+        measured.push_back(&p);
+      }
+      if (fleet) {
+        measured.push_back(&fleet->probe);
+      }
+      for (const PathResult* pp : measured) {
+        const PathResult& p = *pp;
         const Percentiles pc = percentiles(p.latency);
         t.rows.push_back({s.backend, s.transport, n, p.name, std::to_string(pc.count),
                           std::to_string(p.lost), std::to_string(p.overtaken),
@@ -529,6 +716,9 @@ Report run_e2e(const BenchOptions& options) {
         } else if (p.name == "fuzzynavd event") {
           event_p99 = pc.p99_us;
           event_lost = p.lost_fraction();
+        } else if (p.name == kFleetPath) {
+          fleet_p99 = pc.p99_us;
+          fleet_lost = p.lost_fraction();
         }
         std::string stem = s.backend + "_" + s.transport + "_r" + n + "_" + p.name;
         std::replace(stem.begin(), stem.end(), ' ', '_');
@@ -558,6 +748,41 @@ Report run_e2e(const BenchOptions& options) {
       run["event_p99_us"] = event_p99;
       run["margin_us"] = margin;
       run["lost_fraction"] = lost;
+      if (fleet) {
+        // The fleet row's reference is this run's raw echo, measured without the fleet.
+        const double fleet_margin = fleet_p99 - raw_p99;
+        const double fl_lost = std::max(raw_lost, fleet_lost);
+        fleet_worst_lost = std::max(fleet_worst_lost, fl_lost);
+        fleet_all_active = fleet_all_active && fleet->all_active();
+        fleet_margins.push_back(fleet_margin);
+        fl.rows.push_back(
+            {s.backend, s.transport, n, std::to_string(fleet->robots),
+             std::to_string(fleet->active) + " / " + std::to_string(fleet->active_after),
+             fmt_num(fleet->rate_hz, 2),
+             std::to_string(fleet->ticks) + " / " + std::to_string(fleet->late_ticks) + " / " +
+                 std::to_string(fleet->skipped_slots),
+             std::to_string(fleet->unqueued), fmt_num(raw_p99), fmt_num(fleet_p99),
+             fmt_num(fleet_margin), fmt_num(100.0 * fl_lost)});
+        if (fleet->late_ticks > 0 || fleet->skipped_slots > 0 || fleet->unqueued > 0) {
+          report.notes.push_back(
+              s.backend + " " + s.transport + " run " + n + ": the fleet's clock fell behind (" +
+              std::to_string(fleet->late_ticks) + " late slices, " +
+              std::to_string(fleet->skipped_slots) + " skipped, " +
+              std::to_string(fleet->unqueued) +
+              " pose + sonar pairs unqueued): the load was lighter than nominal");
+        }
+        run["fleet_event_p99_us"] = fleet_p99;
+        run["fleet_margin_us"] = fleet_margin;
+        run["fleet_lost_fraction"] = fl_lost;
+        run["fleet_robots"] = static_cast<std::uint64_t>(fleet->robots);
+        run["fleet_active"] = static_cast<std::uint64_t>(fleet->active);
+        run["fleet_active_after"] = static_cast<std::uint64_t>(fleet->active_after);
+        run["fleet_rate_hz"] = fleet->rate_hz;
+        run["fleet_ticks"] = fleet->ticks;
+        run["fleet_late_ticks"] = fleet->late_ticks;
+        run["fleet_skipped_slots"] = fleet->skipped_slots;
+        run["fleet_unqueued"] = fleet->unqueued;
+      }
       run["paths"] = paths;
       run_json.push(run);
     }
@@ -578,16 +803,60 @@ Report run_e2e(const BenchOptions& options) {
     setup["worst_lost_fraction"] = worst_lost;
     setup["verdict"] = verdict;
     setup["target_met"] = met;
+    if (!fleet_margins.empty()) {
+      // A separate verdict, counted in targets_met like the event one.
+      const RunSpread fs = run_spread(fleet_margins);
+      const bool fleet_losses = fleet_worst_lost > kMaxLostFraction;
+      const bool fleet_met = std::isfinite(fs.median) && fs.median <= kTargetMarginUs &&
+                             !fleet_losses && fleet_all_active;
+      report.targets_met = report.targets_met && fleet_met;
+      const std::string fleet_verdict =
+          fleet_met
+              ? "met"
+              : (fleet_losses ? "NOT met (losses)"
+                              : (!fleet_all_active ? "NOT met (fleet not all active)" : "NOT met"));
+      v.rows.push_back({s.backend, s.transport,
+                        "fleet: median of " + std::to_string(fleet_margins.size()), "", "",
+                        fmt_num(fs.median), fmt_num(100.0 * fleet_worst_lost) + " (worst run)",
+                        fmt_spread(fs), fleet_verdict});
+      add_spread(setup, fs, "fleet_");
+      setup["fleet_worst_lost_fraction"] = fleet_worst_lost;
+      setup["fleet_all_active"] = fleet_all_active;
+      setup["fleet_verdict"] = fleet_verdict;
+      setup["fleet_target_met"] = fleet_met;
+    }
     per_setup.push(setup);
   }
   report.tables.push_back(t);
   report.tables.push_back(split);
+  if (with_fleet) {
+    report.tables.push_back(fl);
+  }
   report.tables.push_back(v);
   report.notes.push_back(
       "each run measures every path again (raw and event side by side); the verdict row's "
       "median margin decides, a run's lost (%) counts even when its margin is fine (the "
       "median row shows the worst run's), and a run without a margin (n/a) counts as "
       "+infinity, so it can only push the median towards NOT met");
+  if (with_fleet) {
+    report.notes.push_back(
+        "fleet load: the daemon (event mode, robots.max_robots " +
+        std::to_string(options.fleet_robots + 4) +
+        "; Fast DDS: every endpoint's resourceLimitsQos raised to as many instances, the probe's "
+        "too; loop.period_s 1 / fleet rate, its watchdog) serves the fleet from a process of its "
+        "own (fuzzynav-bench fleet: one robot-role participant, on the client's CPUs, " +
+        (fleet_priority > 0 ? "SCHED_FIFO " + std::to_string(fleet_priority) +
+                                  ", below the "
+                                  "measuring priority " +
+                                  std::to_string(dds_priority)
+                            : std::string("SCHED_OTHER")) +
+        "; in the probe's process Fast DDS 2.9.1's flow-controller thread livelocked on a "
+        "writer's try_lock under SCHED_FIFO)"
+        "; the fleet's commands reach the probe's command reader too (one keyed topic). Active "
+        "robots are counted from the daemon's statuses before and after the "
+        "probing; 'clock slices / late / skipped' and 'unqueued' are the fleet clock's health "
+        "over the probing (shown, not judged); the fleet verdict needs every fleet robot Active");
+  }
   if (dds_fifo) {
     leave_fifo();
   }
@@ -601,6 +870,10 @@ Report run_e2e(const BenchOptions& options) {
   j["responder_cpu"] = static_cast<std::int64_t>(cpus.responder_cpu());  // -1: unpinned
   j["max_lost_fraction"] = kMaxLostFraction;
   j["repeat"] = repeat;
+  j["fleet_robots"] = static_cast<std::uint64_t>(options.fleet_robots);
+  j["fleet_rate_hz"] = options.fleet_rate_hz;
+  j["fleet_slices"] = static_cast<std::uint64_t>(kFleetSlices);
+  j["fleet_sched_fifo_priority"] = fleet_priority;
   j["setups"] = per_setup;
   return report;
 }

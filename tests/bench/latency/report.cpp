@@ -89,16 +89,16 @@ Json to_json(const Percentiles& p) {
   return j;
 }
 
-void add_spread(Json& j, const RunSpread& s) {
-  j["median"] = s.median;
-  j["min"] = s.min;
-  j["max"] = s.max;
-  j["failed_runs"] = static_cast<std::uint64_t>(s.failed);
+void add_spread(Json& j, const RunSpread& s, const std::string& prefix) {
+  j[prefix + "median"] = s.median;
+  j[prefix + "min"] = s.min;
+  j[prefix + "max"] = s.max;
+  j[prefix + "failed_runs"] = static_cast<std::uint64_t>(s.failed);
   Json values = Json::array();
   for (const double v : s.values) {
     values.push(v);
   }
-  j["values"] = values;
+  j[prefix + "values"] = values;
 }
 
 std::string fmt_num(double v, int decimals) {

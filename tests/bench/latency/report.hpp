@@ -51,8 +51,9 @@ class Json {
 
 [[nodiscard]] Json to_json(const Percentiles& p);
 // A repeated measurement's spread as members of `j`: median, min, max (null where not finite),
-// failed_runs (NaN figures, counted as +infinity) and values (per run, in run order).
-void add_spread(Json& j, const RunSpread& s);
+// failed_runs (NaN figures, counted as +infinity) and values (per run, in run order), each
+// name after `prefix` (e2e's fleet row: "fleet_median", ...).
+void add_spread(Json& j, const RunSpread& s, const std::string& prefix = "");
 
 struct Table {
   std::string title;
