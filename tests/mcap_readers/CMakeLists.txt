@@ -3,7 +3,17 @@
 # versions pinned by package-lock.json), over files written by fuzzynav-mcap-sample: zstd,
 # uncompressed, and SIGKILLed mid-stream. Label readers (the release stage of deploy/test.sh
 # runs every label but system).
+# Also a recording of fuzzynav-sim run --record (issue 20), made by the fixture below and read
+# by check_recording.mjs.
+add_test(NAME mcap_readers_sim_recording
+  COMMAND $<TARGET_FILE:fuzzynav-sim> --config ${PROJECT_SOURCE_DIR}/config/sim.yaml run
+          --world ${PROJECT_SOURCE_DIR}/config/worlds/open_field.txt
+          --record ${CMAKE_CURRENT_BINARY_DIR}/sim_recording.mcap)
+set_tests_properties(mcap_readers_sim_recording PROPERTIES LABELS readers TIMEOUT 120
+  FIXTURES_SETUP mcap_sim_recording)
 add_test(NAME mcap_readers
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_readers.sh ${CMAKE_CURRENT_SOURCE_DIR}
-          ${CMAKE_CURRENT_BINARY_DIR}/node $<TARGET_FILE:fuzzynav-mcap-sample>)
-set_tests_properties(mcap_readers PROPERTIES LABELS readers TIMEOUT 300)
+          ${CMAKE_CURRENT_BINARY_DIR}/node $<TARGET_FILE:fuzzynav-mcap-sample>
+          ${CMAKE_CURRENT_BINARY_DIR}/sim_recording.mcap)
+set_tests_properties(mcap_readers PROPERTIES LABELS readers TIMEOUT 300
+  FIXTURES_REQUIRED mcap_sim_recording)

@@ -9,14 +9,14 @@
 // exits 1 with the reasons when any check fails.
 import { spawnSync } from "node:child_process";
 import { mkdirSync, readFileSync } from "node:fs";
-import { open } from "node:fs/promises";
 import path from "node:path";
 import { parseArgs } from "node:util";
 
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { parse as parseMsgDefinition } from "@foxglove/rosmsg";
 import { MessageReader } from "@foxglove/rosmsg2-serialization";
-import { decompress as zstdDecompress } from "fzstd";
+
+import { check, decompressHandlers, fileReadable, tally } from "./common.mjs";
 
 const { values: args } = parseArgs({
   options: { sample: { type: "string" }, workdir: { type: "string" } },
@@ -26,21 +26,6 @@ if (!args.sample || !args.workdir) {
   process.exit(2);
 }
 mkdirSync(args.workdir, { recursive: true });
-
-let failures = 0;
-let checks = 0;
-function check(ok, what) {
-  checks += 1;
-  if (!ok) {
-    failures += 1;
-    if (failures <= 40) console.error(`FAIL: ${what}`);
-    if (failures === 41) console.error("FAIL: ... (further failures counted, not printed)");
-  }
-}
-
-const decompressHandlers = {
-  zstd: (buffer, size) => zstdDecompress(buffer, new Uint8Array(Number(size))),
-};
 
 // --- what fuzzynav-mcap-sample writes ----------------------------------------------------------
 const kStartNs = 1_700_000_000_000_000_000n;
@@ -190,22 +175,6 @@ function runSample(file, extra) {
            stderr: r.stderr };
 }
 
-// A random-access readable over a file, as McapIndexedReader wants it.
-async function fileReadable(file) {
-  const handle = await open(file, "r");
-  const { size } = await handle.stat();
-  return {
-    handle,
-    size: async () => BigInt(size),
-    read: async (offset, length) => {
-      const buffer = new Uint8Array(Number(length));
-      const { bytesRead } = await handle.read(buffer, 0, buffer.length, Number(offset));
-      if (bytesRead !== buffer.length) throw new Error(`short read at ${offset}`);
-      return buffer;
-    },
-  };
-}
-
 async function indexedRead(label, file, summary) {
   const readable = await fileReadable(file);
   try {
@@ -316,5 +285,5 @@ try {
 } catch (e) {
   check(false, `exception: ${e.stack ?? e}`);
 }
-console.log(`${checks - failures} passed, ${failures} failed`);
-process.exit(failures === 0 ? 0 : 1);
+console.log(`${tally.checks - tally.failures} passed, ${tally.failures} failed`);
+process.exit(tally.failures === 0 ? 0 : 1);

@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # ctest mcap_readers (label readers; deploy/test.sh's release stage runs it): the independent
 # MCAP readers of check.mjs over files that fuzzynav-mcap-sample writes.
-# Usage: run_readers.sh SOURCE_DIR WORK_DIR SAMPLE_TOOL
+# Usage: run_readers.sh SOURCE_DIR WORK_DIR SAMPLE_TOOL [RECORDING]
+# RECORDING: a file of fuzzynav-sim run --record, read by check_recording.mjs too (issue 20).
 # The packages pinned by package-lock.json are installed into WORK_DIR (in the build folder,
 # never the source tree): `npm ci --offline` from npm's cache when it has them, else `npm ci`
 # from the registry; nothing is reinstalled while the lock file is unchanged.
 set -euo pipefail
-src=$1 work=$2 sample=$3
+src=$1 work=$2 sample=$3 recording=${4:-}
 
 for tool in node npm; do
   command -v "$tool" >/dev/null || { echo "mcap_readers: $tool not found (Node.js >= 20 needed)" >&2; exit 1; }
@@ -18,7 +19,8 @@ if ((major < 20)); then
 fi
 
 mkdir -p "$work"
-cp "$src/package.json" "$src/package-lock.json" "$src/check.mjs" "$work/"
+cp "$src/package.json" "$src/package-lock.json" "$src/check.mjs" "$src/check_recording.mjs" \
+  "$src/common.mjs" "$work/"
 cd "$work"
 stamp=node_modules/.fuzzynav-package-lock.json
 if ! cmp -s package-lock.json "$stamp" 2>/dev/null; then
@@ -29,4 +31,8 @@ if ! cmp -s package-lock.json "$stamp" 2>/dev/null; then
   cp package-lock.json "$stamp"
 fi
 echo "mcap_readers: $(node --version), $(npm ls --depth=0 2>/dev/null | tail -n +2 | tr -s ' \n' ' ')"
-exec node check.mjs --sample "$sample" --workdir "$work/files"
+if [[ -z $recording ]]; then
+  exec node check.mjs --sample "$sample" --workdir "$work/files"
+fi
+node check.mjs --sample "$sample" --workdir "$work/files"
+exec node check_recording.mjs --file "$recording"
