@@ -22,6 +22,30 @@ std::string fixed(double v, int digits) {
   return buf.data();
 }
 
+// Text for SVG: &, <, > and " escaped.
+std::string xml_escaped(const std::string& s) {
+  std::string out;
+  for (char ch : s) {
+    switch (ch) {
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += ch;
+    }
+  }
+  return out;
+}
+
 std::string command_text(const core::Command& c, core::PlannerStatus s) {
   return "linear " + number(c.linear_mps) + ", angular " + number(c.angular_radps) + ", steering " +
          number(c.steering) + ", status " + std::string(core::to_string(s));
@@ -143,7 +167,8 @@ void write_svg(std::ostream& out, const std::string& file, const ReplayResult& r
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << kLeft << "\" y=\"20\">fuzzynav-replay " << file << ": recorded (blue) vs"
+      << "<text x=\"" << kLeft << "\" y=\"20\">fuzzynav-replay " << xml_escaped(file)
+      << ": recorded (blue) vs"
       << " replayed (red), " << r.differing << " of " << r.cycles.size()
       << " cycles differ</text>\n";
   const auto trace = [&](double top, double scale, const char* label, auto value) {
