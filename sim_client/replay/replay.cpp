@@ -7,6 +7,8 @@
 #include <map>
 #include <memory>
 
+#include "core/util/xml_escape.hpp"
+
 namespace fuzzynav::replay {
 namespace {
 
@@ -20,30 +22,6 @@ std::string fixed(double v, int digits) {
   std::array<char, 64> buf{};
   std::snprintf(buf.data(), buf.size(), "%.*f", digits, v);
   return buf.data();
-}
-
-// Text for SVG: &, <, > and " escaped.
-std::string xml_escaped(const std::string& s) {
-  std::string out;
-  for (char ch : s) {
-    switch (ch) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += ch;
-    }
-  }
-  return out;
 }
 
 std::string command_text(const core::Command& c, core::PlannerStatus s) {
@@ -167,7 +145,7 @@ void write_svg(std::ostream& out, const std::string& file, const ReplayResult& r
   out << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << kW << "\" height=\"" << height
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << kLeft << "\" y=\"20\">fuzzynav-replay " << xml_escaped(file)
+      << "<text x=\"" << kLeft << "\" y=\"20\">fuzzynav-replay " << core::util::xml_escape(file)
       << ": recorded (blue) vs"
       << " replayed (red), " << r.differing << " of " << r.cycles.size()
       << " cycles differ</text>\n";
