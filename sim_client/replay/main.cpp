@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
   const replay::ReplayResult r = replay::replay(rec.cycles, *planner);
   const std::string holds = rec.complete ? std::string()
                                          : " (the file ends early: " + std::to_string(rec.chunks) +
-                                               " complete chunks, no summary)";
+                                               " complete chunk(s), no summary)";
   if (!report.empty() && !write_output(report, [&](std::ostream& o) {
         replay::write_markdown(o, file, config_label, r);
       })) {

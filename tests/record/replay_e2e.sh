@@ -2,8 +2,8 @@
 # ctest replay_e2e (label replay, issue 20): fuzzynav-sim run --record, then fuzzynav-replay over
 # the file: with the recorded configuration (exit 0, bit-identical), with a changed
 # planner.yaml (command.turn_slowdown; exit 0, differences reported, --report and --svg
-# written), with the shipped rules folder (exit 0, nothing differs), over a corrupted, a cut
-# and a missing file (exit 2,
+# written), with the shipped rules folder (exit 0, nothing differs), over a file cut after its
+# last complete chunk (exit 0, every cycle), and a corrupted, a cut and a missing file (exit 2,
 # "FILE: what").
 # Usage: replay_e2e.sh SOURCE_DIR WORK_DIR FUZZYNAV_SIM FUZZYNAV_REPLAY
 set -euo pipefail
@@ -51,6 +51,15 @@ grep -q "^$work/corrupt.mcap: " "$work/out" || fail "no 'FILE: what' for the cor
 head -c $((size / 2)) "$work/run.mcap" >"$work/cut.mcap"
 expect 2 "$replay" "$work/cut.mcap"
 grep -q "^$work/cut.mcap: .*truncated" "$work/out" || fail "no 'FILE: ... truncated' for the cut file"
+
+# Cut where a killed writer leaves it, after the last complete chunk and its message indexes
+# (before DataEnd, 13 bytes, at the footer's summary_start): every cycle replays, the summary
+# says the file ends early.
+summary_start=$(od -An -t u8 -j $((size - 28)) -N 8 "$work/run.mcap" | tr -d ' ')
+head -c $((summary_start - 13)) "$work/run.mcap" >"$work/killed.mcap"
+expect 0 "$replay" "$work/killed.mcap"
+grep -q "every command bit-identical (the file ends early: 1 complete chunk(s)" "$work/out" ||
+  fail "the file cut after its chunk should replay with a note"
 
 expect 2 "$replay" "$work/missing.mcap"
 echo "replay_e2e: ok"
