@@ -1,5 +1,6 @@
 #include "core/params/yaml_loader.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -50,6 +51,30 @@ ConfigError::ConfigError(std::string file, int line, std::string key, std::strin
       line_(line),
       key_(std::move(key)),
       reason_(std::move(reason)) {}
+
+std::vector<std::string> id_list(const ParamValues& values, const std::string& key,
+                                 const std::function<std::string(const std::string&)>& problem) {
+  const YAML::Node node = values.section(key);
+  std::vector<std::string> ids;
+  if (!node || node.IsNull()) {
+    return ids;
+  }
+  if (!node.IsSequence()) {
+    values.fail(key, "must be a list of robot ids, e.g. [robot1, robot2]");
+  }
+  for (const YAML::Node& item : node) {
+    const std::string id = item.IsScalar() ? item.Scalar() : std::string();
+    std::string why = item.IsScalar() ? problem(id) : "not a robot id";
+    if (why.empty() && std::find(ids.begin(), ids.end(), id) != ids.end()) {
+      why = "robot id '" + id + "' is listed twice";
+    }
+    if (!why.empty()) {
+      throw ConfigError(values.file(), line_of(item), key, why);
+    }
+    ids.push_back(id);
+  }
+  return ids;
+}
 
 int line_of(const YAML::Node& node) noexcept {
   if (!node.IsDefined()) return 0;

@@ -5,9 +5,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/params/config_error.hpp"
 #include "core/params/schema.hpp"
@@ -68,5 +70,11 @@ std::string parent_dir(const std::string& path);
 
 // Line (1-based) of a YAML node, 0 when it has no mark.
 int line_of(const YAML::Node& node) noexcept;
+
+// A section key (kSection) holding a YAML list of distinct ids, e.g. [robot1, robot2]; absent
+// or null: none. `problem(id)` says why an id is refused ("" when it is fine); a non-scalar
+// item, a repeated id or a refused one is a ConfigError at the item's line.
+std::vector<std::string> id_list(const ParamValues& values, const std::string& key,
+                                 const std::function<std::string(const std::string&)>& problem);
 
 }  // namespace fuzzynav::core::params

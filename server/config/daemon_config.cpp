@@ -1,11 +1,13 @@
 #include "server/config/daemon_config.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
 #include "core/params/config_error.hpp"
 #include "core/params/yaml_loader.hpp"
 #include "core/planner/planner_factory.hpp"
+#include "server/realtime/id_index.hpp"
 #include "server/transport/config_search.hpp"
 #include "server/transport/transport_config.hpp"
 
@@ -67,6 +69,28 @@ params::Schema build_schema() {
   s.add(choice("logging.level", {"trace", "debug", "info", "warn", "error"}, "info", "log level"));
   s.add(real("logging.rate_limit_s", "s", 0.0, 3600.0, 1.0,
              "at most one message per event kind per interval"));
+  s.add(boolean("record.enabled", false,
+                "record every cycle of the recorded robots to MCAP files (fuzzynav-replay)"));
+  s.add(path("record.directory", "/var/lib/fuzzynav/recordings",
+             "folder of the recordings (created if missing; relative to this file's folder)"));
+  s.add(
+      section("record.robots", "robot ids to record, e.g. [robot1, robot2]; absent: every robot"));
+  s.add(real("record.max_file_size_mb", "MiB", 1.0, 65536.0, 256.0,
+             "a new file when the current one reaches this size"));
+  s.add(real("record.max_file_age_s", "s", 1.0, 604800.0, 3600.0,
+             "a new file when the current one is this old"));
+  s.add(real("record.max_total_mb", "MiB", 2.0, 1.0e8, 4096.0,
+             "the oldest recordings of the folder are deleted to keep their total below this "
+             "(at least twice max_file_size_mb)"));
+  s.add(real("record.queue_mb", "MiB", 1.0, 4096.0, 16.0,
+             "control thread -> writer queue (allocated at start); a full queue drops the "
+             "cycle and counts it in the robot's status (records_dropped)"));
+  s.add(choice("record.compression", {"zstd", "none"}, "zstd", "chunk compression"));
+  s.add(integer("record.chunk_kb", "KiB", 16, 65536, 1024,
+                "a chunk is written when its records reach this size"));
+  s.add(real("record.flush_period_s", "s", 0.05, 60.0, 1.0,
+             "the chunk being filled is written at least this often: what a killed daemon "
+             "loses at most"));
   transport::add_transport_params(s);
   return s;
 }
@@ -82,6 +106,47 @@ core::PlannerKind kind_from(const std::string& name, core::PlannerKind fallback)
     return core::PlannerKind::kVfh;
   }
   return fallback;
+}
+
+// record.robots: a YAML list of distinct robot ids (absent or empty: every robot).
+std::vector<std::string> record_robots(const params::ParamValues& values) {
+  return params::id_list(values, "record.robots", [](const std::string& id) {
+    if (id.empty()) {
+      return std::string("not a robot id");
+    }
+    if (id.size() > realtime::kMaxRobotIdLength) {
+      return "robot id '" + id + "' is longer than " + std::to_string(realtime::kMaxRobotIdLength) +
+             " characters";
+    }
+    return std::string();
+  });
+}
+
+std::uint64_t mib(double v) {
+  return static_cast<std::uint64_t>(std::llround(v * 1024.0 * 1024.0));
+}
+
+RecordConfig record_config(const params::ParamValues& v) {
+  RecordConfig c;
+  c.enabled = v.boolean("record.enabled");
+  record::RecorderOptions& r = c.options;
+  r.directory = v.text("record.directory");  // a path key: resolved against the file's folder
+  r.robots = record_robots(v);
+  r.max_file_bytes = mib(v.real("record.max_file_size_mb"));
+  r.max_file_age_ns = to_ns(v.real("record.max_file_age_s"));
+  r.max_total_bytes = mib(v.real("record.max_total_mb"));
+  if (r.max_total_bytes < 2 * r.max_file_bytes) {
+    v.fail("record.max_total_mb", "must be at least twice record.max_file_size_mb");
+  }
+  r.queue_bytes = static_cast<std::size_t>(mib(v.real("record.queue_mb")));
+  r.compression = v.text("record.compression") == "zstd" ? record::McapCompression::zstd
+                                                         : record::McapCompression::none;
+  r.chunk_bytes = static_cast<std::size_t>(v.integer("record.chunk_kb")) * 1024;
+  if (r.chunk_bytes > r.max_file_bytes) {
+    v.fail("record.chunk_kb", "must not exceed record.max_file_size_mb");
+  }
+  r.flush_period_ns = to_ns(v.real("record.flush_period_s"));
+  return c;
 }
 
 }  // namespace
@@ -125,6 +190,7 @@ DaemonConfig load_daemon_config(const std::string& path, const std::string& back
   c.realtime.lock_memory = v.boolean("realtime.mlockall");
   c.logging.level = v.text("logging.level");
   c.logging.rate_limit_ns = to_ns(v.real("logging.rate_limit_s"));
+  c.record = record_config(v);
 
   c.transport = transport::transport_options_from(v, transport::Role::kService, backend_override);
   c.transport.max_robots = c.robots.max_robots;

@@ -6,10 +6,12 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "core/params/schema.hpp"
 #include "core/planner/planner.hpp"
 #include "core/planner/planner_config.hpp"
+#include "server/record/recorder_options.hpp"
 #include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::config {
@@ -49,6 +51,13 @@ struct LoggingConfig {
   std::int64_t rate_limit_ns = 1'000'000'000;  // one message per kind per this interval
 };
 
+// record: (issue 20) every recorded robot's cycles to rotating MCAP files (server/record).
+struct RecordConfig {
+  bool enabled = false;
+  record::RecorderOptions options;  // directory /var/lib/fuzzynav/recordings by default
+  friend bool operator==(const RecordConfig&, const RecordConfig&) = default;
+};
+
 struct DaemonConfig {
   std::string source_file;
   LoopConfig loop;
@@ -56,6 +65,7 @@ struct DaemonConfig {
   RobotsConfig robots;
   RealtimeConfig realtime;
   LoggingConfig logging;
+  RecordConfig record;
   transport::TransportOptions transport;
   std::string planner_file;  // resolved path of the planner YAML
   core::PlannerConfig planner;

@@ -205,16 +205,23 @@ void ControlLoop::adopt_offered_config() noexcept {
   active_ = next->config;
   offered_.store(nullptr, std::memory_order_release);
   stats_.add(&LoopStats::config_swaps);
+  ++config_generation_;
+  for (RobotContext& r : robots_) {
+    r.pending_calls |= record::kCallFreshState;  // every slot's state is the offer's, fresh
+  }
   emit(robots_.size(), {.kind = LoopEventKind::kConfigSwapped});
 }
 
 void ControlLoop::adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
                              std::int64_t now_ns) noexcept {
+  const auto fresh = static_cast<std::uint8_t>(r.pending_calls & record::kCallFreshState);
   r = RobotContext{};
   planner().reset(planner_state(slot));
   r.slot_state = state;
   r.id = inbox_.robots().id(slot);  // stable: the slot is live and only we release it
   r.adopted_ns = now_ns;
+  r.recorded = recorder_ != nullptr && recorder_->records(r.id.view());
+  r.pending_calls = static_cast<std::uint8_t>(fresh | record::kCallReset);
 }
 
 bool ControlLoop::owns(std::size_t slot, const RobotContext& r) const noexcept {
@@ -223,7 +230,9 @@ bool ControlLoop::owns(std::size_t slot, const RobotContext& r) const noexcept {
 
 void ControlLoop::forget_robot(std::size_t slot, RobotContext& r) noexcept {
   inbox_.release_robot(slot);
+  const auto fresh = static_cast<std::uint8_t>(r.pending_calls & record::kCallFreshState);
   r = RobotContext{};
+  r.pending_calls = fresh;
 }
 
 void ControlLoop::evict_for_newcomers(std::int64_t now_ns) noexcept {
@@ -320,6 +329,7 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
     if (fault == InputFault::kNone) {
       r.goal = g->goal;
       planner().new_goal(planner_state(slot), r.goal, now_ns);  // progress is measured per goal
+      r.pending_calls |= record::kCallNewGoal;
       emit(slot, {.kind = LoopEventKind::kGoalSet, .stamp_ns = now_ns, .goal = g->goal});
     } else {
       invalid_sample(slot, r, InputKind::kGoal, fault, now_ns);
@@ -404,6 +414,7 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
                                                               ? core::PlannerStatus::kInvalidInput
                                                               : core::PlannerStatus::kNoGoal);
     publish_command(slot, r, {}, state, true, now_ns);
+    record_cycle(r, now_ns, record::kCallStopped, sonar_stale || pose_stale, state, true, {});
     return;
   }
 
@@ -430,6 +441,43 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
     }
   }
   publish_command(slot, r, command, state, safe_stop, now_ns);
+  record_cycle(r, now_ns, record::kCallStep, false, state, safe_stop, command);
+}
+
+void ControlLoop::record_cycle(RobotContext& r, std::int64_t now_ns, std::uint8_t call,
+                               bool inputs_stale, RobotState state, bool safe_stop,
+                               const core::Command& sent) noexcept {
+  if (recorder_ == nullptr || !r.recorded) {
+    return;
+  }
+  r.pending_calls |= call;
+  record::CycleFrame f;
+  f.now_ns = now_ns;
+  f.config_generation = config_generation_;
+  f.dropped_before = r.dropped_since_frame;
+  f.planner_calls = r.pending_calls;
+  f.robot_state = static_cast<std::uint8_t>(state);
+  f.safe_stop = safe_stop;
+  f.inputs_stale = inputs_stale;
+  f.set_robot_id(r.id.view());
+  f.pose = r.pose;
+  f.linear_mps = r.linear_mps;
+  f.angular_radps = r.angular_radps;
+  f.goal = r.goal;
+  f.limits = active_->config.planner.limits;
+  f.sent = sent;
+  f.output = r.last_output;
+  if (record::push_cycle(recorder_->ring(), f,
+                         std::span<const core::RangeReading>(r.readings.data(), r.reading_count))) {
+    r.pending_calls = 0;
+    r.dropped_since_frame = 0;
+  } else {
+    // The calls that set up the state (fresh, reset, new goal) go with the next frame.
+    r.pending_calls &= static_cast<std::uint8_t>(~(record::kCallStopped | record::kCallStep));
+    ++r.dropped_since_frame;
+    ++r.records_dropped;
+    stats_.add(&LoopStats::records_dropped);
+  }
 }
 
 void ControlLoop::publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
@@ -485,6 +533,7 @@ void ControlLoop::publish_status(std::size_t /*slot*/, RobotContext& r,
                       tc.deadline_missed[transport::index(transport::Topic::kPose)];
   s.liveliness_lost = tc.liveliness_lost + tc.liveliness_changed;
   s.commands = r.commands;
+  s.records_dropped = r.records_dropped;
   s.compute = summary(compute_);
   s.lateness = summary(lateness_);
   s.latency = summary(r.latency);

@@ -26,6 +26,8 @@
 #include "server/realtime/counters.hpp"
 #include "server/realtime/doorbell.hpp"
 #include "server/realtime/spsc_queue.hpp"
+#include "server/record/cycle_frame.hpp"
+#include "server/record/recorder.hpp"
 #include "server/transport/inbox.hpp"
 #include "server/transport/outbox.hpp"
 
@@ -112,6 +114,12 @@ struct RobotContext {
   std::int64_t next_status_ns = 0;
   transport::ErrorText last_error;
   TimingHistogram latency;  // sonar receive -> command hand-off
+  // Recording (record:): whether this robot is recorded, the planner calls made since its
+  // last recorded cycle (record::kCall*), and its cycles the recorder's full queue refused.
+  bool recorded = false;
+  std::uint8_t pending_calls = 0;
+  std::uint32_t dropped_since_frame = 0;
+  std::uint64_t records_dropped = 0;
 };
 
 // The loop's timing between two marks (ControlLoop::request_mark).
@@ -140,6 +148,7 @@ struct LoopStats {
   std::uint64_t robots_refused = 0;   // table full and nobody stale: the newcomer waits
   std::uint64_t seq_repeats = 0;      // sonar or pose samples repeating their seq: not taken in
   std::uint64_t seq_regressions = 0;  // seq went backwards: counted, taken as a restart
+  std::uint64_t records_dropped = 0;  // recorded cycles the recorder's full queue refused
 };
 
 class ControlLoop {
@@ -150,6 +159,9 @@ class ControlLoop {
   ControlLoop(const config::LoadedConfig& initial, transport::Inbox& inbox,
               transport::Outbox& outbox);
   ~ControlLoop();
+  // Records every cycle of the robots `recorder` records (its ring: never waits). Before run()
+  // (not thread-safe); nullptr: no recording. The recorder must outlive the loop's run.
+  void set_recorder(record::Recorder* recorder) noexcept { recorder_ = recorder; }
   ControlLoop(const ControlLoop&) = delete;
   ControlLoop& operator=(const ControlLoop&) = delete;
 
@@ -222,6 +234,10 @@ class ControlLoop {
   void publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
                        transport::RobotState state, bool safe_stop, std::int64_t now_ns) noexcept;
   void publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
+  // Hands the cycle of a recorded robot to the recorder: `call` is kCallStep or kCallStopped.
+  void record_cycle(RobotContext& r, std::int64_t now_ns, std::uint8_t call, bool inputs_stale,
+                    transport::RobotState state, bool safe_stop,
+                    const core::Command& sent) noexcept;
   void adopt_slot(std::size_t slot, RobotContext& r, std::uint32_t state,
                   std::int64_t now_ns) noexcept;
   void forget_robot(std::size_t slot, RobotContext& r) noexcept;
@@ -272,6 +288,8 @@ class ControlLoop {
 
   realtime::Counters<LoopStats> stats_;
   std::uint64_t seen_refusals_ = 0;
+  record::Recorder* recorder_ = nullptr;
+  std::uint32_t config_generation_ = 0;
 };
 
 }  // namespace fuzzynav::server::control

@@ -51,6 +51,7 @@ std::string to_json(const StatusSample& s) {
       "\"goal_active\":%s,\"goal_distance_m\":%.3f,\"sonar_stale\":%s,\"pose_stale\":%s,"
       "\"cycles\":%llu,\"overruns\":%llu,\"skipped_slots\":%llu,\"invalid_samples\":%llu,"
       "\"stale_events\":%llu,\"deadline_missed\":%llu,\"liveliness_lost\":%llu,\"commands\":%llu,"
+      "\"records_dropped\":%llu,"
       "\"compute_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f},"
       "\"lateness_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f},"
       "\"latency_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f},\"last_error\":\"%s\"}",
@@ -64,7 +65,8 @@ std::string to_json(const StatusSample& s) {
       static_cast<unsigned long long>(s.stale_events),
       static_cast<unsigned long long>(s.deadline_missed),
       static_cast<unsigned long long>(s.liveliness_lost),
-      static_cast<unsigned long long>(s.commands), s.compute.p50_us, s.compute.p99_us,
+      static_cast<unsigned long long>(s.commands),
+      static_cast<unsigned long long>(s.records_dropped), s.compute.p50_us, s.compute.p99_us,
       s.compute.max_us, s.lateness.p50_us, s.lateness.p99_us, s.lateness.max_us, s.latency.p50_us,
       s.latency.p99_us, s.latency.max_us, json_escape(s.last_error.view()).c_str());
   return buf;

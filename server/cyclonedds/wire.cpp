@@ -82,6 +82,7 @@ void to_wire(const transport::StatusSample& s, fuzzynav_msg_PlannerStatus& m) {
   m.deadline_missed = s.deadline_missed;
   m.liveliness_lost = s.liveliness_lost;
   m.commands = s.commands;
+  m.records_dropped = s.records_dropped;
   m.compute_p50_us = s.compute.p50_us;
   m.compute_p99_us = s.compute.p99_us;
   m.compute_max_us = s.compute.max_us;
@@ -160,6 +161,7 @@ bool from_wire(const fuzzynav_msg_PlannerStatus& m, transport::StatusSample& s) 
   s.deadline_missed = m.deadline_missed;
   s.liveliness_lost = m.liveliness_lost;
   s.commands = m.commands;
+  s.records_dropped = m.records_dropped;
   s.compute = {m.compute_p50_us, m.compute_p99_us, m.compute_max_us};
   s.lateness = {m.lateness_p50_us, m.lateness_p99_us, m.lateness_max_us};
   s.latency = {m.latency_p50_us, m.latency_p99_us, m.latency_max_us};

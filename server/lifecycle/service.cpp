@@ -20,6 +20,8 @@
 #include "server/lifecycle/realtime.hpp"
 #include "server/lifecycle/signal_watch.hpp"
 #include "server/lifecycle/systemd_notifier.hpp"
+#include "server/record/recorded_config.hpp"
+#include "server/record/recorder.hpp"
 #include "server/transport/transport.hpp"
 
 namespace fuzzynav::server::lifecycle {
@@ -61,6 +63,9 @@ void warn_restart_only(const config::DaemonConfig& now, const config::DaemonConf
       now.realtime.cpu != next.realtime.cpu ||
       now.realtime.lock_memory != next.realtime.lock_memory) {
     warn("realtime");
+  }
+  if (!(now.record == next.record)) {
+    warn("record");
   }
 }
 
@@ -112,6 +117,8 @@ class Service {
   ConfigKeeper configs_;
   SystemdNotifier notifier_;
   std::unique_ptr<transport::Transport> transport_;
+  std::unique_ptr<record::Recorder> recorder_;  // record.enabled
+  std::uint32_t offers_ = 0;                    // accepted offers: the loop's generation
   std::unique_ptr<control::ControlLoop> loop_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> reloading_{false};
@@ -121,6 +128,23 @@ class Service {
 int Service::run() {
   const config::DaemonConfig& cfg = configs_.current().config;
   apply_memory_lock(cfg.realtime, *log_);
+  if (cfg.record.enabled) {
+    try {
+      recorder_ = std::make_unique<record::Recorder>(cfg.record.options,
+                                                     record::planner_config_metadata(cfg.planner));
+    } catch (const std::exception& e) {
+      log_->error("record: {}", e.what());
+      return kExitConfig;
+    }
+    const record::RecorderOptions& ro = cfg.record.options;
+    std::string who = ro.robots.empty() ? "every robot" : "robots";
+    for (const std::string& id : ro.robots) {
+      who += " " + id;
+    }
+    log_->info("recording {} to {} (files of {} MiB or {:.0f} s, {} MiB in all)", who, ro.directory,
+               ro.max_file_bytes >> 20, static_cast<double>(ro.max_file_age_ns) / 1e9,
+               ro.max_total_bytes >> 20);
+  }
   try {
     transport_ = transport::make_transport(cfg.transport);
     transport_->start();
@@ -137,6 +161,7 @@ int Service::run() {
                                                       : "periodic");
   loop_ = std::make_unique<control::ControlLoop>(configs_.current(), transport_->inbox(),
                                                  transport_->outbox());
+  loop_->set_recorder(recorder_.get());
   EventLogger events(*loop_, log_, cfg.logging.rate_limit_ns);
 
   std::thread control([this, rt = cfg.realtime] {
@@ -202,6 +227,15 @@ int Service::run() {
   stop_.store(true, std::memory_order_release);
   control.join();  // the loop sends its final stop commands before returning
   write_timing_report_if_asked();
+  if (recorder_) {
+    recorder_->stop();  // writes what is queued and closes the file
+    const record::RecorderStats r = recorder_->stats();
+    log_->info(
+        "recording: {} cycles in {} file(s), {} bytes; {} dropped (queue full), {} lost "
+        "(write errors: {})",
+        r.cycles_written, r.files_opened, r.bytes_written, loop_->stats().records_dropped,
+        r.cycles_lost, r.write_errors);
+  }
   if (reload_thread_.joinable()) {
     reload_thread_.join();
   }
@@ -231,11 +265,20 @@ void Service::reload() {
     auto next = std::make_unique<config::LoadedConfig>(
         config::load_daemon(path, options_.backend_override));
     warn_restart_only(configs_.current().config, next->config, *log_);
+    if (recorder_) {
+      // The writer starts a file for it with its first cycle.
+      recorder_->set_config(offers_ + 1, record::planner_config_metadata(next->config.planner));
+    }
     const config::LoadedConfig* offered = configs_.add(std::move(next));
     const auto deadline = std::chrono::steady_clock::now() + kOfferTimeout;
     // An accepted offer carries the new planner's state for every robot slot, made here.
-    while (!loop_->offer_config(offered) && std::chrono::steady_clock::now() < deadline) {
+    bool accepted = false;
+    while (!(accepted = loop_->offer_config(offered)) &&
+           std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    if (accepted) {
+      ++offers_;
     }
     while (loop_->offer_pending() && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -259,10 +302,11 @@ std::string Service::status_line() const {
   const transport::EventCounters t = transport_->counters();
   return fmt::format(
       "cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}, seq repeats {}, "
-      "seq regressions {}, robots expired {}, evicted {}, refused {}, identity mismatches {}",
+      "seq regressions {}, robots expired {}, evicted {}, refused {}, identity mismatches {}{}",
       s.cycles, s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples, s.seq_repeats,
       s.seq_regressions, s.robots_expired, s.robots_evicted, s.robots_refused,
-      t.identity_mismatches);
+      t.identity_mismatches,
+      recorder_ ? fmt::format(", records dropped {}", s.records_dropped) : std::string());
 }
 
 }  // namespace

@@ -19,3 +19,14 @@ target_include_directories(fuzzynav_record_cycles PUBLIC ${FUZZYNAV_INCLUDE_ROOT
 target_link_libraries(fuzzynav_record_cycles
   PUBLIC fuzzynav::record fuzzynav::planner
   PRIVATE PkgConfig::ZSTD ZLIB::ZLIB fuzzynav::options)
+
+# fuzzynavd's recorder (issue 20): the control thread's frames (byte_ring.hpp, cycle_frame.hpp)
+# written by a writer thread to rotating MCAP files under a disk cap.
+find_package(spdlog REQUIRED)
+find_package(Threads REQUIRED)
+add_library(fuzzynav_recorder STATIC recorder.cpp)
+add_library(fuzzynav::recorder ALIAS fuzzynav_recorder)
+target_include_directories(fuzzynav_recorder PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
+target_link_libraries(fuzzynav_recorder
+  PUBLIC fuzzynav::record_cycles Threads::Threads
+  PRIVATE spdlog::spdlog fuzzynav::options)

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstring>
+#include <stdexcept>
 #include <utility>
 
 #include "server/record/cdr_reader.hpp"
@@ -63,7 +65,27 @@ constexpr std::string_view kPlannerCycle =
     "float64 subgoal_x_m\n"
     "float64 subgoal_y_m\n"
     "uint16 memory_points\n"
-    "uint32 searches\n";
+    "uint32 searches\n"
+    "uint8 planner_calls\n"
+    "uint8 CALL_FRESH_STATE=1\n"
+    "uint8 CALL_RESET=2\n"
+    "uint8 CALL_NEW_GOAL=4\n"
+    "uint8 CALL_STOPPED=8\n"
+    "uint8 CALL_STEP=16\n"
+    "uint8 robot_state\n"
+    "uint8 ROBOT_WAITING=0\n"
+    "uint8 ROBOT_ACTIVE=1\n"
+    "uint8 ROBOT_GOAL_REACHED=2\n"
+    "uint8 ROBOT_NO_GOAL=3\n"
+    "uint8 ROBOT_STALE=4\n"
+    "uint8 ROBOT_INVALID_INPUT=5\n"
+    "uint8 ROBOT_OVERRUN_STOP=6\n"
+    "uint8 ROBOT_SHUTDOWN=7\n"
+    "bool safe_stop\n"
+    "float64 sent_linear_mps\n"
+    "float64 sent_angular_radps\n"
+    "float64 sent_steering\n"
+    "uint32 dropped_before\n";
 
 constexpr std::string_view kHeader =
     "builtin_interfaces/Time stamp\n"
@@ -115,6 +137,45 @@ PlannerCycle PlannerCycle::from(const core::PlannerInput& input, const core::Pla
   c.limits = input.limits;
   c.inputs_stale = input.inputs_stale;
   c.output = output;
+  c.sent = output.command;
+  return c;
+}
+
+PlannerCycle PlannerCycle::from_frame(std::span<const std::uint8_t> frame, std::uint32_t cycle,
+                                      std::uint32_t* config_generation) {
+  CycleFrame f;
+  if (frame.size() < sizeof(CycleFrame)) {
+    throw std::invalid_argument("a cycle frame of " + std::to_string(frame.size()) +
+                                " bytes is shorter than its header");
+  }
+  std::memcpy(&f, frame.data(), sizeof(CycleFrame));
+  if (frame.size() != sizeof(CycleFrame) + f.reading_count * sizeof(core::RangeReading) ||
+      f.reading_count > core::kMaxReadings || f.robot_id_length > kMaxRecordedIdLength) {
+    throw std::invalid_argument("a cycle frame of " + std::to_string(frame.size()) +
+                                " bytes does not match its header");
+  }
+  PlannerCycle c;
+  c.now_ns = f.now_ns;
+  c.robot_id = std::string(f.robot_id_view());
+  c.cycle = cycle;
+  c.readings.resize(f.reading_count);
+  std::memcpy(c.readings.data(), frame.data() + sizeof(CycleFrame),
+              f.reading_count * sizeof(core::RangeReading));
+  c.pose = f.pose;
+  c.linear_mps = f.linear_mps;
+  c.angular_radps = f.angular_radps;
+  c.goal = f.goal;
+  c.limits = f.limits;
+  c.inputs_stale = f.inputs_stale;
+  c.output = f.output;
+  c.planner_calls = f.planner_calls;
+  c.robot_state = f.robot_state;
+  c.safe_stop = f.safe_stop;
+  c.sent = f.sent;
+  c.dropped_before = f.dropped_before;
+  if (config_generation != nullptr) {
+    *config_generation = f.config_generation;
+  }
   return c;
 }
 
@@ -177,6 +238,13 @@ std::span<const std::uint8_t> encode(CdrWriter& w, const PlannerCycle& c) {
   w.write(d.subgoal_y_m);
   w.write(d.memory_points);
   w.write(d.searches);
+  w.write(c.planner_calls);
+  w.write(c.robot_state);
+  w.write_bool(c.safe_stop);
+  for (double v : {c.sent.linear_mps, c.sent.angular_radps, c.sent.steering}) {
+    w.write(v);
+  }
+  w.write(c.dropped_before);
   return w.bytes();
 }
 
@@ -239,6 +307,21 @@ PlannerCycle decode_planner_cycle(std::span<const std::uint8_t> bytes) {
   d.subgoal_y_m = r.read<double>();
   d.memory_points = r.read<std::uint16_t>();
   d.searches = r.read<std::uint32_t>();
+  c.planner_calls = r.read<std::uint8_t>();
+  const bool stopped_and_stepped =
+      (c.planner_calls & kCallStopped) != 0 && (c.planner_calls & kCallStep) != 0;
+  if ((c.planner_calls & ~kAllCalls) != 0 || stopped_and_stepped) {
+    throw CdrError("planner_calls " + std::to_string(c.planner_calls) + " is not a valid set");
+  }
+  c.robot_state = r.read<std::uint8_t>();
+  if (c.robot_state > kMaxRobotState) {
+    throw CdrError("robot_state " + std::to_string(c.robot_state) + " is out of range");
+  }
+  c.safe_stop = r.read_bool();
+  for (double* v : {&c.sent.linear_mps, &c.sent.angular_radps, &c.sent.steering}) {
+    *v = r.read<double>();
+  }
+  c.dropped_before = r.read<std::uint32_t>();
   if (!r.at_end()) {
     throw CdrError("trailing bytes after the message (at " + std::to_string(r.position()) + " of " +
                    std::to_string(bytes.size()) + ")");
@@ -290,43 +373,72 @@ bool bitwise_equal(const PlannerCycle& a, const PlannerCycle& b) {
          same(da.goal_distance_m, db.goal_distance_m) && da.mode == db.mode &&
          da.trap_events == db.trap_events && da.has_subgoal == db.has_subgoal &&
          same(da.subgoal_x_m, db.subgoal_x_m) && same(da.subgoal_y_m, db.subgoal_y_m) &&
-         da.memory_points == db.memory_points && da.searches == db.searches;
+         da.memory_points == db.memory_points && da.searches == db.searches &&
+         a.planner_calls == b.planner_calls && a.robot_state == b.robot_state &&
+         a.safe_stop == b.safe_stop && bitwise_equal(a.sent, b.sent) &&
+         a.dropped_before == b.dropped_before;
+}
+
+PlannerCycleWriter::PlannerCycleWriter(const std::string& path,
+                                       const std::map<std::string, std::string>& config_metadata,
+                                       const McapOptions& options,
+                                       const std::map<std::string, McapWriter::Metadata>& extra) {
+  mcap_.open(path, options);
+  mcap_.add_metadata(kConfigMetadataName, config_metadata);
+  for (const auto& [name, values] : extra) {
+    mcap_.add_metadata(name, values);
+  }
+  const ros2::Schema cycle = planner_cycle_schema();
+  const ros2::Schema twist = ros2::twist_schema();
+  const ros2::Schema pose = ros2::pose_stamped_schema();
+  cycle_schema_ = mcap_.add_schema(cycle.name, ros2::Schema::kEncoding, cycle.text);
+  twist_schema_ = mcap_.add_schema(twist.name, ros2::Schema::kEncoding, twist.text);
+  pose_schema_ = mcap_.add_schema(pose.name, ros2::Schema::kEncoding, pose.text);
 }
 
 PlannerCycleWriter::PlannerCycleWriter(const std::string& path, std::string robot_id,
                                        const std::map<std::string, std::string>& config_metadata)
-    : robot_id_(std::move(robot_id)) {
-  mcap_.open(path);
-  mcap_.add_metadata(kConfigMetadataName, config_metadata);
-  const ros2::Schema cycle = planner_cycle_schema();
-  const ros2::Schema twist = ros2::twist_schema();
-  const ros2::Schema pose = ros2::pose_stamped_schema();
-  const std::string prefix = "/" + robot_id_ + "/";
-  cycle_channel_ =
-      mcap_.add_channel(mcap_.add_schema(cycle.name, ros2::Schema::kEncoding, cycle.text),
-                        prefix + "planner_cycle", "cdr");
-  cmd_channel_ = mcap_.add_channel(
-      mcap_.add_schema(twist.name, ros2::Schema::kEncoding, twist.text), prefix + "cmd_vel", "cdr");
-  pose_channel_ = mcap_.add_channel(mcap_.add_schema(pose.name, ros2::Schema::kEncoding, pose.text),
-                                    prefix + "pose", "cdr");
+    : PlannerCycleWriter(path, config_metadata) {
+  robot_id_ = std::move(robot_id);
+  channels_of(robot_id_);  // the channels exist even for a recording of no cycle
+}
+
+PlannerCycleWriter::Channels& PlannerCycleWriter::channels_of(const std::string& robot_id) {
+  const auto it = channels_.find(robot_id);
+  if (it != channels_.end()) {
+    return it->second;
+  }
+  const std::string prefix = "/" + robot_id + "/";
+  Channels c;
+  c.cycle = mcap_.add_channel(cycle_schema_, prefix + "planner_cycle", "cdr");
+  c.cmd = mcap_.add_channel(twist_schema_, prefix + "cmd_vel", "cdr");
+  c.pose = mcap_.add_channel(pose_schema_, prefix + "pose", "cdr");
+  return channels_.emplace(robot_id, c).first->second;
 }
 
 void PlannerCycleWriter::write(const core::PlannerInput& input, const core::PlannerOutput& output,
                                std::int64_t now_ns) {
-  const PlannerCycle c = PlannerCycle::from(input, output, now_ns, robot_id_, cycle_);
-  const auto t = static_cast<std::uint64_t>(std::max<std::int64_t>(now_ns, 0));
-  mcap_.write(cycle_channel_, cycle_, t, t, encode(cdr_, c));
+  PlannerCycle c = PlannerCycle::from(input, output, now_ns, robot_id_, cycle_);
+  c.planner_calls = cycle_ == 0 ? static_cast<std::uint8_t>(kCallReset | kCallStep) : kCallStep;
+  write(c);
+}
+
+void PlannerCycleWriter::write(PlannerCycle& c) {
+  const Channels& ch = channels_of(c.robot_id);
+  c.cycle = cycle_;
+  const auto t = static_cast<std::uint64_t>(std::max<std::int64_t>(c.now_ns, 0));
+  mcap_.write(ch.cycle, cycle_, t, t, encode(cdr_, c));
   ros2::Twist twist;
-  twist.linear.x = output.command.linear_mps;
-  twist.angular.z = output.command.angular_radps;
-  mcap_.write(cmd_channel_, cycle_, t, t, ros2::encode(cdr_, twist));
+  twist.linear.x = c.sent.linear_mps;
+  twist.angular.z = c.sent.angular_radps;
+  mcap_.write(ch.cmd, cycle_, t, t, ros2::encode(cdr_, twist));
   ros2::PoseStamped pose;
   pose.header.stamp = ros2::time_from_ns(t);
   pose.header.frame_id = "map";
-  pose.pose.position.x = input.pose.x_m;
-  pose.pose.position.y = input.pose.y_m;
-  pose.pose.orientation = ros2::quaternion_from_yaw(input.pose.theta_rad);
-  mcap_.write(pose_channel_, cycle_, t, t, ros2::encode(cdr_, pose));
+  pose.pose.position.x = c.pose.x_m;
+  pose.pose.position.y = c.pose.y_m;
+  pose.pose.orientation = ros2::quaternion_from_yaw(c.pose.theta_rad);
+  mcap_.write(ch.pose, cycle_, t, t, ros2::encode(cdr_, pose));
   ++cycle_;
 }
 

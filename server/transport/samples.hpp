@@ -107,6 +107,7 @@ struct StatusSample {
   std::uint64_t deadline_missed = 0;
   std::uint64_t liveliness_lost = 0;
   std::uint64_t commands = 0;
+  std::uint64_t records_dropped = 0;  // record: this robot's cycles the full queue refused
   TimingSummary compute;
   TimingSummary lateness;
   TimingSummary latency;  // sonar receive -> command hand-off

@@ -65,28 +65,7 @@ namespace {
 
 // dds.security.robots: a YAML list of distinct robot ids, each a valid partition name.
 std::vector<std::string> robot_list(const params::ParamValues& values) {
-  const char* key = "dds.security.robots";
-  const YAML::Node node = values.section(key);
-  std::vector<std::string> ids;
-  if (!node || node.IsNull()) {
-    return ids;
-  }
-  if (!node.IsSequence()) {
-    values.fail(key, "must be a list of robot ids, e.g. [robot1, robot2]");
-  }
-  std::set<std::string> seen;
-  for (const YAML::Node& item : node) {
-    const std::string id = item.IsScalar() ? item.Scalar() : std::string();
-    std::string problem = item.IsScalar() ? robot_partition_problem(id) : "not a robot id";
-    if (problem.empty() && !seen.insert(id).second) {
-      problem = "robot id '" + id + "' is listed twice";
-    }
-    if (!problem.empty()) {
-      throw params::ConfigError(values.file(), params::line_of(item), key, problem);
-    }
-    ids.push_back(id);
-  }
-  return ids;
+  return params::id_list(values, "dds.security.robots", robot_partition_problem);
 }
 
 SecurityOptions security_options_from(const params::ParamValues& values, Role role) {

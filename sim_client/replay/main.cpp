@@ -1,4 +1,4 @@
-// fuzzynav-replay FILE.mcap [--planner-config FILE] [--rules DIR] [--svg OUT] [--report OUT.md]
+// fuzzynav-replay FILE.mcap... [--planner-config FILE] [--rules DIR] [--svg OUT] [--report OUT.md]
 // (issue 20): steps core's planner through a recording of fuzzynav-sim --record (fuzzynav_msgs/
 // msg/PlannerCycle messages) with the recorded now_ns values.
 //  - With the recorded configuration: exit 0 and a one-line summary when every command (and
@@ -17,8 +17,10 @@
 #include <iostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "core/planner/planner_factory.hpp"
+#include "core/util/temp_folder.hpp"
 #include "server/record/cdr_reader.hpp"
 #include "server/record/mcap_reader.hpp"
 #include "server/record/planner_cycle.hpp"
@@ -34,29 +36,6 @@ constexpr int kExitDiverged = 1;
 constexpr int kExitFile = 2;
 constexpr int kExitConfig = 3;
 constexpr int kExitOutput = 4;
-
-// A private folder for the recorded rule texts, removed at exit.
-class TempDir {
- public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "fuzzynav-replay-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) {
-      throw std::runtime_error("cannot create a temporary folder in " +
-                               fs::temp_directory_path().string());
-    }
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-};
 
 template <typename Write>
 bool write_output(const std::string& path, Write&& write) {
@@ -75,8 +54,12 @@ bool write_output(const std::string& path, Write&& write) {
 
 int main(int argc, char** argv) {
   CLI::App app{"fuzzynav-replay: step the planner through a recording and compare its commands"};
-  std::string file, planner_config, rules_dir, svg, report;
-  app.add_option("FILE", file, "MCAP file of fuzzynav-sim run --record")->required();
+  std::vector<std::string> files;
+  std::string planner_config, rules_dir, svg, report;
+  app.add_option("FILE", files,
+                 "MCAP files of fuzzynav-sim run --record or fuzzynavd's record: section; the "
+                 "files of one rotation in order continue every robot's planner state")
+      ->required();
   app.add_option(
       "--planner-config", planner_config,
       "replay with this planner.yaml (its kind, mode, rules) instead of the recorded one");
@@ -86,72 +69,98 @@ int main(int argc, char** argv) {
   app.add_option("--report", report, "write a Markdown summary");
   CLI11_PARSE(app, argc, argv);
 
-  record::RecordedCycles rec;
-  try {
-    rec = record::read_planner_cycles(file);
-  } catch (const std::exception& e) {  // McapReadError, CdrError, bad_alloc of a huge claim
-    std::cerr << file << ": " << e.what() << '\n';
-    return kExitFile;
-  }
-  if (rec.cycles.empty()) {
-    std::cerr << file << ": no " << record::kPlannerCycleType << " message"
-              << (rec.complete ? "" : " (the file ends early)") << '\n';
-    return kExitFile;
-  }
   const bool recorded_config = planner_config.empty() && rules_dir.empty();
-  if (rec.config.empty() && planner_config.empty()) {
-    std::cerr << file << ": no recorded planner configuration (Metadata "
-              << record::kConfigMetadataName << "); give --planner-config\n";
+  std::vector<record::RecordedCycles> recs(files.size());
+  std::vector<std::unique_ptr<core::Planner>> planners;
+  std::vector<replay::ReplayPart> parts;
+  std::string holds;
+  std::string config_label = "the recorded configuration";
+  std::size_t cycles = 0;
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    const std::string& file = files[k];
+    record::RecordedCycles& rec = recs[k];
+    try {
+      rec = record::read_planner_cycles(file);
+    } catch (const std::exception& e) {  // McapReadError, CdrError, bad_alloc of a huge claim
+      std::cerr << file << ": " << e.what() << '\n';
+      return kExitFile;
+    }
+    cycles += rec.cycles.size();
+    if (!rec.complete) {
+      holds += " (" + (files.size() == 1 ? std::string("the file") : file) +
+               " ends early: " + std::to_string(rec.chunks) + " complete chunk(s), no summary)";
+    }
+    if (rec.config.empty() && planner_config.empty()) {
+      std::cerr << file << ": no recorded planner configuration (Metadata "
+                << record::kConfigMetadataName << "); give --planner-config\n";
+      return kExitFile;
+    }
+    // Files of one configuration share a planner; a configuration swap starts a new file.
+    if (k == 0 || rec.config != recs[k - 1].config) {
+      try {
+        const util::TempFolder work("fuzzynav-replay");
+        record::RebuildOptions opts;
+        opts.planner_config = planner_config;
+        opts.rules_dir = rules_dir;
+        opts.work_dir = work.path();
+        planners.push_back(core::make_planner(record::rebuild_planner_config(rec.config, opts)));
+      } catch (const std::exception& e) {
+        std::cerr << "fuzzynav-replay: " << file << ": configuration: " << e.what() << '\n';
+        return kExitConfig;
+      }
+    }
+    parts.push_back({&rec.cycles, planners.back().get()});
+  }
+  if (cycles == 0) {
+    std::cerr << files.front() << (files.size() > 1 ? " ...: " : ": ") << "no "
+              << record::kPlannerCycleType << " message" << holds << '\n';
     return kExitFile;
   }
-
-  std::unique_ptr<core::Planner> planner;
-  std::string config_label = "the recorded configuration";
-  try {
-    const TempDir work;
-    record::RebuildOptions opts;
-    opts.planner_config = planner_config;
-    opts.rules_dir = rules_dir;
-    opts.work_dir = work.path();
-    planner = core::make_planner(record::rebuild_planner_config(rec.config, opts));
-    if (!recorded_config) {
-      config_label = (planner_config.empty() ? "the recorded planner.yaml" : planner_config) +
-                     (rules_dir.empty() ? std::string() : " with the rules of " + rules_dir);
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "fuzzynav-replay: configuration: " << e.what() << '\n';
-    return kExitConfig;
+  if (!recorded_config) {
+    config_label = (planner_config.empty() ? "the recorded planner.yaml" : planner_config) +
+                   (rules_dir.empty() ? std::string() : " with the rules of " + rules_dir);
   }
+  const std::string name =
+      files.size() == 1 ? files.front()
+                        : files.front() + " (+" + std::to_string(files.size() - 1) + " file(s))";
 
-  const replay::ReplayResult r = replay::replay(rec.cycles, *planner);
-  const std::string holds = rec.complete ? std::string()
-                                         : " (the file ends early: " + std::to_string(rec.chunks) +
-                                               " complete chunk(s), no summary)";
+  const replay::ReplayResult r = replay::replay(parts);
   if (!report.empty() && !write_output(report, [&](std::ostream& o) {
-        replay::write_markdown(o, file, config_label, r);
+        replay::write_markdown(o, name, config_label, r);
       })) {
     return kExitOutput;
   }
-  if (!svg.empty() && !write_output(svg, [&](std::ostream& o) { replay::write_svg(o, file, r); })) {
+  if (!svg.empty() && !write_output(svg, [&](std::ostream& o) { replay::write_svg(o, name, r); })) {
     return kExitOutput;
   }
+  std::string mid_run;
+  if (!r.mid_run_robots.empty()) {
+    mid_run = "; recorded from mid-run (state at the start unknown, not compared bit for bit):";
+    for (const std::string& id : r.mid_run_robots) {
+      mid_run += " " + id;
+    }
+    mid_run += ", " + std::to_string(r.differing_mid_run) + " of their cycles differ";
+  }
+  const std::string stops =
+      r.stops > 0 ? ", " + std::to_string(r.stops) + " safe-stop cycle(s)" : std::string();
   if (recorded_config) {
     if (r.first_divergence) {
-      std::cout << file << ": DIVERGED, " << r.differing << " of " << r.cycles.size()
+      std::cout << name << ": DIVERGED, " << r.differing << " of " << r.cycles.size()
                 << " cycles differ; first at "
-                << replay::describe_divergence(r.cycles[*r.first_divergence]) << '\n';
+                << replay::describe_divergence(r.cycles[*r.first_divergence]) << mid_run << '\n';
       return kExitDiverged;
     }
-    std::cout << file << ": " << r.cycles.size() << " cycles of " << r.robots
+    std::cout << name << ": " << r.cycles.size() << " cycles of " << r.robots
               << " robot(s) replayed with the recorded configuration, every command "
                  "bit-identical"
-              << holds << '\n';
+              << stops << mid_run << holds << '\n';
     return 0;
   }
   std::printf(
       "%s: %zu cycles replayed with %s: %zu differ, max |delta linear| %.6g m/s, "
-      "max |delta angular| %.6g rad/s%s\n",
-      file.c_str(), r.cycles.size(), config_label.c_str(), r.differing, r.max_abs_delta_linear,
-      r.max_abs_delta_angular, holds.c_str());
+      "max |delta angular| %.6g rad/s%s%s%s\n",
+      name.c_str(), r.cycles.size(), config_label.c_str(), r.differing + r.differing_mid_run,
+      r.max_abs_delta_linear, r.max_abs_delta_angular, stops.c_str(), mid_run.c_str(),
+      holds.c_str());
   return 0;
 }

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "core/util/xml_escape.hpp"
 
@@ -35,41 +36,92 @@ bool ReplayedCycle::differs() const {
   return !record::bitwise_equal(recorded, replayed) || recorded_status != replayed_status;
 }
 
+ReplayResult replay(const std::vector<ReplayPart>& parts) {
+  ReplayResult r;
+  struct RobotState {
+    std::unique_ptr<core::PlannerState> state;
+    const core::Planner* made_by = nullptr;
+  };
+  std::map<std::string, RobotState> robots;
+  std::set<std::string> mid_run;
+  std::size_t index = 0;
+  for (const ReplayPart& part : parts) {
+    const core::Planner& planner = *part.planner;
+    for (const record::PlannerCycle& rec : *part.cycles) {
+      const std::size_t i = index++;
+      const std::uint8_t calls = rec.planner_calls;
+      RobotState& robot = robots[rec.robot_id];
+      std::unique_ptr<core::PlannerState>& state = robot.state;
+      const bool known = (calls & (record::kCallFreshState | record::kCallReset)) != 0;
+      const auto mark_mid_run = [&] {
+        if (mid_run.insert(rec.robot_id).second &&
+            std::find(r.mid_run_robots.begin(), r.mid_run_robots.end(), rec.robot_id) ==
+                r.mid_run_robots.end()) {
+          r.mid_run_robots.push_back(rec.robot_id);
+        }
+      };
+      if (!state || (calls & record::kCallFreshState) != 0 || robot.made_by != &planner) {
+        // A state is only ever used by the planner that made it: a configuration that changes
+        // without kCallFreshState (files of different runs) starts afresh, state unknown.
+        state = planner.make_state();
+        robot.made_by = &planner;
+        if (!known) {
+          mark_mid_run();
+        }
+      }
+      if (known) {
+        mid_run.erase(rec.robot_id);  // its state is known again
+      } else if (rec.dropped_before > 0) {
+        mark_mid_run();  // cycles lost: its state is unknown from here
+      }
+      if ((calls & record::kCallReset) != 0) {
+        planner.reset(*state);
+      }
+      if ((calls & record::kCallNewGoal) != 0) {
+        planner.new_goal(*state, rec.goal, rec.now_ns);
+      }
+      if ((calls & record::kCallStopped) != 0) {
+        planner.stopped(*state);
+        ++r.stops;
+      }
+      if ((calls & record::kCallStep) == 0) {
+        continue;
+      }
+      const core::PlannerOutput out = planner.step(rec.input(), *state, rec.now_ns);
+      ReplayedCycle c;
+      c.index = i;
+      c.robot_id = rec.robot_id;
+      c.now_ns = rec.now_ns;
+      c.pose = rec.pose;
+      c.recorded = rec.output.command;
+      c.replayed = out.command;
+      c.recorded_status = rec.output.status;
+      c.replayed_status = out.status;
+      c.mid_run = mid_run.contains(rec.robot_id);
+      if (c.differs()) {
+        if (c.mid_run) {
+          ++r.differing_mid_run;
+        } else {
+          ++r.differing;
+          if (!r.first_divergence) {
+            r.first_divergence = r.cycles.size();
+          }
+        }
+      }
+      r.max_abs_delta_linear =
+          std::max(r.max_abs_delta_linear, std::abs(c.replayed.linear_mps - c.recorded.linear_mps));
+      r.max_abs_delta_angular = std::max(
+          r.max_abs_delta_angular, std::abs(c.replayed.angular_radps - c.recorded.angular_radps));
+      r.cycles.push_back(std::move(c));
+    }
+  }
+  r.robots = robots.size();
+  return r;
+}
+
 ReplayResult replay(const std::vector<record::PlannerCycle>& recording,
                     const core::Planner& planner) {
-  ReplayResult r;
-  std::map<std::string, std::unique_ptr<core::PlannerState>> states;
-  r.cycles.reserve(recording.size());
-  for (std::size_t i = 0; i < recording.size(); ++i) {
-    const record::PlannerCycle& rec = recording[i];
-    auto& state = states[rec.robot_id];
-    if (!state) {
-      state = planner.make_state();
-    }
-    const core::PlannerOutput out = planner.step(rec.input(), *state, rec.now_ns);
-    ReplayedCycle c;
-    c.index = i;
-    c.robot_id = rec.robot_id;
-    c.now_ns = rec.now_ns;
-    c.pose = rec.pose;
-    c.recorded = rec.output.command;
-    c.replayed = out.command;
-    c.recorded_status = rec.output.status;
-    c.replayed_status = out.status;
-    if (c.differs()) {
-      ++r.differing;
-      if (!r.first_divergence) {
-        r.first_divergence = r.cycles.size();
-      }
-    }
-    r.max_abs_delta_linear =
-        std::max(r.max_abs_delta_linear, std::abs(c.replayed.linear_mps - c.recorded.linear_mps));
-    r.max_abs_delta_angular = std::max(
-        r.max_abs_delta_angular, std::abs(c.replayed.angular_radps - c.recorded.angular_radps));
-    r.cycles.push_back(std::move(c));
-  }
-  r.robots = states.size();
-  return r;
+  return replay(std::vector<ReplayPart>{{&recording, &planner}});
 }
 
 std::string describe_divergence(const ReplayedCycle& c) {
@@ -88,6 +140,18 @@ void write_markdown(std::ostream& out, const std::string& file, const std::strin
       << "|---:|---:|---:|---:|---:|\n"
       << "| " << r.cycles.size() << " | " << r.robots << " | " << r.differing << " | "
       << fixed(r.max_abs_delta_linear, 6) << " | " << fixed(r.max_abs_delta_angular, 6) << " |\n\n";
+  if (r.stops > 0) {
+    out << r.stops << " cycle(s) were safe stops of the loop (planner.stopped, no step).\n\n";
+  }
+  if (!r.mid_run_robots.empty()) {
+    out << "Recorded from mid-run (no fresh state or reset in their first cycle: their planner "
+           "state at the start is unknown, so they were replayed from a fresh one and their "
+           "differences are counted apart):";
+    for (const std::string& id : r.mid_run_robots) {
+      out << ' ' << id;
+    }
+    out << "; " << r.differing_mid_run << " of their cycles differ.\n\n";
+  }
   if (r.first_divergence) {
     const ReplayedCycle& c = r.cycles[*r.first_divergence];
     out << "First difference: " << describe_divergence(c) << "\n\n";

@@ -1,7 +1,15 @@
 #pragma once
 // fuzzynav-replay's core (issue 20): steps a planner through a recording's inputs with the
-// recorded now_ns values, one planner state per robot (fresh, as fuzzynav-sim's in-process link
-// starts an episode), and compares the commands with the recorded ones.
+// recorded now_ns values, one planner state per robot, making the planner calls each cycle
+// records (planner_calls: fresh state, reset, new goal, stopped, step), and compares the
+// commands of the steps with the recorded ones.
+//
+// A robot whose first recorded cycle has neither a fresh state nor a reset started before the
+// recording did (a file after a size or age rotation replayed alone): its planner state at
+// the start is unknown, so it is replayed from a fresh state and its differences are counted
+// apart (mid_run), not in `differing`. Replaying the files of a rotation in order continues
+// every state from one file to the next. A robot some of whose cycles were dropped (the
+// recorder's queue was full: dropped_before) is mid_run from there on.
 #include <cstddef>
 #include <cstdint>
 #include <optional>
@@ -22,19 +30,31 @@ struct ReplayedCycle {
   core::Command recorded, replayed;
   core::PlannerStatus recorded_status = core::PlannerStatus::kNoGoal;
   core::PlannerStatus replayed_status = core::PlannerStatus::kNoGoal;
+  bool mid_run = false;  // the robot's recording started mid-run (see above)
   // The command differs in any bit, or the status differs.
   [[nodiscard]] bool differs() const;
 };
 
 struct ReplayResult {
-  std::vector<ReplayedCycle> cycles;
-  std::size_t differing = 0;
-  std::optional<std::size_t> first_divergence;  // index into cycles
-  double max_abs_delta_linear = 0.0;            // over every cycle, m/s
-  double max_abs_delta_angular = 0.0;           // rad/s
+  std::vector<ReplayedCycle> cycles;            // the steps (cycles with kCallStep), compared
+  std::size_t differing = 0;                    // of robots recorded from their start
+  std::optional<std::size_t> first_divergence;  // index into cycles, among those
+  std::size_t stops = 0;                        // cycles of a safe stop (planner.stopped)
+  std::vector<std::string> mid_run_robots;
+  std::size_t differing_mid_run = 0;
+  double max_abs_delta_linear = 0.0;   // over every cycle, m/s
+  double max_abs_delta_angular = 0.0;  // rad/s
   std::size_t robots = 0;
 };
 
+// One file's cycles and the planner of its configuration.
+struct ReplayPart {
+  const std::vector<record::PlannerCycle>* cycles = nullptr;
+  const core::Planner* planner = nullptr;
+};
+// The parts in order, every robot's planner state carried from one part to the next (a
+// configuration swap records kCallFreshState, so a state never outlives its planner).
+ReplayResult replay(const std::vector<ReplayPart>& parts);
 ReplayResult replay(const std::vector<record::PlannerCycle>& recording,
                     const core::Planner& planner);
 

@@ -20,4 +20,4 @@ fuzzynav_add_gtest(NAME test_server_config LABEL unit
   LIBS fuzzynav::server_config)
 fuzzynav_add_gtest(NAME test_server_control_alloc LABEL unit
   SOURCES control_alloc_test.cpp
-  LIBS fuzzynav::server_control fuzzynav::sim_sensor fuzzynav::alloc_counter)
+  LIBS fuzzynav::server_control fuzzynav::sim_sensor fuzzynav::alloc_counter fuzzynav::replay)

@@ -76,6 +76,7 @@ inline transport::StatusSample full_status() {
   s.deadline_missed = 58;
   s.liveliness_lost = 59;
   s.commands = 60;
+  s.records_dropped = 61;
   s.compute = {1.0, 2.0, 3.0};
   s.lateness = {4.0, 5.0, 6.0};
   s.latency = {7.0, 8.0, 9.0};
@@ -133,6 +134,7 @@ inline bool same_wire(const transport::StatusSample& a, const transport::StatusS
          a.skipped_slots == b.skipped_slots && a.invalid_samples == b.invalid_samples &&
          a.stale_events == b.stale_events && a.deadline_missed == b.deadline_missed &&
          a.liveliness_lost == b.liveliness_lost && a.commands == b.commands &&
+         a.records_dropped == b.records_dropped &&
          same(a.compute, b.compute) && same(a.lateness, b.lateness) && same(a.latency, b.latency) &&
          a.last_error == b.last_error;
 }

@@ -11,3 +11,8 @@ fuzzynav_add_gtest(NAME test_mcap_writer LABEL unit
 fuzzynav_add_gtest(NAME test_planner_cycle LABEL unit
   SOURCES planner_cycle_test.cpp
   LIBS fuzzynav::replay fuzzynav::record_cycles)
+# fuzzynavd's recording path (issue 20): the control thread -> writer ring, cycle frames, the
+# Recorder's rotation, disk cap and filter (also under TSan: the ring's two threads).
+fuzzynav_add_gtest(NAME test_recorder LABEL unit
+  SOURCES recorder_test.cpp
+  LIBS fuzzynav::recorder)

@@ -77,6 +77,9 @@ rec::PlannerCycle sample_cycle(std::uint32_t index) {
   c.output.diag.has_subgoal = true;
   c.output.diag.subgoal_x_m = 3.5;
   c.output.diag.subgoal_y_m = -1.5;
+  c.sent = c.output.command;
+  c.planner_calls =
+      index == 0 ? static_cast<std::uint8_t>(rec::kCallReset | rec::kCallStep) : rec::kCallStep;
   c.output.diag.memory_points = 17;
   c.output.diag.searches = 42;
   return c;
@@ -321,6 +324,17 @@ TEST_F(PlannerCycleFile, ReplayFindsTheFirstDivergence) {
   const fuzzynav::replay::ReplayResult same = fuzzynav::replay::replay(run, *rebuilt);
   EXPECT_EQ(same.differing, 0U);
   EXPECT_FALSE(same.first_divergence.has_value());
+
+  // Without the reset of its first cycle, the robot was recorded from mid-run: compared,
+  // counted apart, not a divergence.
+  std::vector<rec::PlannerCycle> mid = run;
+  mid[0].planner_calls = rec::kCallStep;
+  mid[5].output.command.linear_mps += 0.25;
+  const fuzzynav::replay::ReplayResult late = fuzzynav::replay::replay(mid, *rebuilt);
+  EXPECT_EQ(late.differing, 0U);
+  EXPECT_EQ(late.differing_mid_run, 1U);
+  ASSERT_EQ(late.mid_run_robots.size(), 1U);
+  EXPECT_EQ(late.mid_run_robots[0], "robot7");
 
   run[17].output.command.angular_radps = std::nextafter(run[17].output.command.angular_radps, 9.0);
   const fuzzynav::replay::ReplayResult diverged = fuzzynav::replay::replay(run, *rebuilt);
