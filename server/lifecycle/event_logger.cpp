@@ -19,6 +19,7 @@ std::shared_ptr<spdlog::logger> make_service_logger(const std::string& level) {
   logger->set_pattern("%Y-%m-%dT%H:%M:%S.%e %^%l%$ %v");
   logger->set_level(spdlog::level::from_str(level));
   logger->flush_on(spdlog::level::info);
+  spdlog::set_default_logger(logger);  // the recorder's writer thread logs through it too
   return logger;
 }
 

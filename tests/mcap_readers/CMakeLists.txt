@@ -11,9 +11,12 @@ add_test(NAME mcap_readers_sim_recording
           --record ${CMAKE_CURRENT_BINARY_DIR}/sim_recording.mcap)
 set_tests_properties(mcap_readers_sim_recording PROPERTIES LABELS readers TIMEOUT 120
   FIXTURES_SETUP mcap_sim_recording)
+# And the files of fuzzynavd's record: section (tests/record/daemon_record_e2e.sh: a daemon
+# stopped cleanly, and one SIGKILLed mid-episode).
 add_test(NAME mcap_readers
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_readers.sh ${CMAKE_CURRENT_SOURCE_DIR}
           ${CMAKE_CURRENT_BINARY_DIR}/node $<TARGET_FILE:fuzzynav-mcap-sample>
-          ${CMAKE_CURRENT_BINARY_DIR}/sim_recording.mcap)
+          ${CMAKE_CURRENT_BINARY_DIR}/sim_recording.mcap
+          ${PROJECT_BINARY_DIR}/tests/record/daemon_record_e2e)
 set_tests_properties(mcap_readers PROPERTIES LABELS readers TIMEOUT 300
-  FIXTURES_REQUIRED mcap_sim_recording)
+  FIXTURES_REQUIRED "mcap_sim_recording;mcap_daemon_recording")
