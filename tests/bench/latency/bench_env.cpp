@@ -331,6 +331,13 @@ DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings
       << "  topic_prefix: fuzzynav\n"
       << "  participant_name: fuzzynavd_bench\n"
       << "  shared_memory: true\n";  // the transports are the profile file's choice
+  if (!settings.record_dir.empty()) {
+    cfg << "record:\n"
+        << "  enabled: true\n"
+        << "  directory: " << settings.record_dir << "\n"
+        << "  max_file_size_mb: 256\n"
+        << "  max_total_mb: 65536\n";
+  }
   cfg.close();
   if (!cfg) {
     throw std::runtime_error(config_path_ + ": cannot write");

@@ -37,6 +37,7 @@ struct BenchOptions {
   std::size_t robots = 10;        // soak
   double rate_hz = 100.0;         // soak: daemon loop and robot publishing rate
   double sample_s = 10.0;         // soak: RSS sampling interval
+  std::string record_dir;         // soak: the daemon records every cycle here (record:)
   std::size_t samples = 10000;    // e2e: samples per configuration
   int dds_priority = -1;          // e2e, soak: SCHED_FIFO of every thread of every process; 0: off
   std::size_t start_robots = 16;  // scale
@@ -67,6 +68,7 @@ struct DaemonSettings {
   double stale_timeout_s = 0.5;
   std::string log_level = "info";
   std::string timing_report;  // loop.timing_report (written at the daemon's clean exit)
+  std::string record_dir;     // non-empty: record: enabled, every robot, into this folder
 };
 
 // A DDS domain id for `mode` when --domain is not given: a range per mode (so that modes run

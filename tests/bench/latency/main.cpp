@@ -77,6 +77,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 97));
   soak->add_option("--sample-interval", o.sample_s, "RSS sampling interval, s")
       ->check(CLI::Range(0.1, 600.0));
+  soak->add_option("--record", o.record_dir,
+                   "the daemon records every robot's cycles into this folder (record:, issue "
+                   "20): the figures add the records written and dropped and the bytes per "
+                   "robot-hour; a dropped record misses the target");
   modes["soak"] = fuzzynav::bench::run_soak;
 
   auto* loop = app.add_subcommand("loop",

@@ -3,8 +3,10 @@
 // stale verdicts, commands received. The daemon's control thread runs under SCHED_FIFO.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <regex>
 
 #include "tests/bench/latency/modes.hpp"
 #include "tests/bench/latency/ticker.hpp"
@@ -73,6 +75,9 @@ Report run_soak(const BenchOptions& options) {
   ds.status_rate_hz = 1.0;
   ds.fifo_priority = fifo ? options.priority : 0;
   ds.mlockall = fifo;
+  if (!options.record_dir.empty()) {
+    ds.record_dir = std::filesystem::absolute(options.record_dir).lexically_normal().string();
+  }
   DaemonRun daemon(options, ds, dir, "soak");
   Fleet fleet(daemon.config_path(), options.backend, options.robots, options.readings, "soak");
   require_discovery(fleet, daemon, dir, "soak");
@@ -166,6 +171,13 @@ Report run_soak(const BenchOptions& options) {
     lateness = s0->lateness;
     compute = s0->compute;
   }
+  // Recording (--record): drops counted by the daemon per robot, in the newest statuses.
+  std::uint64_t records_dropped = 0;
+  for (std::size_t i = 0; i < options.robots; ++i) {
+    if (const server::transport::StatusSample* s = fleet.status(i)) {
+      records_dropped += s->records_dropped;
+    }
+  }
   const auto exit_code = daemon.stop();
   const std::uint64_t overruns = last.counters.overruns - warm.overruns;
   const std::uint64_t skipped = last.counters.skipped_slots - warm.skipped_slots;
@@ -201,6 +213,43 @@ Report run_soak(const BenchOptions& options) {
        fmt_num(compute.p50_us) + " / " + fmt_num(compute.p99_us) + " / " + fmt_num(compute.max_us)},
       {"daemon exit code", exit_code ? std::to_string(*exit_code) : "killed"},
   };
+  if (!options.record_dir.empty()) {
+    // The daemon's last words on it: "recording: N cycles in F file(s), B bytes; D dropped
+    // (queue full), L lost (write errors: E)".
+    const std::string log = daemon.log();
+    const std::regex line(
+        R"(recording: (\d+) cycles in (\d+) file\(s\), (\d+) bytes; (\d+) dropped \(queue full\), (\d+) lost \(write errors: (\d+)\))");
+    std::smatch m;
+    const bool found = std::regex_search(log, m, line);
+    const auto field = [&](int i) -> std::uint64_t {
+      return found ? static_cast<std::uint64_t>(std::stoull(m[i].str())) : 0;
+    };
+    const double robot_hours = static_cast<double>(options.robots) * wall_s / 3600.0;
+    const double bytes = static_cast<double>(field(3));
+    t.rows.push_back({"recorded cycles (daemon)", found ? m[1].str() : "no summary in its log"});
+    t.rows.push_back({"recording files / bytes", found ? m[2].str() + " / " + m[3].str() : "-"});
+    t.rows.push_back({"records dropped (statuses / daemon)",
+                      std::to_string(records_dropped) + " / " + (found ? m[4].str() : "-")});
+    t.rows.push_back({"records lost to write errors", found ? m[5].str() : "-"});
+    t.rows.push_back({"file size per robot-hour (MB)", fmt_num(bytes / robot_hours / 1e6, 1)});
+    t.rows.push_back({"recorded bytes per cycle",
+                      fmt_num(bytes / std::max(1.0, static_cast<double>(field(1))), 0)});
+    Json& r = report.json["record"];
+    r["dir"] = ds.record_dir;
+    r["cycles"] = field(1);
+    r["files"] = field(2);
+    r["bytes"] = field(3);
+    r["dropped_status"] = records_dropped;
+    r["dropped"] = field(4);
+    r["lost"] = field(5);
+    r["write_errors"] = field(6);
+    r["mb_per_robot_hour"] = bytes / robot_hours / 1e6;
+    if (!found || records_dropped + field(4) + field(5) + field(6) > 0) {
+      report.targets_met = false;
+      report.notes.push_back(found ? "records were dropped or lost"
+                                   : "no recording summary in the daemon's log");
+    }
+  }
   report.tables.push_back(t);
   if (!daemon_alive) {
     report.notes.push_back("the daemon exited during the soak (log kept in " + dir.path() + ")");
