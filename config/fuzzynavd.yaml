@@ -29,6 +29,17 @@ logging:
   level: info
   rate_limit_s: 1.0
 
+record:                          # every cycle to MCAP (fuzzynav-replay replays it bit for bit)
+  enabled: false
+  directory: /var/lib/fuzzynav/recordings  # the unit's StateDirectory; created if missing
+  # robots: [robot1, robot2]     # absent: every robot
+  max_file_size_mb: 256          # a new file at this size, at this age, or at a reload
+  max_file_age_s: 3600
+  max_total_mb: 4096             # the oldest recordings are deleted beyond this
+  queue_mb: 16                   # control thread -> writer; a full queue drops (records_dropped)
+  compression: zstd              # zstd | none
+  flush_period_s: 1.0            # what a killed daemon loses at most
+
 dds:
   backend: fastdds               # fastdds | cyclonedds
   domain_id: 0

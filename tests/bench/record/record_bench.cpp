@@ -2,7 +2,9 @@
 //  - BM_LoopCycle/record:{0,1}: one control cycle of fuzzynavd's ControlLoop over 8
 //    robots (the shipped fuzzy planner, 16-sonar scans of a robot driving through BARN world 1,
 //    fresh every cycle), without and with every robot recorded: the difference is the control
-//    thread's cost of recording (the "recording_us_per_cycle" line after the table).
+//    thread's cost of recording (the "recording_us_per_cycle" line after the table). A cycle's
+//    time varies by more than recording adds: run with --benchmark_repetitions=15
+//    --benchmark_enable_random_interleaving=true and the line compares the medians.
 //  - BM_PushCycle/readings:{16,180}: the control thread's part alone: one frame into the ring,
 //    drained by a consumer thread.
 //  - BM_Writer/zstd:{1,0}: the writer thread's throughput (10 robots' frames) (frames turned into
@@ -205,8 +207,16 @@ BENCHMARK(BM_Writer)
 class RatioReporter : public benchmark::ConsoleReporter {
  public:
   void ReportRuns(const std::vector<Run>& runs) override {
+    // The median of the repetitions when there are some (a cycle's time on a shared machine
+    // varies by more than recording adds), else the one run.
     for (const Run& r : runs) {
-      if (r.run_name.function_name == "BM_LoopCycle" && r.run_type == Run::RT_Iteration) {
+      if (r.run_name.function_name != "BM_LoopCycle") {
+        continue;
+      }
+      if (r.run_type == Run::RT_Aggregate && r.aggregate_name == "median") {
+        loop_us_[r.run_name.args] = r.GetAdjustedRealTime();
+        medians_ = true;
+      } else if (r.run_type == Run::RT_Iteration && !medians_) {
         loop_us_[r.run_name.args] = r.GetAdjustedRealTime();
       }
     }
@@ -219,14 +229,15 @@ class RatioReporter : public benchmark::ConsoleReporter {
     if (off != loop_us_.end() && on != loop_us_.end()) {
       std::printf(
           "recording_us_per_cycle %.2f (%.2f per robot): loop cycle of %zu robots %.1f us "
-          "recorded, %.1f us not (ratio %.3f)\n",
+          "recorded, %.1f us not (ratio %.3f, %s)\n",
           on->second - off->second, (on->second - off->second) / kRobots, kRobots, on->second,
-          off->second, on->second / off->second);
+          off->second, on->second / off->second, medians_ ? "medians" : "one run each");
     }
   }
 
  private:
   std::map<std::string, double> loop_us_;
+  bool medians_ = false;
 };
 
 }  // namespace
