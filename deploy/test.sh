@@ -2,8 +2,9 @@
 # The test command of README.md (and of CI): installs what is missing, builds, runs every test
 # on the release build but the system test, then
 #   - the system test (ctest label system): fuzzynavd.service under systemd in a container,
-#   - the unit tests and the daemon's integration tests (fuzzynavd, fuzzynav-ctl and
-#     fuzzynav-sim built with the middleware, as processes) again under AddressSanitizer +
+#   - the unit tests, the daemon's integration tests and the record/replay tests (fuzzynavd,
+#     fuzzynav-ctl, fuzzynav-sim and fuzzynav-replay built with the middleware, as processes)
+#     again under AddressSanitizer +
 #     UBSan (+ LeakSanitizer; tests/lsan.supp: suppressions name library functions only, and
 #     why ASan's new-delete-type-mismatch check is off: a Fast DDS-internal report),
 #   - the threaded tests (mailboxes, control loop, both DDS backends in one process) and the

@@ -36,12 +36,14 @@ foreach(part support fuzzy planner sim realtime transport server unit tools mcap
   endif()
 endforeach()
 
-# What the asan preset builds and runs (ctest labels unit and integration; an integration
+# What the asan preset builds and runs (ctest labels unit, integration and replay; an integration
 # binary not built here shows as <name>_NOT_BUILT without a label, so the preset skips it).
 get_property(_sanitizer_targets GLOBAL PROPERTY FUZZYNAV_SANITIZER_TARGETS)
 add_custom_target(sanitizer_tests)
 add_dependencies(sanitizer_tests ${_sanitizer_targets})
-foreach(_tool fuzzynav-fis fuzzynavd fuzzynav-ctl fuzzynav-sim)  # unit tests run them too
+# Unit tests run the tools too; the replay label runs fuzzynav-sim --record, fuzzynavd's record:
+# and fuzzynav-replay as processes.
+foreach(_tool fuzzynav-fis fuzzynavd fuzzynav-ctl fuzzynav-sim fuzzynav-replay)
   if(TARGET ${_tool})
     add_dependencies(sanitizer_tests ${_tool})
   endif()
