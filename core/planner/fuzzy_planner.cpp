@@ -441,8 +441,10 @@ PlanResult FuzzyPlanner::plan(const Perception& perception, const PlannerInput& 
       fired = false;
       break;
     }
-    if (o.reading < diag.point_danger.size())
+    if (o.reading < diag.point_danger.size()) {
       diag.point_danger[o.reading] = static_cast<float>(danger);
+      diag.point_steering[o.reading] = static_cast<float>(tau);
+    }
     max_danger = std::max(max_danger, danger);
     const double w = weight_power(danger, p.danger_weight_exponent);
     sum_w += w;

@@ -126,6 +126,10 @@ struct Command {
 
 struct Diagnostics {
   std::array<float, kMaxReadings> point_danger{};  // per reading, [0, 1]; 0 for invalid
+  // Fuzzy planner: per reading, its level-2 steering tau in [-1, 1] (positive = left), the
+  // point's vote before the dangerousness-weighted mean; 0 for invalid readings and for APF and
+  // VFH+, which steer differently.
+  std::array<float, kMaxReadings> point_steering{};
   std::size_t point_count = 0;
   std::size_t invalid_readings = 0;
   double max_danger = 0.0;      // highest per-point dangerousness, [0, 1]

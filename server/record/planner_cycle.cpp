@@ -53,6 +53,7 @@ constexpr std::string_view kPlannerCycle =
     "float64 cmd_steering\n"
     "uint8 status\n"
     "float32[] point_danger\n"
+    "float32[] point_steering\n"
     "uint32 point_count\n"
     "uint32 invalid_readings\n"
     "float64 max_danger\n"
@@ -226,6 +227,7 @@ std::span<const std::uint8_t> encode(CdrWriter& w, const PlannerCycle& c) {
   const core::Diagnostics& d = o.diag;
   const std::size_t points = std::min(d.point_count, d.point_danger.size());
   w.write_sequence(std::span<const float>(d.point_danger.data(), points));
+  w.write_sequence(std::span<const float>(d.point_steering.data(), points));
   w.write(static_cast<std::uint32_t>(d.point_count));
   w.write(static_cast<std::uint32_t>(d.invalid_readings));
   for (double v : {d.max_danger, d.goal_danger, d.goal_attention, d.goal_distance_m}) {
@@ -291,6 +293,15 @@ PlannerCycle decode_planner_cycle(std::span<const std::uint8_t> bytes) {
   for (std::uint32_t i = 0; i < points; ++i) {
     d.point_danger.at(i) = r.read<float>();
   }
+  const std::uint32_t steering_points =
+      r.read_sequence_length(static_cast<std::uint32_t>(d.point_steering.size()));
+  if (steering_points != points) {
+    throw CdrError(std::to_string(steering_points) + " point_steering values but " +
+                   std::to_string(points) + " point_danger values");
+  }
+  for (std::uint32_t i = 0; i < points; ++i) {
+    d.point_steering.at(i) = r.read<float>();
+  }
   d.point_count = r.read<std::uint32_t>();
   if (d.point_count != points) {
     throw CdrError("point_count " + std::to_string(d.point_count) + " but " +
@@ -349,7 +360,8 @@ bool bitwise_equal(const PlannerCycle& a, const PlannerCycle& b) {
     return false;
   }
   for (std::size_t i = 0; i < da.point_count; ++i) {
-    if (!same(da.point_danger[i], db.point_danger[i])) {
+    if (!same(da.point_danger[i], db.point_danger[i]) ||
+        !same(da.point_steering[i], db.point_steering[i])) {
       return false;
     }
   }

@@ -99,7 +99,9 @@ function checkMessages(file, messages) {
                          m.readings.every((x) => typeof x.valid === "boolean" &&
                                                  Number.isFinite(x.max_range_m))),
             `${label}: readings of a step`);
-      check(m.point_danger.length === m.point_count, `${label}: point_danger`);
+      check(m.point_danger.length === m.point_count &&
+            m.point_steering.length === m.point_count &&
+            m.point_steering.every((t) => t >= -1 && t <= 1), `${label}: point_danger, point_steering`);
       check(m.robot_state <= 7, `${label}: robot_state ${m.robot_state}`);
       goals += m.goal_active ? 1 : 0;
       const cmd = r.cmd_vel.get(msg.sequence);

@@ -356,7 +356,7 @@ TEST(ControlLoopRecording, EveryCycleRecordedAllocatesNothingAndReplaysBitForBit
   }
 }
 
-// A recorder that cannot keep up (a queue of 8 kB: two frames) drops cycles, never waits: the
+// A recorder that cannot keep up (a queue of 16 kB: three frames) drops cycles, never waits: the
 // drops are counted in the robot's status and the loop's counters, and a replay sets the robot
 // apart from the first drop on (its state is unknown from there).
 TEST(ControlLoopRecording, AFullQueueDropsCyclesAndTheStatusCountsThem) {
@@ -366,7 +366,7 @@ TEST(ControlLoopRecording, AFullQueueDropsCyclesAndTheStatusCountsThem) {
   const config::LoadedConfig loaded = server::testing::shipped_config(core::PlannerKind::kFuzzy);
   record::RecorderOptions o;
   o.directory = dir.path();
-  o.queue_bytes = 8192;
+  o.queue_bytes = 16384;
   record::Recorder recorder(o, record::planner_config_metadata(loaded.config.planner));
   server::testing::ServicePorts ports(4);
   ControlLoop loop(loaded, ports.inbox, ports.outbox);

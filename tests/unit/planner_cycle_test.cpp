@@ -65,6 +65,7 @@ rec::PlannerCycle sample_cycle(std::uint32_t index) {
   c.output.diag.point_count = 5;
   for (std::size_t i = 0; i < 5; ++i) {
     c.output.diag.point_danger.at(i) = static_cast<float>(i) / 7.0F;
+    c.output.diag.point_steering.at(i) = -static_cast<float>(i) / 9.0F;
   }
   c.output.diag.point_danger[4] = std::bit_cast<float>(std::uint32_t{0x7fc00abc});
   c.output.diag.invalid_readings = 1;
@@ -119,6 +120,7 @@ TEST(PlannerCycle, RoundTripIsBitwise) {
             std::bit_cast<std::uint64_t>(nan_with_payload(0xbeef)));
   EXPECT_TRUE(std::signbit(d.angular_radps));
   EXPECT_EQ(std::bit_cast<std::uint32_t>(d.output.diag.point_danger[4]), 0x7fc00abcU);
+  EXPECT_EQ(d.output.diag.point_steering[3], -3.0F / 9.0F);
   EXPECT_EQ(d.limits.drive, core::DriveType::kAckermann);
   EXPECT_EQ(d.output.diag.mode, core::PlannerMode::kEscaping);
 
@@ -316,6 +318,11 @@ TEST_F(PlannerCycleFile, ReplayFindsTheFirstDivergence) {
     c.output = planner->step(c.input(), *state, c.now_ns);
     run.push_back(c);
   }
+  // The fuzzy planner reports each point's level-2 steering beside its dangerousness.
+  const core::Diagnostics& d = run.back().output.diag;
+  ASSERT_EQ(d.point_count, 5U);
+  EXPECT_TRUE(std::any_of(d.point_steering.begin(), d.point_steering.begin() + 5,
+                          [](float t) { return t != 0.0F && t >= -1.0F && t <= 1.0F; }));
   // The recorded configuration rebuilt from its metadata gives the same planner.
   const rec::ConfigMetadata meta = rec::planner_config_metadata(pc);
   rec::RebuildOptions opts;
