@@ -1,5 +1,7 @@
 #include "server/record/recorder.hpp"
 
+#include <pthread.h>
+#include <sched.h>
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
@@ -106,6 +108,11 @@ RecorderStats Recorder::stats() const {
 }
 
 void Recorder::run() noexcept {
+  // Recording is not real-time: the writer never competes with the control thread or the DDS
+  // threads, whatever scheduling the process started with (SCHED_FIFO is inherited).
+  (void)pthread_setname_np(pthread_self(), "fuzzynav-rec");
+  const sched_param normal{};
+  (void)pthread_setschedparam(pthread_self(), SCHED_OTHER, &normal);
   // The control thread never signals (that would be a system call on its path): the writer
   // polls the ring every kPoll, which bounds the queue's fill at rate x kPoll.
   constexpr auto kPoll = std::chrono::milliseconds(5);

@@ -11,6 +11,7 @@
 //   - the chunk being filled is written at least every flush_period (what a SIGKILL loses);
 //   - a write error (disk full) closes the file, logs it, counts the cycles lost and tries a
 //     new file after a second.
+// The writer thread ("fuzzynav-rec") runs SCHED_OTHER even in a SCHED_FIFO process.
 // Files are named PREFIX-YYYYmmddTHHMMSS.mmmZ-NNNN.mcap (UTC, the rotation index), so that the
 // name order is the time order; each carries a Metadata record fuzzynav/recording with its
 // index, the previous file's name and the configuration generation.
