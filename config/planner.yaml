@@ -79,3 +79,4 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   memory_side_margin_m: 0.02 # ... and a memory cell fused from sonar cones
   blocked_turn_to_way_s: 2.0 # governor blocks the way: turn towards the subgoal first (a gap is
   blocked_aligned_rad: 0.4 #   entered straight) this long, unless facing it within this; then away
+  blocked_turn_steering: 0.6 # ... turning at least this hard (normalised steering)

@@ -91,7 +91,7 @@ double navigator_blocked_turn(double steering, const Perception& perception, Loc
   if (blocked_s >= 0.0 && blocked_s < params.blocked_turn_to_way_s &&
       std::abs(perception.goal_angle_rad) > params.blocked_aligned_rad) {
     return (perception.goal_angle_rad > 0.0 ? 1.0 : -1.0) *
-           std::max(std::abs(steering), kBlockedMinSteering);
+           std::max(std::abs(steering), params.blocked_turn_steering);
   }
   return blocked_turn(steering, perception, state);
 }

@@ -271,6 +271,9 @@ std::vector<Field> fields() {
       real<&C::navigator, &NavigatorParams::blocked_aligned_rad>(
           "navigator.blocked_aligned_rad", "rad", 0.0, 3.1416,
           "... unless the subgoal's bearing is already within this"),
+      real<&C::navigator, &NavigatorParams::blocked_turn_steering>(
+          "navigator.blocked_turn_steering", "", 0.0, 1.0,
+          "... at this normalised steering at least"),
   };
 }
 

@@ -122,6 +122,8 @@ struct NavigatorParams {
   // is entered straight; only then does it turn away, as in the other modes.
   double blocked_turn_to_way_s = 2.0;
   double blocked_aligned_rad = 0.4;
+  // ... at this normalised steering at least (the fuzzy rule's own when it turns harder).
+  double blocked_turn_steering = 0.6;
 };
 
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.
