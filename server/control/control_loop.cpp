@@ -451,23 +451,23 @@ void ControlLoop::record_cycle(RobotContext& r, std::int64_t now_ns, std::uint8_
     return;
   }
   r.pending_calls |= call;
-  record::CycleFrame f;
-  f.now_ns = now_ns;
-  f.config_generation = config_generation_;
-  f.dropped_before = r.dropped_since_frame;
-  f.planner_calls = r.pending_calls;
-  f.robot_state = static_cast<std::uint8_t>(state);
-  f.safe_stop = safe_stop;
-  f.inputs_stale = inputs_stale;
-  f.set_robot_id(r.id.view());
-  f.pose = r.pose;
-  f.linear_mps = r.linear_mps;
-  f.angular_radps = r.angular_radps;
-  f.goal = r.goal;
-  f.limits = active_->config.planner.limits;
-  f.sent = sent;
-  f.output = r.last_output;
-  if (record::push_cycle(recorder_->ring(), f,
+  record::CycleHead h;
+  h.now_ns = now_ns;
+  h.config_generation = config_generation_;
+  h.dropped_before = r.dropped_since_frame;
+  h.planner_calls = r.pending_calls;
+  h.robot_state = static_cast<std::uint8_t>(state);
+  h.safe_stop = safe_stop;
+  h.inputs_stale = inputs_stale;
+  h.set_robot_id(r.id.view());
+  h.pose = r.pose;
+  h.linear_mps = r.linear_mps;
+  h.angular_radps = r.angular_radps;
+  h.goal = r.goal;
+  h.limits = active_->config.planner.limits;
+  h.sent = sent;
+  // The output goes from the robot's context straight into the ring.
+  if (record::push_cycle(recorder_->ring(), h, r.last_output,
                          std::span<const core::RangeReading>(r.readings.data(), r.reading_count))) {
     r.pending_calls = 0;
     r.dropped_since_frame = 0;

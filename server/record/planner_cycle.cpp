@@ -150,32 +150,33 @@ PlannerCycle PlannerCycle::from_frame(std::span<const std::uint8_t> frame, std::
                                 " bytes is shorter than its header");
   }
   std::memcpy(&f, frame.data(), sizeof(CycleFrame));
-  if (frame.size() != sizeof(CycleFrame) + f.reading_count * sizeof(core::RangeReading) ||
-      f.reading_count > core::kMaxReadings || f.robot_id_length > kMaxRecordedIdLength) {
+  const CycleHead& h = f.head;
+  if (frame.size() != sizeof(CycleFrame) + h.reading_count * sizeof(core::RangeReading) ||
+      h.reading_count > core::kMaxReadings || h.robot_id_length > kMaxRecordedIdLength) {
     throw std::invalid_argument("a cycle frame of " + std::to_string(frame.size()) +
                                 " bytes does not match its header");
   }
   PlannerCycle c;
-  c.now_ns = f.now_ns;
-  c.robot_id = std::string(f.robot_id_view());
+  c.now_ns = h.now_ns;
+  c.robot_id = std::string(h.robot_id_view());
   c.cycle = cycle;
-  c.readings.resize(f.reading_count);
+  c.readings.resize(h.reading_count);
   std::memcpy(c.readings.data(), frame.data() + sizeof(CycleFrame),
-              f.reading_count * sizeof(core::RangeReading));
-  c.pose = f.pose;
-  c.linear_mps = f.linear_mps;
-  c.angular_radps = f.angular_radps;
-  c.goal = f.goal;
-  c.limits = f.limits;
-  c.inputs_stale = f.inputs_stale;
+              h.reading_count * sizeof(core::RangeReading));
+  c.pose = h.pose;
+  c.linear_mps = h.linear_mps;
+  c.angular_radps = h.angular_radps;
+  c.goal = h.goal;
+  c.limits = h.limits;
+  c.inputs_stale = h.inputs_stale;
   c.output = f.output;
-  c.planner_calls = f.planner_calls;
-  c.robot_state = f.robot_state;
-  c.safe_stop = f.safe_stop;
-  c.sent = f.sent;
-  c.dropped_before = f.dropped_before;
+  c.planner_calls = h.planner_calls;
+  c.robot_state = h.robot_state;
+  c.safe_stop = h.safe_stop;
+  c.sent = h.sent;
+  c.dropped_before = h.dropped_before;
   if (config_generation != nullptr) {
-    *config_generation = f.config_generation;
+    *config_generation = h.config_generation;
   }
   return c;
 }

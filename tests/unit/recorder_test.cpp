@@ -145,15 +145,15 @@ TEST(ByteRing, AProducerAndAConsumerThreadAgreeOnEveryFrame) {
 
 CycleFrame frame_of(std::string_view robot, std::int64_t now_ns, std::uint32_t generation = 0) {
   CycleFrame f;
-  f.now_ns = now_ns;
-  f.config_generation = generation;
-  f.planner_calls = kCallStep;
-  f.robot_state = kRobotActive;
-  f.set_robot_id(robot);
-  f.pose = {1.0 + static_cast<double>(now_ns) * 1e-9, 2.0, 0.5};
-  f.goal = {10.0, 0.0, 0.5, true};
+  f.head.now_ns = now_ns;
+  f.head.config_generation = generation;
+  f.head.planner_calls = kCallStep;
+  f.head.robot_state = kRobotActive;
+  f.head.set_robot_id(robot);
+  f.head.pose = {1.0 + static_cast<double>(now_ns) * 1e-9, 2.0, 0.5};
+  f.head.goal = {10.0, 0.0, 0.5, true};
   f.output.command = {0.3, 0.1, 0.2};
-  f.sent = f.output.command;
+  f.head.sent = f.output.command;
   f.output.diag.point_count = 16;
   f.output.diag.point_danger[3] = 0.75F;
   return f;
@@ -173,9 +173,9 @@ std::vector<core::RangeReading> readings(std::size_t n) {
 TEST(CycleFrame, RoundTripsThroughTheRingIntoAPlannerCycle) {
   ByteRing ring(1 << 16);
   CycleFrame f = frame_of("robot-7", 123'456'789);
-  f.planner_calls = kCallReset | kCallNewGoal | kCallStep;
-  f.dropped_before = 2;
-  f.config_generation = 5;
+  f.head.planner_calls = kCallReset | kCallNewGoal | kCallStep;
+  f.head.dropped_before = 2;
+  f.head.config_generation = 5;
   const auto r = readings(16);
   ASSERT_TRUE(push_cycle(ring, f, r));
   std::uint32_t generation = 0;

@@ -147,11 +147,11 @@ void BM_PushCycle(benchmark::State& state) {
     }
   });
   record::CycleFrame f;
-  f.set_robot_id("bench0");
+  f.head.set_robot_id("bench0");
   std::vector<core::RangeReading> readings(n);
   std::uint64_t refused = 0;
   for (auto _ : state) {
-    f.now_ns += 1;
+    f.head.now_ns += 1;
     refused += record::push_cycle(ring, f, readings) ? 0 : 1;
   }
   stop.store(true, std::memory_order_release);
@@ -177,12 +177,12 @@ void BM_Writer(benchmark::State& state) {
     o.compression = zstd ? record::McapCompression::zstd : record::McapCompression::none;
     record::Recorder recorder(o, {{"planner.yaml", "kind: fuzzy\n"}});
     record::CycleFrame f;
-    f.planner_calls = record::kCallStep;
+    f.head.planner_calls = record::kCallStep;
     for (std::size_t i = 0; i < kFrames; ++i) {
       const std::size_t k = (i / 10) % kSweeps;
-      f.set_robot_id("bench" + std::to_string(i % 10));
-      f.now_ns = static_cast<std::int64_t>(i / 10) * 10'000'000;
-      f.pose = d.poses[k];
+      f.head.set_robot_id("bench" + std::to_string(i % 10));
+      f.head.now_ns = static_cast<std::int64_t>(i / 10) * 10'000'000;
+      f.head.pose = d.poses[k];
       f.output.command.linear_mps = 0.4 + 0.001 * static_cast<double>(k);
       f.output.diag.point_count = 16;
       while (!record::push_cycle(recorder.ring(), f, d.readings[k])) {
