@@ -444,6 +444,9 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
   record_cycle(r, now_ns, record::kCallStep, false, state, safe_stop, command);
 }
 
+// A recorded frame holds every robot id whole.
+static_assert(record::kMaxRecordedIdLength >= realtime::kMaxRobotIdLength);
+
 void ControlLoop::record_cycle(RobotContext& r, std::int64_t now_ns, std::uint8_t call,
                                bool inputs_stale, RobotState state, bool safe_stop,
                                const core::Command& sent) noexcept {

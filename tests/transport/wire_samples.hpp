@@ -134,9 +134,8 @@ inline bool same_wire(const transport::StatusSample& a, const transport::StatusS
          a.skipped_slots == b.skipped_slots && a.invalid_samples == b.invalid_samples &&
          a.stale_events == b.stale_events && a.deadline_missed == b.deadline_missed &&
          a.liveliness_lost == b.liveliness_lost && a.commands == b.commands &&
-         a.records_dropped == b.records_dropped &&
-         same(a.compute, b.compute) && same(a.lateness, b.lateness) && same(a.latency, b.latency) &&
-         a.last_error == b.last_error;
+         a.records_dropped == b.records_dropped && same(a.compute, b.compute) &&
+         same(a.lateness, b.lateness) && same(a.latency, b.latency) && a.last_error == b.last_error;
 }
 
 }  // namespace fuzzynav::server::testing
