@@ -18,6 +18,8 @@ packages=(
   libfuzzylite-dev fuzzylite
   # recording (server/record, issue 20): MCAP chunks compressed with zstd, CRC-32 from zlib
   libzstd-dev zlib1g-dev
+  # fuzzynav-viz (server/viz, issue 21): the Foxglove WebSocket server (header-only)
+  libwebsocketpp-dev libasio-dev nlohmann-json3-dev
   # tests and benchmarks (tshark: the RTPS wire conformance test; DEBIAN_FRONTEND=noninteractive
   # below answers wireshark-common/install-setuid with its default, no; rt-tests: cyclictest,
   # the wake-up lateness reference of fuzzynav-bench loop)

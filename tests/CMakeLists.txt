@@ -30,7 +30,7 @@ function(fuzzynav_add_gtest)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(part support fuzzy planner sim realtime transport server unit tools mcap_readers record integration interop security deploy bench fuzz)
+foreach(part support fuzzy planner sim realtime transport server unit tools mcap_readers record integration interop security deploy bench fuzz viz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
   endif()
