@@ -19,7 +19,8 @@
           <NetworkInterface address="127.0.0.1"/>
         </Interfaces>
         <AllowMulticast>false</AllowMulticast>
-        <!-- 16 kB sonar scans go out as one datagram, as Fast DDS sends them -->
+        <!-- 16 kB sonar scans and 17 kB planner_debug samples go out as one datagram, as Fast
+             DDS sends them -->
         <MaxMessageSize>65500B</MaxMessageSize>
       </General>
       <Discovery>
@@ -70,5 +71,12 @@
     <writer topic="status" reliability="reliable" max_blocking_s="0.001" durability="volatile"
             history_depth="1"/>
     <reader topic="status" reliability="reliable" durability="volatile" history_depth="1"/>
+
+    <!-- service -> viewers: the planner's internals at a low rate; a lost one is replaced by
+         the next. A viewer reads the other topics with their readers above. -->
+    <writer topic="planner_debug" reliability="best_effort" durability="volatile"
+            history_depth="1"/>
+    <reader topic="planner_debug" reliability="best_effort" durability="volatile"
+            history_depth="1"/>
   </qos>
 </fuzzynav_cyclonedds>

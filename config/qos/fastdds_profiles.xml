@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- fuzzynav QoS for Fast DDS: the one place where QoS is set (the code only names profiles).
      Discovery is unicast to 127.0.0.1 (loopback has no multicast); user data goes over shared
-     memory between processes of this host, with segments sized for 16 kB sonar scans.
+     memory between processes of this host, with segments sized for 16 kB sonar scans (and
+     17 kB planner_debug samples).
      Deadlines: writers offer less than readers request (offered <= requested is the DDS rule).
      Resource limits: one instance per robot (keyed by robot_id), up to 1024 robots, the
      newest sample of each; Fast DDS' default of 10 instances would cap the fleet at 10. -->
@@ -163,6 +164,28 @@
     <data_reader profile_name="status_reader">
       <qos>
         <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
+    </data_reader>
+
+    <!-- service -> viewers: the planner's internals at a low rate (17 kB each); a lost one is
+         replaced by the next, so best effort, newest only, no deadline. A viewer reads the other
+         topics through their <topic>_reader profiles above, which every writer matches. -->
+    <data_writer profile_name="planner_debug_writer">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
+    </data_writer>
+    <data_reader profile_name="planner_debug_reader">
+      <qos>
+        <reliability><kind>BEST_EFFORT</kind></reliability>
         <durability><kind>VOLATILE</kind></durability>
         <data_sharing><kind>OFF</kind></data_sharing>
       </qos>

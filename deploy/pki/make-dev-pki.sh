@@ -100,13 +100,14 @@ sign() { # in.xml out.p7s ca-dir ca-name
 }
 
 # Permissions of `name` from the role's rules (config/security/rules/<role>.xml).
-# With the binding, a robot's rules name its own partition and the daemon's every partition
-# ("*"); without it, no partition element: the default partition only, as the transport uses.
+# With the binding, a robot's rules name its own partition and the daemon's and the operator's
+# (reading, for a viewer) every partition ("*"); without it, no partition element: the default
+# partition only, as the transport uses.
 partitions_of() { # name role
   if [[ $bind_robots != 1 ]]; then return; fi
   case $2 in
     robot) printf '          <partitions><partition>%s</partition></partitions>' "$1" ;;
-    daemon) printf '          <partitions><partition>*</partition></partitions>' ;;
+    daemon | operator) printf '          <partitions><partition>*</partition></partitions>' ;;
   esac
 }
 

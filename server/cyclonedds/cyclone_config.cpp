@@ -11,11 +11,9 @@ namespace fuzzynav::server::cyclonedds {
 
 namespace {
 
+using transport::kTopics;
 using transport::Topic;
 using transport::TransportError;
-
-constexpr std::array<Topic, transport::kTopicCount> kTopics = {
-    Topic::kSonar, Topic::kPose, Topic::kGoal, Topic::kCommand, Topic::kStatus};
 
 class Parser {
  public:
@@ -122,8 +120,8 @@ class Parser {
         return t;
       }
     }
-    fail(e.GetLineNum(),
-         std::string("unknown topic '") + name + "' (sonar, pose, goal, cmd or status)");
+    fail(e.GetLineNum(), std::string("unknown topic '") + name +
+                             "' (sonar, pose, goal, cmd, status or planner_debug)");
   }
 
   void qos(const tinyxml2::XMLElement& section, CycloneConfig& config) const {

@@ -268,6 +268,10 @@ class CycloneDdsTransport final : public transport::Transport {
     to_wire(s, status_);
     return put(e, &status_);
   }
+  bool send(std::size_t e, const transport::DebugSample& s) override {
+    to_wire(s, debug_);
+    return put(e, &debug_.msg);
+  }
 
  private:
   [[nodiscard]] bool put(std::size_t e, const void* msg) const {
@@ -289,6 +293,7 @@ class CycloneDdsTransport final : public transport::Transport {
   fuzzynav_msg_Goal goal_{};
   fuzzynav_msg_SteeringCommand command_{};
   fuzzynav_msg_PlannerStatus status_{};
+  PlannerDebugBuffer debug_;
   ros2wire::Ros2Out ros_;
 };
 
@@ -301,11 +306,15 @@ struct CycloneReader final : CycloneEndpoint {
   Msg scratch{};
 };
 
-template <class Sample>
-struct CycloneReader<Sample, SonarScanBuffer> final : CycloneEndpoint {
+// Messages with lent sequence buffers (SonarScanBuffer, PlannerDebugBuffer).
+template <class Sample, class Buffer>
+requires requires(Buffer& b) {
+  b.msg;
+}
+struct CycloneReader<Sample, Buffer> final : CycloneEndpoint {
   using CycloneEndpoint::CycloneEndpoint;
   void take(dds_entity_t reader) override { owner.take_each<Sample>(e, reader, scratch.msg); }
-  SonarScanBuffer scratch;
+  Buffer scratch;
 };
 
 // A reader of the ROS 2 profile: the robot is the endpoint's namespace (no key on the wire);
@@ -454,8 +463,9 @@ void CycloneDdsTransport::open() {
     entities_.assign(plan().endpoints.size(), 0);
     listeners_.resize(plan().endpoints.size());
     const std::array<const dds_topic_descriptor_t*, transport::kTopicCount> descriptors = {
-        &fuzzynav_msg_SonarScan_desc, &fuzzynav_msg_Pose2D_desc, &fuzzynav_msg_Goal_desc,
-        &fuzzynav_msg_SteeringCommand_desc, &fuzzynav_msg_PlannerStatus_desc};
+        &fuzzynav_msg_SonarScan_desc,     &fuzzynav_msg_Pose2D_desc,
+        &fuzzynav_msg_Goal_desc,          &fuzzynav_msg_SteeringCommand_desc,
+        &fuzzynav_msg_PlannerStatus_desc, &fuzzynav_msg_PlannerDebug_desc};
     const std::array<const dds_topic_descriptor_t*, transport::kWireCount> ros2_descriptors = {
         nullptr,
         &sensor_msgs_msg_dds__LaserScan__desc,
@@ -545,6 +555,8 @@ std::unique_ptr<CycloneEndpoint> CycloneDdsTransport::make_endpoint(std::size_t 
     case Topic::kStatus:
       return std::make_unique<CycloneReader<transport::StatusSample, fuzzynav_msg_PlannerStatus>>(
           *this, e);
+    case Topic::kDebug:
+      return std::make_unique<CycloneReader<transport::DebugSample, PlannerDebugBuffer>>(*this, e);
   }
   return nullptr;
 }

@@ -95,6 +95,50 @@ void to_wire(const transport::StatusSample& s, fuzzynav_msg_PlannerStatus& m) {
   copy_to(m.last_error, s.last_error);
 }
 
+void to_wire(const transport::DebugSample& s, PlannerDebugBuffer& buffer) {
+  fuzzynav_msg_PlannerDebug& m = buffer.msg;
+  copy_to(m.robot_id, s.robot_id);
+  m.seq = s.seq;
+  m.stamp_ns = s.stamp_ns;
+  m.cycle = s.cycle;
+  m.x_m = s.pose.x_m;
+  m.y_m = s.pose.y_m;
+  m.theta_rad = s.pose.theta_rad;
+  m.goal_x_m = s.goal.x_m;
+  m.goal_y_m = s.goal.y_m;
+  m.goal_tolerance_m = s.goal.tolerance_m;
+  m.goal_active = s.goal.active;
+  m.linear_mps = s.command.linear_mps;
+  m.angular_radps = s.command.angular_radps;
+  m.steering = s.command.steering;
+  m.planner_status = static_cast<std::uint8_t>(s.planner_status);
+  m.planner_mode = static_cast<std::uint8_t>(s.planner_mode);
+  m.robot_state = static_cast<std::uint8_t>(s.state);
+  m.goal_distance_m = s.goal_distance_m;
+  m.max_danger = s.max_danger;
+  m.goal_danger = s.goal_danger;
+  m.goal_attention = s.goal_attention;
+  m.has_subgoal = s.has_subgoal;
+  m.subgoal_x_m = s.subgoal_x_m;
+  m.subgoal_y_m = s.subgoal_y_m;
+  m.searches = s.searches;
+  m.trap_events = s.trap_events;
+  m.memory_points = s.memory_points;
+  m.lateness_us = s.lateness_us;
+  m.compute_us = s.compute_us;
+  m.memory_resolution_m = s.memory_resolution_m;
+  m.points._length = std::min<std::uint32_t>(s.point_count, m.points._maximum);
+  for (std::size_t i = 0; i < m.points._length; ++i) {
+    const transport::DebugPoint& p = s.points[i];
+    m.points._buffer[i] = {p.bearing_rad,    p.range_m, p.mount_x_m, p.mount_y_m, p.max_range_m,
+                           p.cone_width_rad, p.danger,  p.steering,  p.valid};
+  }
+  m.memory._length = std::min<std::uint32_t>(s.memory_count, m.memory._maximum);
+  for (std::size_t i = 0; i < m.memory._length; ++i) {
+    m.memory._buffer[i] = {s.memory[i].x_m, s.memory[i].y_m};
+  }
+}
+
 bool from_wire(const fuzzynav_msg_SonarScan& m, transport::SonarSample& s) {
   s.robot_id.assign(view(m.robot_id));
   s.seq = m.seq;
@@ -166,6 +210,43 @@ bool from_wire(const fuzzynav_msg_PlannerStatus& m, transport::StatusSample& s) 
   s.lateness = {m.lateness_p50_us, m.lateness_p99_us, m.lateness_max_us};
   s.latency = {m.latency_p50_us, m.latency_p99_us, m.latency_max_us};
   s.last_error.assign(view(m.last_error));
+  return true;
+}
+
+bool from_wire(const fuzzynav_msg_PlannerDebug& m, transport::DebugSample& s) {
+  if (!transport::debug_enums_from_wire(m.planner_status, m.planner_mode, m.robot_state, s)) {
+    return false;
+  }
+  s.robot_id.assign(view(m.robot_id));
+  s.seq = m.seq;
+  s.stamp_ns = m.stamp_ns;
+  s.cycle = m.cycle;
+  s.pose = {m.x_m, m.y_m, m.theta_rad};
+  s.goal = {m.goal_x_m, m.goal_y_m, m.goal_tolerance_m, m.goal_active};
+  s.command = {m.linear_mps, m.angular_radps, m.steering};
+  s.goal_distance_m = m.goal_distance_m;
+  s.max_danger = m.max_danger;
+  s.goal_danger = m.goal_danger;
+  s.goal_attention = m.goal_attention;
+  s.has_subgoal = m.has_subgoal;
+  s.subgoal_x_m = m.subgoal_x_m;
+  s.subgoal_y_m = m.subgoal_y_m;
+  s.searches = m.searches;
+  s.trap_events = m.trap_events;
+  s.memory_points = m.memory_points;
+  s.lateness_us = m.lateness_us;
+  s.compute_us = m.compute_us;
+  s.memory_resolution_m = m.memory_resolution_m;
+  s.point_count = std::min<std::uint32_t>(m.points._length, core::kMaxReadings);
+  for (std::size_t i = 0; i < s.point_count; ++i) {
+    const fuzzynav_msg_DebugPoint& p = m.points._buffer[i];
+    s.points[i] = {p.bearing_rad,    p.range_m, p.mount_x_m, p.mount_y_m, p.max_range_m,
+                   p.cone_width_rad, p.danger,  p.steering,  p.valid};
+  }
+  s.memory_count = std::min<std::uint32_t>(m.memory._length, transport::kMaxDebugMemoryCells);
+  for (std::size_t i = 0; i < s.memory_count; ++i) {
+    s.memory[i] = {m.memory._buffer[i].x_m, m.memory._buffer[i].y_m};
+  }
   return true;
 }
 

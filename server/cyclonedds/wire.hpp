@@ -5,6 +5,7 @@
 // the IDL bound, so Cyclone deserialises into it in place and nothing allocates.
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <cstring>
 #include <string_view>
 
@@ -37,16 +38,39 @@ struct SonarScanBuffer {
   std::array<fuzzynav_msg_RangeReading, fuzzynav_msg_kMaxReadings> readings{};
 };
 
+// The same for a debug message's points and memory cells.
+struct PlannerDebugBuffer {
+  PlannerDebugBuffer() noexcept {
+    msg.points._buffer = points.data();
+    msg.points._maximum = static_cast<std::uint32_t>(points.size());
+    msg.points._length = 0;
+    msg.points._release = false;
+    msg.memory._buffer = memory.data();
+    msg.memory._maximum = static_cast<std::uint32_t>(memory.size());
+    msg.memory._length = 0;
+    msg.memory._release = false;
+  }
+  PlannerDebugBuffer(const PlannerDebugBuffer&) = delete;
+  PlannerDebugBuffer& operator=(const PlannerDebugBuffer&) = delete;
+  fuzzynav_msg_PlannerDebug msg{};
+  std::array<fuzzynav_msg_DebugPoint, core::kMaxReadings> points{};
+  std::array<fuzzynav_msg_MemoryCell, transport::kMaxDebugMemoryCells> memory{};
+};
+
 void to_wire(const transport::SonarSample& s, SonarScanBuffer& m);
 void to_wire(const transport::PoseSample& s, fuzzynav_msg_Pose2D& m);
 void to_wire(const transport::GoalSample& s, fuzzynav_msg_Goal& m);
 void to_wire(const transport::CommandSample& s, fuzzynav_msg_SteeringCommand& m);
 void to_wire(const transport::StatusSample& s, fuzzynav_msg_PlannerStatus& m);
+void to_wire(const transport::DebugSample& s, PlannerDebugBuffer& m);
 
 bool from_wire(const fuzzynav_msg_SonarScan& m, transport::SonarSample& s);
 bool from_wire(const fuzzynav_msg_Pose2D& m, transport::PoseSample& s);
 bool from_wire(const fuzzynav_msg_Goal& m, transport::GoalSample& s);
 bool from_wire(const fuzzynav_msg_SteeringCommand& m, transport::CommandSample& s);
 bool from_wire(const fuzzynav_msg_PlannerStatus& m, transport::StatusSample& s);
+// Points and cells beyond the bounds are dropped; an enum octet that names no value makes the
+// sample unusable.
+bool from_wire(const fuzzynav_msg_PlannerDebug& m, transport::DebugSample& s);
 
 }  // namespace fuzzynav::server::cyclonedds

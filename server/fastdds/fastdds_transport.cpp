@@ -121,10 +121,11 @@ class FastDdsTransport final : public transport::Transport {
     return plan().endpoints[e].wire == Wire::kDiagnosticArray ? put_ros(e, s, ros_.diagnostics)
                                                               : put(e, s, status_);
   }
+  bool send(std::size_t e, const transport::DebugSample& s) override { return put(e, s, debug_); }
 
  private:
   // The listener of endpoint `e`: counts its events; a reader's takes samples into a scratch
-  // message of its own (the sonar sequence keeps its capacity) and delivers them.
+  // message of its own (the sonar and debug sequences keep their capacity) and delivers them.
   class Listener : public dds::DataReaderListener, public dds::DataWriterListener {
    public:
     Listener(FastDdsTransport& owner, std::size_t e) : owner_(owner), e_(e) {}
@@ -288,6 +289,7 @@ class FastDdsTransport final : public transport::Transport {
   msg::Goal goal_;
   msg::SteeringCommand command_;
   msg::PlannerStatus status_;
+  msg::PlannerDebug debug_;
   struct Ros2Scratch {
     ros2wire::LaserScan scan;
     ros2wire::Range range;
@@ -352,6 +354,9 @@ void FastDdsTransport::open() {
               break;
             case Topic::kStatus:
               create_topic<msg::PlannerStatusPubSubType>(ep.name);
+              break;
+            case Topic::kDebug:
+              create_topic<msg::PlannerDebugPubSubType>(ep.name);
               break;
           }
           break;
@@ -528,6 +533,8 @@ bool FastDdsTransport::create(std::size_t e) {
       return create_reader<msg::SteeringCommand, transport::CommandSample>(e);
     case Topic::kStatus:
       return create_reader<msg::PlannerStatus, transport::StatusSample>(e);
+    case Topic::kDebug:
+      return create_reader<msg::PlannerDebug, transport::DebugSample>(e);
   }
   return false;
 }

@@ -102,6 +102,59 @@ void to_wire(const transport::StatusSample& s, msg::PlannerStatus& m) {
   m.last_error(s.last_error.c_str());
 }
 
+void to_wire(const transport::DebugSample& s, msg::PlannerDebug& m) {
+  m.robot_id(s.robot_id.c_str());
+  m.seq(s.seq);
+  m.stamp_ns(s.stamp_ns);
+  m.cycle(s.cycle);
+  m.x_m(s.pose.x_m);
+  m.y_m(s.pose.y_m);
+  m.theta_rad(s.pose.theta_rad);
+  m.goal_x_m(s.goal.x_m);
+  m.goal_y_m(s.goal.y_m);
+  m.goal_tolerance_m(s.goal.tolerance_m);
+  m.goal_active(s.goal.active);
+  m.linear_mps(s.command.linear_mps);
+  m.angular_radps(s.command.angular_radps);
+  m.steering(s.command.steering);
+  m.planner_status(static_cast<std::uint8_t>(s.planner_status));
+  m.planner_mode(static_cast<std::uint8_t>(s.planner_mode));
+  m.robot_state(static_cast<std::uint8_t>(s.state));
+  m.goal_distance_m(s.goal_distance_m);
+  m.max_danger(s.max_danger);
+  m.goal_danger(s.goal_danger);
+  m.goal_attention(s.goal_attention);
+  m.has_subgoal(s.has_subgoal);
+  m.subgoal_x_m(s.subgoal_x_m);
+  m.subgoal_y_m(s.subgoal_y_m);
+  m.searches(s.searches);
+  m.trap_events(s.trap_events);
+  m.memory_points(s.memory_points);
+  m.lateness_us(s.lateness_us);
+  m.compute_us(s.compute_us);
+  m.memory_resolution_m(s.memory_resolution_m);
+  auto& points = m.points();
+  points.resize(std::min<std::size_t>(s.point_count, s.points.size()));
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const transport::DebugPoint& p = s.points[i];
+    points[i].bearing_rad(p.bearing_rad);
+    points[i].range_m(p.range_m);
+    points[i].mount_x_m(p.mount_x_m);
+    points[i].mount_y_m(p.mount_y_m);
+    points[i].max_range_m(p.max_range_m);
+    points[i].cone_width_rad(p.cone_width_rad);
+    points[i].danger(p.danger);
+    points[i].steering(p.steering);
+    points[i].valid(p.valid);
+  }
+  auto& memory = m.memory();
+  memory.resize(std::min<std::size_t>(s.memory_count, s.memory.size()));
+  for (std::size_t i = 0; i < memory.size(); ++i) {
+    memory[i].x_m(s.memory[i].x_m);
+    memory[i].y_m(s.memory[i].y_m);
+  }
+}
+
 bool from_wire(const msg::SonarScan& m, transport::SonarSample& s) {
   s.robot_id.assign(robot_id_of(m.robot_id()));
   s.seq = m.seq();
@@ -180,6 +233,45 @@ bool from_wire(const msg::PlannerStatus& m, transport::StatusSample& s) {
   s.lateness = {m.lateness_p50_us(), m.lateness_p99_us(), m.lateness_max_us()};
   s.latency = {m.latency_p50_us(), m.latency_p99_us(), m.latency_max_us()};
   assign(s.last_error, m.last_error());
+  return true;
+}
+
+bool from_wire(const msg::PlannerDebug& m, transport::DebugSample& s) {
+  if (!transport::debug_enums_from_wire(m.planner_status(), m.planner_mode(), m.robot_state(), s)) {
+    return false;
+  }
+  s.robot_id.assign(robot_id_of(m.robot_id()));
+  s.seq = m.seq();
+  s.stamp_ns = m.stamp_ns();
+  s.cycle = m.cycle();
+  s.pose = {m.x_m(), m.y_m(), m.theta_rad()};
+  s.goal = {m.goal_x_m(), m.goal_y_m(), m.goal_tolerance_m(), m.goal_active()};
+  s.command = {m.linear_mps(), m.angular_radps(), m.steering()};
+  s.goal_distance_m = m.goal_distance_m();
+  s.max_danger = m.max_danger();
+  s.goal_danger = m.goal_danger();
+  s.goal_attention = m.goal_attention();
+  s.has_subgoal = m.has_subgoal();
+  s.subgoal_x_m = m.subgoal_x_m();
+  s.subgoal_y_m = m.subgoal_y_m();
+  s.searches = m.searches();
+  s.trap_events = m.trap_events();
+  s.memory_points = m.memory_points();
+  s.lateness_us = m.lateness_us();
+  s.compute_us = m.compute_us();
+  s.memory_resolution_m = m.memory_resolution_m();
+  const auto& points = m.points();
+  s.point_count = static_cast<std::uint32_t>(std::min(points.size(), s.points.size()));
+  for (std::size_t i = 0; i < s.point_count; ++i) {
+    s.points[i] = {points[i].bearing_rad(), points[i].range_m(),     points[i].mount_x_m(),
+                   points[i].mount_y_m(),   points[i].max_range_m(), points[i].cone_width_rad(),
+                   points[i].danger(),      points[i].steering(),    points[i].valid()};
+  }
+  const auto& memory = m.memory();
+  s.memory_count = static_cast<std::uint32_t>(std::min(memory.size(), s.memory.size()));
+  for (std::size_t i = 0; i < s.memory_count; ++i) {
+    s.memory[i] = {memory[i].x_m(), memory[i].y_m()};
+  }
   return true;
 }
 

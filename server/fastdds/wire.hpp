@@ -1,7 +1,7 @@
 #pragma once
 // Fast DDS wire types (fastddsgen, idl/fuzzynav_msgs.idl) <-> the plain samples. to_wire fills
-// a reused message (the sonar sequence keeps its capacity); from_wire fills every field but
-// receive_ns (the inbox's clock) and returns false when the sample is unusable.
+// a reused message (the sonar and debug sequences keep their capacity); from_wire fills every field
+// but receive_ns (the inbox's clock) and returns false when the sample is unusable.
 #include <string_view>
 
 #include "fuzzynav_msgs.h"
@@ -19,11 +19,15 @@ void to_wire(const transport::PoseSample& s, msg::Pose2D& m);
 void to_wire(const transport::GoalSample& s, msg::Goal& m);
 void to_wire(const transport::CommandSample& s, msg::SteeringCommand& m);
 void to_wire(const transport::StatusSample& s, msg::PlannerStatus& m);
+void to_wire(const transport::DebugSample& s, msg::PlannerDebug& m);
 
 bool from_wire(const msg::SonarScan& m, transport::SonarSample& s);
 bool from_wire(const msg::Pose2D& m, transport::PoseSample& s);
 bool from_wire(const msg::Goal& m, transport::GoalSample& s);
 bool from_wire(const msg::SteeringCommand& m, transport::CommandSample& s);
 bool from_wire(const msg::PlannerStatus& m, transport::StatusSample& s);
+// Points and cells beyond the bounds are dropped; an enum octet that names no value makes the
+// sample unusable.
+bool from_wire(const msg::PlannerDebug& m, transport::DebugSample& s);
 
 }  // namespace fuzzynav::server::fastdds

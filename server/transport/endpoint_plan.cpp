@@ -40,7 +40,14 @@ void add_endpoint(EndpointPlan& plan, Endpoint e) {
 EndpointPlan plan_endpoints(Role role, const SecurityOptions& security) {
   EndpointPlan plan;
   const bool bound = robot_binding(security);
-  const bool by_robot = bound && role == Role::kService;
+  // The viewer reads the robots' partitions as the service does (its permissions grant every
+  // partition for reading), so it names the robots it shows.
+  const bool by_robot = bound && (role == Role::kService || role == Role::kViewer);
+  if (by_robot && role == Role::kViewer && security.robots.empty()) {
+    throw TransportError(
+        "DDS Security robot binding: the viewer needs the robot ids to show "
+        "(dds.security.robots), or dds.security.bind_robots: false");
+  }
   std::string partition;
   if (bound && role == Role::kRobot) {
     check_partition(security.partition);
@@ -63,9 +70,14 @@ EndpointPlan plan_endpoints(Role role, const SecurityOptions& security) {
       check_partition(id);
       const std::size_t r = plan.robots.size();
       plan.robots.push_back(id);
-      add(plan, {Topic::kCommand, Direction::kWriter, id, r, Wire::kFuzzynav, {}});
-      add(plan, {Topic::kSonar, Direction::kReader, id, r, Wire::kFuzzynav, {}});
-      add(plan, {Topic::kPose, Direction::kReader, id, r, Wire::kFuzzynav, {}});
+      for (const Topic topic : {Topic::kCommand, Topic::kSonar, Topic::kPose}) {
+        if (publishes(role, topic)) {
+          add(plan, {topic, Direction::kWriter, id, r, Wire::kFuzzynav, {}});
+        }
+        if (subscribes(role, topic)) {
+          add(plan, {topic, Direction::kReader, id, r, Wire::kFuzzynav, {}});
+        }
+      }
     }
   }
   return plan;

@@ -2,16 +2,20 @@
 // Which DDS endpoints a participant has, decided once from its role and security settings,
 // for every backend alike: each endpoint is a topic, a direction, a partition and, for the
 // service with the per-robot binding, the robot it serves. A backend creates exactly these.
-//   service:  sonar, pose, goal readers; cmd, status writers (default partition), or with
-//             dds.security.bind_robots per listed robot: a cmd writer and sonar and pose
-//             readers in the partition named after it (goal and status stay in the default)
+//   service:  sonar, pose, goal readers; cmd, status, planner_debug writers (default
+//             partition), or with dds.security.bind_robots per listed robot: a cmd writer and
+//             sonar and pose readers in the partition named after it (goal, status and
+//             planner_debug stay in the default)
 //   robot:    sonar, pose, goal writers; cmd reader (its own partition with the binding)
 //   operator: goal writer; status reader
+//   viewer:   a reader of every topic (default partition), or with the binding: goal, status
+//             and planner_debug readers in the default partition and per listed robot cmd,
+//             sonar and pose readers in its partition, as the service has them
 // In the ROS 2 profile (ros2/ros2_profile.hpp) every robot is a namespace with topics of its
 // own: the service has per robot a LaserScan and/or Range reader, an Odometry and a PoseStamped
-// reader and a Twist writer, and one DiagnosticArray writer on /diagnostics; a robot the
-// mirror image for its namespace; an operator a PoseStamped writer per robot and a
-// DiagnosticArray reader.
+// reader and a Twist writer, and one DiagnosticArray writer on /diagnostics (no planner_debug);
+// a robot the mirror image for its namespace; an operator a PoseStamped writer per robot and a
+// DiagnosticArray reader. There is no viewer in the ROS 2 profile.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -68,7 +72,8 @@ struct TransportOptions;
 void add_endpoint(EndpointPlan& plan, Endpoint e);
 
 // The fuzzynav profile's plan (names are set by plan_endpoints(options)). Throws
-// TransportError when a partition name cannot name a robot (robot_partition_problem).
+// TransportError when a partition name cannot name a robot (robot_partition_problem), or for a
+// viewer with the binding and no robots listed.
 EndpointPlan plan_endpoints(Role role, const SecurityOptions& security);
 // Every endpoint of a participant with these options, named, in either profile.
 EndpointPlan plan_endpoints(const TransportOptions& options);

@@ -18,7 +18,8 @@ Inbox::Inbox(Role role, std::size_t max_robots, realtime::Counters<EventCounters
       pose_(capacity_of(role, Topic::kPose, max_robots)),
       goal_(capacity_of(role, Topic::kGoal, max_robots)),
       command_(capacity_of(role, Topic::kCommand, max_robots)),
-      status_(capacity_of(role, Topic::kStatus, max_robots)) {}
+      status_(capacity_of(role, Topic::kStatus, max_robots)),
+      debug_(capacity_of(role, Topic::kDebug, max_robots)) {}
 
 void Inbox::ring(std::size_t slot) noexcept {
   if (reply_through_ != nullptr) {

@@ -61,6 +61,9 @@ class Inbox {
   [[nodiscard]] const StatusSample* latest_status(std::size_t slot) noexcept {
     return status_.latest(slot);
   }
+  [[nodiscard]] const DebugSample* latest_debug(std::size_t slot) noexcept {
+    return debug_.latest(slot);
+  }
 
  private:
   template <class Sample>
@@ -75,6 +78,7 @@ class Inbox {
   realtime::LatestTable<GoalSample> goal_;
   realtime::LatestTable<CommandSample> command_;
   realtime::LatestTable<StatusSample> status_;
+  realtime::LatestTable<DebugSample> debug_;
   Outbox* reply_through_ = nullptr;
 };
 
@@ -88,8 +92,10 @@ realtime::LatestTable<Sample>& Inbox::table() noexcept {
     return goal_;
   } else if constexpr (kTopicOf<Sample> == Topic::kCommand) {
     return command_;
-  } else {
+  } else if constexpr (kTopicOf<Sample> == Topic::kStatus) {
     return status_;
+  } else {
+    return debug_;
   }
 }
 

@@ -8,12 +8,17 @@ namespace fuzzynav::server::transport {
 namespace {
 
 // Queue depths per topic: commands and statuses scale with the fleet; inputs with the robots
-// one process publishes for (sonar samples are 16 kB each). Topics the role does not publish
-// get none.
+// one process publishes for (sonar samples are 16 kB each). Debug samples (17 kB each) do not:
+// the daemon bounds its debug publications per cycle, and a full queue drops the newest (best
+// effort, as on the wire). Topics the role does not publish get none.
 constexpr std::size_t kInputDepth = 8;
+constexpr std::size_t kDebugDepth = 16;
 std::size_t depth(const OutboxOptions& o, Topic topic) {
   if (!publishes(o.role, topic)) {
     return 0;
+  }
+  if (topic == Topic::kDebug) {
+    return kDebugDepth;
   }
   if (topic == Topic::kCommand || topic == Topic::kStatus) {
     return 2 * o.max_robots + 16;
@@ -34,6 +39,7 @@ Outbox::Outbox(const OutboxOptions& options, realtime::Counters<EventCounters>& 
       goal_(depth(options, Topic::kGoal)),
       command_(depth(options, Topic::kCommand)),
       status_(depth(options, Topic::kStatus)),
+      debug_(depth(options, Topic::kDebug)),
       hops_(options.hop_trace) {}
 
 Outbox::~Outbox() {
@@ -42,7 +48,7 @@ Outbox::~Outbox() {
 
 bool Outbox::empty() const noexcept {
   return sonar_.empty() && pose_.empty() && goal_.empty() && command_.empty() && status_.empty() &&
-         !publisher_busy_.load(std::memory_order_acquire) &&
+         debug_.empty() && !publisher_busy_.load(std::memory_order_acquire) &&
          !drain_lock_.load(std::memory_order_acquire);
 }
 
@@ -185,17 +191,20 @@ void Outbox::drain_queue(realtime::SpscQueue<Sample>& queue, Sample& scratch, Ou
 
 bool Outbox::drain(OutboxWriter& writer) {
   bool any = false;
-  // Statics of this thread only: the sonar buffer is too big for a comfortable stack frame.
+  // Statics of this thread only: the sonar and debug buffers are too big for a comfortable
+  // stack frame.
   thread_local SonarSample sonar;
   thread_local PoseSample pose;
   thread_local GoalSample goal;
   thread_local CommandSample command;
   thread_local StatusSample status;
+  thread_local DebugSample debug;
   drain_queue(command_, command, writer, any);  // commands first: they close the loop
   drain_queue(sonar_, sonar, writer, any);
   drain_queue(pose_, pose, writer, any);
   drain_queue(goal_, goal, writer, any);
   drain_queue(status_, status, writer, any);
+  drain_queue(debug_, debug, writer, any);  // last: the viewers' low-rate extra
   return any;
 }
 

@@ -30,6 +30,7 @@ class OutboxWriter {
   virtual bool write(const GoalSample& s) = 0;
   virtual bool write(const CommandSample& s) = 0;
   virtual bool write(const StatusSample& s) = 0;
+  virtual bool write(const DebugSample& s) = 0;
 };
 
 struct OutboxOptions {
@@ -59,6 +60,7 @@ class Outbox {
   bool publish(const GoalSample& s) noexcept { return enqueue(goal_, s); }
   bool publish(const CommandSample& s) noexcept { return enqueue(command_, s); }
   bool publish(const StatusSample& s) noexcept { return enqueue(status_, s); }
+  bool publish(const DebugSample& s) noexcept { return enqueue(debug_, s); }
 
   // --- the owner ---
   // Starts the publisher thread writing through `writer` (which outlives stop()).
@@ -99,6 +101,7 @@ class Outbox {
   realtime::SpscQueue<GoalSample> goal_;
   realtime::SpscQueue<CommandSample> command_;
   realtime::SpscQueue<StatusSample> status_;
+  realtime::SpscQueue<DebugSample> debug_;
   OutboxWriter* writer_ = nullptr;
   // Publisher wake-up: producers bump `pending_` and notify (a futex wake, never a wait).
   std::atomic<std::uint32_t> pending_{0};

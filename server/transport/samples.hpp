@@ -114,6 +114,63 @@ struct StatusSample {
   ErrorText last_error;
 };
 
+// One point the planner judged, for the debug topic: the reading (robot frame, as the planner
+// got it) and what the planner made of it.
+struct DebugPoint {
+  float bearing_rad = 0.0F;
+  float range_m = 0.0F;
+  float mount_x_m = 0.0F;
+  float mount_y_m = 0.0F;
+  float max_range_m = 0.0F;
+  float cone_width_rad = 0.0F;
+  float danger = 0.0F;    // level-1 dangerousness, [0, 1]; 0 for invalid readings
+  float steering = 0.0F;  // level-2 steering vote, [-1, 1] (fuzzy planner; 0 for APF, VFH+)
+  bool valid = false;
+};
+
+// An occupied cell of the planner's obstacle memory (mode navigator): its centre, world frame.
+using MemoryCell = core::MapCell;
+inline constexpr std::size_t kMaxDebugMemoryCells = 1024;  // the IDL's bound
+
+// service -> viewers (fuzzynav-viz): the planner's internals of one robot's cycle, at
+// debug.rate_hz (low rate; best effort).
+struct DebugSample {
+  RobotId robot_id;
+  std::uint64_t seq = 0;
+  std::int64_t stamp_ns = 0;  // service monotonic clock of the cycle
+  std::int64_t receive_ns = 0;
+  std::uint64_t cycle = 0;  // the loop's cycle count when taken
+  core::Pose2D pose;        // the pose the planner stepped from
+  core::Goal goal;
+  core::Command command;  // the command sent
+  core::PlannerStatus planner_status = core::PlannerStatus::kNoGoal;
+  core::PlannerMode planner_mode = core::PlannerMode::kStopped;
+  RobotState state = RobotState::kWaiting;
+  double goal_distance_m = 0.0;
+  double max_danger = 0.0;
+  double goal_danger = 0.0;
+  double goal_attention = 1.0;
+  bool has_subgoal = false;
+  double subgoal_x_m = 0.0;
+  double subgoal_y_m = 0.0;
+  std::uint32_t searches = 0;
+  std::uint32_t trap_events = 0;
+  std::uint32_t memory_points = 0;  // boundary points the obstacle unit took from the memory
+  // The loop's previous cycle (loop-wide): how late it woke and how long it computed.
+  double lateness_us = 0.0;
+  double compute_us = 0.0;
+  float memory_resolution_m = 0.0F;  // cell side of `memory`; 0: no memory (not navigator)
+  std::uint32_t point_count = 0;     // points[0, point_count)
+  std::array<DebugPoint, core::kMaxReadings> points{};
+  std::uint32_t memory_count = 0;  // memory[0, memory_count)
+  std::array<MemoryCell, kMaxDebugMemoryCells> memory{};
+};
+
+// The enums of a debug sample from their wire octets, for both backends' from_wire: false (the
+// sample is unusable) when an octet names no value, and then `s` keeps its enums.
+bool debug_enums_from_wire(std::uint8_t planner_status, std::uint8_t planner_mode,
+                           std::uint8_t robot_state, DebugSample& s) noexcept;
+
 // The topic of each sample type.
 template <class Sample>
 inline constexpr Topic kTopicOf = Topic::kSonar;
@@ -125,9 +182,12 @@ template <>
 inline constexpr Topic kTopicOf<CommandSample> = Topic::kCommand;
 template <>
 inline constexpr Topic kTopicOf<StatusSample> = Topic::kStatus;
+template <>
+inline constexpr Topic kTopicOf<DebugSample> = Topic::kDebug;
 
 static_assert(std::is_trivially_copyable_v<SonarSample>);
 static_assert(std::is_trivially_copyable_v<CommandSample>);
 static_assert(std::is_trivially_copyable_v<StatusSample>);
+static_assert(std::is_trivially_copyable_v<DebugSample>);
 
 }  // namespace fuzzynav::server::transport

@@ -1,5 +1,5 @@
 #pragma once
-// The five topics of fuzzynav and which role publishes or reads each.
+// The six topics of fuzzynav and which role publishes or reads each.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -8,12 +8,14 @@
 namespace fuzzynav::server::transport {
 
 // kService: fuzzynavd. kRobot: a robot or fuzzynav-sim (sonar, pose and goal out; commands
-// in). kOperator: fuzzynav-ctl (goals out; statuses in).
-enum class Role : std::uint8_t { kService, kRobot, kOperator };
-enum class Topic : std::uint8_t { kSonar, kPose, kGoal, kCommand, kStatus };
-inline constexpr std::size_t kTopicCount = 5;
+// in). kOperator: fuzzynav-ctl (goals out; statuses in). kViewer: fuzzynav-viz (every topic in,
+// nothing out).
+enum class Role : std::uint8_t { kService, kRobot, kOperator, kViewer };
+// kDebug: planner_debug, the planner's internals (service -> viewers, low rate).
+enum class Topic : std::uint8_t { kSonar, kPose, kGoal, kCommand, kStatus, kDebug };
+inline constexpr std::size_t kTopicCount = 6;
 inline constexpr std::array<Topic, kTopicCount> kTopics = {
-    Topic::kSonar, Topic::kPose, Topic::kGoal, Topic::kCommand, Topic::kStatus};
+    Topic::kSonar, Topic::kPose, Topic::kGoal, Topic::kCommand, Topic::kStatus, Topic::kDebug};
 
 [[nodiscard]] constexpr std::size_t index(Topic t) noexcept {
   return static_cast<std::size_t>(t);

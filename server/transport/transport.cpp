@@ -185,5 +185,8 @@ bool Transport::write(const StatusSample& s) {
 bool Transport::write(const CommandSample& s) {
   return write_shared(s);
 }
+bool Transport::write(const DebugSample& s) {
+  return write_shared(s);
+}
 
 }  // namespace fuzzynav::server::transport

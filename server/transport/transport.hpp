@@ -78,6 +78,7 @@ class Transport : private OutboxWriter {
   virtual bool send(std::size_t e, const GoalSample& s) = 0;
   virtual bool send(std::size_t e, const CommandSample& s) = 0;
   virtual bool send(std::size_t e, const StatusSample& s) = 0;
+  virtual bool send(std::size_t e, const DebugSample& s) = 0;
 
   // --- listener threads ---
   // A sample taken by reader e, keyed robot_id; fill(Sample&) converts it (wire.hpp).
@@ -99,6 +100,7 @@ class Transport : private OutboxWriter {
   bool write(const GoalSample& s) override;
   bool write(const CommandSample& s) override;
   bool write(const StatusSample& s) override;
+  bool write(const DebugSample& s) override;
   template <class Sample>
   bool write_shared(const Sample& s);
   void create_all();

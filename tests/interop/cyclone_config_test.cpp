@@ -20,10 +20,8 @@ namespace {
 
 namespace cy = server::cyclonedds;
 namespace tr = server::transport;
+using tr::kTopics;
 using tr::Topic;
-
-constexpr Topic kTopics[] = {Topic::kSonar, Topic::kPose, Topic::kGoal, Topic::kCommand,
-                             Topic::kStatus};
 
 // A duration element of the Fast DDS schema (<sec>, <nanosec>, or DURATION_INFINITY).
 double fastdds_seconds(const tinyxml2::XMLElement* d) {
@@ -100,6 +98,8 @@ TEST(CycloneConfig, ShippedFileLoads) {
   EXPECT_EQ(c.writer(Topic::kGoal).durability, cy::Durability::kTransientLocal);
   EXPECT_DOUBLE_EQ(c.reader(Topic::kCommand).deadline_s, 0.5);
   EXPECT_EQ(c.writer(Topic::kStatus).deadline_s, cy::kInfinite_s);
+  EXPECT_EQ(c.writer(Topic::kDebug).reliability, cy::Reliability::kBestEffort);
+  EXPECT_EQ(c.reader(Topic::kDebug).deadline_s, cy::kInfinite_s);
 }
 
 TEST(CycloneConfig, QosEqualsTheFastDdsProfilesEndpointForEndpoint) {
@@ -195,13 +195,14 @@ TEST(CycloneConfig, BadFilesNameFileAndLine) {
   EXPECT_EQ(e, path + ":3: <qos> has no <reader topic=\"status\">");
 
   e = load_error(file_with(all_endpoints_but("") + "    <reader topic=\"odom\"/>\n"), &path);
-  EXPECT_EQ(e, path + ":14: unknown topic 'odom' (sonar, pose, goal, cmd or status)");
+  EXPECT_EQ(e,
+            path + ":16: unknown topic 'odom' (sonar, pose, goal, cmd, status or planner_debug)");
 
   e = load_error(
       file_with(all_endpoints_but("") + "    <writer topic=\"sonar\" reliability=\"reliable\" "
                                         "durability=\"volatile\" history_depth=\"1\"/>\n"),
       &path);
-  EXPECT_EQ(e, path + ":14: second <writer> for topic 'sonar' (first at line 4)");
+  EXPECT_EQ(e, path + ":16: second <writer> for topic 'sonar' (first at line 4)");
 
   e = load_error(file_with("    <writer topic=\"sonar\" reliability=\"sometimes\"/>\n"), &path);
   EXPECT_EQ(e, path + ":4: reliability: 'sometimes' is not one of best_effort | reliable");

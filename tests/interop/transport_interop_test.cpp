@@ -1,17 +1,20 @@
 // Every pairing of the two transport backends over loopback DDS, in one process: a robot and
 // an operator of one vendor against a service of the other (or the same). Inputs flow robot ->
 // service, commands service -> robot, statuses service -> operator; keys are robot ids; the
-// goal is transient local across vendors; deadline events fire on both sides.
+// goal is transient local across vendors; deadline events fire on both sides; a viewer of the
+// robot's vendor reads all of it and the service's planner_debug.
 #include <gtest/gtest.h>
 
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <ostream>
 #include <string>
 
 #include "server/transport/transport.hpp"
 #include "tests/interop/interop_support.hpp"
 #include "tests/support/domain_ids.hpp"
+#include "tests/transport/wire_samples.hpp"
 
 namespace fuzzynav::interop {
 namespace {
@@ -259,7 +262,132 @@ TEST_P(TransportInterop, MissedSonarDeadlineIsCountedOnBothSides) {
   service->stop();
 }
 
-// Domain ids: two per pairing (round trip, deadline), disjoint from tests/integration.
+// A viewer (fuzzynav-viz) of the robot's vendor reads every topic: the robot's inputs, the
+// service's commands and statuses, and the service's debug samples, full-size (256 points,
+// 1024 memory cells: 17 kB, fragmented by both vendors) and small, each field as sent.
+TEST_P(TransportInterop, AViewerReadsEveryTopicIncludingPlannerDebug) {
+  const Pairing& p = GetParam();
+  namespace domains = fuzzynav::testing::domains;
+  const int domain = domains::kInteropViewer[(p.domain - domains::kTransportInterop.first) / 2];
+  const std::string id = unique_robot_id("viewed-" + p.robot_backend);
+  const std::string small_id = id + "-small";
+  auto service = tr::make_transport(options_for(p.service_backend, Role::kService, domain));
+  auto robot = tr::make_transport(options_for(p.robot_backend, Role::kRobot, domain));
+  auto viewer = tr::make_transport(options_for(p.robot_backend, Role::kViewer, domain));
+  service->start();
+  robot->start();
+  viewer->start();
+  ASSERT_TRUE(wait_until(
+      [&] {
+        for (const Topic t : tr::kTopics) {
+          if (viewer->matched(t) == 0) {
+            return false;
+          }
+        }
+        return true;
+      },
+      kDiscovery))
+      << "viewer sonar/pose/goal/cmd/status/planner_debug " << viewer->matched(Topic::kSonar) << "/"
+      << viewer->matched(Topic::kPose) << "/" << viewer->matched(Topic::kGoal) << "/"
+      << viewer->matched(Topic::kCommand) << "/" << viewer->matched(Topic::kStatus) << "/"
+      << viewer->matched(Topic::kDebug);
+
+  tr::SonarSample scan = full_scan(id);
+  scan.received_count = scan.reading_count;  // what the receiver counts
+  tr::PoseSample pose;
+  pose.robot_id.assign(id);
+  pose.seq = 6;
+  pose.pose = {-1.0, 3.0, 0.25};
+  tr::GoalSample goal;
+  goal.robot_id.assign(id);
+  goal.seq = 7;
+  goal.goal = {2.0, 2.5, 0.4, true};
+  tr::CommandSample cmd;
+  cmd.robot_id.assign(id);
+  cmd.seq = 12;
+  cmd.command = {0.25, 0.5, 0.125};
+  cmd.planner_status = core::PlannerStatus::kTrapped;
+  cmd.state = tr::RobotState::kActive;
+  cmd.safe_stop = false;
+  tr::StatusSample status;
+  status.robot_id.assign(id);
+  status.seq = 13;
+  status.state = "active";
+  status.last_error = "none";
+  // 17 kB each: on the heap, not this thread's stack.
+  const auto debug = std::make_unique<tr::DebugSample>();
+  server::testing::fill_debug(*debug, static_cast<std::uint32_t>(core::kMaxReadings),
+                              static_cast<std::uint32_t>(tr::kMaxDebugMemoryCells));
+  debug->robot_id.assign(id);
+  const auto small_debug = std::make_unique<tr::DebugSample>();
+  server::testing::fill_debug(*small_debug, 3, 2);
+  small_debug->robot_id.assign(small_id);
+  small_debug->seq = 99;
+  small_debug->has_subgoal = false;
+  small_debug->planner_status = core::PlannerStatus::kOk;
+
+  tr::Inbox& in = viewer->inbox();
+  const tr::SonarSample* got_scan = nullptr;
+  const tr::PoseSample* got_pose = nullptr;
+  const tr::GoalSample* got_goal = nullptr;
+  const tr::CommandSample* got_cmd = nullptr;
+  const tr::StatusSample* got_status = nullptr;
+  const tr::DebugSample* got_debug = nullptr;
+  const tr::DebugSample* got_small = nullptr;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        publish_when_drained(*robot, scan, pose, goal);
+        publish_when_drained(*service, cmd, status, *debug, *small_debug);
+        const auto slot = in.robots().find(id);
+        const auto small_slot = in.robots().find(small_id);
+        if (slot) {
+          got_scan = in.latest_sonar(*slot);
+          got_pose = in.latest_pose(*slot);
+          got_goal = in.latest_goal(*slot);
+          got_cmd = in.latest_command(*slot);
+          got_status = in.latest_status(*slot);
+          got_debug = in.latest_debug(*slot);
+        }
+        if (small_slot) {
+          got_small = in.latest_debug(*small_slot);
+        }
+        return got_scan != nullptr && got_pose != nullptr && got_goal != nullptr &&
+               got_cmd != nullptr && got_status != nullptr && got_debug != nullptr &&
+               got_small != nullptr;
+      },
+      kDelivery))
+      << "the viewer lacks sonar " << (got_scan != nullptr) << " pose " << (got_pose != nullptr)
+      << " goal " << (got_goal != nullptr) << " cmd " << (got_cmd != nullptr) << " status "
+      << (got_status != nullptr) << " debug " << (got_debug != nullptr) << " small debug "
+      << (got_small != nullptr);
+  EXPECT_TRUE(server::testing::same_wire(*got_scan, scan));
+  EXPECT_TRUE(server::testing::same_wire(*got_pose, pose));
+  EXPECT_TRUE(server::testing::same_wire(*got_goal, goal));
+  EXPECT_TRUE(server::testing::same_wire(*got_cmd, cmd));
+  EXPECT_TRUE(server::testing::same_wire(*got_status, status));
+  EXPECT_EQ(got_debug->point_count, core::kMaxReadings);
+  EXPECT_EQ(got_debug->memory_count, tr::kMaxDebugMemoryCells);
+  EXPECT_TRUE(server::testing::same_wire(*got_debug, *debug));
+  EXPECT_GT(got_debug->receive_ns, 0);
+  EXPECT_EQ(got_small->point_count, 3U);
+  EXPECT_EQ(got_small->memory_count, 2U);
+  EXPECT_TRUE(server::testing::same_wire(*got_small, *small_debug));
+
+  const tr::EventCounters vc = viewer->counters();
+  EXPECT_EQ(vc.invalid_wire, 0U);
+  EXPECT_GE(vc.received[tr::index(Topic::kDebug)], 2U);
+  for (const Topic t : tr::kTopics) {
+    EXPECT_EQ(vc.published[tr::index(t)], 0U) << to_string(t);
+  }
+  ASSERT_TRUE(wait_until([&] { return service->outbox().empty(); }, kDelivery));
+  EXPECT_EQ(service->counters().write_failed[tr::index(Topic::kDebug)], 0U);
+  viewer->stop();
+  robot->stop();
+  service->stop();
+}
+
+// Domain ids: two per pairing (round trip, deadline), disjoint from tests/integration; the
+// viewer test has a block of its own (kInteropViewer, one per pairing).
 INSTANTIATE_TEST_SUITE_P(
     AllPairings, TransportInterop,
     ::testing::Values(

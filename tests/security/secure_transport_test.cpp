@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <memory>
 #include <string>
 #include <thread>
 
@@ -149,6 +150,57 @@ INSTANTIATE_TEST_SUITE_P(
       return std::string("service") + tag(q.service) + "_robot" + tag(q.robot) + "_operator" +
              tag(q.op) + "_rogue" + tag(q.rogue) + "_plain" + tag(q.plain);
     });
+
+// A viewer on the operator's identity reads what the permissions grant it: robot1's sonar in
+// robot1's partition, and fuzzynavd's commands there, its status and its planner_debug in the
+// default partition. Fast DDS throughout (one secured Cyclone participant per process).
+TEST(SecureViewer, TheOperatorIdentityReadsEveryTopicOfABoundRobot) {
+  auto service =
+      start_transport(Role::kService, "fastdds", "svc", identity("fuzzynavd"), kTransportDomain);
+  auto robot_identity = identity("robot1");
+  robot_identity.skip_denied_writers = true;  // a robot may not publish goals
+  auto robot = start_transport(Role::kRobot, "fastdds", "robot1", robot_identity, kTransportDomain);
+  auto viewer_identity = identity("operator");
+  viewer_identity.robots = {"robot1"};
+  auto viewer =
+      start_transport(Role::kViewer, "fastdds", "viewer", viewer_identity, kTransportDomain);
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return viewer->matched(Topic::kSonar) > 0 && viewer->matched(Topic::kCommand) > 0 &&
+               viewer->matched(Topic::kStatus) > 0 && viewer->matched(Topic::kDebug) > 0;
+      },
+      20s))
+      << "secured discovery did not complete: viewer sonar/cmd/status/planner_debug "
+      << viewer->matched(Topic::kSonar) << "/" << viewer->matched(Topic::kCommand) << "/"
+      << viewer->matched(Topic::kStatus) << "/" << viewer->matched(Topic::kDebug);
+  server::transport::CommandSample c;
+  c.robot_id.assign("robot1");
+  server::transport::StatusSample st;
+  st.robot_id.assign("robot1");
+  const auto debug = std::make_unique<server::transport::DebugSample>();  // 17 kB
+  debug->robot_id.assign("robot1");
+  debug->point_count = 1;
+  std::uint64_t seq = 0;
+  EXPECT_TRUE(wait_until(
+      [&] {
+        ++seq;
+        (void)robot->outbox().publish(sonar_of("robot1", seq));
+        c.seq = st.seq = debug->seq = seq;
+        (void)service->outbox().publish(c);
+        (void)service->outbox().publish(st);
+        (void)service->outbox().publish(*debug);
+        std::this_thread::sleep_for(20ms);
+        const server::transport::EventCounters n = viewer->counters();
+        return n.received[kIdx(Topic::kSonar)] > 0 && n.received[kIdx(Topic::kCommand)] > 0 &&
+               n.received[kIdx(Topic::kStatus)] > 0 && n.received[kIdx(Topic::kDebug)] > 0;
+      },
+      10s))
+      << "the viewer did not receive every topic";
+  EXPECT_EQ(viewer->counters().identity_mismatches, 0U);
+  for (Transport* t : {viewer.get(), robot.get(), service.get()}) {
+    t->stop();
+  }
+}
 
 class SecurityRefusal : public ::testing::TestWithParam<const char*> {};
 

@@ -5,6 +5,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 
 #include "server/realtime/counters.hpp"
 #include "server/transport/inbox.hpp"
@@ -12,8 +13,8 @@
 
 namespace fuzzynav::server::testing {
 
-// Records what the outbox writes: the newest command and status of each robot slot (slot 7:
-// an unknown robot).
+// Records what the outbox writes: the newest command, status and debug sample of each robot
+// slot (slot 7: an unknown robot).
 class RecordingWriter final : public transport::OutboxWriter {
  public:
   explicit RecordingWriter(const realtime::RobotDirectory& robots) : robots_(robots) {}
@@ -33,11 +34,23 @@ class RecordingWriter final : public transport::OutboxWriter {
     ++status_count[slot];
     return true;
   }
+  bool write(const transport::DebugSample& s) override {
+    const std::size_t slot = slot_of(s.robot_id.view());
+    (*last_debug)[slot] = s;
+    ++debug_count[slot];
+    ++debug_total;
+    return true;
+  }
 
   std::array<transport::CommandSample, 8> last_command{};
   std::array<std::size_t, 8> command_count{};
   std::array<transport::StatusSample, 8> last_status{};
   std::array<std::size_t, 8> status_count{};
+  // 17 kB each: on the heap, since tests keep their ports on the stack.
+  std::unique_ptr<std::array<transport::DebugSample, 8>> last_debug =
+      std::make_unique<std::array<transport::DebugSample, 8>>();
+  std::array<std::size_t, 8> debug_count{};
+  std::size_t debug_total = 0;
 
  private:
   [[nodiscard]] std::size_t slot_of(std::string_view id) const {

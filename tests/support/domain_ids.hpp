@@ -31,15 +31,16 @@ inline constexpr Block kTransportInterop{200, 8};  // two per pairing
 inline constexpr Block kLiveliness{210, 4};
 inline constexpr Block kWireConformance{220, 1};
 inline constexpr Block kWireConformanceRos2{221, 1};
+inline constexpr Block kInteropViewer{222, 4};  // one per pairing
 inline constexpr Block kCycloneConfig{229, 1};
 inline constexpr Block kOversizedScan{230, 2};  // one per daemon backend
 
 namespace detail {
 inline constexpr std::array kBlocks = {
-    kTransportLoopback, kDaemon,          kClosedLoop,         kEventMode,       kRobotChurn,
-    kFaultInjection,    kDaemonRecording, kSecurityTransport,  kSecurityEpisode, kTransportInterop,
-    kLiveliness,        kWireConformance, kCycloneConfig,      kOversizedScan,   kRos2Profile,
-    kRos2ClosedLoop,    kRos2Wire,        kWireConformanceRos2};
+    kTransportLoopback, kDaemon,          kClosedLoop,          kEventMode,       kRobotChurn,
+    kFaultInjection,    kDaemonRecording, kSecurityTransport,   kSecurityEpisode, kTransportInterop,
+    kLiveliness,        kWireConformance, kCycloneConfig,       kOversizedScan,   kRos2Profile,
+    kRos2ClosedLoop,    kRos2Wire,        kWireConformanceRos2, kInteropViewer};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {

@@ -40,12 +40,22 @@ SecurityOptions bound(std::vector<std::string> robots, std::string partition = {
 
 using Lines = std::vector<std::string>;
 
+// A viewer's plan: every topic has an endpoint, none of them a writer.
+void expect_reads_every_topic_and_writes_none(const EndpointPlan& plan) {
+  for (const Topic t : kTopics) {
+    EXPECT_TRUE(plan.topics[index(t)]) << to_string(t);
+    EXPECT_FALSE(plan.writer[index(t)].has_value()) << to_string(t);
+    EXPECT_TRUE(plan.robot_writer[index(t)].empty()) << to_string(t);
+  }
+}
+
 TEST(EndpointPlan, EachRoleWithoutTheBinding) {
   const EndpointPlan service = plan_endpoints(Role::kService, {});
-  EXPECT_EQ(describe(service),
-            (Lines{"sonar reader", "pose reader", "goal reader", "cmd writer", "status writer"}));
+  EXPECT_EQ(describe(service), (Lines{"sonar reader", "pose reader", "goal reader", "cmd writer",
+                                      "status writer", "planner_debug writer"}));
   EXPECT_EQ(service.writer[index(Topic::kCommand)], 3U);
   EXPECT_EQ(service.writer[index(Topic::kStatus)], 4U);
+  EXPECT_EQ(service.writer[index(Topic::kDebug)], 5U);
   EXPECT_FALSE(service.writer[index(Topic::kSonar)].has_value());
   EXPECT_TRUE(service.robot_writer[index(Topic::kCommand)].empty());
   EXPECT_EQ(describe(plan_endpoints(Role::kRobot, {})),
@@ -54,18 +64,69 @@ TEST(EndpointPlan, EachRoleWithoutTheBinding) {
   EXPECT_EQ(describe(op), (Lines{"goal writer", "status reader"}));
   EXPECT_FALSE(op.topics[index(Topic::kSonar)]);
   EXPECT_TRUE(op.topics[index(Topic::kStatus)]);
+  EXPECT_FALSE(op.topics[index(Topic::kDebug)]);
+}
+
+TEST(EndpointPlan, TheViewerReadsEveryTopicAndWritesNothing) {
+  const EndpointPlan viewer = plan_endpoints(Role::kViewer, {});
+  EXPECT_EQ(describe(viewer), (Lines{"sonar reader", "pose reader", "goal reader", "cmd reader",
+                                     "status reader", "planner_debug reader"}));
+  expect_reads_every_topic_and_writes_none(viewer);
+  EXPECT_TRUE(viewer.robots.empty());
+  TransportOptions o;
+  o.role = Role::kViewer;
+  o.topic_prefix = "fleet";
+  EXPECT_EQ(plan_endpoints(o).endpoints.back().name, "fleet/planner_debug");
 }
 
 TEST(EndpointPlan, TheServiceServesEachBoundRobotInItsOwnPartition) {
   const EndpointPlan plan = plan_endpoints(Role::kService, bound({"robot1", "robot2"}));
   EXPECT_EQ(describe(plan),
-            (Lines{"goal reader", "status writer", "cmd writer [robot1] #0",
+            (Lines{"goal reader", "status writer", "planner_debug writer", "cmd writer [robot1] #0",
                    "sonar reader [robot1] #0", "pose reader [robot1] #0", "cmd writer [robot2] #1",
                    "sonar reader [robot2] #1", "pose reader [robot2] #1"}));
   EXPECT_EQ(plan.robots, (Lines{"robot1", "robot2"}));
-  EXPECT_EQ(plan.robot_writer[index(Topic::kCommand)], (std::vector<std::size_t>{2, 5}));
+  EXPECT_EQ(plan.robot_writer[index(Topic::kCommand)], (std::vector<std::size_t>{3, 6}));
   EXPECT_FALSE(plan.writer[index(Topic::kCommand)].has_value());
+  EXPECT_EQ(plan.writer[index(Topic::kDebug)], 2U);  // one shared writer, default partition
   EXPECT_TRUE(plan.topics[index(Topic::kSonar)]);
+}
+
+// With the binding the viewer reads where the writers are: each listed robot's sonar, pose and
+// commands in that robot's partition (refusing foreign ids as the service does), the rest in
+// the default partition. It must name the robots: each such reader takes one robot's ids.
+TEST(EndpointPlan, ABoundViewerReadsEachListedRobotsPartition) {
+  const EndpointPlan plan = plan_endpoints(Role::kViewer, bound({"robot1", "robot2"}));
+  EXPECT_EQ(describe(plan),
+            (Lines{"goal reader", "status reader", "planner_debug reader", "cmd reader [robot1] #0",
+                   "sonar reader [robot1] #0", "pose reader [robot1] #0", "cmd reader [robot2] #1",
+                   "sonar reader [robot2] #1", "pose reader [robot2] #1"}));
+  EXPECT_EQ(plan.robots, (Lines{"robot1", "robot2"}));
+  expect_reads_every_topic_and_writes_none(plan);
+  EXPECT_THROW((void)plan_endpoints(Role::kViewer, bound({})), TransportError);
+  EXPECT_THROW((void)plan_endpoints(Role::kViewer, bound({"robot?"})), TransportError);
+  SecurityOptions off = bound({});
+  off.bind_robots = false;
+  EXPECT_EQ(plan_endpoints(Role::kViewer, off).endpoints.size(), 6U);
+}
+
+// The ROS 2 profile has no planner_debug (the service writes none there) and no viewer.
+TEST(EndpointPlan, TheRos2ProfileHasNoDebugTopicAndRefusesTheViewer) {
+  TransportOptions o;
+  o.profile = Profile::kRos2;
+  o.ros2.namespaces = {"robot1"};
+  const EndpointPlan service = plan_endpoints(o);
+  EXPECT_FALSE(service.topics[index(Topic::kDebug)]);
+  EXPECT_FALSE(service.writer[index(Topic::kDebug)].has_value());
+  o.role = Role::kViewer;
+  try {
+    (void)plan_endpoints(o);
+    ADD_FAILURE() << "a viewer in the ros2 profile was planned";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("the viewer needs dds.profile fuzzynav"),
+              std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(EndpointPlan, ABoundRobotPutsEveryEndpointInItsPartition) {
@@ -74,7 +135,7 @@ TEST(EndpointPlan, ABoundRobotPutsEveryEndpointInItsPartition) {
                    "cmd reader [robot1]"}));
   SecurityOptions off = bound({"robot1"});
   off.bind_robots = false;
-  EXPECT_EQ(plan_endpoints(Role::kService, off).endpoints.size(), 5U);
+  EXPECT_EQ(plan_endpoints(Role::kService, off).endpoints.size(), 6U);
 }
 
 TEST(EndpointPlan, PartitionsThatCannotNameOneRobotAreRefused) {

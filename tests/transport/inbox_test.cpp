@@ -60,5 +60,45 @@ TEST(Inbox, OnlyTheTablesOfTheTopicsTheRoleReadsHoldSamples) {
   EXPECT_EQ(robot.sonar_doorbell().words(), 0U);
 }
 
+// A viewer reads every topic: each table holds samples, scans ring (nobody parks on the
+// doorbell of a viewer, but it is there); the service reads no debug samples.
+TEST(Inbox, AViewerReadsEveryTopic) {
+  realtime::Counters<EventCounters> counters;
+  Inbox viewer(Role::kViewer, 2, counters);
+  {
+    const fuzzynav::testing::AllocationScope scope;
+    EXPECT_EQ(viewer.deliver<SonarSample>("r1", with_seq<SonarSample>(1)), 0U);
+    EXPECT_EQ(viewer.deliver<PoseSample>("r1", with_seq<PoseSample>(2)), 0U);
+    EXPECT_EQ(viewer.deliver<GoalSample>("r1", with_seq<GoalSample>(3)), 0U);
+    EXPECT_EQ(viewer.deliver<CommandSample>("r1", with_seq<CommandSample>(4)), 0U);
+    EXPECT_EQ(viewer.deliver<StatusSample>("r1", with_seq<StatusSample>(5)), 0U);
+    EXPECT_EQ(viewer.deliver<DebugSample>("r2", with_seq<DebugSample>(6)), 1U);
+    EXPECT_EQ(scope.allocations(), 0U);
+  }
+  const SonarSample* sonar = viewer.latest_sonar(0);
+  const PoseSample* pose = viewer.latest_pose(0);
+  const GoalSample* goal = viewer.latest_goal(0);
+  const CommandSample* command = viewer.latest_command(0);
+  const StatusSample* status = viewer.latest_status(0);
+  ASSERT_TRUE(sonar != nullptr && pose != nullptr && goal != nullptr && command != nullptr &&
+              status != nullptr);
+  EXPECT_EQ(sonar->seq, 1U);
+  EXPECT_EQ(pose->seq, 2U);
+  EXPECT_EQ(goal->seq, 3U);
+  EXPECT_EQ(command->seq, 4U);
+  EXPECT_EQ(status->seq, 5U);
+  const DebugSample* debug = viewer.latest_debug(1);
+  ASSERT_NE(debug, nullptr);
+  EXPECT_EQ(debug->seq, 6U);
+  EXPECT_EQ(debug->robot_id.view(), "r2");
+  EXPECT_EQ(viewer.latest_debug(0), nullptr);
+  EXPECT_EQ(viewer.sonar_doorbell().take(0), 1U);
+  EXPECT_EQ(counters.snapshot().received[index(Topic::kDebug)], 1U);
+
+  Inbox service(Role::kService, 2, counters);
+  EXPECT_FALSE(service.deliver<DebugSample>("r1", with_seq<DebugSample>(1)).has_value());
+  EXPECT_EQ(service.latest_debug(0), nullptr);
+}
+
 }  // namespace
 }  // namespace fuzzynav::server::transport

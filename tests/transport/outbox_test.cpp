@@ -11,6 +11,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdlib>
+#include <memory>
 #include <thread>
 
 #include "server/transport/inbox.hpp"
@@ -30,6 +31,10 @@ class ThreadRecorder final : public OutboxWriter {
   bool write(const PoseSample& /*s*/) override { return true; }
   bool write(const GoalSample& /*s*/) override { return true; }
   bool write(const StatusSample& /*s*/) override { return true; }
+  bool write(const DebugSample& /*s*/) override {
+    debug_written.fetch_add(1);
+    return true;
+  }
   bool write(const CommandSample& s) override {
     (std::this_thread::get_id() == listener_id ? by_listener : by_other).fetch_add(1);
     if (s.sonar_seq <= last_seq.exchange(s.sonar_seq)) {
@@ -42,6 +47,7 @@ class ThreadRecorder final : public OutboxWriter {
   std::atomic<int> by_other{0};
   std::atomic<std::uint64_t> last_seq{0};
   std::atomic<int> duplicates{0};
+  std::atomic<int> debug_written{0};
   std::thread::id listener_id;
 };
 
@@ -229,6 +235,48 @@ TEST(Outbox, PublishNeverAllocatesRefusesTopicsTheRoleDoesNotPublishAndCountsDro
   EXPECT_TRUE(outbox.drain(writer));
   EXPECT_TRUE(outbox.empty());
   EXPECT_EQ(counters.snapshot().published[index(Topic::kCommand)], 18U);
+}
+
+// planner_debug has a small queue of its own (17 kB samples; the daemon bounds how many it
+// publishes per cycle): a burst beyond it is dropped and counted, never blocks, and the commands
+// keep their room. Only the service publishes debug samples; a viewer publishes nothing.
+TEST(Outbox, DebugSamplesHaveASmallQueueOfTheirOwn) {
+  realtime::Counters<EventCounters> counters;
+  OutboxOptions o;
+  o.role = Role::kService;
+  o.max_robots = 64;
+  Outbox outbox(o, counters);
+  const auto debug = std::make_unique<DebugSample>();
+  debug->robot_id.assign("r1");
+  CommandSample c;
+  c.robot_id.assign("r1");
+  int accepted = 0;
+  {
+    const fuzzynav::testing::AllocationScope scope;
+    for (int i = 0; i < 20; ++i) {
+      accepted += outbox.publish(*debug) ? 1 : 0;
+    }
+    EXPECT_TRUE(outbox.publish(c));
+    EXPECT_EQ(scope.allocations(), 0U);
+  }
+  EXPECT_EQ(accepted, 16);
+  EXPECT_EQ(counters.snapshot().outbox_dropped[index(Topic::kDebug)], 4U);
+  ThreadRecorder writer;
+  EXPECT_TRUE(outbox.drain(writer));
+  EXPECT_TRUE(outbox.empty());
+  EXPECT_EQ(writer.debug_written.load(), 16);
+  EXPECT_EQ(counters.snapshot().published[index(Topic::kDebug)], 16U);
+
+  realtime::Counters<EventCounters> viewer_counters;
+  o.role = Role::kViewer;
+  Outbox viewer(o, viewer_counters);
+  EXPECT_FALSE(viewer.publish(*debug));
+  EXPECT_FALSE(viewer.publish(c));
+  EXPECT_FALSE(viewer.publish(GoalSample{}));
+  const EventCounters v = viewer_counters.snapshot();
+  EXPECT_EQ(v.outbox_dropped[index(Topic::kDebug)], 1U);
+  EXPECT_EQ(v.outbox_dropped[index(Topic::kCommand)], 1U);
+  EXPECT_EQ(v.outbox_dropped[index(Topic::kGoal)], 1U);
 }
 
 }  // namespace

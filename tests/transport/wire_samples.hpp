@@ -84,6 +84,44 @@ inline transport::StatusSample full_status() {
   return s;
 }
 
+// `points` points and `cells` memory cells, each field a distinct value (17 kB: callers keep it
+// off small stacks).
+inline void fill_debug(transport::DebugSample& d, std::uint32_t points, std::uint32_t cells) {
+  d.robot_id = "robot-7";
+  d.seq = 71;
+  d.stamp_ns = -72;
+  d.cycle = 73;
+  d.pose = {1.25, -2.5, 0.625};
+  d.goal = {8.0, -9.0, 0.375, true};
+  d.command = {0.55, -0.45, -0.35};
+  d.planner_status = core::PlannerStatus::kNoPath;
+  d.planner_mode = core::PlannerMode::kEscaping;
+  d.state = transport::RobotState::kOverrunStop;
+  d.goal_distance_m = 12.5;
+  d.max_danger = 0.875;
+  d.goal_danger = 0.125;
+  d.goal_attention = 0.25;
+  d.has_subgoal = true;
+  d.subgoal_x_m = 3.5;
+  d.subgoal_y_m = -4.5;
+  d.searches = 74;
+  d.trap_events = 75;
+  d.memory_points = 76;
+  d.lateness_us = 77.5;
+  d.compute_us = 78.5;
+  d.memory_resolution_m = 0.1F;
+  d.point_count = points;
+  for (std::uint32_t i = 0; i < points; ++i) {
+    const auto k = static_cast<float>(i + 1);
+    d.points[i] = {0.01F * k, 0.02F * k, 0.03F * k,  0.04F * k, 0.05F * k,
+                   0.06F * k, 0.07F * k, -0.08F * k, i % 3 != 0};
+  }
+  d.memory_count = cells;
+  for (std::uint32_t i = 0; i < cells; ++i) {
+    d.memory[i] = {0.5F * static_cast<float>(i), -0.25F * static_cast<float>(i + 1)};
+  }
+}
+
 // Field-wise equality of what crosses the wire (receive_ns is the receiver's).
 inline bool same_wire(const transport::SonarSample& a, const transport::SonarSample& b) {
   if (a.robot_id != b.robot_id || a.seq != b.seq || a.stamp_ns != b.stamp_ns ||
@@ -136,6 +174,43 @@ inline bool same_wire(const transport::StatusSample& a, const transport::StatusS
          a.liveliness_lost == b.liveliness_lost && a.commands == b.commands &&
          a.records_dropped == b.records_dropped && same(a.compute, b.compute) &&
          same(a.lateness, b.lateness) && same(a.latency, b.latency) && a.last_error == b.last_error;
+}
+
+inline bool same_wire(const transport::DebugSample& a, const transport::DebugSample& b) {
+  if (a.robot_id != b.robot_id || a.seq != b.seq || a.stamp_ns != b.stamp_ns ||
+      a.cycle != b.cycle || a.pose.x_m != b.pose.x_m || a.pose.y_m != b.pose.y_m ||
+      a.pose.theta_rad != b.pose.theta_rad || a.goal.x_m != b.goal.x_m ||
+      a.goal.y_m != b.goal.y_m || a.goal.tolerance_m != b.goal.tolerance_m ||
+      a.goal.active != b.goal.active || a.command.linear_mps != b.command.linear_mps ||
+      a.command.angular_radps != b.command.angular_radps ||
+      a.command.steering != b.command.steering || a.planner_status != b.planner_status ||
+      a.planner_mode != b.planner_mode || a.state != b.state ||
+      a.goal_distance_m != b.goal_distance_m || a.max_danger != b.max_danger ||
+      a.goal_danger != b.goal_danger || a.goal_attention != b.goal_attention ||
+      a.has_subgoal != b.has_subgoal || a.subgoal_x_m != b.subgoal_x_m ||
+      a.subgoal_y_m != b.subgoal_y_m || a.searches != b.searches ||
+      a.trap_events != b.trap_events || a.memory_points != b.memory_points ||
+      a.lateness_us != b.lateness_us || a.compute_us != b.compute_us ||
+      a.memory_resolution_m != b.memory_resolution_m || a.point_count != b.point_count ||
+      a.memory_count != b.memory_count) {
+    return false;
+  }
+  for (std::uint32_t i = 0; i < a.point_count; ++i) {
+    const transport::DebugPoint& x = a.points[i];
+    const transport::DebugPoint& y = b.points[i];
+    if (x.bearing_rad != y.bearing_rad || x.range_m != y.range_m || x.mount_x_m != y.mount_x_m ||
+        x.mount_y_m != y.mount_y_m || x.max_range_m != y.max_range_m ||
+        x.cone_width_rad != y.cone_width_rad || x.danger != y.danger || x.steering != y.steering ||
+        x.valid != y.valid) {
+      return false;
+    }
+  }
+  for (std::uint32_t i = 0; i < a.memory_count; ++i) {
+    if (a.memory[i].x_m != b.memory[i].x_m || a.memory[i].y_m != b.memory[i].y_m) {
+      return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace fuzzynav::server::testing

@@ -11,11 +11,12 @@
 @ROBOT_PARTITIONS@
         </subscribe>
       </allow_rule>
-      <!-- ... and the operators' goals, and reports status, in the default partition -->
+      <!-- ... and the operators' goals, and reports status and the planner's internals (for
+           viewers), in the default partition -->
       <allow_rule>
         <domains><id_range><min>0</min><max>230</max></id_range></domains>
         <publish>
-          <topics><topic>@PREFIX@/status</topic></topics>
+          <topics><topic>@PREFIX@/status</topic><topic>@PREFIX@/planner_debug</topic></topics>
         </publish>
         <subscribe>
           <topics><topic>@PREFIX@/goal</topic></topics>

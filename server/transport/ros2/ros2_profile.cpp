@@ -199,6 +199,10 @@ std::string dds_type_name(Wire w) {
 
 EndpointPlan plan_ros2_endpoints(const TransportOptions& options) {
   const Ros2Options& r = options.ros2;
+  // ROS 2 has no counterpart of planner_debug, and fuzzynav-viz reads fuzzynav's own types.
+  if (options.role == Role::kViewer) {
+    throw TransportError("ros2 profile: the viewer needs dds.profile fuzzynav");
+  }
   if (options.role != Role::kRobot && r.namespaces.empty()) {
     throw TransportError(
         "ros2 profile: list the robots' namespaces (dds.ros2.namespaces), e.g. [robot1, robot2]");
@@ -253,6 +257,8 @@ EndpointPlan plan_ros2_endpoints(const TransportOptions& options) {
         add(plan, robot_endpoint(Topic::kGoal, Direction::kWriter, i, ns, "goal_pose",
                                  Wire::kPoseStamped));
         break;
+      case Role::kViewer:
+        break;  // refused above
     }
   }
   if (options.role == Role::kService) {
