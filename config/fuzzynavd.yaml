@@ -6,6 +6,7 @@ loop:
   deadline_budget_s: 0.04        # a cycle ending later than this after its slot is an overrun
   max_consecutive_misses: 3      # K overruns in a row => safe stop to every robot
   status_rate_hz: 2.0            # fuzzynav/status per robot
+  debug_rate_hz: 5.0             # fuzzynav/planner_debug per robot (fuzzynav-viz); 0: none
   # timing_report: timing.json   # at a clean exit: every lateness/compute bucket as JSON (p99.9)
 
 inputs:

@@ -19,7 +19,7 @@ install(FILES systemd/fuzzynav.sysusers DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/
 install(FILES systemd/fuzzynav.tmpfiles DESTINATION ${CMAKE_INSTALL_PREFIX}/lib/tmpfiles.d
         RENAME fuzzynav.conf COMPONENT service)
 
-foreach(tool fuzzynavd fuzzynav-ctl fuzzynav-sim fuzzynav-replay fuzzynav-fis)
+foreach(tool fuzzynavd fuzzynav-ctl fuzzynav-viz fuzzynav-sim fuzzynav-replay fuzzynav-fis)
   if(TARGET ${tool})
     install(TARGETS ${tool} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT service)
   endif()

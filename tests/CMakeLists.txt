@@ -30,6 +30,20 @@ function(fuzzynav_add_gtest)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
+# fuzzynav_built_backends(<var>): the DDS backends of this build, comma-separated (for the
+# shell-driven tests that take them as an argument).
+function(fuzzynav_built_backends var)
+  set(_list "")
+  foreach(_b fastdds cyclonedds)
+    string(TOUPPER ${_b} _B)
+    if(FUZZYNAV_WITH_${_B})
+      list(APPEND _list ${_b})
+    endif()
+  endforeach()
+  list(JOIN _list "," _list)
+  set(${var} "${_list}" PARENT_SCOPE)
+endfunction()
+
 foreach(part support fuzzy planner sim realtime transport server unit tools mcap_readers record integration interop security deploy bench fuzz viz)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     add_subdirectory(${part})
@@ -37,6 +51,8 @@ foreach(part support fuzzy planner sim realtime transport server unit tools mcap
 endforeach()
 # The ROS 2 profile on the wire, encoded and decoded by @foxglove's ROS 2 libraries (issue 19).
 add_subdirectory(ros2_wire)
+# fuzzynav-viz end to end: @foxglove/ws-protocol's client and the page in Chromium (issue 21).
+add_subdirectory(viz_live)
 
 # What the asan preset builds and runs (ctest labels unit, integration and replay; an integration
 # binary not built here shows as <name>_NOT_BUILT without a label, so the preset skips it).
@@ -45,7 +61,7 @@ add_custom_target(sanitizer_tests)
 add_dependencies(sanitizer_tests ${_sanitizer_targets})
 # Unit tests run the tools too; the replay label runs fuzzynav-sim --record, fuzzynavd's record:
 # and fuzzynav-replay as processes.
-foreach(_tool fuzzynav-fis fuzzynavd fuzzynav-ctl fuzzynav-sim fuzzynav-replay)
+foreach(_tool fuzzynav-fis fuzzynavd fuzzynav-ctl fuzzynav-viz fuzzynav-sim fuzzynav-replay)
   if(TARGET ${_tool})
     add_dependencies(sanitizer_tests ${_tool})
   endif()

@@ -146,6 +146,15 @@ void LocalPlanner::reset(PlannerState& state) const noexcept {
   reset_local(*s);
 }
 
+std::size_t LocalPlanner::occupied_cells(const PlannerState& state, std::span<MapCell> out,
+                                         float& resolution_m) const noexcept {
+  resolution_m = 0.0F;
+  const auto* s = own<LocalState>(state);
+  if (s == nullptr || s->navigation == nullptr || !s->navigation->memory.initialised()) return 0;
+  resolution_m = static_cast<float>(s->navigation->memory.resolution_m());
+  return s->navigation->memory.occupied_cells(out);
+}
+
 MotionRequest LocalPlanner::escape_request(Perception& perception, const PlannerInput& input,
                                            LocalState& state) const noexcept {
   if (config_.trap.behaviour == EscapeBehaviour::kSideGoal) {

@@ -32,6 +32,8 @@ class LocalPlanner : public Planner {
   void new_goal(PlannerState& state, const Goal& goal, std::int64_t now_ns) const noexcept final;
   void stopped(PlannerState& state) const noexcept final;
   void reset(PlannerState& state) const noexcept final;
+  std::size_t occupied_cells(const PlannerState& state, std::span<MapCell> out,
+                             float& resolution_m) const noexcept final;
 
   const PlannerConfig& config() const noexcept { return config_; }
 

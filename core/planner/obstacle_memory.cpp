@@ -79,6 +79,22 @@ std::size_t ObstacleMemory::occupied_count() const noexcept {
   return n;
 }
 
+std::size_t ObstacleMemory::occupied_cells(std::span<MapCell> out) const noexcept {
+  if (out.empty()) return 0;
+  const std::size_t total = occupied_count();
+  const std::size_t stride = (total + out.size() - 1) / out.size();  // 0 when none
+  std::size_t seen = 0;
+  std::size_t n = 0;
+  for (std::int32_t j = origin_.j; j < origin_.j + side_ && n < out.size(); ++j) {
+    for (std::int32_t i = origin_.i; i < origin_.i + side_ && n < out.size(); ++i) {
+      if (!occupied({i, j}) || seen++ % stride != 0) continue;
+      const geometry::Vec2 c = centre_of({i, j});
+      out[n++] = {static_cast<float>(c.x()), static_cast<float>(c.y())};
+    }
+  }
+  return n;
+}
+
 void ObstacleMemory::set_log_odds(CellIndex c, double log_odds) noexcept {
   if (in_window(c)) cells_[slot(c)] = to_raw(log_odds);
 }

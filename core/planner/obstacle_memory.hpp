@@ -70,6 +70,9 @@ class ObstacleMemory {
   std::int8_t raw(CellIndex c) const noexcept { return in_window(c) ? cells_[slot(c)] : 0; }
   std::int8_t occupied_threshold_raw() const noexcept { return occupied_raw_; }
   std::size_t occupied_count() const noexcept;
+  // The centres of the occupied cells (world frame) into `out`, every k-th one when more than
+  // out.size() are (k the least that fits); returns how many were written. O(window cells).
+  std::size_t occupied_cells(std::span<MapCell> out) const noexcept;
 
   // Steps the robot's centre spent in a cell (saturating): the search makes ways through
   // places already driven through dearer, so a robot that turned back from a gap tries

@@ -152,6 +152,12 @@ struct PlannerOutput {
   Diagnostics diag;
 };
 
+// A cell of a planner's obstacle memory: its centre, world frame (for viewers).
+struct MapCell {
+  float x_m = 0.0F;
+  float y_m = 0.0F;
+};
+
 class Planner;
 
 // All memory a planner keeps between steps for one robot. Each planner has its own kind of
@@ -205,6 +211,13 @@ class Planner {
 
   virtual std::string_view name() const noexcept = 0;
 
+  // For viewers: copies the occupied cells of the state's obstacle memory (mode navigator)
+  // into `out`, evenly thinned when there are more, and returns how many; `resolution_m` is
+  // set to the cell side (0 when there is no memory: other planners and modes, or a state
+  // another planner made). Real-time safe: no allocation, O(cells of the window).
+  virtual std::size_t occupied_cells(const PlannerState& state, std::span<MapCell> out,
+                                     float& resolution_m) const noexcept;
+
   // Unique per planner instance in the process.
   std::uint64_t id() const noexcept { return id_; }
   bool owns(const PlannerState& state) const noexcept { return state.owner() == id_; }
@@ -216,6 +229,10 @@ class Planner {
   template <typename S>
   S* own(PlannerState& state) const noexcept {
     return owns(state) ? static_cast<S*>(&state) : nullptr;
+  }
+  template <typename S>
+  const S* own(const PlannerState& state) const noexcept {
+    return owns(state) ? static_cast<const S*>(&state) : nullptr;
   }
 
  private:

@@ -37,6 +37,13 @@ params::Schema build_schema() {
   s.add(integer("loop.max_consecutive_misses", "", 1, 1000, 3,
                 "K: this many overruns in a row command a safe stop to every robot"));
   s.add(real("loop.status_rate_hz", "Hz", 0.1, 100.0, 2.0, "fuzzynav/status per robot"));
+  s.add(real("loop.debug_rate_hz", "Hz", 0.0, 50.0, 5.0,
+             "fuzzynav/planner_debug per robot (planner internals for fuzzynav-viz: per-point "
+             "dangerousness and steering, goal dangerousness and attention, subgoal, obstacle "
+             "memory); 0: none"));
+  s.add(integer("loop.debug_per_cycle", "", 1, 64, 4,
+                "at most this many robots' planner_debug samples per cycle (bounds the copying "
+                "on the control thread for a fleet)"));
   s.add(text("loop.timing_report", "\"\"",  // YAML for the empty string: no report
              "at a clean exit, write the loop's timing histograms (lateness, compute, slack, "
              "reaction: every bucket, p50/p99/p99.9/max) and counters here as JSON (relative to "
@@ -169,6 +176,9 @@ DaemonConfig load_daemon_config(const std::string& path, const std::string& back
   c.loop.max_consecutive_misses =
       static_cast<std::uint32_t>(v.integer("loop.max_consecutive_misses"));
   c.loop.status_period_ns = to_ns(1.0 / v.real("loop.status_rate_hz"));
+  const double debug_rate_hz = v.real("loop.debug_rate_hz");
+  c.loop.debug_period_ns = debug_rate_hz > 0.0 ? to_ns(1.0 / debug_rate_hz) : 0;
+  c.loop.debug_per_cycle = static_cast<std::uint32_t>(v.integer("loop.debug_per_cycle"));
   if (const std::string& report = v.text("loop.timing_report"); !report.empty()) {
     std::filesystem::path p(report);
     if (p.is_relative()) {

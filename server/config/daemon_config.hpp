@@ -26,6 +26,10 @@ struct LoopConfig {
   std::int64_t budget_ns = 40'000'000;          // compute budget within the period
   std::uint32_t max_consecutive_misses = 3;     // K: then every robot gets a safe stop
   std::int64_t status_period_ns = 500'000'000;  // fuzzynav/status per robot
+  // fuzzynav/planner_debug per robot (the live view's planner internals); 0: none. At most
+  // debug_per_cycle robots' debug samples per cycle, the most overdue first.
+  std::int64_t debug_period_ns = 200'000'000;
+  std::uint32_t debug_per_cycle = 4;
   std::string timing_report;  // written at a clean exit (full histograms as JSON); empty: none
 };
 

@@ -108,7 +108,8 @@ ControlLoop::ControlLoop(const config::LoadedConfig& initial, transport::Inbox& 
       inbox_(inbox),
       outbox_(outbox),
       robots_(inbox.robots().capacity()),
-      events_(kEventQueueDepth) {
+      events_(kEventQueueDepth),
+      debug_scratch_(std::make_unique<transport::DebugSample>()) {
   active_offer_ = make_offer(initial);
 }
 
@@ -355,6 +356,7 @@ void ControlLoop::step_robot(std::size_t slot, RobotContext& r, std::int64_t now
     }
     r.active = true;
     r.next_status_ns = now_ns;
+    r.next_debug_ns = now_ns;
     emit(slot, {.kind = LoopEventKind::kRobotAppeared, .stamp_ns = now_ns});
   } else if (now_ns - r.last_input_ns > cfg.robots.expire_ns) {
     emit(slot, {.kind = LoopEventKind::kRobotExpired,
@@ -544,6 +546,75 @@ void ControlLoop::publish_status(std::size_t /*slot*/, RobotContext& r,
   (void)outbox_.publish(s);
 }
 
+void ControlLoop::publish_debug_due(std::size_t n, std::int64_t now_ns) noexcept {
+  const config::DaemonConfig& cfg = active_->config;
+  // The ROS 2 profile has no planner_debug topic: nothing is copied for it.
+  if (cfg.loop.debug_period_ns <= 0 || n == 0 ||
+      cfg.transport.profile != transport::Profile::kFuzzynav) {
+    return;
+  }
+  std::uint32_t budget = cfg.loop.debug_per_cycle;
+  for (std::size_t k = 0; k < n && budget > 0; ++k) {
+    const std::size_t slot = (debug_cursor_ + k) % n;
+    RobotContext& r = robots_[slot];
+    if (r.slot_state == 0 || !r.active || now_ns < r.next_debug_ns) {
+      continue;
+    }
+    publish_debug(slot, r, now_ns);
+    r.next_debug_ns = now_ns + cfg.loop.debug_period_ns;
+    --budget;
+    debug_cursor_ = slot + 1;  // the next cycle starts after the last one served
+  }
+}
+
+void ControlLoop::publish_debug(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept {
+  transport::DebugSample& d = *debug_scratch_;
+  const core::Diagnostics& diag = r.last_output.diag;
+  d.robot_id = r.id;
+  d.seq = ++r.debug_seq;
+  d.stamp_ns = now_ns;
+  d.cycle = stats_.get(&LoopStats::cycles);
+  d.pose = r.pose;
+  d.goal = r.goal;
+  d.command = r.last_output.command;
+  d.planner_status = r.last_output.status;
+  d.planner_mode = diag.mode;
+  d.state = r.state;
+  d.goal_distance_m = diag.goal_distance_m;
+  d.max_danger = diag.max_danger;
+  d.goal_danger = diag.goal_danger;
+  d.goal_attention = diag.goal_attention;
+  d.has_subgoal = diag.has_subgoal;
+  d.subgoal_x_m = diag.subgoal_x_m;
+  d.subgoal_y_m = diag.subgoal_y_m;
+  d.searches = diag.searches;
+  d.trap_events = diag.trap_events;
+  d.memory_points = diag.memory_points;
+  d.lateness_us = static_cast<double>(last_lateness_ns_) / 1e3;
+  d.compute_us = static_cast<double>(last_compute_ns_) / 1e3;
+  // The readings the planner last stepped on, with what it made of each (0 where it judged
+  // none: the output of a safe stop carries no diagnostics).
+  const std::size_t points = std::min(r.reading_count, d.points.size());
+  const std::size_t judged = std::min(diag.point_count, points);
+  for (std::size_t i = 0; i < points; ++i) {
+    const core::RangeReading& in = r.readings[i];
+    transport::DebugPoint& p = d.points[i];
+    p.bearing_rad = static_cast<float>(in.bearing_rad);
+    p.range_m = static_cast<float>(in.range_m);
+    p.mount_x_m = static_cast<float>(in.mount_x_m);
+    p.mount_y_m = static_cast<float>(in.mount_y_m);
+    p.max_range_m = static_cast<float>(in.max_range_m);
+    p.cone_width_rad = static_cast<float>(in.cone_width_rad);
+    p.valid = in.valid;
+    p.danger = i < judged ? diag.point_danger[i] : 0.0F;
+    p.steering = i < judged ? diag.point_steering[i] : 0.0F;
+  }
+  d.point_count = static_cast<std::uint32_t>(points);
+  d.memory_count = static_cast<std::uint32_t>(
+      planner().occupied_cells(planner_state(slot), d.memory, d.memory_resolution_m));
+  (void)outbox_.publish(d);
+}
+
 void ControlLoop::cycle(std::int64_t now_ns) noexcept {
   cycle_robots(now_ns, true);
 }
@@ -594,6 +665,7 @@ void ControlLoop::cycle_robots(std::int64_t now_ns, bool every_robot) noexcept {
       }
     }
   }
+  publish_debug_due(n, now_ns);
   stats_.set(&LoopStats::active_robots, active);
 }
 
@@ -645,6 +717,8 @@ void ControlLoop::record_outcome(const CycleOutcome& o, std::int64_t end_ns) noe
   }
   lateness_.record(o.lateness_ns);
   compute_.record(o.compute_ns);
+  last_lateness_ns_ = o.lateness_ns;
+  last_compute_ns_ = o.compute_ns;
   if (o.slack_ns >= 0) {
     slack_.record(o.slack_ns);
   }

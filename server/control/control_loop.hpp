@@ -6,6 +6,8 @@
 //   inbox_.latest_{sonar,pose,goal}(slot) ──validate──▶ robots_[slot] (RobotContext)
 //     ──fresh? valid? goal?──▶ planner.step(input, state, now) ──▶ outbox_.publish(command)
 //   every status period per robot ──▶ outbox_.publish(status)
+//   every debug period per robot (at most loop.debug_per_cycle robots a cycle, round robin)
+//     ──▶ outbox_.publish(planner_debug): the planner's internals and obstacle memory
 //   timing (lateness, compute, slack) ──▶ histograms;  events_ ──▶ lock-free queue ──▶ logger
 // The cycle never allocates, locks, blocks or throws: state lives in fixed tables sized at
 // construction, the ports' reads and publishes are lock-free, and a new configuration
@@ -112,6 +114,8 @@ struct RobotContext {
   std::uint64_t invalid_samples = 0;
   std::uint64_t stale_events = 0;
   std::int64_t next_status_ns = 0;
+  std::uint64_t debug_seq = 0;
+  std::int64_t next_debug_ns = 0;
   transport::ErrorText last_error;
   TimingHistogram latency;  // sonar receive -> command hand-off
   // Recording (record:): whether this robot is recorded, the planner calls made since its
@@ -234,6 +238,9 @@ class ControlLoop {
   void publish_command(std::size_t slot, RobotContext& r, const core::Command& command,
                        transport::RobotState state, bool safe_stop, std::int64_t now_ns) noexcept;
   void publish_status(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
+  // The planner_debug samples due this cycle (robots [0, n)), round robin from debug_cursor_.
+  void publish_debug_due(std::size_t n, std::int64_t now_ns) noexcept;
+  void publish_debug(std::size_t slot, RobotContext& r, std::int64_t now_ns) noexcept;
   // Hands the cycle of a recorded robot to the recorder: `call` is kCallStep or kCallStopped.
   void record_cycle(RobotContext& r, std::int64_t now_ns, std::uint8_t call, bool inputs_stale,
                     transport::RobotState state, bool safe_stop,
@@ -285,6 +292,12 @@ class ControlLoop {
   std::atomic<std::uint64_t> marks_taken_{0};
   std::uint32_t consecutive_misses_ = 0;
   bool overrun_stop_ = false;
+  // planner_debug: the sample is filled here (17 kB: not on the stack), the previous cycle's
+  // timing goes with it, and the slot the next cycle's round starts from.
+  std::unique_ptr<transport::DebugSample> debug_scratch_;
+  std::int64_t last_lateness_ns_ = 0;
+  std::int64_t last_compute_ns_ = 0;
+  std::size_t debug_cursor_ = 0;
 
   realtime::Counters<LoopStats> stats_;
   std::uint64_t seen_refusals_ = 0;

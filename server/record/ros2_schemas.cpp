@@ -43,6 +43,17 @@ constexpr std::string_view kLaserScan =
     "float32 range_max\n"
     "float32[] ranges\n"
     "float32[] intensities\n";
+constexpr std::string_view kPath =
+    "std_msgs/Header header\n"
+    "geometry_msgs/PoseStamped[] poses\n";
+constexpr std::string_view kTransform =
+    "Vector3 translation\n"
+    "Quaternion rotation\n";
+constexpr std::string_view kTransformStamped =
+    "std_msgs/Header header\n"
+    "string child_frame_id\n"
+    "Transform transform\n";
+constexpr std::string_view kTFMessage = "geometry_msgs/TransformStamped[] transforms\n";
 
 constexpr std::string_view kSeparator =
     "================================================================================\n";
@@ -92,6 +103,25 @@ Schema laser_scan_schema() {
   return {"sensor_msgs/msg/LaserScan",
           compose_ros2msg(kLaserScan,
                           {{"std_msgs/Header", kHeader}, {"builtin_interfaces/Time", kTime}})};
+}
+
+Schema path_schema() {
+  return {"nav_msgs/msg/Path", compose_ros2msg(kPath, {{"std_msgs/Header", kHeader},
+                                                       {"builtin_interfaces/Time", kTime},
+                                                       {"geometry_msgs/PoseStamped", kPoseStamped},
+                                                       {"geometry_msgs/Pose", kPose},
+                                                       {"geometry_msgs/Point", kPoint},
+                                                       {"geometry_msgs/Quaternion", kQuaternion}})};
+}
+
+Schema tf_message_schema() {
+  return {"tf2_msgs/msg/TFMessage",
+          compose_ros2msg(kTFMessage, {{"geometry_msgs/TransformStamped", kTransformStamped},
+                                       {"std_msgs/Header", kHeader},
+                                       {"builtin_interfaces/Time", kTime},
+                                       {"geometry_msgs/Transform", kTransform},
+                                       {"geometry_msgs/Vector3", kVector3},
+                                       {"geometry_msgs/Quaternion", kQuaternion}})};
 }
 
 }  // namespace fuzzynav::record::ros2

@@ -60,6 +60,27 @@ struct LaserScan {
   std::vector<float> ranges, intensities;
 };
 
+// nav_msgs/msg/Path
+struct Path {
+  Header header;
+  std::vector<PoseStamped> poses;
+};
+// geometry_msgs/msg/Transform
+struct Transform {
+  Vector3 translation;
+  Quaternion rotation;
+};
+// geometry_msgs/msg/TransformStamped
+struct TransformStamped {
+  Header header;
+  std::string child_frame_id;
+  Transform transform;
+};
+// tf2_msgs/msg/TFMessage
+struct TFMessage {
+  std::vector<TransformStamped> transforms;
+};
+
 // Nanoseconds since the epoch as a ROS 2 Time (seconds wrap like ROS 2's int32 sec).
 inline Time time_from_ns(std::uint64_t ns) {
   return {static_cast<std::int32_t>(ns / 1'000'000'000U),
@@ -117,6 +138,29 @@ inline void serialize(CdrWriter& w, const LaserScan& m) {
   w.write_sequence(std::span<const float>(m.intensities));
 }
 
+inline void serialize(CdrWriter& w, const Path& m) {
+  serialize(w, m.header);
+  w.write_sequence_length(static_cast<std::uint32_t>(m.poses.size()));
+  for (const PoseStamped& p : m.poses) {
+    serialize(w, p);
+  }
+}
+inline void serialize(CdrWriter& w, const Transform& m) {
+  serialize(w, m.translation);
+  serialize(w, m.rotation);
+}
+inline void serialize(CdrWriter& w, const TransformStamped& m) {
+  serialize(w, m.header);
+  w.write_string(m.child_frame_id);
+  serialize(w, m.transform);
+}
+inline void serialize(CdrWriter& w, const TFMessage& m) {
+  w.write_sequence_length(static_cast<std::uint32_t>(m.transforms.size()));
+  for (const TransformStamped& t : m.transforms) {
+    serialize(w, t);
+  }
+}
+
 // One whole message: the writer reset, then the message. Returns the writer's bytes.
 template <typename Message>
 std::span<const std::uint8_t> encode(CdrWriter& w, const Message& m) {
@@ -143,5 +187,7 @@ Schema header_schema();
 Schema twist_schema();
 Schema pose_stamped_schema();
 Schema laser_scan_schema();
+Schema path_schema();
+Schema tf_message_schema();
 
 }  // namespace fuzzynav::record::ros2

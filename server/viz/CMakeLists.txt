@@ -12,7 +12,8 @@ find_path(ASIO_INCLUDE_DIR asio.hpp REQUIRED)
 set(_page_files
   ${CMAKE_CURRENT_SOURCE_DIR}/page/index.html
   ${CMAKE_CURRENT_SOURCE_DIR}/page/app.js
-  ${CMAKE_CURRENT_SOURCE_DIR}/page/style.css)
+  ${CMAKE_CURRENT_SOURCE_DIR}/page/style.css
+  ${CMAKE_CURRENT_SOURCE_DIR}/page/favicon.svg)
 set(_page_cpp ${CMAKE_CURRENT_BINARY_DIR}/page_assets.cpp)
 add_custom_command(OUTPUT ${_page_cpp}
   COMMAND ${CMAKE_COMMAND} -DOUT=${_page_cpp} "-DFILES=${_page_files}"
@@ -45,3 +46,17 @@ add_library(fuzzynav::viz_server ALIAS fuzzynav_viz_server)
 target_include_directories(fuzzynav_viz_server PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
 target_link_libraries(fuzzynav_viz_server PUBLIC fuzzynav_viz_ws PRIVATE fuzzynav::options)
 set_target_properties(fuzzynav_viz_server PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The feeder (live_feed.cpp: the viewer's inbox -> channels) and fuzzynav-viz itself, with the
+# transport (a DDS viewer participant).
+if(TARGET fuzzynav::transport)
+  add_library(fuzzynav_viz_feed STATIC live_feed.cpp)
+  add_library(fuzzynav::viz_feed ALIAS fuzzynav_viz_feed)
+  target_include_directories(fuzzynav_viz_feed PUBLIC ${FUZZYNAV_INCLUDE_ROOT})
+  target_link_libraries(fuzzynav_viz_feed
+    PUBLIC fuzzynav::viz_server fuzzynav::transport_core fuzzynav::record fuzzynav::planner
+    PRIVATE nlohmann_json::nlohmann_json fuzzynav::options)
+  add_executable(fuzzynav-viz main.cpp)
+  target_link_libraries(fuzzynav-viz PRIVATE fuzzynav::viz_feed fuzzynav::transport CLI11::CLI11
+                                             fuzzynav::options)
+endif()

@@ -37,7 +37,7 @@ user=$(sed -n 's/^User=//p' "$unit")
 [[ -f $fs$config ]] || fail "ExecStart config $config is not in the package"
 grep -qE "^u ${user} " "$fs/usr/lib/sysusers.d/fuzzynav.conf" || fail "unit user $user not created by sysusers"
 grep -qx "$config" "$root/control/conffiles" || fail "$config is not a conffile"
-for tool in fuzzynavd fuzzynav-ctl fuzzynav-sim fuzzynav-replay fuzzynav-fis; do
+for tool in fuzzynavd fuzzynav-ctl fuzzynav-viz fuzzynav-sim fuzzynav-replay fuzzynav-fis; do
   [[ -x $fs/usr/bin/$tool ]] || fail "$tool missing from the package"
 done
 echo "unit: ExecStart=$binary --config $config, User=$user: consistent with the package"

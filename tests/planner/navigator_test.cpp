@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <vector>
@@ -109,6 +110,32 @@ TEST_F(Memory, ObstaclesFadeWhenUnseenAndTheWindowRolls) {
   Pose2D back;
   memory.update(none, back, 0.1);
   EXPECT_FALSE(memory.occupied(at(2.02, 0.02)));
+}
+
+// What the live view is given of the memory: the occupied cells' centres, every one while they
+// fit, evenly thinned when they do not.
+TEST_F(Memory, OccupiedCellsAreListedAndThinnedEvenlyWhenTheyDoNotFit) {
+  const double res = memory.resolution_m();
+  memory.update({}, Pose2D{}, 0.0);  // the window around the robot at the origin
+  for (int k = 0; k < 30; ++k) {
+    memory.set_log_odds(at(1.0 + (k + 0.5) * res, 2.0 + 0.5 * res), 3.0);  // 30 cells in a row
+  }
+  std::array<MapCell, 64> all{};
+  ASSERT_EQ(memory.occupied_cells(all), 30U);
+  ASSERT_EQ(memory.occupied_count(), 30U);
+  for (std::size_t k = 0; k < 30; ++k) {
+    EXPECT_TRUE(memory.occupied(at(all[k].x_m, all[k].y_m))) << k;
+    EXPECT_NEAR(all[k].y_m, 2.0 + 0.5 * res, 0.5 * res) << k;
+  }
+  std::array<MapCell, 10> few{};
+  ASSERT_EQ(memory.occupied_cells(few), 10U);  // every third
+  for (std::size_t k = 1; k < 10; ++k) {
+    EXPECT_NEAR(few[k].x_m - few[k - 1].x_m, 3 * res, 1e-4) << k;
+  }
+  std::array<MapCell, 7> seven{};
+  EXPECT_EQ(memory.occupied_cells(seven), 6U) << "every fifth of 30: never more than fit";
+  memory.reset(params());
+  EXPECT_EQ(memory.occupied_cells(all), 0U);
 }
 
 // A wall at x = 2 from y = -3 to 3 with a gap of 1.0 m around y = 0.8.

@@ -7,14 +7,7 @@
 if(NOT FUZZYNAV_WITH_MIDDLEWARE OR NOT TARGET fuzzynavd OR NOT TARGET fuzzynav-ros2-raw)
   return()
 endif()
-set(_backends "")
-foreach(_b fastdds cyclonedds)
-  string(TOUPPER ${_b} _B)
-  if(FUZZYNAV_WITH_${_B})
-    list(APPEND _backends ${_b})
-  endif()
-endforeach()
-list(JOIN _backends "," _backends)
+fuzzynav_built_backends(_backends)
 set_property(GLOBAL APPEND PROPERTY FUZZYNAV_SANITIZER_TARGETS fuzzynav-ros2-raw)
 add_test(NAME ros2_wire_foxglove
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/ros2_wire_e2e.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}

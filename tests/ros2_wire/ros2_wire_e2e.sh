@@ -38,29 +38,16 @@ cleanup() {
 }
 trap cleanup EXIT
 
-for tool in node npm; do
-  command -v "$tool" >/dev/null || fail "$tool not found (Node.js >= 20 needed)"
-done
-(($(node -p 'process.versions.node.split(".")[0]') >= 20)) ||
-  fail "Node.js $(node --version) found, >= 20 needed"
+# shellcheck source=../tools/pinned_node.sh
+source "$src/tests/tools/pinned_node.sh"
+require_node ros2_wire
 for f in "$daemon_bin" "$raw"; do
   [[ -x $f ]] || fail "$f is not built"
 done
 "$daemon_bin" --help | grep -q -- --backend || fail "fuzzynavd has no --backend"
 
 # --- the independent libraries, pinned -------------------------------------------------------
-mkdir -p "$work/node"
-cp "$here/package.json" "$here/package-lock.json" "$here/check_ros2.mjs" "$work/node/"
-stamp=$work/node/node_modules/.fuzzynav-package-lock.json
-if ! cmp -s "$work/node/package-lock.json" "$stamp" 2>/dev/null; then
-  if ! (cd "$work/node" && npm ci --offline --no-audit --no-fund >npm-ci.log 2>&1); then
-    echo "ros2_wire: npm's cache lacks a package, installing from the registry"
-    (cd "$work/node" && npm ci --no-audit --no-fund)
-  fi
-  cp "$work/node/package-lock.json" "$stamp"
-fi
-echo "ros2_wire: $(node --version)," \
-  "$(cd "$work/node" && npm ls --depth=0 2>/dev/null | tail -n +2 | tr -s ' \n' ' ')"
+install_pinned ros2_wire "$here" "$work/node"
 
 runs=$work/runs
 rm -rf "$runs"

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <mutex>
@@ -706,6 +708,94 @@ TEST(ControlLoop, SenderStampsJumpingAnHourDoNotChangeFreshness) {
   }
   ASSERT_GE(stale_at, 0);
   EXPECT_LE(stale_at - last, f.loaded.config.inputs.sonar_stale_ns + 2 * period);
+}
+
+// fuzzynav/planner_debug (the live view's planner internals): each robot at loop.debug_rate_hz,
+// no more than loop.debug_per_cycle robots a cycle and none starved, carrying the readings the
+// planner stepped on with its per-point verdicts, and the navigator's obstacle memory.
+TEST(ControlLoop, PlannerDebugAtItsRateWithinABudgetPerCycleCarryingPointsAndMemory) {
+  config::LoadedConfig loaded = shipped_config(core::PlannerKind::kFuzzy);
+  ASSERT_EQ(loaded.config.planner.mode, core::TrapMode::kNavigator) << "the shipped mode";
+  loaded.config.loop.debug_period_ns = 200 * kMs;
+  loaded.config.loop.debug_per_cycle = 2;
+  ServicePorts ports(4);
+  ControlLoop loop(loaded, ports.inbox, ports.outbox);
+  const char* ids[] = {"r1", "r2", "r3"};
+  const std::int64_t period = loaded.config.loop.period_ns;
+  std::size_t per_cycle_max = 0;
+  // Nothing around but an obstacle 0.9 m ahead (the three front sonars), the goal behind it.
+  const auto scan = [](const char* id, std::uint64_t seq) {
+    transport::SonarSample s = sonar_ring(id, seq, 5.0);
+    for (std::size_t i = 7; i <= 9; ++i) s.readings[i].range_m = 0.9;
+    return s;
+  };
+  std::int64_t t = 0;
+  for (std::uint64_t seq = 1; seq <= 40; ++seq, t += period) {  // 2 s
+    for (const char* id : ids) {
+      ports.send(scan(id, seq), t);
+      ports.send(pose_sample(id, seq, 0.0, 0.0), t);
+      if (seq == 1) ports.send(goal_sample(id, 6.0, 0.0), t);
+    }
+    const std::size_t before = ports.writer.debug_total;
+    loop.cycle(t + 1 * kMs);
+    ports.drain();
+    per_cycle_max = std::max(per_cycle_max, ports.writer.debug_total - before);
+  }
+  EXPECT_LE(per_cycle_max, 2U) << "loop.debug_per_cycle";
+  for (std::size_t slot = 0; slot < 3; ++slot) {
+    // 2 s at 5 Hz: 10, give or take the budget's delay.
+    EXPECT_GE(ports.writer.debug_count[slot], 9U) << ids[slot];
+    EXPECT_LE(ports.writer.debug_count[slot], 11U) << ids[slot];
+  }
+  const transport::DebugSample& d = (*ports.writer.last_debug)[0];
+  EXPECT_EQ(d.robot_id.view(), "r1");
+  EXPECT_EQ(d.seq, ports.writer.debug_count[0]);
+  EXPECT_EQ(d.state, RobotState::kActive);
+  EXPECT_TRUE(d.goal.active);
+  EXPECT_DOUBLE_EQ(d.goal.x_m, 6.0);
+  ASSERT_EQ(d.point_count, 16U);
+  const transport::SonarSample ring = scan("r1", 1);
+  bool any_danger = false;
+  for (std::size_t i = 0; i < 16; ++i) {
+    EXPECT_FLOAT_EQ(d.points[i].bearing_rad, static_cast<float>(ring.readings[i].bearing_rad));
+    EXPECT_FLOAT_EQ(d.points[i].range_m, static_cast<float>(ring.readings[i].range_m));
+    EXPECT_TRUE(d.points[i].valid);
+    EXPECT_GE(d.points[i].danger, 0.0F);
+    EXPECT_LE(d.points[i].danger, 1.0F);
+    EXPECT_GE(d.points[i].steering, -1.0F);
+    EXPECT_LE(d.points[i].steering, 1.0F);
+    any_danger = any_danger || d.points[i].danger > 0.0F;
+  }
+  EXPECT_TRUE(any_danger) << "an obstacle 0.9 m ahead";
+  EXPECT_EQ(d.planner_status, loop.robot(0).last_output.status);
+  EXPECT_GE(d.goal_attention, 0.0);
+  EXPECT_LE(d.goal_attention, 1.0);
+  EXPECT_GT(d.memory_resolution_m, 0.0F) << "mode navigator keeps an obstacle memory";
+  EXPECT_GT(d.memory_count, 0U);
+  for (std::size_t i = 0; i < d.memory_count; ++i) {
+    // The obstacle 0.9 m ahead (the cones' arcs): within 2 m of the robot.
+    EXPECT_LT(std::hypot(d.memory[i].x_m, d.memory[i].y_m), 2.0F) << i;
+  }
+
+  // debug_rate_hz 0: none; the ROS 2 profile (no planner_debug topic): none either.
+  for (const bool ros2 : {false, true}) {
+    config::LoadedConfig off = shipped_config(core::PlannerKind::kFuzzy);
+    if (ros2) {
+      off.config.transport.profile = transport::Profile::kRos2;
+    } else {
+      off.config.loop.debug_period_ns = 0;
+    }
+    ServicePorts p(4);
+    ControlLoop l(off, p.inbox, p.outbox);
+    for (std::uint64_t seq = 1; seq <= 10; ++seq) {
+      p.send(sonar_ring("r1", seq, 1.2), static_cast<std::int64_t>(seq) * period);
+      p.send(pose_sample("r1", seq, 0.0, 0.0), static_cast<std::int64_t>(seq) * period);
+      l.cycle(static_cast<std::int64_t>(seq) * period + kMs);
+      p.drain();
+    }
+    EXPECT_EQ(p.writer.debug_total, 0U) << (ros2 ? "ros2 profile" : "debug_rate_hz 0");
+    EXPECT_GT(p.writer.command_count[0], 0U);
+  }
 }
 
 }  // namespace

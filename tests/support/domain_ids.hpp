@@ -25,6 +25,7 @@ inline constexpr Block kDaemonRecording{181, 2};
 inline constexpr Block kRos2Profile{184, 4};        // one per pairing
 inline constexpr Block kRos2ClosedLoop{188, 2};     // the same-vendor daemon/sim pairings
 inline constexpr Block kRos2Wire{192, 1};           // tests/ros2_wire/ros2_wire_e2e.sh
+inline constexpr Block kVizLive{193, 1};            // tests/viz_live/viz_live_e2e.sh
 inline constexpr Block kSecurityTransport{196, 1};  // several binaries: a ctest resource lock
 inline constexpr Block kSecurityEpisode{197, 1};
 inline constexpr Block kTransportInterop{200, 8};  // two per pairing
@@ -37,10 +38,11 @@ inline constexpr Block kOversizedScan{230, 2};  // one per daemon backend
 
 namespace detail {
 inline constexpr std::array kBlocks = {
-    kTransportLoopback, kDaemon,          kClosedLoop,          kEventMode,       kRobotChurn,
-    kFaultInjection,    kDaemonRecording, kSecurityTransport,   kSecurityEpisode, kTransportInterop,
-    kLiveliness,        kWireConformance, kCycloneConfig,       kOversizedScan,   kRos2Profile,
-    kRos2ClosedLoop,    kRos2Wire,        kWireConformanceRos2, kInteropViewer};
+    kTransportLoopback, kDaemon,           kClosedLoop,          kEventMode,
+    kRobotChurn,        kFaultInjection,   kDaemonRecording,     kSecurityTransport,
+    kSecurityEpisode,   kTransportInterop, kLiveliness,          kWireConformance,
+    kCycloneConfig,     kOversizedScan,    kRos2Profile,         kRos2ClosedLoop,
+    kRos2Wire,          kVizLive,          kWireConformanceRos2, kInteropViewer};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {
