@@ -80,17 +80,27 @@ std::size_t ObstacleMemory::occupied_count() const noexcept {
 }
 
 std::size_t ObstacleMemory::occupied_cells(std::span<MapCell> out) const noexcept {
-  if (out.empty()) return 0;
-  const std::size_t total = occupied_count();
+  if (out.empty() || side_ <= 0) return 0;
+  // Straight over the window's storage, row by row (every window cell is its own slot): the
+  // daemon's control thread runs this for its debug topic.
+  const auto row_occupied = [this](std::int32_t j, auto&& each) {
+    for (std::int32_t i = origin_.i; i < origin_.i + side_; ++i) {
+      if (cells_[slot({i, j})] >= occupied_raw_) each(i);
+    }
+  };
+  std::size_t total = 0;
+  for (std::int32_t j = origin_.j; j < origin_.j + side_; ++j) {
+    row_occupied(j, [&total](std::int32_t) { ++total; });
+  }
   const std::size_t stride = (total + out.size() - 1) / out.size();  // 0 when none
   std::size_t seen = 0;
   std::size_t n = 0;
   for (std::int32_t j = origin_.j; j < origin_.j + side_ && n < out.size(); ++j) {
-    for (std::int32_t i = origin_.i; i < origin_.i + side_ && n < out.size(); ++i) {
-      if (!occupied({i, j}) || seen++ % stride != 0) continue;
-      const geometry::Vec2 c = centre_of({i, j});
-      out[n++] = {static_cast<float>(c.x()), static_cast<float>(c.y())};
-    }
+    row_occupied(j, [&](std::int32_t i) {
+      if (seen++ % stride != 0 || n >= out.size()) return;
+      out[n++] = {static_cast<float>((i + 0.5) * resolution_m_),
+                  static_cast<float>((j + 0.5) * resolution_m_)};
+    });
   }
   return n;
 }

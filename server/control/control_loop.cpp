@@ -554,8 +554,9 @@ void ControlLoop::publish_debug_due(std::size_t n, std::int64_t now_ns) noexcept
     return;
   }
   std::uint32_t budget = cfg.loop.debug_per_cycle;
+  const std::size_t start = debug_cursor_;
   for (std::size_t k = 0; k < n && budget > 0; ++k) {
-    const std::size_t slot = (debug_cursor_ + k) % n;
+    const std::size_t slot = (start + k) % n;
     RobotContext& r = robots_[slot];
     if (r.slot_state == 0 || !r.active || now_ns < r.next_debug_ns) {
       continue;

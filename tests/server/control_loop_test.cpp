@@ -777,6 +777,29 @@ TEST(ControlLoop, PlannerDebugAtItsRateWithinABudgetPerCycleCarryingPointsAndMem
     EXPECT_LT(std::hypot(d.memory[i].x_m, d.memory[i].y_m), 2.0F) << i;
   }
 
+  // Due every cycle: a budget as large as the fleet serves every robot every cycle; a smaller
+  // one takes turns, so over 3 cycles of 2 each of the 3 robots gets exactly 2.
+  for (const std::uint32_t budget : {3U, 2U}) {
+    config::LoadedConfig every = shipped_config(core::PlannerKind::kFuzzy);
+    every.config.loop.debug_period_ns = 1;
+    every.config.loop.debug_per_cycle = budget;
+    ServicePorts p(4);
+    ControlLoop l(every, p.inbox, p.outbox);
+    for (std::uint64_t seq = 1; seq <= 3; ++seq) {
+      for (const char* id : ids) {
+        p.send(scan(id, seq), static_cast<std::int64_t>(seq) * period);
+        p.send(pose_sample(id, seq, 0.0, 0.0), static_cast<std::int64_t>(seq) * period);
+      }
+      const std::size_t before = p.writer.debug_total;
+      l.cycle(static_cast<std::int64_t>(seq) * period + kMs);
+      p.drain();
+      EXPECT_EQ(p.writer.debug_total - before, budget) << "cycle " << seq;
+    }
+    for (std::size_t slot = 0; slot < 3; ++slot) {
+      EXPECT_EQ(p.writer.debug_count[slot], budget == 3 ? 3U : 2U) << "budget " << budget;
+    }
+  }
+
   // debug_rate_hz 0: none; the ROS 2 profile (no planner_debug topic): none either.
   for (const bool ros2 : {false, true}) {
     config::LoadedConfig off = shipped_config(core::PlannerKind::kFuzzy);

@@ -1,10 +1,15 @@
 // fuzzynav-bench-record (issue 20): what recording costs, side by side in one run.
-//  - BM_LoopCycle/record:{0,1}: one control cycle of fuzzynavd's ControlLoop over 8
-//    robots (the shipped fuzzy planner, 16-sonar scans of a robot driving through BARN world 1,
-//    fresh every cycle), without and with every robot recorded: the difference is the control
-//    thread's cost of recording (the "recording_us_per_cycle" line after the table). A cycle's
-//    time varies by more than recording adds: run with --benchmark_repetitions=15
-//    --benchmark_enable_random_interleaving=true and the line compares the medians.
+//  - BM_LoopCycle/record:{0,1}/debug:0: one control cycle of fuzzynavd's ControlLoop over 8
+//    robots (the shipped fuzzy planner, mode navigator, 16-sonar scans of a robot driving
+//    through BARN world 1, fresh every cycle), without and with every robot recorded: the
+//    difference is the control thread's cost of recording (the "recording_us_per_cycle" line
+//    after the table). A cycle's time varies by more than recording adds: run with
+//    --benchmark_repetitions=15 --benchmark_enable_random_interleaving=true and the line
+//    compares the medians.
+//  - BM_LoopCycle/record:0/debug:1: the same cycle with a planner_debug sample for every robot
+//    every cycle (issue 21; shipped: 5 Hz per robot, at most 4 a cycle): against debug:0 the
+//    control thread's cost of one debug sample (readings, verdicts, the obstacle memory's
+//    occupied cells, the 17.7 kB hand-off to the outbox), the "debug_us_per_sample" line.
 //  - BM_PushCycle/readings:{16,180}: the control thread's part alone: one frame into the ring,
 //    drained by a consumer thread.
 //  - BM_Writer/zstd:{1,0}: the writer thread's throughput (10 robots' frames) (frames turned into
@@ -12,6 +17,7 @@
 //    disk per cycle.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -88,8 +94,10 @@ void feed(server::testing::ServicePorts& ports, std::size_t cycle, std::int64_t 
 
 void BM_LoopCycle(benchmark::State& state) {
   const bool recording = state.range(0) != 0;
-  const server::config::LoadedConfig loaded =
-      server::testing::shipped_config(core::PlannerKind::kFuzzy);
+  const bool debug = state.range(1) != 0;
+  server::config::LoadedConfig loaded = server::testing::shipped_config(core::PlannerKind::kFuzzy);
+  loaded.config.loop.debug_period_ns = debug ? 1 : 0;  // every robot every cycle, or never
+  loaded.config.loop.debug_per_cycle = static_cast<std::uint32_t>(kRobots);
   const util::TempFolder dir("fuzzynav-bench-record");
   std::unique_ptr<record::Recorder> recorder;
   if (recording) {
@@ -130,8 +138,17 @@ void BM_LoopCycle(benchmark::State& state) {
     state.counters["written"] = static_cast<double>(recorder->stats().cycles_written);
   }
   state.counters["robots"] = static_cast<double>(kRobots);
+  if (debug) {
+    state.counters["debug_samples"] =
+        static_cast<double>(ports.writer.debug_total) / static_cast<double>(state.iterations());
+  }
 }
-BENCHMARK(BM_LoopCycle)->ArgName("record")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_LoopCycle)
+    ->ArgNames({"record", "debug"})
+    ->Args({0, 0})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Unit(benchmark::kMicrosecond);
 
 void BM_PushCycle(benchmark::State& state) {
   const auto n = static_cast<std::size_t>(state.range(0));
@@ -219,13 +236,25 @@ class RatioReporter : public benchmark::ConsoleReporter {
       } else if (r.run_type == Run::RT_Iteration && !medians_) {
         loop_us_[r.run_name.args] = r.GetAdjustedRealTime();
       }
+      if (const auto c = r.counters.find("debug_samples"); c != r.counters.end()) {
+        debug_samples_ = c->second;  // per cycle
+      }
     }
     ConsoleReporter::ReportRuns(runs);
   }
   void Finalize() override {
     ConsoleReporter::Finalize();
-    const auto off = loop_us_.find("record:0");
-    const auto on = loop_us_.find("record:1");
+    const auto off = loop_us_.find("record:0/debug:0");
+    const auto on = loop_us_.find("record:1/debug:0");
+    const auto debug = loop_us_.find("record:0/debug:1");
+    if (off != loop_us_.end() && debug != loop_us_.end()) {
+      std::printf(
+          "debug_us_per_sample %.2f: loop cycle of %zu robots %.1f us with %.2f planner_debug "
+          "samples, %.1f us without (ratio %.3f, %s)\n",
+          (debug->second - off->second) / std::max(debug_samples_, 1.0), kRobots, debug->second,
+          debug_samples_, off->second, debug->second / off->second,
+          medians_ ? "medians" : "one run each");
+    }
     if (off != loop_us_.end() && on != loop_us_.end()) {
       std::printf(
           "recording_us_per_cycle %.2f (%.2f per robot): loop cycle of %zu robots %.1f us "
@@ -237,6 +266,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 
  private:
   std::map<std::string, double> loop_us_;
+  double debug_samples_ = 0.0;
   bool medians_ = false;
 };
 
