@@ -18,10 +18,6 @@ void check_partition(const std::string& id) {
   }
 }
 
-void add(EndpointPlan& plan, Endpoint e) {
-  add_endpoint(plan, std::move(e));
-}
-
 }  // namespace
 
 void add_endpoint(EndpointPlan& plan, Endpoint e) {
@@ -59,10 +55,10 @@ EndpointPlan plan_endpoints(Role role, const SecurityOptions& security) {
       continue;  // below, one per robot
     }
     if (publishes(role, topic)) {
-      add(plan, {topic, Direction::kWriter, partition, std::nullopt, Wire::kFuzzynav, {}});
+      add_endpoint(plan, {topic, Direction::kWriter, partition, std::nullopt, Wire::kFuzzynav, {}});
     }
     if (subscribes(role, topic)) {
-      add(plan, {topic, Direction::kReader, partition, std::nullopt, Wire::kFuzzynav, {}});
+      add_endpoint(plan, {topic, Direction::kReader, partition, std::nullopt, Wire::kFuzzynav, {}});
     }
   }
   if (by_robot) {
@@ -72,10 +68,10 @@ EndpointPlan plan_endpoints(Role role, const SecurityOptions& security) {
       plan.robots.push_back(id);
       for (const Topic topic : {Topic::kCommand, Topic::kSonar, Topic::kPose}) {
         if (publishes(role, topic)) {
-          add(plan, {topic, Direction::kWriter, id, r, Wire::kFuzzynav, {}});
+          add_endpoint(plan, {topic, Direction::kWriter, id, r, Wire::kFuzzynav, {}});
         }
         if (subscribes(role, topic)) {
-          add(plan, {topic, Direction::kReader, id, r, Wire::kFuzzynav, {}});
+          add_endpoint(plan, {topic, Direction::kReader, id, r, Wire::kFuzzynav, {}});
         }
       }
     }

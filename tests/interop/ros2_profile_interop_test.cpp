@@ -13,6 +13,7 @@
 #include "server/transport/ros2/ros2_profile.hpp"
 #include "server/transport/transport.hpp"
 #include "tests/interop/interop_support.hpp"
+#include "tests/interop/publish_when_drained.hpp"
 #include "tests/support/domain_ids.hpp"
 
 namespace fuzzynav::interop {
@@ -86,14 +87,6 @@ tr::SonarSample lidar_scan(const std::string& id) {
     r.valid = true;
   }
   return s;
-}
-
-// Publishes again only once the previous samples left the outbox (a full one refuses).
-template <class... Samples>
-void publish_when_drained(tr::Transport& t, const Samples&... samples) {
-  if (t.outbox().empty()) {
-    ([&] { EXPECT_TRUE(t.outbox().publish(samples)); }(), ...);
-  }
 }
 
 class Ros2ProfileInterop : public ::testing::TestWithParam<Pairing> {};

@@ -13,6 +13,7 @@
 
 #include "server/transport/transport.hpp"
 #include "tests/interop/interop_support.hpp"
+#include "tests/interop/publish_when_drained.hpp"
 #include "tests/support/domain_ids.hpp"
 #include "tests/transport/wire_samples.hpp"
 
@@ -24,15 +25,6 @@ using tr::Topic;
 
 constexpr auto kDiscovery = std::chrono::seconds(15);
 constexpr auto kDelivery = std::chrono::seconds(10);
-
-// Publishes again only once the previous samples left the outbox: the polling loops below can
-// outpace the publisher thread (TSan, a loaded machine), and a full outbox refuses by design.
-template <class... Samples>
-void publish_when_drained(tr::Transport& t, const Samples&... samples) {
-  if (t.outbox().empty()) {
-    ([&] { EXPECT_TRUE(t.outbox().publish(samples)); }(), ...);
-  }
-}
 
 // A full-size scan (the IDL bound): 16 kB on the wire, fragmented by both vendors.
 tr::SonarSample full_scan(const std::string& robot_id) {

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <ctime>
 #include <limits>
 #include <numbers>
@@ -15,10 +14,6 @@ namespace {
 
 bool token_char(char c) {
   return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') || c == '_';
-}
-
-void add(EndpointPlan& plan, Endpoint e) {
-  add_endpoint(plan, std::move(e));
 }
 
 Endpoint robot_endpoint(Topic topic, Direction d, std::size_t robot, std::string_view ns,
@@ -228,45 +223,49 @@ EndpointPlan plan_ros2_endpoints(const TransportOptions& options) {
     switch (options.role) {
       case Role::kService:
         if (r.read_scan) {
-          add(plan,
-              robot_endpoint(Topic::kSonar, Direction::kReader, i, ns, "scan", Wire::kLaserScan));
+          add_endpoint(plan, robot_endpoint(Topic::kSonar, Direction::kReader, i, ns, "scan",
+                                            Wire::kLaserScan));
         }
         if (r.read_range) {
-          add(plan,
-              robot_endpoint(Topic::kSonar, Direction::kReader, i, ns, "range", Wire::kRange));
+          add_endpoint(plan, robot_endpoint(Topic::kSonar, Direction::kReader, i, ns, "range",
+                                            Wire::kRange));
         }
-        add(plan, robot_endpoint(Topic::kPose, Direction::kReader, i, ns, "odom", Wire::kOdometry));
-        add(plan, robot_endpoint(Topic::kGoal, Direction::kReader, i, ns, "goal_pose",
-                                 Wire::kPoseStamped));
-        add(plan, robot_endpoint(Topic::kCommand, Direction::kWriter, i, ns, "cmd_vel", command));
+        add_endpoint(
+            plan, robot_endpoint(Topic::kPose, Direction::kReader, i, ns, "odom", Wire::kOdometry));
+        add_endpoint(plan, robot_endpoint(Topic::kGoal, Direction::kReader, i, ns, "goal_pose",
+                                          Wire::kPoseStamped));
+        add_endpoint(
+            plan, robot_endpoint(Topic::kCommand, Direction::kWriter, i, ns, "cmd_vel", command));
         break;
       case Role::kRobot:
         if (r.robot_sends_range) {
-          add(plan,
-              robot_endpoint(Topic::kSonar, Direction::kWriter, i, ns, "range", Wire::kRange));
+          add_endpoint(plan, robot_endpoint(Topic::kSonar, Direction::kWriter, i, ns, "range",
+                                            Wire::kRange));
         } else {
-          add(plan,
-              robot_endpoint(Topic::kSonar, Direction::kWriter, i, ns, "scan", Wire::kLaserScan));
+          add_endpoint(plan, robot_endpoint(Topic::kSonar, Direction::kWriter, i, ns, "scan",
+                                            Wire::kLaserScan));
         }
-        add(plan, robot_endpoint(Topic::kPose, Direction::kWriter, i, ns, "odom", Wire::kOdometry));
-        add(plan, robot_endpoint(Topic::kGoal, Direction::kWriter, i, ns, "goal_pose",
-                                 Wire::kPoseStamped));
-        add(plan, robot_endpoint(Topic::kCommand, Direction::kReader, i, ns, "cmd_vel", command));
+        add_endpoint(
+            plan, robot_endpoint(Topic::kPose, Direction::kWriter, i, ns, "odom", Wire::kOdometry));
+        add_endpoint(plan, robot_endpoint(Topic::kGoal, Direction::kWriter, i, ns, "goal_pose",
+                                          Wire::kPoseStamped));
+        add_endpoint(
+            plan, robot_endpoint(Topic::kCommand, Direction::kReader, i, ns, "cmd_vel", command));
         break;
       case Role::kOperator:
-        add(plan, robot_endpoint(Topic::kGoal, Direction::kWriter, i, ns, "goal_pose",
-                                 Wire::kPoseStamped));
+        add_endpoint(plan, robot_endpoint(Topic::kGoal, Direction::kWriter, i, ns, "goal_pose",
+                                          Wire::kPoseStamped));
         break;
       case Role::kViewer:
         break;  // refused above
     }
   }
   if (options.role == Role::kService) {
-    add(plan, global_endpoint(Topic::kStatus, Direction::kWriter, kDiagnosticsTopic,
-                              Wire::kDiagnosticArray));
+    add_endpoint(plan, global_endpoint(Topic::kStatus, Direction::kWriter, kDiagnosticsTopic,
+                                       Wire::kDiagnosticArray));
   } else if (options.role == Role::kOperator) {
-    add(plan, global_endpoint(Topic::kStatus, Direction::kReader, kDiagnosticsTopic,
-                              Wire::kDiagnosticArray));
+    add_endpoint(plan, global_endpoint(Topic::kStatus, Direction::kReader, kDiagnosticsTopic,
+                                       Wire::kDiagnosticArray));
   }
   // A robot's writers are its own: route them as shared ones.
   if (options.role == Role::kRobot) {
