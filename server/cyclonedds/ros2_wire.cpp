@@ -116,9 +116,9 @@ const LaserScan& to_ros(const transport::SonarSample& s, Ros2Out& out) {
 
 const Range& to_ros(const transport::SonarSample& s, std::size_t i, Ros2Out& out) {
   const core::RangeReading& r = s.readings[i];
-  out.range_frame = ros2::sonar_frame(i);
   Range& m = out.range;
-  set_header(m.header, s.stamp_ns, out.range_frame.c_str());
+  // The name table lives as long as the process: the sample may point into it.
+  set_header(m.header, s.stamp_ns, ros2::sonar_frame(i).c_str());
   m.radiation_type = 0;  // ULTRASOUND
   m.field_of_view = static_cast<float>(r.cone_width_rad);
   m.min_range = static_cast<float>(r.min_range_m);

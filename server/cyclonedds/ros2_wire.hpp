@@ -47,7 +47,6 @@ struct Ros2Out {
   LaserScan scan{};
   std::array<float, core::kMaxReadings> ranges{};
   Range range{};
-  std::string range_frame;
   Odometry odom{};
   PoseStamped goal{};
   Twist twist{};

@@ -1,6 +1,7 @@
 #include "server/transport/ros2/ros2_profile.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <ctime>
@@ -435,8 +436,15 @@ LaserScanFields scan_fields_of(const SonarSample& s) noexcept {
   return f;
 }
 
-std::string sonar_frame(std::size_t i) {
-  return "sonar_" + std::to_string(i);
+const std::string& sonar_frame(std::size_t i) {
+  static const std::array<std::string, core::kMaxReadings> names = [] {
+    std::array<std::string, core::kMaxReadings> n;
+    for (std::size_t k = 0; k < n.size(); ++k) {
+      n[k] = "sonar_" + std::to_string(k);
+    }
+    return n;
+  }();
+  return names[std::min(i, names.size() - 1)];
 }
 
 RangeAssembler::RangeAssembler(const Ros2Options& options, std::string ns)

@@ -110,8 +110,9 @@ struct RangeView {
   float max_range = 0.0F;
   float range = 0.0F;
 };
-// The frame a robot names reading i of its ring "sonar_<i>".
-std::string sonar_frame(std::size_t i);
+// The frame a robot names reading i of its ring "sonar_<i>" (i < core::kMaxReadings), from a
+// table made once: sending a Range per sonar allocates no name.
+const std::string& sonar_frame(std::size_t i);
 
 // Assembles one robot's sonars (one Range sample each, named by frame_id) into scans: the
 // newest reading per configured frame, a scan handed on when every sonar seen so far has
