@@ -36,7 +36,13 @@ target_compile_definitions(fuzzynav_viz_ws PRIVATE ASIO_STANDALONE)
 # asio's scheduler, inlined into our code at -O2, trips GCC 12's -Wnull-dereference (a
 # flow-analysis warning, which the system-header exemption does not cover). Source options
 # come after the target's, so this wins over fuzzynav::options.
-set_source_files_properties(ws_core.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+# Under ThreadSanitizer GCC also refuses the std::atomic_thread_fence that asio's handlers use
+# (-Wtsan: TSan does not model fences); asio's own races, if any, are named in tests/tsan.supp.
+set(_ws_core_options -Wno-null-dereference)
+if(FUZZYNAV_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND _ws_core_options -Wno-tsan)
+endif()
+set_source_files_properties(ws_core.cpp PROPERTIES COMPILE_OPTIONS "${_ws_core_options}")
 target_link_libraries(fuzzynav_viz_ws
   PUBLIC Threads::Threads
   PRIVATE fuzzynav_viz_page nlohmann_json::nlohmann_json spdlog::spdlog fuzzynav::options)

@@ -13,8 +13,13 @@ target_include_directories(fuzzynav_viz_test_client PUBLIC ${FUZZYNAV_INCLUDE_RO
 target_include_directories(fuzzynav_viz_test_client SYSTEM PRIVATE
   ${WEBSOCKETPP_INCLUDE_DIR} ${ASIO_INCLUDE_DIR})
 target_compile_definitions(fuzzynav_viz_test_client PRIVATE ASIO_STANDALONE)
-# As for server/viz/ws_core.cpp: asio inlined trips GCC 12's -Wnull-dereference.
-set_source_files_properties(ws_test_client.cpp PROPERTIES COMPILE_OPTIONS -Wno-null-dereference)
+# As for server/viz/ws_core.cpp: asio inlined trips GCC 12's -Wnull-dereference, and under
+# ThreadSanitizer its fences -Wtsan.
+set(_client_options -Wno-null-dereference)
+if(FUZZYNAV_SANITIZE MATCHES "thread" AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  list(APPEND _client_options -Wno-tsan)
+endif()
+set_source_files_properties(ws_test_client.cpp PROPERTIES COMPILE_OPTIONS "${_client_options}")
 target_link_libraries(fuzzynav_viz_test_client PUBLIC Threads::Threads PRIVATE fuzzynav::options)
 
 fuzzynav_add_gtest(NAME test_viz_server LABEL unit
