@@ -236,8 +236,11 @@ class RatioReporter : public benchmark::ConsoleReporter {
       } else if (r.run_type == Run::RT_Iteration && !medians_) {
         loop_us_[r.run_name.args] = r.GetAdjustedRealTime();
       }
-      if (const auto c = r.counters.find("debug_samples"); c != r.counters.end()) {
-        debug_samples_ = c->second;  // per cycle
+      // Per cycle: from the run, or the median of the repetitions (not their spread).
+      if (const auto c = r.counters.find("debug_samples");
+          c != r.counters.end() &&
+          (r.run_type == Run::RT_Iteration || r.aggregate_name == "median")) {
+        debug_samples_ = c->second;
       }
     }
     ConsoleReporter::ReportRuns(runs);
