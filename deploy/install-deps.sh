@@ -20,6 +20,8 @@ packages=(
   libzstd-dev zlib1g-dev
   # fuzzynav-viz (server/viz, issue 21): the Foxglove WebSocket server (header-only)
   libwebsocketpp-dev libasio-dev nlohmann-json3-dev
+  # its page test (tests/viz_live): headless Chromium driven by puppeteer-core, a font to draw with
+  chromium fonts-dejavu-core
   # tests and benchmarks (tshark: the RTPS wire conformance test; DEBIAN_FRONTEND=noninteractive
   # below answers wireshark-common/install-setuid with its default, no; rt-tests: cyclictest,
   # the wake-up lateness reference of fuzzynav-bench loop)
