@@ -4,14 +4,18 @@
 //                    OUT] [--record OUT.mcap]
 //   fuzzynav-sim bench --worlds DIR|FILE... [--planners fuzzy,apf,vfh] [--sensors ...]
 //                      [--jobs N] [--out DIR]
+//   fuzzynav-sim worlds dynamic --difficulty easy|medium|hard --count N --seed S --out DIR
+//                               [--over-barn DIR]
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <sstream>
 
 #include "core/params/config_error.hpp"
 #include "core/planner/planner_factory.hpp"
@@ -21,6 +25,7 @@
 #include "sim_client/link/recording_link.hpp"
 #include "sim_client/report/episode_report.hpp"
 #include "sim_client/report/svg.hpp"
+#include "sim_client/world/dynamic_worlds.hpp"
 
 namespace fs = std::filesystem;
 using namespace fuzzynav;
@@ -239,6 +244,61 @@ int bench_command(const Common& common, const BenchOptions& o) {
   return 0;
 }
 
+struct WorldsOptions {
+  std::string difficulty = "easy";
+  std::size_t count = 20;
+  std::uint64_t seed = 1;
+  std::string out;
+  std::string over_barn;
+};
+
+// Writes the generated worlds: DIFFICULTY_NNN.txt, or DIFFICULTY_STEM.txt over the first
+// `count` *.txt files (in name order) of the --over-barn folder.
+int worlds_dynamic_command(const WorldsOptions& o) {
+  GeneratorRun run;
+  run.difficulty = *parse_difficulty(o.difficulty);
+  run.seed = o.seed;
+  run.command = "fuzzynav-sim worlds dynamic --difficulty " + o.difficulty + " --count " +
+                std::to_string(o.count) + " --seed " + std::to_string(o.seed) +
+                (o.over_barn.empty() ? std::string() : " --over-barn " + o.over_barn) + " --out " +
+                o.out;
+  fs::create_directories(o.out);
+  const auto write = [&](const std::string& name, const std::string& text) {
+    auto out = open_out((fs::path(o.out) / name).string());
+    out << text;
+  };
+  std::size_t written = 0;
+  if (o.over_barn.empty()) {
+    for (std::size_t i = 0; i < o.count; ++i) {
+      char name[64];
+      std::snprintf(name, sizeof name, "%s_%03zu.txt", o.difficulty.c_str(), i);
+      write(name, make_dynamic_world(run, i));
+      ++written;
+    }
+  } else {
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(o.over_barn)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".txt") {
+        files.push_back(entry.path());
+      }
+    }
+    std::sort(files.begin(), files.end());
+    if (files.empty()) {
+      throw WorldError(o.over_barn + ":0: no *.txt world files in this folder");
+    }
+    for (std::size_t i = 0; i < files.size() && i < o.count; ++i) {
+      std::ifstream in(files[i], std::ios::binary);
+      std::ostringstream text;
+      text << in.rdbuf();
+      write(o.difficulty + "_" + files[i].stem().string() + ".txt",
+            make_dynamic_over(run, i, text.str(), files[i].string()));
+      ++written;
+    }
+  }
+  std::printf("wrote %zu %s worlds to %s\n", written, o.difficulty.c_str(), o.out.c_str());
+  return 0;
+}
+
 // The mounts of a sensor layout as the dds.ros2.frames list of a fuzzynavd.yaml in the ROS 2
 // profile: sonar_<i> per sonar of a ring (sent as Range), base_scan for a lidar (LaserScan).
 int ros2_frames_command(const Common& common, const std::string& sensor) {
@@ -332,6 +392,30 @@ int main(int argc, char** argv) {
       "print the sensor mounts as dds.ros2.frames for a fuzzynavd in the ROS 2 profile");
   frames->add_option("--sensor", frames_sensor, "ring16 | lidarN (default: sim.yaml's sensor)");
 
+  WorldsOptions wo;
+  CLI::App* worlds = app.add_subcommand("worlds", "generate world files");
+  worlds->require_subcommand(1);
+  CLI::App* dynamic = worlds->add_subcommand(
+      "dynamic",
+      "DynaBARN-like moving-obstacle worlds. Each world: start (0, 0) and goal (20, 0), 20 m "
+      "apart, timeout 100 s, and 2 to 5 moving cylinders of radius 0.5 m; each cylinder runs "
+      "round a closed Catmull-Rom curve through 4-6 points on a jittered ellipse (3.5-6 m to "
+      "each side of the course, 0.6-2.5 m along it, tilted up to 34 degrees), crossing the "
+      "start-goal line twice, at one constant speed drawn uniformly from the difficulty's "
+      "band: easy 0.2-0.5, medium 0.5-1.0, hard 1.0-1.5 m/s; random phase. No curve comes "
+      "within 1.5 m of the start or the goal (at any time). Same options and seed, same "
+      "files.");
+  dynamic->add_option("--difficulty", wo.difficulty, "easy | medium | hard (speed band)")
+      ->check(CLI::IsMember({"easy", "medium", "hard"}));
+  dynamic->add_option("--count", wo.count, "worlds to write (with --over-barn: the first N)")
+      ->check(CLI::Range(1, 100000));
+  dynamic->add_option("--seed", wo.seed, "seed of the run (each world derives its own)");
+  dynamic->add_option("--out", wo.out, "output folder")->required();
+  dynamic->add_option("--over-barn", wo.over_barn,
+                      "layer movers over the static worlds of this folder (BARN: keeps their "
+                      "obstacles, start and goal; curves 2.5-4 m to each side of the "
+                      "start-goal corridor; no mover starts inside an obstacle)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (run->parsed()) {
@@ -339,6 +423,9 @@ int main(int argc, char** argv) {
     }
     if (frames->parsed()) {
       return ros2_frames_command(common, frames_sensor);
+    }
+    if (dynamic->parsed()) {
+      return worlds_dynamic_command(wo);
     }
     return bench_command(common, bo);
   } catch (const core::params::ConfigError& e) {

@@ -60,9 +60,10 @@ RangeSensor::RangeSensor(SensorLayout layout, std::uint64_t seed)
   }
 }
 
-double RangeSensor::true_range(const ObstacleMap& map, const core::Pose2D& pose, std::size_t i) {
+double RangeSensor::true_range(const ObstacleMap& map, const MovingObstacles* movers,
+                               const core::Pose2D& pose, std::size_t i) {
   gather(map, pose);
-  return cast(map, pose, i);
+  return cast(map, movers, pose, i);
 }
 
 void RangeSensor::gather(const ObstacleMap& map, const core::Pose2D& pose) {
@@ -71,27 +72,32 @@ void RangeSensor::gather(const ObstacleMap& map, const core::Pose2D& pose) {
   }
 }
 
-double RangeSensor::cast(const ObstacleMap& map, const core::Pose2D& pose, std::size_t i) const {
+double RangeSensor::cast(const ObstacleMap& map, const MovingObstacles* movers,
+                         const core::Pose2D& pose, std::size_t i) const {
   const SensorSpec& s = layout_.sensors[i];
   const double c = std::cos(pose.theta_rad);
   const double sn = std::sin(pose.theta_rad);
   const Eigen::Vector2d origin(pose.x_m + c * s.mount_x_m - sn * s.mount_y_m,
                                pose.y_m + sn * s.mount_x_m + c * s.mount_y_m);
   const double axis = pose.theta_rad + s.bearing_rad;
+  const bool moving = movers != nullptr && !movers->empty();
   if (layout_.cone_width_rad == 0.0) {
-    return map.ray_cast(origin, {std::cos(axis), std::sin(axis)}, layout_.max_range_m);
+    const Eigen::Vector2d dir(std::cos(axis), std::sin(axis));
+    const double fixed = map.ray_cast(origin, dir, layout_.max_range_m);
+    return moving ? std::min(fixed, movers->ray_cast(origin, dir, fixed)) : fixed;
   }
-  return map.cone_cast(candidates_, origin, axis, 0.5 * layout_.cone_width_rad,
-                       layout_.max_range_m);
+  const double half = 0.5 * layout_.cone_width_rad;
+  const double fixed = map.cone_cast(candidates_, origin, axis, half, layout_.max_range_m);
+  return moving ? std::min(fixed, movers->cone_cast(origin, axis, half, fixed)) : fixed;
 }
 
-void RangeSensor::sense(const ObstacleMap& map, const core::Pose2D& pose,
-                        std::span<core::RangeReading> out) {
+void RangeSensor::sense(const ObstacleMap& map, const MovingObstacles* movers,
+                        const core::Pose2D& pose, std::span<core::RangeReading> out) {
   gather(map, pose);
   const SensorNoise& noise = layout_.noise;
   for (std::size_t i = 0; i < layout_.sensors.size() && i < out.size(); ++i) {
     const SensorSpec& s = layout_.sensors[i];
-    const double truth = cast(map, pose, i);
+    const double truth = cast(map, movers, pose, i);
     // Draw every random number on every reading, so one sensor's outcome never shifts the
     // stream of the others: the same seed gives the same noise whatever the world.
     const double g = gauss_(rng_);

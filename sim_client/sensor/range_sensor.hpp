@@ -1,7 +1,9 @@
 #pragma once
 // Range sensors of the simulated robot: sonar rings (cones) and narrow-beam, lidar-like rings.
 // A reading is the exact distance from the sensor's mount to the nearest obstacle point inside
-// its cone (or along its beam), then Gaussian noise and random dropouts, both seeded.
+// its cone (or along its beam), then Gaussian noise and random dropouts, both seeded. Moving
+// obstacles, when given, are seen where they are at the time they were last placed
+// (MovingObstacles::set_time): the episode places them at the sensing time.
 #include <cstdint>
 #include <random>
 #include <span>
@@ -9,6 +11,7 @@
 #include <vector>
 
 #include "core/planner/planner.hpp"
+#include "sim_client/world/moving_obstacles.hpp"
 #include "sim_client/world/obstacle_map.hpp"
 
 namespace fuzzynav::sim {
@@ -47,16 +50,26 @@ class RangeSensor {
 
   // One sweep at `pose`; writes layout().sensors.size() readings into `out` (which must be
   // that large). Allocation-free after the first call.
-  void sense(const ObstacleMap& map, const core::Pose2D& pose, std::span<core::RangeReading> out);
+  void sense(const ObstacleMap& map, const core::Pose2D& pose, std::span<core::RangeReading> out) {
+    sense(map, nullptr, pose, out);
+  }
+  // The same with moving obstacles (nullptr: none) at their current positions.
+  void sense(const ObstacleMap& map, const MovingObstacles* movers, const core::Pose2D& pose,
+             std::span<core::RangeReading> out);
 
   // The noise-free range of sensor i at pose (used by sense and by tests).
-  [[nodiscard]] double true_range(const ObstacleMap& map, const core::Pose2D& pose, std::size_t i);
+  [[nodiscard]] double true_range(const ObstacleMap& map, const core::Pose2D& pose, std::size_t i) {
+    return true_range(map, nullptr, pose, i);
+  }
+  [[nodiscard]] double true_range(const ObstacleMap& map, const MovingObstacles* movers,
+                                  const core::Pose2D& pose, std::size_t i);
 
   [[nodiscard]] const SensorLayout& layout() const { return layout_; }
 
  private:
   void gather(const ObstacleMap& map, const core::Pose2D& pose);
-  [[nodiscard]] double cast(const ObstacleMap& map, const core::Pose2D& pose, std::size_t i) const;
+  [[nodiscard]] double cast(const ObstacleMap& map, const MovingObstacles* movers,
+                            const core::Pose2D& pose, std::size_t i) const;
 
   SensorLayout layout_;
   double mount_reach_m_ = 0.0;  // farthest mount from the robot's centre

@@ -5,7 +5,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 #include <string_view>
 
 namespace fuzzynav::sim {
@@ -40,6 +42,7 @@ class LineParser {
   }
 
   std::string_view keyword() const { return tokens_.front(); }
+  std::string_view arg(std::size_t i) const { return tokens_.at(i + 1); }
   std::size_t arg_count() const { return tokens_.size() - 1; }
 
   void expect_args(std::size_t n) const {
@@ -82,6 +85,91 @@ class LineParser {
   std::size_t line_no_;
   std::vector<std::string_view> tokens_;
 };
+
+bool is_number(std::string_view tok) {
+  double v = 0.0;
+  const auto [ptr, ec] = std::from_chars(tok.data(), tok.data() + tok.size(), v);
+  return ec == std::errc{} && ptr == tok.data() + tok.size();
+}
+
+// mover NAME disc R | box W H  MODE  [speed V | speeds V1 ...] [phase S]  points X Y ...
+Mover parse_mover(const LineParser& p, std::size_t line_no) {
+  Mover m;
+  m.line = line_no;
+  const std::size_t n = p.arg_count();
+  if (n < 1 || is_number(p.arg(0))) {
+    p.fail("mover expects a name first: mover NAME disc R MODE speed V points X Y ...");
+  }
+  m.name = std::string(p.arg(0));
+  const std::string who = "mover " + m.name + ": ";
+  std::size_t i = 1;
+  const auto need = [&](std::size_t count, const char* what) {
+    if (i + count > n) {
+      p.fail(who + "missing " + what);
+    }
+  };
+  need(1, "the shape (disc R or box W H)");
+  if (p.arg(i) == "disc") {
+    need(2, "the disc radius");
+    m.shape = MoverShape::kDisc;
+    m.radius_m = p.positive(i + 1);
+    i += 2;
+  } else if (p.arg(i) == "box") {
+    need(3, "the box width and height");
+    m.shape = MoverShape::kBox;
+    m.half_size_m = 0.5 * Eigen::Vector2d(p.positive(i + 1), p.positive(i + 2));
+    i += 3;
+  } else {
+    p.fail(who + "unknown shape '" + std::string(p.arg(i)) + "' (disc R or box W H)");
+  }
+  need(1, "the mode (loop, pingpong, curve or curve_pingpong)");
+  const std::optional<TrajectoryMode> mode = parse_trajectory_mode(p.arg(i));
+  if (!mode) {
+    p.fail(who + "unknown mode '" + std::string(p.arg(i)) +
+           "' (loop, pingpong, curve or curve_pingpong)");
+  }
+  ++i;
+  std::vector<double> speeds;
+  std::vector<Eigen::Vector2d> points;
+  bool have_points = false;
+  while (i < n && !have_points) {
+    const std::string_view key = p.arg(i++);
+    if (key == "speed") {
+      need(1, "the speed after 'speed'");
+      speeds.assign(1, p.positive(i++));
+    } else if (key == "speeds") {
+      speeds.clear();
+      while (i < n && is_number(p.arg(i))) {
+        speeds.push_back(p.positive(i++));
+      }
+    } else if (key == "phase") {
+      need(1, "the seconds after 'phase'");
+      m.phase_s = p.number(i++);
+    } else if (key == "points") {
+      if ((n - i) % 2 != 0) {
+        p.fail(who + "points expects x y pairs, got " + std::to_string(n - i) + " numbers");
+      }
+      for (; i < n; i += 2) {
+        points.push_back(p.point(i));
+      }
+      have_points = true;
+    } else {
+      p.fail(who + "unknown field '" + std::string(key) + "' (speed, speeds, phase, points)");
+    }
+  }
+  if (!have_points) {
+    p.fail(who + "missing 'points X1 Y1 X2 Y2 ...' (last on the line)");
+  }
+  if (speeds.empty()) {
+    p.fail(who + "missing 'speed V' or 'speeds V1 V2 ...'");
+  }
+  try {
+    m.trajectory = Trajectory(*mode, std::move(points), std::move(speeds));
+  } catch (const std::invalid_argument& e) {
+    p.fail(who + e.what());
+  }
+  return m;
+}
 
 struct DeclaredCount {
   std::size_t value = 0;
@@ -132,6 +220,14 @@ World parse_world(const std::string& text, const std::string& origin) {
         poly.vertices_m.push_back(p.point(i));
       }
       world.polygons.push_back(std::move(poly));
+    } else if (kw == "mover") {
+      Mover m = parse_mover(p, line_no);
+      for (const Mover& other : world.movers) {
+        if (other.name == m.name) {
+          p.fail("mover " + m.name + ": name already used on line " + std::to_string(other.line));
+        }
+      }
+      world.movers.push_back(std::move(m));
     } else if (kw == "start") {
       p.expect_args(3);
       world.start = {p.number(0), p.number(1), p.number(2)};
