@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "sim_client/robot/kinematics.hpp"
+#include "sim_client/world/moving_obstacles.hpp"
 
 namespace fuzzynav::sim {
 
@@ -25,6 +26,18 @@ std::string_view to_string(Outcome o) noexcept {
   return "unknown";
 }
 
+std::string_view to_string(CollisionCause c) noexcept {
+  switch (c) {
+    case CollisionCause::kNone:
+      return "";
+    case CollisionCause::kRobot:
+      return "robot";
+    case CollisionCause::kObstacle:
+      return "obstacle";
+  }
+  return "unknown";
+}
+
 namespace {
 
 std::int64_t to_ns(double s) {
@@ -38,7 +51,7 @@ void validate(const EpisodeSpec& spec) {
   const EpisodeConfig& c = spec.config;
   if (!(c.physics_step_s > 0.0 && c.control_period_s >= c.physics_step_s && c.trap_window_s > 0.0 &&
         c.stuck_time_s > 0.0 && c.trap_progress_m > 0.0 && c.clock_start_distance_m >= 0.0 &&
-        c.clearance_cap_m > 0.0)) {
+        c.clearance_cap_m > 0.0 && c.stopped_speed_mps >= 0.0)) {
     throw std::invalid_argument(
         "episode config: need 0 < physics_step <= control_period and positive windows");
   }
@@ -76,8 +89,36 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
   const Eigen::Vector2d start_xy(world.start.x_m, world.start.y_m);
   const auto position = [&] { return Eigen::Vector2d(state.pose.x_m, state.pose.y_m); };
   const auto goal_distance = [&] { return (position() - world.goal_m).norm(); };
+  // Moving obstacles, placed at the episode time before every sensing and every check.
+  MovingObstacles movers(world);
+  const MovingObstacles* sensed_movers = movers.empty() ? nullptr : &movers;
+  std::ptrdiff_t nearest_mover = -1;
+  double mover_clearance = std::numeric_limits<double>::infinity();
   const auto clearance = [&] {
-    return map.distance(position(), radius + cfg.clearance_cap_m) - radius;
+    const double fixed = map.distance(position(), radius + cfg.clearance_cap_m) - radius;
+    if (movers.empty()) {
+      return fixed;
+    }
+    mover_clearance =
+        movers.distance(position(), radius + cfg.clearance_cap_m, &nearest_mover) - radius;
+    r.min_mover_clearance_m = std::isnan(r.min_mover_clearance_m)
+                                  ? mover_clearance
+                                  : std::min(r.min_mover_clearance_m, mover_clearance);
+    return std::min(fixed, mover_clearance);
+  };
+  // At a collision: a mover touching a robot that (nearly) stands still drove into it.
+  const auto record_collision = [&] {
+    r.collision_point_m = position();
+    const bool mover_touches = nearest_mover >= 0 && mover_clearance <= 0.0;
+    if (mover_touches) {
+      r.collision_mover = movers.mover(static_cast<std::size_t>(nearest_mover)).name;
+    }
+    const bool static_touches =
+        map.distance(position(), radius + cfg.clearance_cap_m) - radius <= 0.0;
+    r.collision_cause =
+        mover_touches && !static_touches && std::abs(state.linear_mps) < cfg.stopped_speed_mps
+            ? CollisionCause::kObstacle
+            : CollisionCause::kRobot;
   };
 
   const int substeps =
@@ -98,7 +139,7 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
   std::optional<Outcome> outcome;
   if (current_clearance < 0.0) {  // an infeasible start is a collision at t = 0
     outcome = Outcome::kCollision;
-    r.collision_point_m = position();
+    record_collision();
   }
   const double hard_limit_s = world.timeout_s + cfg.stuck_time_s;
 
@@ -107,7 +148,8 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
       outcome = Outcome::kReached;
       break;
     }
-    sensor.sense(map, state.pose, std::span(readings.data(), n_readings));
+    movers.set_time(t);
+    sensor.sense(map, sensed_movers, state.pose, std::span(readings.data(), n_readings));
     const SensorFrame frame{std::span<const core::RangeReading>(readings.data(), n_readings), t_ns};
     const LinkCommand cmd =
         link.exchange(frame, {state.pose, state.linear_mps, state.angular_radps}, goal, t_ns);
@@ -126,6 +168,7 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
       const Eigen::Vector2d before = position();
       command_ok = kinematics.step(state, command, dt) && command_ok;
       t += dt;
+      movers.set_time(t);
       r.path_length_m += (position() - before).norm();
       current_clearance = clearance();
       r.min_clearance_m = std::min(r.min_clearance_m, current_clearance);
@@ -134,7 +177,7 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
       }
       if (current_clearance <= 0.0) {
         outcome = Outcome::kCollision;
-        r.collision_point_m = position();
+        record_collision();
       } else if (goal_distance() <= world.goal_tolerance_m) {
         outcome = Outcome::kReached;
       }

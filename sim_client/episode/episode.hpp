@@ -3,9 +3,12 @@
 // commands until it reaches the goal, collides, times out or is stuck.
 //
 // Per control period: sense (sonar/beams) -> link.exchange -> command; then the kinematics
-// advance in fixed physics steps, each followed by an exact disc-vs-obstacle check.
+// advance in fixed physics steps, each followed by an exact disc-vs-obstacle check. Moving
+// obstacles are placed at the time of each sensing and each check (the episode clock, which
+// follows the wall clock over a real-time link).
 #include <Eigen/Core>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -23,6 +26,13 @@ enum class Outcome : std::uint8_t { kReached, kCollision, kTimeout, kStuck };
 
 std::string_view to_string(Outcome o) noexcept;
 
+// Who caused a collision: the robot drove into an obstacle (static, or a mover while the robot
+// was moving), or a moving obstacle drove into the stopped robot.
+enum class CollisionCause : std::uint8_t { kNone, kRobot, kObstacle };
+
+// "robot", "obstacle"; "" for kNone.
+std::string_view to_string(CollisionCause c) noexcept;
+
 struct EpisodeConfig {
   double control_period_s = 0.1;  // sensing and planner rate
   double physics_step_s = 0.01;   // kinematics and collision checks
@@ -32,6 +42,8 @@ struct EpisodeConfig {
   double stuck_time_s = 60.0;           // ... within this, else the episode ends as stuck
   double clock_start_distance_m = 0.1;  // BARN: the clock starts once the robot moved this far
   double clearance_cap_m = 2.0;         // clearance beyond this is reported as this
+  // A mover touching the robot while |linear speed| is below this drove into it.
+  double stopped_speed_mps = 0.05;
   bool record_path = true;
 };
 
@@ -58,6 +70,10 @@ struct EpisodeResult {
   double wall_time_s = 0.0;
   double robot_radius_m = 0.0;
   std::optional<Eigen::Vector2d> collision_point_m;
+  CollisionCause collision_cause = CollisionCause::kNone;
+  std::string collision_mover;  // name of the mover touched at the collision, if one was
+  // Smallest distance between the robot disc and a moving obstacle; NaN in a world without.
+  double min_mover_clearance_m = std::numeric_limits<double>::quiet_NaN();
   std::vector<Eigen::Vector2d> trap_points_m;
   std::vector<PathSample> path;
 };

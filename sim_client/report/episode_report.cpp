@@ -1,6 +1,8 @@
 #include "sim_client/report/episode_report.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <utility>
 
@@ -48,6 +50,21 @@ void write_episode_fields(JsonWriter& j, const EpisodeResult& r) {
     j.begin_array().value(p.x()).value(p.y()).end_array();
   }
   j.end_array();
+  // Moving obstacles (issue 22); null when there was no collision, mover or such mover.
+  constexpr double kNull = std::numeric_limits<double>::quiet_NaN();
+  j.key("collision_cause");
+  if (r.collision_cause == CollisionCause::kNone) {
+    j.value(kNull);
+  } else {
+    j.value(to_string(r.collision_cause));
+  }
+  j.key("collision_mover");
+  if (r.collision_mover.empty()) {
+    j.value(kNull);
+  } else {
+    j.value(r.collision_mover);
+  }
+  j.field("min_mover_clearance_m", r.min_mover_clearance_m);
 }
 
 }  // namespace
@@ -62,6 +79,11 @@ std::string summary_line(const EpisodeResult& r) {
   if (r.collision_point_m) {
     s += ", collision at (" + fixed(r.collision_point_m->x(), 2) + ", " +
          fixed(r.collision_point_m->y(), 2) + ")";
+  }
+  if (r.collision_cause == CollisionCause::kObstacle) {
+    s += ", hit by mover " + r.collision_mover;
+  } else if (!r.collision_mover.empty()) {
+    s += " with mover " + r.collision_mover;
   }
   return s;
 }
@@ -93,7 +115,8 @@ void write_episode_json(std::ostream& out, const EpisodeResult& r, bool with_pat
 void write_csv_header(std::ostream& out) {
   out << "world,planner,sensor,seed,outcome,time_s,sim_time_s,path_length_m,min_clearance_m,"
          "smoothness,heading_change_sq_sum_rad2,barn_metric,optimal_time_s,trap_events,"
-         "planner_trap_events,commands_missing,commands_invalid,wall_time_s\n";
+         "planner_trap_events,commands_missing,commands_invalid,wall_time_s,collision_cause,"
+         "collision_mover,min_mover_clearance_m\n";
 }
 
 void write_csv_row(std::ostream& out, const EpisodeResult& r) {
@@ -104,7 +127,9 @@ void write_csv_row(std::ostream& out, const EpisodeResult& r) {
       << fixed(r.smoothness, 5) << ',' << fixed(r.heading_change_sq_sum_rad2, 5) << ','
       << fixed(r.barn_metric, 5) << ',' << fixed(r.optimal_time_s, 4) << ',' << r.trap_events << ','
       << r.planner_trap_events << ',' << r.commands_missing << ',' << r.commands_invalid << ','
-      << fixed(r.wall_time_s, 4) << '\n';
+      << fixed(r.wall_time_s, 4) << ',' << to_string(r.collision_cause) << ',' << r.collision_mover
+      << ',' << (std::isnan(r.min_mover_clearance_m) ? "" : fixed(r.min_mover_clearance_m, 4))
+      << '\n';
 }
 
 std::vector<ConfigSummary> summarize(std::span<const EpisodeResult> episodes) {
@@ -125,6 +150,7 @@ std::vector<ConfigSummary> summarize(std::span<const EpisodeResult> episodes) {
     s.collision_rate += r.outcome == Outcome::kCollision ? 1.0 : 0.0;
     s.timeout_rate += r.outcome == Outcome::kTimeout ? 1.0 : 0.0;
     s.stuck_rate += r.outcome == Outcome::kStuck ? 1.0 : 0.0;
+    s.hit_by_mover_rate += r.collision_cause == CollisionCause::kObstacle ? 1.0 : 0.0;
     s.mean_min_clearance_m += r.min_clearance_m;
     s.mean_trap_events += r.trap_events;
     s.mean_barn_metric += r.barn_metric;
@@ -140,8 +166,9 @@ std::vector<ConfigSummary> summarize(std::span<const EpisodeResult> episodes) {
   for (std::size_t i = 0; i < out.size(); ++i) {
     ConfigSummary& s = out[i];
     const auto n = static_cast<double>(s.episodes);
-    for (double* v : {&s.success_rate, &s.collision_rate, &s.timeout_rate, &s.stuck_rate,
-                      &s.mean_min_clearance_m, &s.mean_trap_events, &s.mean_barn_metric}) {
+    for (double* v :
+         {&s.success_rate, &s.collision_rate, &s.timeout_rate, &s.stuck_rate, &s.hit_by_mover_rate,
+          &s.mean_min_clearance_m, &s.mean_trap_events, &s.mean_barn_metric}) {
       *v /= n;
     }
     const auto m = static_cast<double>(reached[i]);
@@ -156,8 +183,8 @@ std::vector<ConfigSummary> summarize(std::span<const EpisodeResult> episodes) {
 std::string markdown_table(std::span<const ConfigSummary> summaries) {
   std::string t =
       "| planner | sensor | episodes | success | collision | timeout | stuck | time s | path m | "
-      "smoothness rad²/s⁴ | Σ dθ² rad² | traps/episode | BARN metric |\n"
-      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+      "smoothness rad²/s⁴ | Σ dθ² rad² | traps/episode | BARN metric | hit by mover |\n"
+      "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   const auto pct = [](double v) { return fixed(100.0 * v, 1) + " %"; };
   const auto num = [](double v, int d) {
     return std::isfinite(v) ? fixed(v, d) : std::string("–");
@@ -167,7 +194,8 @@ std::string markdown_table(std::span<const ConfigSummary> summaries) {
          pct(s.success_rate) + " | " + pct(s.collision_rate) + " | " + pct(s.timeout_rate) + " | " +
          pct(s.stuck_rate) + " | " + num(s.mean_time_s, 1) + " | " + num(s.mean_path_length_m, 2) +
          " | " + num(s.mean_smoothness, 3) + " | " + num(s.mean_heading_change_sq_sum_rad2, 2) +
-         " | " + num(s.mean_trap_events, 2) + " | " + num(s.mean_barn_metric, 3) + " |\n";
+         " | " + num(s.mean_trap_events, 2) + " | " + num(s.mean_barn_metric, 3) + " | " +
+         pct(s.hit_by_mover_rate) + " |\n";
   }
   return t;
 }
@@ -185,6 +213,7 @@ void write_summary_json(std::ostream& out, std::span<const ConfigSummary> summar
         .field("collision_rate", s.collision_rate)
         .field("timeout_rate", s.timeout_rate)
         .field("stuck_rate", s.stuck_rate)
+        .field("hit_by_mover_rate", s.hit_by_mover_rate)
         .field("mean_time_s", s.mean_time_s)
         .field("mean_path_length_m", s.mean_path_length_m)
         .field("mean_smoothness", s.mean_smoothness)

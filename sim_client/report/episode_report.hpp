@@ -30,6 +30,9 @@ struct ConfigSummary {
   double collision_rate = 0.0;
   double timeout_rate = 0.0;
   double stuck_rate = 0.0;
+  // Collisions a moving obstacle caused by driving into the stopped robot (a part of
+  // collision_rate; the rest, collision_rate - hit_by_mover_rate, the robot caused).
+  double hit_by_mover_rate = 0.0;
   double mean_time_s = 0.0;
   double mean_path_length_m = 0.0;
   double mean_smoothness = 0.0;

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "core/util/xml_escape.hpp"
 
@@ -27,6 +28,17 @@ std::string ramp(double t) {
   std::snprintf(buf, sizeof buf, "#%02x%02x%02x", static_cast<int>(255 * r),
                 static_cast<int>(255 * std::clamp(g, 0.0, 1.0)), static_cast<int>(255 * b));
   return buf;
+}
+
+// Positions of a mover over [0, end_s]: one sample per 0.05 s, at most 4001 samples.
+std::vector<Eigen::Vector2d> mover_trail(const Mover& m, double end_s) {
+  const int samples = std::clamp(static_cast<int>(std::ceil(end_s / 0.05)), 1, 4000);
+  std::vector<Eigen::Vector2d> out;
+  out.reserve(static_cast<std::size_t>(samples) + 1);
+  for (int i = 0; i <= samples; ++i) {
+    out.push_back(m.center_at(end_s * static_cast<double>(i) / samples));
+  }
+  return out;
 }
 
 // World metres -> SVG pixels, y up.
@@ -72,6 +84,13 @@ View make_view(const World& world, const EpisodeResult& r) {
   for (const PathSample& p : r.path) {
     grow({p.x_m, p.y_m}, r.robot_radius_m);
   }
+  if (!world.bounds) {
+    for (const Mover& m : world.movers) {
+      for (const Eigen::Vector2d& p : mover_trail(m, r.sim_time_s)) {
+        grow(p, m.bounding_radius_m());
+      }
+    }
+  }
   View v;
   v.x0 = lo.x();
   v.y1 = hi.y();
@@ -80,6 +99,47 @@ View make_view(const World& world, const EpisodeResult& r) {
   v.width = std::max((hi.x() - lo.x()) * v.scale + 2.0 * v.margin, 560.0);
   v.height = (hi.y() - lo.y()) * v.scale + 2.0 * v.margin + 40.0;  // room for the caption
   return v;
+}
+
+// A mover's shape at centre c: a disc, or its axis-aligned box.
+void mover_shape(std::ostream& out, const View& v, const Mover& m, const Eigen::Vector2d& c,
+                 const char* style) {
+  if (m.shape == MoverShape::kDisc) {
+    out << "<circle cx=\"" << num(v.x(c.x())) << "\" cy=\"" << num(v.y(c.y())) << "\" r=\""
+        << num(m.radius_m * v.scale) << "\" " << style << "/>\n";
+  } else {
+    out << "<rect x=\"" << num(v.x(c.x() - m.half_size_m.x())) << "\" y=\""
+        << num(v.y(c.y() + m.half_size_m.y())) << "\" width=\""
+        << num(2.0 * m.half_size_m.x() * v.scale) << "\" height=\""
+        << num(2.0 * m.half_size_m.y() * v.scale) << "\" " << style << "/>\n";
+  }
+}
+
+// Moving obstacles: each one's trail over the episode (dotted), where it started (outline) and
+// where it was at the end, i.e. at the collision when there was one (filled, named).
+void draw_movers(std::ostream& out, const View& v, const World& world, double end_s) {
+  if (world.movers.empty()) {
+    return;
+  }
+  out << "<g class=\"movers\">\n";
+  for (const Mover& m : world.movers) {
+    out << "<polyline fill=\"none\" stroke=\"#93c\" stroke-opacity=\"0.6\" stroke-width=\"1.5\" "
+           "stroke-dasharray=\"2 3\" points=\"";
+    for (const Eigen::Vector2d& p : mover_trail(m, end_s)) {
+      out << v.pt(p) << ' ';
+    }
+    out << "\"/>\n";
+    mover_shape(out, v, m, m.center_at(0.0),
+                "fill=\"none\" stroke=\"#93c\" stroke-opacity=\"0.5\" stroke-dasharray=\"3 2\"");
+  }
+  for (const Mover& m : world.movers) {
+    const Eigen::Vector2d c = m.center_at(end_s);
+    mover_shape(out, v, m, c, "fill=\"#93c\" fill-opacity=\"0.55\" stroke=\"#62a\"");
+    out << "<text x=\"" << num(v.x(c.x())) << "\" y=\"" << num(v.y(c.y()) + 4.0)
+        << "\" font-size=\"10\" text-anchor=\"middle\" fill=\"white\">"
+        << core::util::xml_escape(m.name) << "</text>\n";
+  }
+  out << "</g>\n";
 }
 
 void marker_x(std::ostream& out, const View& v, const Eigen::Vector2d& p, double size_px,
@@ -160,6 +220,7 @@ void write_episode_svg(std::ostream& out, const World& world, const EpisodeResul
       << "\" r=\"" << num(world.goal_tolerance_m * v.scale)
       << "\" fill=\"#1a1\" fill-opacity=\"0.12\" stroke=\"#1a1\" stroke-dasharray=\"6 3\"/>\n";
   marker_x(out, v, world.goal_m, 5.0, "#1a1");
+  draw_movers(out, v, world, r.sim_time_s);
   // Where it went wrong.
   for (const Eigen::Vector2d& p : r.trap_points_m) {
     const double cx = v.x(p.x());
@@ -176,13 +237,19 @@ void write_episode_svg(std::ostream& out, const World& world, const EpisodeResul
   }
   out << "<text x=\"" << num(v.margin) << "\" y=\"" << num(v.height - 24) << "\" font-size=\"13\">"
       << core::util::xml_escape(r.world) << " · " << core::util::xml_escape(r.planner) << " · "
-      << core::util::xml_escape(r.sensor) << " · " << to_string(r.outcome) << " · " << num(r.time_s)
-      << " s · BARN " << num(r.barn_metric) << "</text>\n";
+      << core::util::xml_escape(r.sensor) << " · " << to_string(r.outcome)
+      << (r.collision_cause == CollisionCause::kObstacle
+              ? " (hit by mover " + core::util::xml_escape(r.collision_mover) + ")"
+              : std::string())
+      << " · " << num(r.time_s) << " s · BARN " << num(r.barn_metric) << "</text>\n";
   out << "<text x=\"" << num(v.margin) << "\" y=\"" << num(v.height - 8)
       << "\" font-size=\"11\" fill=\"#555\">path colour: "
       << (colour == PathColour::kSpeed ? "speed (blue slow, red at max)"
                                        : "dangerousness (blue safe, red dangerous)")
-      << "; orange: trap events; red: collision</text>\n</svg>\n";
+      << "; orange: trap events; red: collision"
+      << (world.movers.empty() ? ""
+                               : "; purple: moving obstacles (trail dotted, filled at the end)")
+      << "</text>\n</svg>\n";
 }
 
 void write_overview_svg(std::ostream& out, std::span<const ConfigSummary> summaries) {

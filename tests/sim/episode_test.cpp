@@ -3,33 +3,16 @@
 
 #include <gtest/gtest.h>
 
-#include <numbers>
-
+#include "tests/sim/episode_runner.hpp"
 #include "tests/sim/goal_steering_planner.hpp"
 #include "tests/sim/test_paths.hpp"
 
 namespace fuzzynav::sim {
 namespace {
 
-SensorLayout ring() {
-  SensorLayout l = make_beam_ring("ring8", 8, 2.0 * std::numbers::pi);
-  l.cone_width_rad = 0.5;
-  l.noise = {0.02, 0.01, 0.05};
-  return l;
-}
-
 EpisodeResult run(const World& world, std::uint64_t seed) {
-  const ObstacleMap map(world);
-  const SensorLayout layout = ring();
   const testing::GoalSteeringPlanner planner;
-  const auto link = make_inproc_link(planner);
-  EpisodeSpec spec;
-  spec.world = &world;
-  spec.map = &map;
-  spec.sensor = &layout;
-  spec.planner_label = "goal-steering";
-  spec.seed = seed;
-  return run_episode(spec, *link);
+  return testing::run_in_process(world, planner, seed);
 }
 
 TEST(Episode, ReachesTheGoalOnOpenField) {
@@ -82,26 +65,9 @@ TEST(Episode, NoProgressEndsStuckWithOneTrapEvent) {
   // A planner that always stops makes no progress: one trap event after trap_window_s, and
   // the episode ends as stuck after stuck_time_s, before the timeout.
   const World world = parse_world("start 0 0 0\ngoal 6 0\ntimeout 200\n", "still.txt");
-  class Stopper final : public core::Planner {
-   public:
-    struct State final : core::PlannerState {
-      explicit State(const Stopper& maker) : core::PlannerState(maker) {}
-    };
-    std::unique_ptr<core::PlannerState> make_state() const override {
-      return std::make_unique<State>(*this);
-    }
-    core::PlannerOutput step(const core::PlannerInput&, core::PlannerState&,
-                             std::int64_t) const noexcept override {
-      return {};  // always stop
-    }
-    void new_goal(core::PlannerState&, const core::Goal&, std::int64_t) const noexcept override {}
-    void stopped(core::PlannerState&) const noexcept override {}
-    void reset(core::PlannerState&) const noexcept override {}
-    std::string_view name() const noexcept override { return "stop"; }
-  };
   const ObstacleMap map(world);
-  const SensorLayout layout = ring();
-  const Stopper planner;
+  const SensorLayout layout = testing::noisy_ring8();
+  const testing::StopPlanner planner;
   const auto link = make_inproc_link(planner);
   EpisodeSpec spec;
   spec.world = &world;
