@@ -160,6 +160,21 @@ TEST(WorldFile, BarnWorldHasNoMovers) {
   EXPECT_FALSE(w.circles.empty());
 }
 
+TEST(WorldFile, ShippedMoverScenariosAreAsDescribed) {
+  const std::string dir = testing::config_dir() + "/worlds/scenarios/";
+  const World head_on = load_world(dir + "head_on.txt");
+  ASSERT_EQ(head_on.movers.size(), 1U);
+  EXPECT_EQ(head_on.movers[0].name, "walker");
+  EXPECT_NEAR(head_on.movers[0].center_at(0.0).x(), 9.0, 1e-12);
+  EXPECT_NEAR(head_on.movers[0].center_at(4.0).x(), 7.0, 1e-12);  // 0.5 m/s towards the start
+  const World crossing = load_world(dir + "crossing.txt");
+  ASSERT_EQ(crossing.movers.size(), 1U);
+  EXPECT_NEAR(crossing.movers[0].center_at(0.0).y(), -4.5, 1e-12);
+  const Eigen::Vector2d on_course = crossing.movers[0].center_at(7.5);
+  EXPECT_NEAR(on_course.x(), 5.0, 1e-12);
+  EXPECT_NEAR(on_course.y(), 0.0, 1e-12);
+}
+
 struct BadMover {
   const char* line;
   const char* expected;  // start of the message
