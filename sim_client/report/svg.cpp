@@ -262,17 +262,19 @@ void write_overview_svg(std::ostream& out, std::span<const ConfigSummary> summar
       << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
          "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
          "<text x=\"10\" y=\"22\" font-size=\"15\">Outcomes per configuration (green reached, "
-         "red collision, orange timeout, purple stuck)</text>\n";
+         "red collision, dark red hit by a mover, orange timeout, purple stuck)</text>\n";
   for (std::size_t i = 0; i < summaries.size(); ++i) {
     const ConfigSummary& s = summaries[i];
     const double y = kTop + kRowH * static_cast<double>(i);
     out << "<text x=\"10\" y=\"" << num(y + 18) << "\">" << core::util::xml_escape(s.planner)
         << " · " << core::util::xml_escape(s.sensor) << "</text>\n";
     double x = kLabelW;
-    const std::pair<double, const char*> parts[] = {{s.success_rate, "#2a2"},
-                                                    {s.collision_rate, "#d22"},
-                                                    {s.timeout_rate, "#e90"},
-                                                    {s.stuck_rate, "#84b"}};
+    const std::pair<double, const char*> parts[] = {
+        {s.success_rate, "#2a2"},
+        {s.collision_rate - s.hit_by_mover_rate, "#d22"},
+        {s.hit_by_mover_rate, "#822"},
+        {s.timeout_rate, "#e90"},
+        {s.stuck_rate, "#84b"}};
     for (const auto& [rate, fill] : parts) {
       out << "<rect x=\"" << num(x) << "\" y=\"" << num(y + 4) << "\" width=\"" << num(rate * kBarW)
           << "\" height=\"" << num(kRowH - 8) << "\" fill=\"" << fill << "\"/>\n";

@@ -8,6 +8,7 @@
 
 #include "sim_client/episode/episode.hpp"
 #include "sim_client/report/episode_report.hpp"
+#include "sim_client/report/svg.hpp"
 #include "tests/sim/episode_runner.hpp"
 #include "tests/sim/goal_steering_planner.hpp"
 #include "tests/sim/test_paths.hpp"
@@ -112,6 +113,48 @@ TEST(MoverEpisode, ClosedLoopOnAShippedDynamicWorldIsDeterministic) {
     return out;
   };
   EXPECT_EQ(strip_wall(ja.str()), strip_wall(jb.str()));
+}
+
+TEST(MoverReport, PicturesShowMoversAndWhoCollided) {
+  const World world = parse_world(
+      "start 0 0 0\ngoal 10 0\nbounds -1 -1 11 4\n"
+      "mover tram disc 0.5 pingpong speed 1 points 0 3 10 3\n",
+      "tram.txt");
+  EpisodeResult r;
+  r.world = "tram";
+  r.robot_radius_m = 0.3;
+  r.path = {{0, 0, 0, 0, 0.5, 0, 0.1, 1}, {1, 1, 0, 0, 0.5, 0, 0.1, 1}};
+  const auto svg_at = [&](double end_s) {
+    r.sim_time_s = end_s;
+    std::ostringstream s;
+    write_episode_svg(s, world, r, PathColour::kSpeed, 1.0);
+    return s.str();
+  };
+  const std::string at2 = svg_at(2.0);
+  EXPECT_NE(at2.find("<g class=\"movers\">"), std::string::npos);
+  EXPECT_NE(at2.find(">tram</text>"), std::string::npos);
+  EXPECT_NE(at2, svg_at(4.0));  // drawn where it is at the end
+  std::ostringstream plain;
+  write_episode_svg(plain, parse_world("start 0 0 0\ngoal 5 0\n", "p.txt"), r, PathColour::kSpeed,
+                    1.0);
+  EXPECT_EQ(plain.str().find("class=\"movers\""), std::string::npos);
+
+  // The overview splits collisions into the robot's and the movers'.
+  ConfigSummary c;
+  c.planner = "apf";
+  c.sensor = "ring16";
+  c.episodes = 4;
+  c.success_rate = 0.5;
+  c.collision_rate = 0.5;
+  c.hit_by_mover_rate = 0.25;
+  std::ostringstream overview;
+  const std::vector<ConfigSummary> cs{c};
+  write_overview_svg(overview, cs);
+  EXPECT_NE(overview.str().find("width=\"120.000\" height=\"22.000\" fill=\"#822\""),
+            std::string::npos)
+      << overview.str();
+  EXPECT_NE(overview.str().find("width=\"120.000\" height=\"22.000\" fill=\"#d22\""),
+            std::string::npos);
 }
 
 }  // namespace
