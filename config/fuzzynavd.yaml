@@ -49,3 +49,8 @@ dds:
   topic_prefix: fuzzynav
   participant_name: fuzzynavd
   shared_memory: false           # Fast DDS SHM beside UDP: only for clients of the same user
+  # Hot standby (server/README.md "Hot standby"): run a second fuzzynavd with its own
+  # participant_name and a lower strength; the robot follows the strongest live daemon.
+  ownership_strength: 0          # 0: shared ownership of the commands (no standby)
+  command_ownership: auto        # auto (exclusive when ownership_strength > 0) | shared | exclusive;
+                                 # a robot's own config sets exclusive when its daemons have a standby

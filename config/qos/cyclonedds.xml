@@ -67,6 +67,14 @@
     <reader topic="cmd" reliability="reliable" durability="volatile" history_depth="1"
             deadline_s="0.5"/>
 
+    <!-- service -> robot with a hot standby (dds.ownership_strength > 0): as the Fast DDS
+         cmd_exclusive_writer/_reader; the daemon sets its strength -->
+    <writer topic="cmd" ownership="exclusive" reliability="reliable" max_blocking_s="0.001"
+            durability="volatile" history_depth="1" deadline_s="0.075"
+            liveliness="manual_by_topic" lease_s="0.075"/>
+    <reader topic="cmd" ownership="exclusive" reliability="reliable" durability="volatile"
+            history_depth="1" deadline_s="0.075" liveliness="manual_by_topic" lease_s="0.075"/>
+
     <!-- service -> operators -->
     <writer topic="status" reliability="reliable" max_blocking_s="0.001" durability="volatile"
             history_depth="1"/>

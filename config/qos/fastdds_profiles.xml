@@ -150,6 +150,45 @@
         <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
     </data_reader>
 
+    <!-- service -> robot with a hot standby (dds.ownership_strength > 0, server/README "Hot
+         standby"): EXCLUSIVE ownership, the robot takes the strongest daemon's commands. The
+         reader's DEADLINE bounds the failover: an instance whose owner wrote nothing for
+         75 ms is given to the next writer that writes (the daemons write every 50 ms). The
+         strength is set by the daemon from its config. -->
+    <data_writer profile_name="cmd_exclusive_writer">
+      <qos>
+        <reliability><kind>RELIABLE</kind>
+          <max_blocking_time><nanosec>1000000</nanosec></max_blocking_time></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>75000000</nanosec></period></deadline>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>75000000</nanosec></lease_duration>
+          <announcement_period><nanosec>50000000</nanosec></announcement_period></liveliness>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <publishMode><kind>SYNCHRONOUS</kind></publishMode>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
+      <times>
+        <heartbeatPeriod><nanosec>50000000</nanosec></heartbeatPeriod>
+      </times>
+    </data_writer>
+    <data_reader profile_name="cmd_exclusive_reader">
+      <qos>
+        <reliability><kind>RELIABLE</kind></reliability>
+        <durability><kind>VOLATILE</kind></durability>
+        <deadline><period><nanosec>75000000</nanosec></period></deadline>
+        <liveliness><kind>MANUAL_BY_TOPIC</kind>
+          <lease_duration><nanosec>75000000</nanosec></lease_duration>
+          <announcement_period><nanosec>50000000</nanosec></announcement_period></liveliness>
+        <ownership><kind>EXCLUSIVE</kind></ownership>
+        <data_sharing><kind>OFF</kind></data_sharing>
+      </qos>
+      <topic><historyQos><kind>KEEP_LAST</kind><depth>1</depth></historyQos>
+        <resourceLimitsQos><max_samples>1024</max_samples><max_instances>1024</max_instances><max_samples_per_instance>1</max_samples_per_instance></resourceLimitsQos></topic>
+    </data_reader>
+
     <!-- service -> operators -->
     <data_writer profile_name="status_writer">
       <qos>

@@ -329,6 +329,8 @@ void ControlLoop::take_in_inputs(std::size_t slot, RobotContext& r, std::int64_t
     const InputFault fault = validate_goal(*g);
     if (fault == InputFault::kNone) {
       r.goal = g->goal;
+      r.goal_seq = g->seq;
+      r.goal_stamp_ns = g->stamp_ns;
       planner().new_goal(planner_state(slot), r.goal, now_ns);  // progress is measured per goal
       r.pending_calls |= record::kCallNewGoal;
       emit(slot, {.kind = LoopEventKind::kGoalSet, .stamp_ns = now_ns, .goal = g->goal});
@@ -543,6 +545,13 @@ void ControlLoop::publish_status(std::size_t /*slot*/, RobotContext& r,
   s.lateness = summary(lateness_);
   s.latency = summary(r.latency);
   s.last_error = r.last_error;
+  const transport::TransportOptions& t = active_->config.transport;
+  s.service_name.assign(t.participant_name);
+  s.ownership_strength = t.ownership_strength;
+  s.goal_seq = r.goal_seq;
+  s.goal_stamp_ns = r.goal_stamp_ns;
+  s.goal_x_m = r.goal.x_m;
+  s.goal_y_m = r.goal.y_m;
   (void)outbox_.publish(s);
 }
 

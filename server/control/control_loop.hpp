@@ -86,6 +86,8 @@ struct RobotContext {
   std::int64_t sonar_rx_ns = -1;
   std::int64_t pose_rx_ns = -1;
   std::int64_t goal_rx_ns = -1;
+  std::uint64_t goal_seq = 0;  // the accepted goal's seq and sender stamp, echoed in the status
+  std::int64_t goal_stamp_ns = 0;
   SeqTrack sonar_track;
   SeqTrack pose_track;
   std::int64_t last_input_ns = -1;

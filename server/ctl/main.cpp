@@ -1,6 +1,10 @@
 // fuzzynav-ctl — the operator's tool.
 //   fuzzynav-ctl [--config FILE] [--backend B] goal ROBOT X Y [--tolerance M] [--clear]
+//                [--ack-timeout S] [--no-wait]
 //   fuzzynav-ctl [--config FILE] [--backend B] status [ROBOT] [--json] [--watch] [--timeout S]
+// A goal counts as sent once a daemon's status for the robot echoes it (its seq and stamp);
+// status shows one row per robot and daemon, and which daemon owns the robot's commands under
+// a hot standby (server/README "Hot standby").
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -9,9 +13,11 @@
 #include <cstdio>
 #include <exception>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "server/transport/samples.hpp"
@@ -25,6 +31,13 @@ using Clock = std::chrono::steady_clock;
 
 constexpr int kExitUsage = 64;
 constexpr int kExitUnavailable = 69;
+constexpr int kExitNotAcknowledged = 75;  // EX_TEMPFAIL: the goal went out, no daemon echoed it
+// A daemon whose status is older than this is not counted as live (status_rate_hz 2 sends one
+// each 0.5 s; three missed ones).
+constexpr auto kStatusLive = std::chrono::milliseconds(1500);
+// The tool polls the latest status this often: two daemons' statuses of one robot share its
+// slot, so a fast poll sees each of them.
+constexpr auto kStatusPoll = std::chrono::milliseconds(5);
 std::atomic<bool> g_interrupted{false};
 
 extern "C" void on_interrupt(int /*sig*/) {
@@ -44,8 +57,9 @@ std::string json_escape(std::string_view s) {
   return out;
 }
 
-std::string to_json(const StatusSample& s) {
-  char buf[2048];
+// `owner`: this daemon's role for the robot (ownership_role()).
+std::string to_json(const StatusSample& s, std::string_view owner) {
+  char buf[2560];
   std::snprintf(
       buf, sizeof(buf),
       "{\"robot_id\":\"%s\",\"seq\":%llu,\"state\":\"%s\",\"planner_status\":\"%s\",\"planner_"
@@ -56,7 +70,9 @@ std::string to_json(const StatusSample& s) {
       "\"records_dropped\":%llu,"
       "\"compute_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f},"
       "\"lateness_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f},"
-      "\"latency_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f},\"last_error\":\"%s\"}",
+      "\"latency_us\":{\"p50\":%.1f,\"p99\":%.1f,\"max\":%.1f},\"last_error\":\"%s\","
+      "\"service_name\":\"%s\",\"ownership_strength\":%d,\"owner\":\"%s\","
+      "\"goal_seq\":%llu,\"goal_stamp_ns\":%lld,\"goal_x_m\":%.3f,\"goal_y_m\":%.3f}",
       json_escape(s.robot_id.view()).c_str(), static_cast<unsigned long long>(s.seq),
       json_escape(s.state.view()).c_str(), json_escape(s.planner_status.view()).c_str(),
       json_escape(s.planner_mode.view()).c_str(), s.goal_active ? "true" : "false",
@@ -70,27 +86,100 @@ std::string to_json(const StatusSample& s) {
       static_cast<unsigned long long>(s.commands),
       static_cast<unsigned long long>(s.records_dropped), s.compute.p50_us, s.compute.p99_us,
       s.compute.max_us, s.lateness.p50_us, s.lateness.p99_us, s.lateness.max_us, s.latency.p50_us,
-      s.latency.p99_us, s.latency.max_us, json_escape(s.last_error.view()).c_str());
+      s.latency.p99_us, s.latency.max_us, json_escape(s.last_error.view()).c_str(),
+      json_escape(s.service_name.view()).c_str(), static_cast<int>(s.ownership_strength),
+      json_escape(owner).c_str(), static_cast<unsigned long long>(s.goal_seq),
+      static_cast<long long>(s.goal_stamp_ns), s.goal_x_m, s.goal_y_m);
   return buf;
 }
 
 void print_table_header() {
-  std::printf("%-16s %-14s %-14s %-10s %8s %10s %8s %8s %8s %10s %s\n", "ROBOT", "STATE", "PLANNER",
-              "MODE", "GOAL_M", "CYCLES", "OVERRUN", "INVALID", "STALE", "P99_US", "LAST_ERROR");
+  std::printf("%-16s %-14s %-14s %-10s %8s %10s %8s %8s %8s %10s %-16s %8s %-8s %s\n", "ROBOT",
+              "STATE", "PLANNER", "MODE", "GOAL_M", "CYCLES", "OVERRUN", "INVALID", "STALE",
+              "P99_US", "DAEMON", "STRENGTH", "COMMANDS", "LAST_ERROR");
 }
 
-void print_row(const StatusSample& s) {
-  std::printf("%-16s %-14s %-14s %-10s %8.2f %10llu %8llu %8llu %8llu %10.1f %s\n",
+void print_row(const StatusSample& s, std::string_view owner) {
+  std::printf("%-16s %-14s %-14s %-10s %8.2f %10llu %8llu %8llu %8llu %10.1f %-16s %8d %-8.*s %s\n",
               s.robot_id.c_str(), s.state.c_str(), s.planner_status.c_str(), s.planner_mode.c_str(),
               s.goal_active ? s.goal_distance_m : 0.0, static_cast<unsigned long long>(s.cycles),
               static_cast<unsigned long long>(s.overruns),
               static_cast<unsigned long long>(s.invalid_samples),
               static_cast<unsigned long long>(s.stale_events), s.compute.p99_us,
+              s.service_name.empty() ? "-" : s.service_name.c_str(),
+              static_cast<int>(s.ownership_strength), static_cast<int>(owner.size()), owner.data(),
               s.last_error.c_str());
 }
 
+// The statuses of one robot by daemon (service_name), with when each was last seen.
+struct Heard {
+  StatusSample status;
+  Clock::time_point at;
+};
+using RobotDaemons = std::map<std::string, Heard>;
+
+// Which daemon's commands the robot follows, as DDS decides it under EXCLUSIVE ownership: the
+// strongest live writer. "owner" or "standby" for a daemon with a strength (equal strengths:
+// "tie", DDS picks by GUID), "shared" without one, "silent" when its status stopped.
+std::string_view ownership_role(const RobotDaemons& daemons, const std::string& name,
+                                Clock::time_point now) {
+  const Heard& me = daemons.at(name);
+  if (now - me.at > kStatusLive) {
+    return "silent";
+  }
+  if (me.status.ownership_strength <= 0) {
+    return "shared";
+  }
+  bool tie = false;
+  for (const auto& [other, h] : daemons) {
+    if (other == name || now - h.at > kStatusLive) {
+      continue;
+    }
+    if (h.status.ownership_strength > me.status.ownership_strength) {
+      return "standby";
+    }
+    tie = tie || h.status.ownership_strength == me.status.ownership_strength;
+  }
+  return tie ? "tie" : "owner";
+}
+
+// Waits until a status of `robot` echoes goal g (its seq and stamp), then lingers one status
+// period for the other daemons of a hot standby; prints who acknowledged it.
+bool wait_acknowledged(Transport& t, const GoalSample& g, double ack_timeout_s) {
+  const auto deadline = Clock::now() + std::chrono::duration<double>(ack_timeout_s);
+  std::map<std::string, std::int32_t> acked;  // daemon -> strength
+  std::optional<Clock::time_point> first;
+  while (!g_interrupted.load() && Clock::now() < deadline &&
+         (!first || Clock::now() - *first < std::chrono::milliseconds(600))) {
+    const auto slot = t.inbox().robots().find(g.robot_id.view());
+    const StatusSample* s = slot ? t.inbox().latest_status(*slot) : nullptr;
+    if (s != nullptr && s->robot_id == g.robot_id && s->goal_seq == g.seq &&
+        s->goal_stamp_ns == g.stamp_ns) {
+      acked.emplace(std::string(s->service_name.view()), s->ownership_strength);
+      if (!first) {
+        first = Clock::now();
+      }
+    }
+    std::this_thread::sleep_for(kStatusPoll);
+  }
+  if (acked.empty()) {
+    return false;
+  }
+  std::cout << "acknowledged by";
+  const char* sep = " ";
+  for (const auto& [name, strength] : acked) {
+    std::cout << sep << (name.empty() ? "fuzzynavd" : name);
+    if (strength > 0) {
+      std::cout << " (strength " << strength << ")";
+    }
+    sep = ", ";
+  }
+  std::cout << "\n";
+  return true;
+}
+
 int run_goal(Transport& t, const std::string& robot, double x_m, double y_m, double tolerance_m,
-             bool clear, double timeout_s) {
+             bool clear, double timeout_s, double ack_timeout_s, bool wait) {
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
   while (t.matched(Topic::kGoal) == 0 && Clock::now() < deadline && !g_interrupted.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -107,6 +196,12 @@ int run_goal(Transport& t, const std::string& robot, double x_m, double y_m, dou
                 << "' is not a namespace of the config's dds.ros2.namespaces\n";
       return kExitUsage;
     }
+    if (wait) {
+      // /diagnostics carries no goal echo: the goal is sent unacknowledged.
+      std::cerr << "fuzzynav-ctl: the ROS 2 profile's diagnostics echo no goal: not waiting for "
+                   "an acknowledgement\n";
+      wait = false;
+    }
   }
   GoalSample g;
   g.robot_id.assign(robot);
@@ -117,65 +212,101 @@ int run_goal(Transport& t, const std::string& robot, double x_m, double y_m, dou
     std::cerr << "fuzzynav-ctl: could not queue the goal\n";
     return 1;
   }
-  // stop() flushes the outbox and waits for the reliable goal to be acknowledged.
-  t.stop();
   if (clear) {
     std::cout << "goal of " << robot << " cleared\n";
   } else {
     std::cout << "goal of " << robot << ": (" << x_m << ", " << y_m << ") m, tolerance "
               << tolerance_m << " m\n";
   }
+  std::cout.flush();
+  if (wait && !wait_acknowledged(t, g, ack_timeout_s)) {
+    if (g_interrupted.load()) {
+      std::cerr << "fuzzynav-ctl: interrupted before the goal of " << robot
+                << " was acknowledged\n";
+    } else {
+      std::cerr << "fuzzynav-ctl: goal of " << robot << " not acknowledged within " << ack_timeout_s
+                << " s: no status on " << t.topic_name(Topic::kStatus) << " echoes it (is " << robot
+                << " served by a running fuzzynavd, and the goal valid? --ack-timeout S waits "
+                   "longer)\n";
+    }
+    t.stop();
+    return kExitNotAcknowledged;
+  }
+  // stop() flushes the outbox and waits for the reliable goal to be acknowledged by DDS.
+  t.stop();
   return 0;
 }
 
 int run_status(Transport& t, const std::string& robot, bool json, bool watch, double timeout_s) {
-  std::vector<std::uint64_t> printed_seq(t.inbox().robots().capacity(), 0);
   const auto first_deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
   bool any = false;
   bool header = false;
   std::optional<Clock::time_point> any_since;
+  // Per robot id, per daemon: the newest status and when it came.
+  std::map<std::string, RobotDaemons> heard;
+  auto print = [&](const std::string& id, const std::string& daemon, Clock::time_point now) {
+    const Heard& h = heard.at(id).at(daemon);
+    const std::string_view role = ownership_role(heard.at(id), daemon, now);
+    if (json) {
+      std::printf("%s\n", to_json(h.status, role).c_str());
+    } else {
+      if (!header) {
+        print_table_header();
+        header = true;
+      }
+      print_row(h.status, role);
+    }
+  };
   while (!g_interrupted.load()) {
     bool round = false;
+    const auto now = Clock::now();
     for (std::size_t slot = 0; slot < t.inbox().robots().size(); ++slot) {
       if (!t.inbox().robots().live(slot) ||
           (!robot.empty() && t.inbox().robots().id(slot).view() != robot)) {
         continue;
       }
       const StatusSample* s = t.inbox().latest_status(slot);
-      // One-shot mode shows each robot once; --watch shows every new status.
-      if (s == nullptr || s->seq == printed_seq[slot] || (!watch && printed_seq[slot] != 0)) {
+      if (s == nullptr) {
         continue;
       }
-      printed_seq[slot] = s->seq;
-      if (json) {
-        std::printf("%s\n", to_json(*s).c_str());
-      } else {
-        if (!header) {
-          print_table_header();
-          header = true;
-        }
-        print_row(*s);
+      const std::string id(s->robot_id.view());
+      const std::string daemon(s->service_name.view());
+      Heard& h = heard[id][daemon];
+      if (h.status.seq == s->seq && h.status.stamp_ns == s->stamp_ns) {
+        continue;
       }
+      h = {*s, now};
       round = true;
+      // --watch shows every new status; one-shot mode prints each robot and daemon once, below.
+      if (watch) {
+        print(id, daemon, now);
+      }
     }
     if (round) {
       any = true;
       std::fflush(stdout);
     }
     if (round && !any_since.has_value()) {
-      any_since = Clock::now();
+      any_since = now;
     }
-    // One-shot: after the first status, one more status period collects the rest of a fleet.
-    if (!watch && any_since && Clock::now() - *any_since > std::chrono::milliseconds(600)) {
+    // One-shot: after the first status, one more status period collects the rest of a fleet
+    // and every daemon of a hot standby.
+    if (!watch && any_since && now - *any_since > std::chrono::milliseconds(600)) {
+      for (const auto& [id, daemons] : heard) {
+        for (const auto& entry : daemons) {
+          print(id, entry.first, now);
+        }
+      }
+      std::fflush(stdout);
       break;
     }
-    if (!any && Clock::now() > first_deadline) {
+    if (!any && now > first_deadline) {
       std::cerr << "fuzzynav-ctl: no status" << (robot.empty() ? "" : " for " + robot) << " within "
                 << timeout_s << " s on " << t.topic_name(Topic::kStatus) << " (domain "
                 << t.options().domain_id << ")\n";
       return kExitUnavailable;
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    std::this_thread::sleep_for(kStatusPoll);
   }
   return 0;
 }
@@ -208,6 +339,12 @@ int main(int argc, char** argv) {
   goal->add_option("--tolerance", tolerance_m, "reached within this distance [m]")
       ->check(CLI::PositiveNumber);
   goal->add_flag("--clear", clear, "cancel the robot's goal (it stops)");
+  double ack_timeout_s = 5.0;
+  bool no_wait = false;
+  goal->add_option("--ack-timeout", ack_timeout_s,
+                   "seconds to wait for the robot's status to echo the goal (else exit 75)")
+      ->check(CLI::PositiveNumber);
+  goal->add_flag("--no-wait", no_wait, "send the goal and exit without waiting for the echo");
 
   auto* status = app.add_subcommand("status", "show the service's status per robot");
   std::string status_robot;
@@ -227,7 +364,8 @@ int main(int argc, char** argv) {
     transport->start();
     int rc = 0;
     if (goal->parsed()) {
-      rc = run_goal(*transport, goal_robot, x_m, y_m, tolerance_m, clear, timeout_s);
+      rc = run_goal(*transport, goal_robot, x_m, y_m, tolerance_m, clear, timeout_s, ack_timeout_s,
+                    !no_wait);
     } else {
       rc = run_status(*transport, status_robot, json, watch, timeout_s);
     }

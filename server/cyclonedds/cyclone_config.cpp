@@ -71,6 +71,11 @@ class Parser {
       if (name == "topic") {
         continue;
       }
+      if (name == "ownership") {
+        q.exclusive = choice(*a, std::array{std::pair{std::string_view("shared"), false},
+                                            std::pair{std::string_view("exclusive"), true}});
+        continue;
+      }
       if (name == "reliability") {
         q.reliability = choice(
             *a, std::array{std::pair{std::string_view("best_effort"), Reliability::kBestEffort},
@@ -131,14 +136,21 @@ class Parser {
       if (kind != "writer" && kind != "reader") {
         fail(e->GetLineNum(), "unknown element <" + std::string(kind) + "> in <qos>");
       }
-      auto& table = kind == "writer" ? config.writers : config.readers;
-      EndpointQos& slot = table[static_cast<std::size_t>(topic(*e))];
+      const Topic t = topic(*e);
+      const EndpointQos q = endpoint(*e);
+      if (q.exclusive && t != Topic::kCommand) {
+        fail(e->GetLineNum(), "ownership=\"exclusive\" is for the cmd topic only");
+      }
+      auto& table = kind == "writer" ? (q.exclusive ? config.exclusive_writers : config.writers)
+                                     : (q.exclusive ? config.exclusive_readers : config.readers);
+      EndpointQos& slot = table[static_cast<std::size_t>(t)];
       if (slot.present) {
         fail(e->GetLineNum(), "second <" + std::string(kind) + "> for topic '" +
-                                  e->Attribute("topic") + "' (first at line " +
-                                  std::to_string(slot.line) + ")");
+                                  e->Attribute("topic") + "'" +
+                                  (q.exclusive ? " with ownership=\"exclusive\"" : "") +
+                                  " (first at line " + std::to_string(slot.line) + ")");
       }
-      slot = endpoint(*e);
+      slot = q;
     }
     for (Topic t : kTopics) {
       for (const auto* kind : {"writer", "reader"}) {
@@ -156,6 +168,21 @@ class Parser {
 };
 
 }  // namespace
+
+const EndpointQos& CycloneConfig::endpoint(Topic t, bool writer,
+                                           const transport::TransportOptions& options) const {
+  const auto i = static_cast<std::size_t>(t);
+  if (t != Topic::kCommand || !options.exclusive_commands) {
+    return writer ? writers[i] : readers[i];
+  }
+  const EndpointQos& q = writer ? exclusive_writers[i] : exclusive_readers[i];
+  if (!q.present) {
+    throw TransportError(path + ": no <" + (writer ? "writer" : "reader") +
+                         " topic=\"cmd\" ownership=\"exclusive\"> for the hot standby "
+                         "(dds.ownership_strength / dds.command_ownership)");
+  }
+  return q;
+}
 
 CycloneConfig load_cyclone_config(const std::string& path) {
   const Parser parser(path);

@@ -26,6 +26,7 @@ struct EndpointQos {
   double deadline_s = kInfinite_s;
   Liveliness liveliness = Liveliness::kAutomatic;
   double lease_s = kInfinite_s;
+  bool exclusive = false;  // ownership="exclusive" (the cmd topic's hot-standby variant)
 };
 
 struct CycloneConfig {
@@ -33,6 +34,9 @@ struct CycloneConfig {
   std::string domain_xml;  // the <CycloneDDS> element as text
   std::array<EndpointQos, transport::kTopicCount> writers{};
   std::array<EndpointQos, transport::kTopicCount> readers{};
+  // ownership="exclusive" variants (only the cmd topic has them; optional in the file).
+  std::array<EndpointQos, transport::kTopicCount> exclusive_writers{};
+  std::array<EndpointQos, transport::kTopicCount> exclusive_readers{};
 
   [[nodiscard]] const EndpointQos& writer(transport::Topic t) const {
     return writers[static_cast<std::size_t>(t)];
@@ -40,6 +44,10 @@ struct CycloneConfig {
   [[nodiscard]] const EndpointQos& reader(transport::Topic t) const {
     return readers[static_cast<std::size_t>(t)];
   }
+  // The endpoint of `t` for these options (the exclusive variant of cmd with
+  // exclusive_commands); throws TransportError when the file has no such variant.
+  [[nodiscard]] const EndpointQos& endpoint(transport::Topic t, bool writer,
+                                            const transport::TransportOptions& options) const;
 };
 
 // Parses and validates the whole file; throws transport::TransportError "path:line: what".

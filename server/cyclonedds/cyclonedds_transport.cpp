@@ -89,7 +89,7 @@ class DomainRegistry {
   std::map<int, Entry> domains_;
 };
 
-dds_qos_t* make_qos(const EndpointQos& q, bool writer) {
+dds_qos_t* make_qos(const EndpointQos& q, bool writer, std::int32_t strength) {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos,
                        q.reliability == Reliability::kReliable ? DDS_RELIABILITY_RELIABLE
@@ -107,6 +107,12 @@ dds_qos_t* make_qos(const EndpointQos& q, bool writer) {
     kind = DDS_LIVELINESS_MANUAL_BY_TOPIC;
   }
   dds_qset_liveliness(qos, kind, to_duration(q.lease_s));
+  if (q.exclusive) {  // hot standby: the daemon's strength (dds.ownership_strength)
+    dds_qset_ownership(qos, DDS_OWNERSHIP_EXCLUSIVE);
+    if (writer) {
+      dds_qset_ownership_strength(qos, strength);
+    }
+  }
   // @final types: plain XCDR1, which Fast DDS 2.9 reads and writes.
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos, 1, &xcdr1);
@@ -570,7 +576,7 @@ bool CycloneDdsTransport::create(std::size_t e) {
   const bool writer = ep.direction == transport::Direction::kWriter;
   const auto [pub, sub] = parents(ep.partition);
   listeners_[e] = make_endpoint(e);
-  EndpointQos q = writer ? config_.writer(ep.topic) : config_.reader(ep.topic);
+  EndpointQos q = config_.endpoint(ep.topic, writer, options());
   if (ep.wire != Wire::kFuzzynav) {
     // The rmw profiles (ros2::qos_of): no deadline, no liveliness lease, volatile.
     const transport::ros2::Ros2Qos r = transport::ros2::qos_of(ep, options().ros2);
@@ -581,7 +587,7 @@ bool CycloneDdsTransport::create(std::size_t e) {
     q.liveliness = Liveliness::kAutomatic;
     q.lease_s = kInfinite_s;
   }
-  dds_qos_t* qos = make_qos(q, writer);
+  dds_qos_t* qos = make_qos(q, writer, options().ownership_strength);
   dds_listener_t* listener = make_listener(*listeners_[e], writer);
   const dds_entity_t entity = writer ? dds_create_writer(pub, topic, qos, listener)
                                      : dds_create_reader(sub, topic, qos, listener);

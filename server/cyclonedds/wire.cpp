@@ -93,6 +93,12 @@ void to_wire(const transport::StatusSample& s, fuzzynav_msg_PlannerStatus& m) {
   m.latency_p99_us = s.latency.p99_us;
   m.latency_max_us = s.latency.max_us;
   copy_to(m.last_error, s.last_error);
+  copy_to(m.service_name, s.service_name);
+  m.ownership_strength = s.ownership_strength;
+  m.goal_seq = s.goal_seq;
+  m.goal_stamp_ns = s.goal_stamp_ns;
+  m.goal_x_m = s.goal_x_m;
+  m.goal_y_m = s.goal_y_m;
 }
 
 void to_wire(const transport::DebugSample& s, PlannerDebugBuffer& buffer) {
@@ -210,6 +216,12 @@ bool from_wire(const fuzzynav_msg_PlannerStatus& m, transport::StatusSample& s) 
   s.lateness = {m.lateness_p50_us, m.lateness_p99_us, m.lateness_max_us};
   s.latency = {m.latency_p50_us, m.latency_p99_us, m.latency_max_us};
   s.last_error.assign(view(m.last_error));
+  s.service_name.assign(view(m.service_name));
+  s.ownership_strength = m.ownership_strength;
+  s.goal_seq = m.goal_seq;
+  s.goal_stamp_ns = m.goal_stamp_ns;
+  s.goal_x_m = m.goal_x_m;
+  s.goal_y_m = m.goal_y_m;
   return true;
 }
 

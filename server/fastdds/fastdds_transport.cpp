@@ -432,7 +432,7 @@ template <class Msg, class Sample>
 bool FastDdsTransport::create_reader(std::size_t e) {
   const transport::Endpoint& ep = plan().endpoints[e];
   auto listener = std::make_unique<Reader<Msg, Sample>>(*this, e);
-  const std::string profile = std::string(transport::to_string(ep.topic)) + "_reader";
+  const std::string profile = transport::qos_profile_name(options(), ep.topic, ep.direction);
   dds::DataReader* reader =
       parents(ep.partition)
           .second->create_datareader_with_profile(topics_.at(ep.name), profile, listener.get(),
@@ -515,11 +515,21 @@ bool FastDdsTransport::create(std::size_t e) {
   }
   if (ep.direction == transport::Direction::kWriter) {
     listeners_[e] = std::make_unique<Listener>(*this, e);
-    const std::string profile = std::string(transport::to_string(ep.topic)) + "_writer";
-    writers_[e] =
-        parents(ep.partition)
-            .first->create_datawriter_with_profile(topics_.at(ep.name), profile,
-                                                   listeners_[e].get(), dds::StatusMask::all());
+    const std::string profile = transport::qos_profile_name(options(), ep.topic, ep.direction);
+    dds::Publisher* pub = parents(ep.partition).first;
+    if (ep.topic == Topic::kCommand && options().exclusive_commands) {
+      // Hot standby: the strength is the daemon's (dds.ownership_strength), the rest the file's.
+      dds::DataWriterQos q;
+      if (pub->get_datawriter_qos_from_profile(profile, q) != ReturnCode_t::RETCODE_OK) {
+        return false;
+      }
+      q.ownership_strength().value = static_cast<std::uint32_t>(options().ownership_strength);
+      writers_[e] = pub->create_datawriter(topics_.at(ep.name), q, listeners_[e].get(),
+                                           dds::StatusMask::all());
+    } else {
+      writers_[e] = pub->create_datawriter_with_profile(
+          topics_.at(ep.name), profile, listeners_[e].get(), dds::StatusMask::all());
+    }
     return writers_[e] != nullptr;
   }
   switch (ep.topic) {

@@ -100,6 +100,12 @@ void to_wire(const transport::StatusSample& s, msg::PlannerStatus& m) {
   m.latency_p99_us(s.latency.p99_us);
   m.latency_max_us(s.latency.max_us);
   m.last_error(s.last_error.c_str());
+  m.service_name(s.service_name.c_str());
+  m.ownership_strength(s.ownership_strength);
+  m.goal_seq(s.goal_seq);
+  m.goal_stamp_ns(s.goal_stamp_ns);
+  m.goal_x_m(s.goal_x_m);
+  m.goal_y_m(s.goal_y_m);
 }
 
 void to_wire(const transport::DebugSample& s, msg::PlannerDebug& m) {
@@ -233,6 +239,12 @@ bool from_wire(const msg::PlannerStatus& m, transport::StatusSample& s) {
   s.lateness = {m.lateness_p50_us(), m.lateness_p99_us(), m.lateness_max_us()};
   s.latency = {m.latency_p50_us(), m.latency_p99_us(), m.latency_max_us()};
   assign(s.last_error, m.last_error());
+  assign(s.service_name, m.service_name());
+  s.ownership_strength = m.ownership_strength();
+  s.goal_seq = m.goal_seq();
+  s.goal_stamp_ns = m.goal_stamp_ns();
+  s.goal_x_m = m.goal_x_m();
+  s.goal_y_m = m.goal_y_m();
   return true;
 }
 

@@ -112,6 +112,12 @@ struct StatusSample {
   TimingSummary lateness;
   TimingSummary latency;  // sonar receive -> command hand-off
   ErrorText last_error;
+  RobotId service_name;                 // the sending daemon's dds.participant_name
+  std::int32_t ownership_strength = 0;  // its command writer's (0: shared ownership)
+  std::uint64_t goal_seq = 0;  // echo of the accepted goal's seq and sender stamp (0: none)
+  std::int64_t goal_stamp_ns = 0;
+  double goal_x_m = 0.0;
+  double goal_y_m = 0.0;
 };
 
 // One point the planner judged, for the debug topic: the reading (robot frame, as the planner

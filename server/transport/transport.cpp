@@ -106,8 +106,7 @@ void Transport::create_all() {
     std::string what = std::string(backend_name()) + ": " + where + ": cannot create the " + name +
                        (writer ? " writer" : " reader");
     if (ep.wire == Wire::kFuzzynav) {
-      what += std::string(" (profile ") + std::string(to_string(ep.topic)) +
-              (writer ? "_writer" : "_reader") + ")";
+      what += " (profile " + qos_profile_name(options_, ep.topic, ep.direction) + ")";
     }
     if (!ep.partition.empty()) {
       what += " in partition '" + ep.partition + "'";
@@ -137,6 +136,46 @@ void Transport::stop() noexcept {
   for (std::size_t e = 0; e < plan_.endpoints.size(); ++e) {
     matched_[e].store(0, std::memory_order_relaxed);
   }
+}
+
+std::string qos_profile_name(const TransportOptions& options, Topic topic, Direction direction) {
+  const bool exclusive = topic == Topic::kCommand && options.exclusive_commands;
+  return std::string(to_string(topic)) + (exclusive ? "_exclusive" : "") +
+         (direction == Direction::kWriter ? "_writer" : "_reader");
+}
+
+void Transport::note_command(RobotState state) noexcept {
+  const std::int64_t now = realtime::monotonic_now_ns();
+  const std::int64_t last = last_command_ns_.exchange(now, std::memory_order_relaxed);
+  if (last > 0) {
+    const std::int64_t gap = now - last;
+    std::int64_t longest = longest_command_gap_ns_.load(std::memory_order_relaxed);
+    while (gap > longest && !longest_command_gap_ns_.compare_exchange_weak(
+                                longest, gap, std::memory_order_relaxed)) {
+    }
+  }
+  commands_received_.fetch_add(1, std::memory_order_relaxed);
+  if (state == RobotState::kStale) {
+    stale_commands_.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+CommandArrivals Transport::command_arrivals() const noexcept {
+  CommandArrivals a;
+  a.received = commands_received_.load(std::memory_order_relaxed);
+  a.stale = stale_commands_.load(std::memory_order_relaxed);
+  a.longest_gap_ns = longest_command_gap_ns_.load(std::memory_order_relaxed);
+  a.last_ns = last_command_ns_.load(std::memory_order_relaxed);
+  a.since_ns = arrivals_since_ns_.load(std::memory_order_relaxed);
+  return a;
+}
+
+void Transport::reset_command_arrivals() noexcept {
+  commands_received_.store(0, std::memory_order_relaxed);
+  stale_commands_.store(0, std::memory_order_relaxed);
+  longest_command_gap_ns_.store(0, std::memory_order_relaxed);
+  last_command_ns_.store(0, std::memory_order_relaxed);
+  arrivals_since_ns_.store(realtime::monotonic_now_ns(), std::memory_order_relaxed);
 }
 
 void Transport::refuse(std::size_t e, std::string_view robot_id) noexcept {

@@ -17,6 +17,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "server/realtime/counters.hpp"
@@ -33,6 +34,16 @@ namespace fuzzynav::server::transport {
 
 // A listener callback takes at most this many samples, so that a flood cannot pin its thread.
 inline constexpr int kMaxTakesPerCallback = 1024;
+
+// The commands a participant received (a robot reads only its own), as they arrived on the
+// listener threads: the benchmark of a hot standby's failover (longest_command_gap_s).
+struct CommandArrivals {
+  std::uint64_t received = 0;
+  std::uint64_t stale = 0;          // commands with state stale (a stale stop)
+  std::int64_t longest_gap_ns = 0;  // between two consecutive arrivals
+  std::int64_t last_ns = 0;         // CLOCK_MONOTONIC of the newest arrival (0: none yet)
+  std::int64_t since_ns = 0;        // the last reset_command_arrivals()
+};
 
 class Transport : private OutboxWriter {
  public:
@@ -59,6 +70,9 @@ class Transport : private OutboxWriter {
   [[nodiscard]] Inbox& inbox() noexcept { return inbox_; }
   [[nodiscard]] Outbox& outbox() noexcept { return outbox_; }
   [[nodiscard]] EventCounters counters() const noexcept { return counters_.snapshot(); }
+  // Command arrivals since the last reset (any thread; relaxed, for measurements).
+  [[nodiscard]] CommandArrivals command_arrivals() const noexcept;
+  void reset_command_arrivals() noexcept;
 
  protected:
   // --- the vendor adapter: entities and wire types only ---
@@ -88,7 +102,18 @@ class Transport : private OutboxWriter {
       refuse(e, robot_id);
       return;
     }
-    (void)inbox_.deliver<Sample>(robot_id, fill);
+    if constexpr (std::is_same_v<Sample, CommandSample>) {
+      RobotState state = RobotState::kWaiting;
+      if (inbox_.deliver<Sample>(robot_id, [&](Sample& s) {
+            const bool ok = fill(s);
+            state = s.state;
+            return ok;
+          })) {
+        note_command(state);
+      }
+    } else {
+      (void)inbox_.deliver<Sample>(robot_id, fill);
+    }
   }
   // Remote endpoints matched with endpoint e now.
   void set_matched(std::size_t e, std::size_t current) noexcept;
@@ -105,6 +130,7 @@ class Transport : private OutboxWriter {
   bool write_shared(const Sample& s);
   void create_all();
   void refuse(std::size_t e, std::string_view robot_id) noexcept;
+  void note_command(RobotState state) noexcept;
 
   TransportOptions options_;
   realtime::Counters<EventCounters> counters_;
@@ -114,7 +140,17 @@ class Transport : private OutboxWriter {
   std::unique_ptr<realtime::IdIndex> served_;            // plan_.robots -> index (built by start())
   std::unique_ptr<std::atomic<std::size_t>[]> matched_;  // per endpoint
   bool started_ = false;
+  std::atomic<std::uint64_t> commands_received_{0};
+  std::atomic<std::uint64_t> stale_commands_{0};
+  std::atomic<std::int64_t> longest_command_gap_ns_{0};
+  std::atomic<std::int64_t> last_command_ns_{0};
+  std::atomic<std::int64_t> arrivals_since_ns_{0};
 };
+
+// The QoS profile of a fuzzynav endpoint: "<topic>_writer" / "<topic>_reader", and for the cmd
+// topic under exclusive ownership (TransportOptions::exclusive_commands) "cmd_exclusive_writer"
+// / "cmd_exclusive_reader" (Fast DDS profile names; the Cyclone file's ownership="exclusive").
+std::string qos_profile_name(const TransportOptions& options, Topic topic, Direction direction);
 
 // Backend names this build knows, e.g. {"fastdds", "cyclonedds"}.
 std::vector<std::string> available_backends();

@@ -65,6 +65,17 @@ void add_transport_params(params::Schema& schema) {
   schema.add(params::boolean("dds.hop_trace", false,
                              "benchmarks: stamp each command's hops (ring, wake-up, hand-off, "
                              "write) and print their percentiles to stderr at exit"));
+  // Hot standby (server/README "Hot standby").
+  schema.add(params::integer(
+      "dds.ownership_strength", "", 0, 2147483647, 0,
+      "hot standby: the strength of this daemon's command writer under EXCLUSIVE ownership of "
+      "the cmd topic (the robot follows the strongest live daemon; equal strengths: DDS picks "
+      "by GUID). 0: shared ownership, as without a standby"));
+  schema.add(params::choice(
+      "dds.command_ownership", {"auto", "shared", "exclusive"}, "auto",
+      "ownership of the cmd topic; writer and reader must agree or they do not match. auto: "
+      "exclusive when dds.ownership_strength > 0. A robot's (or viewer's) config whose daemons "
+      "run a hot standby sets exclusive (or uses the daemon's config, whose strength says so)"));
   // DDS Security: the defaults are the layout of `deploy/pki/make-dev-pki.sh pki` beside the
   // config file, for the daemon's identity; a robot or operator config names its own.
   schema.add(params::boolean("dds.security.enabled", false,
@@ -235,6 +246,20 @@ TransportOptions transport_options_from(const params::ParamValues& values, Role 
   o.shared_memory = values.boolean("dds.shared_memory");
   o.reply_on_receive = values.boolean("dds.reply_on_receive");
   o.hop_trace = values.boolean("dds.hop_trace");
+  o.ownership_strength = static_cast<std::int32_t>(values.integer("dds.ownership_strength"));
+  const std::string ownership = values.text("dds.command_ownership");
+  o.exclusive_commands =
+      ownership == "exclusive" || (ownership == "auto" && o.ownership_strength > 0);
+  if (role == Role::kService && ownership == "shared" && o.ownership_strength > 0) {
+    values.fail("dds.ownership_strength",
+                "a strength needs exclusive ownership of the cmd topic, but "
+                "dds.command_ownership is shared");
+  }
+  if (o.exclusive_commands && values.text("dds.profile") == "ros2") {
+    values.fail(values.is_set("dds.ownership_strength") ? "dds.ownership_strength"
+                                                        : "dds.command_ownership",
+                "hot standby (exclusive ownership of the commands) needs dds.profile: fuzzynav");
+  }
   if (role != Role::kService) {
     o.participant_name = std::string("fuzzynav_") + std::string(to_string(role));
   }

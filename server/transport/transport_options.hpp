@@ -63,7 +63,14 @@ struct TransportOptions {
   bool shared_memory = true;
   bool reply_on_receive = true;  // dds.reply_on_receive (Outbox::ring_and_reply)
   bool hop_trace = false;        // dds.hop_trace (hop_trace.hpp)
-  SecurityOptions security;      // off by default
+  // Hot standby (server/README "Hot standby"): the command topic's ownership. With
+  // exclusive_commands the cmd endpoints use the profiles cmd_exclusive_writer/_reader
+  // (EXCLUSIVE ownership, a short DEADLINE that bounds the failover) and the service's writer
+  // has ownership_strength; a robot (or viewer) must ask for exclusive ownership too, or it
+  // does not match the daemons. false: shared ownership with the cmd_writer/_reader profiles.
+  bool exclusive_commands = false;      // dds.command_ownership (auto: ownership_strength > 0)
+  std::int32_t ownership_strength = 0;  // dds.ownership_strength (service role)
+  SecurityOptions security;             // off by default
 };
 
 class TransportError : public std::runtime_error {

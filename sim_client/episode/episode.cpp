@@ -212,6 +212,9 @@ EpisodeResult run_episode(const EpisodeSpec& spec, PlannerLink& link) {
       std::this_thread::sleep_until(wall_start + std::chrono::nanoseconds(t_ns));
     }
   }
+  const std::optional<CommandStream> stream = link.command_stream();
+  r.longest_command_gap_s = stream ? stream->longest_gap_s : cfg.control_period_s;
+  r.stale_stops = stream ? stream->stale_stops : 0;
   link.finish();
 
   r.outcome = *outcome;

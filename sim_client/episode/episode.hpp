@@ -66,6 +66,8 @@ struct EpisodeResult {
   std::uint32_t planner_trap_events = 0;  // the planner's own count
   std::uint32_t commands_missing = 0;     // exchanges without a command (DDS timeouts)
   std::uint32_t commands_invalid = 0;     // non-finite commands (applied as a stop)
+  double longest_command_gap_s = 0.0;     // between commands received (in-process: the period)
+  std::uint32_t stale_stops = 0;          // commands received that stopped the robot as stale
   std::uint32_t planner_steps = 0;
   double wall_time_s = 0.0;
   double robot_radius_m = 0.0;

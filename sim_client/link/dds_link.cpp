@@ -1,5 +1,6 @@
 #include "sim_client/link/dds_link.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -97,6 +98,7 @@ void DdsLink::start(const EpisodeSetup& setup) {
   }
   goal_ = setup.goal;
   goal_acted_on_ = false;
+  transport_->reset_command_arrivals();
   if (options_.publish_goal) {
     publish_goal(setup.goal, true);
   }
@@ -181,7 +183,23 @@ LinkCommand DdsLink::newest_received(std::int64_t now_ns) {
   return out;
 }
 
+std::optional<CommandStream> DdsLink::command_stream() const noexcept {
+  if (!transport_) {
+    return std::nullopt;
+  }
+  const transport::CommandArrivals a = transport_->command_arrivals();
+  // The gap still open counts too: a robot whose daemons all died has one long gap.
+  const std::int64_t open_since = a.last_ns > 0 ? a.last_ns : a.since_ns;
+  const std::int64_t longest = std::max(a.longest_gap_ns, monotonic_ns() - open_since);
+  return CommandStream{static_cast<double>(longest) * 1e-9, static_cast<std::uint32_t>(a.stale)};
+}
+
 void DdsLink::finish() noexcept {
+  if (const auto stream = command_stream()) {
+    std::cerr << "fuzzynav-sim: dds link: " << transport_->command_arrivals().received
+              << " commands received, longest gap " << stream->longest_gap_s * 1e3 << " ms, "
+              << stream->stale_stops << " stale stops\n";
+  }
   if (transport_ && goal_published_) {
     publish_goal(goal_, false);
     // Let the reliable cancel leave before a next episode (or exit) tears things down.

@@ -26,6 +26,7 @@ class DdsLink final : public PlannerLink {
                        std::int64_t sim_time_ns) override;
   // Cancels the goal it published (the daemon then commands a stop).
   void finish() noexcept override;
+  [[nodiscard]] std::optional<CommandStream> command_stream() const noexcept override;
   [[nodiscard]] bool real_time() const noexcept override { return true; }
   [[nodiscard]] std::string_view name() const noexcept override { return "dds"; }
 

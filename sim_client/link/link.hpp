@@ -10,6 +10,7 @@
 //    the wall clock.
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -41,6 +42,13 @@ struct LinkCommand {
   bool received = false;          // false: no command arrived (timeout); command is a stop
 };
 
+// The command stream as the robot received it during an episode (DDS link: measured as the
+// commands arrive, between exchanges too).
+struct CommandStream {
+  double longest_gap_s = 0.0;     // longest time between two commands (or since the last one)
+  std::uint32_t stale_stops = 0;  // commands that stopped the robot as stale
+};
+
 // Everything a link needs to know before the first exchange of an episode.
 struct EpisodeSetup {
   std::string world_name;
@@ -60,6 +68,11 @@ class PlannerLink {
                                const core::Goal& goal, std::int64_t sim_time_ns) = 0;
   // Called once after each episode (DDS: e.g. cancel the goal). Never throws.
   virtual void finish() noexcept {}
+  // What the robot received of the commands since start(); nullopt for a link that answers
+  // every exchange in lockstep (in-process: one command per control period).
+  [[nodiscard]] virtual std::optional<CommandStream> command_stream() const noexcept {
+    return std::nullopt;
+  }
   // true: the planner runs on its own clock, so the episode loop must run in real time.
   [[nodiscard]] virtual bool real_time() const noexcept { return false; }
   [[nodiscard]] virtual std::string_view name() const noexcept = 0;

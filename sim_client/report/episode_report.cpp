@@ -36,6 +36,8 @@ void write_episode_fields(JsonWriter& j, const EpisodeResult& r) {
       .field("planner_trap_events", r.planner_trap_events)
       .field("commands_missing", r.commands_missing)
       .field("commands_invalid", r.commands_invalid)
+      .field("longest_command_gap_s", r.longest_command_gap_s)
+      .field("stale_stops", r.stale_stops)
       .field("planner_steps", r.planner_steps)
       .field("robot_radius_m", r.robot_radius_m)
       .field("wall_time_s", r.wall_time_s);

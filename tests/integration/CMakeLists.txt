@@ -35,3 +35,15 @@ if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
          fuzzynav::test_support)
   add_dependencies(test_integration_oversized_scan fuzzynavd)
 endif()
+# Hot standby (issue 23): two daemons, EXCLUSIVE ownership of the commands, the primary SIGKILLed
+# and SIGSTOPped mid-episode; the standby takes over (fuzzynav-ctl names it the owner), the robot
+# reaches its goal with no stale stop and no gap over 0.4 s. One trial per pairing and kill kind
+# (the benchmark's 20 trials: server/README "Hot standby"). Domain 214 (kHotStandby).
+if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
+  add_test(NAME hot_standby_failover
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/failover/hot_standby_failover.sh
+            --bin ${CMAKE_BINARY_DIR}/bin --src ${PROJECT_SOURCE_DIR}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/hot_standby_failover --trials 1
+            --pairings f/f/f,c/c/c,f/c/c --domain 214 --check-gap 0.4 --check-owner)
+  set_tests_properties(hot_standby_failover PROPERTIES LABELS integration TIMEOUT 300)
+endif()

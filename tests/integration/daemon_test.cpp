@@ -451,6 +451,8 @@ TEST(DaemonCli, CtlSendsAGoalAndShowsStatus) {
       {bin("fuzzynav-ctl"), "--config", config, "goal", "ctl_bot", "4", "1", "--tolerance", "0.4"},
       logs_at(dir.file("ctl_goal")));
   ASSERT_EQ(goal_cmd.wait_exit(30s), 0) << goal_cmd.err();
+  // It exited 0 only once the robot's status echoed the goal (goal_seq and stamp).
+  EXPECT_NE(goal_cmd.out().find("acknowledged by fuzzynavd"), std::string::npos) << goal_cmd.out();
   EXPECT_TRUE(robot.drive_until(RobotState::kActive, 5s)) << daemon->err();
   ChildProcess status_cmd({bin("fuzzynav-ctl"), "--config", config, "status", "ctl_bot", "--json"},
                           logs_at(dir.file("ctl_status")));
@@ -467,10 +469,67 @@ TEST(DaemonCli, CtlSendsAGoalAndShowsStatus) {
   EXPECT_NE(out.find("\"robot_id\":\"ctl_bot\""), std::string::npos) << out;
   EXPECT_NE(out.find("\"goal_active\":true"), std::string::npos) << out;
   EXPECT_NE(out.find("\"state\":\"active\""), std::string::npos) << out;
+  EXPECT_NE(out.find("\"goal_x_m\":4.000,\"goal_y_m\":1.000"), std::string::npos) << out;
+  EXPECT_EQ(out.find("\"goal_seq\":0,"), std::string::npos) << out;
+  EXPECT_NE(
+      out.find("\"service_name\":\"fuzzynavd\",\"ownership_strength\":0,\"owner\":\"shared\""),
+      std::string::npos)
+      << out;
   ChildProcess table({bin("fuzzynav-ctl"), "--config", config, "status"},
                      logs_at(dir.file("ctl_table")));
   ASSERT_EQ(table.wait_exit(30s), 0) << table.err();
   EXPECT_NE(table.out().find("ctl_bot"), std::string::npos) << table.out();
+}
+
+// fuzzynav-ctl goal without a daemon: a clear message and a non-zero exit, in bounded time.
+TEST(DaemonCli, CtlGoalWithoutADaemonFailsWithAMessage) {
+  constexpr int kDomain = domains::kHotStandby[1];
+  TempDir dir("ctl_nodaemon");
+  const std::string config = write_daemon_config(dir, kDomain);
+  const auto start = std::chrono::steady_clock::now();
+  ChildProcess goal_cmd({bin("fuzzynav-ctl"), "--config", config, "--timeout", "2", "goal",
+                         "nobody", "1", "1", "--ack-timeout", "2"},
+                        logs_at(dir.file("ctl_goal")));
+  const std::optional<int> rc = goal_cmd.wait_exit(20s);
+  ASSERT_TRUE(rc.has_value()) << "fuzzynav-ctl goal hung";
+  EXPECT_EQ(*rc, 69);
+  EXPECT_NE(goal_cmd.err().find("no fuzzynavd found"), std::string::npos) << goal_cmd.err();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 15s);
+}
+
+// A goal reader that never answers (a service-role participant that publishes no status): the
+// goal goes out but nothing echoes it, so fuzzynav-ctl says so and exits 75 after
+// --ack-timeout; with --no-wait it exits 0 as soon as the goal is delivered.
+TEST(DaemonCli, CtlGoalNotAcknowledgedExitsNonZero) {
+  constexpr int kDomain = domains::kHotStandby[2];
+  TempDir dir("ctl_noack");
+  const std::string config = write_daemon_config(dir, kDomain);
+  auto silent = server::transport::make_transport(
+      client_options(server::transport::Role::kService, kDomain, "silent_service"));
+  silent->start();
+  const auto start = std::chrono::steady_clock::now();
+  ChildProcess goal_cmd({bin("fuzzynav-ctl"), "--config", config, "--timeout", "10", "goal",
+                         "quiet_bot", "2", "3", "--ack-timeout", "1.5"},
+                        logs_at(dir.file("ctl_goal")));
+  const std::optional<int> rc = goal_cmd.wait_exit(30s);
+  ASSERT_TRUE(rc.has_value()) << "fuzzynav-ctl goal hung";
+  EXPECT_EQ(*rc, 75) << goal_cmd.err();
+  EXPECT_NE(goal_cmd.err().find("goal of quiet_bot not acknowledged within 1.5 s"),
+            std::string::npos)
+      << goal_cmd.err();
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 25s);
+  // The goal did reach the goal reader: only the echo was missing.
+  EXPECT_TRUE(wait_until(
+      [&] {
+        const auto slot = silent->inbox().robots().find("quiet_bot");
+        return slot && silent->inbox().latest_goal(*slot) != nullptr;
+      },
+      5s));
+  ChildProcess no_wait({bin("fuzzynav-ctl"), "--config", config, "--timeout", "10", "goal",
+                        "quiet_bot", "2", "3", "--no-wait"},
+                       logs_at(dir.file("ctl_nowait")));
+  EXPECT_EQ(no_wait.wait_exit(30s), 0) << no_wait.err();
+  silent->stop();
 }
 
 }  // namespace

@@ -71,6 +71,9 @@ cy::EndpointQos fastdds_profile(const tinyxml2::XMLElement& profiles, const std:
     q.deadline_s = fastdds_seconds(deadline ? deadline->FirstChildElement("period") : nullptr);
     const auto* live = qos->FirstChildElement("liveliness");
     q.lease_s = fastdds_seconds(live ? live->FirstChildElement("lease_duration") : nullptr);
+    const auto* own = qos->FirstChildElement("ownership");
+    q.exclusive = std::string(text_of(own ? own->FirstChildElement("kind") : nullptr, "SHARED")) ==
+                  "EXCLUSIVE";
     const std::string live_kind =
         text_of(live ? live->FirstChildElement("kind") : nullptr, "AUTOMATIC");
     q.liveliness = live_kind == "AUTOMATIC"               ? cy::Liveliness::kAutomatic
@@ -87,6 +90,20 @@ cy::EndpointQos fastdds_profile(const tinyxml2::XMLElement& profiles, const std:
   }
   ADD_FAILURE() << "no Fast DDS profile " << name;
   return {};
+}
+
+// The Cyclone endpoint q sets what the Fast DDS profile f sets.
+void expect_same_qos(const cy::EndpointQos& q, const cy::EndpointQos& f, bool writer) {
+  EXPECT_EQ(q.exclusive, f.exclusive);
+  EXPECT_EQ(q.reliability, f.reliability);
+  EXPECT_EQ(q.durability, f.durability);
+  EXPECT_EQ(q.history_depth, f.history_depth);
+  EXPECT_DOUBLE_EQ(q.deadline_s, f.deadline_s);
+  EXPECT_EQ(q.liveliness, f.liveliness);
+  EXPECT_DOUBLE_EQ(q.lease_s, f.lease_s);
+  if (writer && q.reliability == cy::Reliability::kReliable) {
+    EXPECT_DOUBLE_EQ(q.max_blocking_s, f.max_blocking_s);
+  }
 }
 
 TEST(CycloneConfig, ShippedFileLoads) {
@@ -114,16 +131,43 @@ TEST(CycloneConfig, QosEqualsTheFastDdsProfilesEndpointForEndpoint) {
       SCOPED_TRACE(name);
       const cy::EndpointQos f = fastdds_profile(*profiles, name, writer);
       const cy::EndpointQos& q = writer ? c.writer(t) : c.reader(t);
-      EXPECT_EQ(q.reliability, f.reliability);
-      EXPECT_EQ(q.durability, f.durability);
-      EXPECT_EQ(q.history_depth, f.history_depth);
-      EXPECT_DOUBLE_EQ(q.deadline_s, f.deadline_s);
-      EXPECT_EQ(q.liveliness, f.liveliness);
-      EXPECT_DOUBLE_EQ(q.lease_s, f.lease_s);
-      if (writer && q.reliability == cy::Reliability::kReliable) {
-        EXPECT_DOUBLE_EQ(q.max_blocking_s, f.max_blocking_s);
-      }
+      EXPECT_FALSE(q.exclusive);
+      expect_same_qos(q, f, writer);
     }
+  }
+}
+
+// The hot standby's variant of the cmd endpoints (ownership="exclusive" here,
+// cmd_exclusive_writer/_reader there): the same QoS, EXCLUSIVE ownership, a short deadline and
+// a manual-by-topic lease (the failover's bound on either vendor's reader); only cmd has one.
+TEST(CycloneConfig, ExclusiveCommandVariantEqualsTheFastDdsProfiles) {
+  const cy::CycloneConfig c = cy::load_cyclone_config(qos_file_of("cyclonedds"));
+  tinyxml2::XMLDocument doc;
+  ASSERT_EQ(doc.LoadFile(qos_file_of("fastdds").c_str()), tinyxml2::XML_SUCCESS);
+  const auto* profiles = doc.RootElement()->FirstChildElement("profiles");
+  ASSERT_NE(profiles, nullptr);
+  tr::TransportOptions exclusive;
+  exclusive.exclusive_commands = true;
+  const tr::TransportOptions shared;
+  for (bool writer : {true, false}) {
+    const std::string name = tr::qos_profile_name(
+        exclusive, Topic::kCommand, writer ? tr::Direction::kWriter : tr::Direction::kReader);
+    EXPECT_EQ(name, writer ? "cmd_exclusive_writer" : "cmd_exclusive_reader");
+    SCOPED_TRACE(name);
+    const cy::EndpointQos f = fastdds_profile(*profiles, name, writer);
+    const cy::EndpointQos& q = c.endpoint(Topic::kCommand, writer, exclusive);
+    EXPECT_TRUE(q.exclusive);
+    expect_same_qos(q, f, writer);
+    EXPECT_EQ(q.liveliness, cy::Liveliness::kManualByTopic);
+    EXPECT_LT(q.deadline_s, 0.1);  // the failover's bound, with a 50 ms control period
+    EXPECT_LT(q.lease_s, 0.1);
+    // Without exclusive_commands the shared endpoints stay as they were.
+    EXPECT_FALSE(c.endpoint(Topic::kCommand, writer, shared).exclusive);
+    EXPECT_EQ(tr::qos_profile_name(shared, Topic::kCommand,
+                                   writer ? tr::Direction::kWriter : tr::Direction::kReader),
+              writer ? "cmd_writer" : "cmd_reader");
+    // Other topics have no exclusive variant: their endpoints are the shared ones.
+    EXPECT_FALSE(c.endpoint(Topic::kStatus, writer, exclusive).exclusive);
   }
 }
 
@@ -203,6 +247,36 @@ TEST(CycloneConfig, BadFilesNameFileAndLine) {
                                         "durability=\"volatile\" history_depth=\"1\"/>\n"),
       &path);
   EXPECT_EQ(e, path + ":16: second <writer> for topic 'sonar' (first at line 4)");
+
+  // ownership="exclusive": the cmd topic only, once per kind; a file without it still loads,
+  // and only a hot standby asks for it.
+  const std::string exclusive_cmd =
+      "    <writer topic=\"cmd\" ownership=\"exclusive\" reliability=\"reliable\" "
+      "durability=\"volatile\" history_depth=\"1\"/>\n";
+  EXPECT_EQ(load_error(file_with(all_endpoints_but("") + exclusive_cmd)), "");
+  e = load_error(file_with(all_endpoints_but("") + exclusive_cmd + exclusive_cmd), &path);
+  EXPECT_EQ(e, path +
+                   ":17: second <writer> for topic 'cmd' with ownership=\"exclusive\" (first at "
+                   "line 16)");
+  e = load_error(
+      file_with(all_endpoints_but("") + "    <reader topic=\"pose\" ownership=\"exclusive\" "
+                                        "reliability=\"reliable\" durability=\"volatile\" "
+                                        "history_depth=\"1\"/>\n"),
+      &path);
+  EXPECT_EQ(e, path + ":16: ownership=\"exclusive\" is for the cmd topic only");
+  {
+    const TempFile f(file_with(all_endpoints_but("")));
+    const cy::CycloneConfig c = cy::load_cyclone_config(f.path());
+    tr::TransportOptions exclusive;
+    exclusive.exclusive_commands = true;
+    try {
+      (void)c.endpoint(Topic::kCommand, false, exclusive);
+      ADD_FAILURE() << "no exclusive reader in the file, yet one was returned";
+    } catch (const tr::TransportError& err) {
+      EXPECT_NE(std::string(err.what()).find("ownership=\"exclusive\""), std::string::npos)
+          << err.what();
+    }
+  }
 
   e = load_error(file_with("    <writer topic=\"sonar\" reliability=\"sometimes\"/>\n"), &path);
   EXPECT_EQ(e, path + ":4: reliability: 'sometimes' is not one of best_effort | reliable");

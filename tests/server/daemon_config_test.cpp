@@ -175,5 +175,33 @@ TEST(TransportConfig, OtherToolsReadOnlyTheDdsSection) {
   EXPECT_EQ(std::filesystem::path(c.qos_file).filename(), "cyclonedds.xml");
 }
 
+// Hot standby: dds.ownership_strength > 0 makes the command topic exclusive (auto); a robot's
+// config asks for exclusive ownership with dds.command_ownership; 0 keeps shared ownership.
+TEST(TransportConfig, OwnershipStrengthAndCommandOwnership) {
+  const DaemonConfig plain = load_daemon_config(source_path("config/fuzzynavd.yaml"));
+  EXPECT_EQ(plain.transport.ownership_strength, 0);
+  EXPECT_FALSE(plain.transport.exclusive_commands);
+
+  const TempConfig primary("dds:\n  ownership_strength: 20\n");
+  const DaemonConfig p = load_daemon_config(primary.path());
+  EXPECT_EQ(p.transport.ownership_strength, 20);
+  EXPECT_TRUE(p.transport.exclusive_commands);
+  // A robot reading the daemon's config follows it; one with its own config says exclusive.
+  EXPECT_TRUE(transport::load_transport_options(primary.path(), transport::Role::kRobot)
+                  .exclusive_commands);
+  const TempConfig robot("dds:\n  command_ownership: exclusive\n");
+  const transport::TransportOptions r =
+      transport::load_transport_options(robot.path(), transport::Role::kRobot);
+  EXPECT_TRUE(r.exclusive_commands);
+  EXPECT_EQ(r.ownership_strength, 0);
+  const TempConfig shared("dds:\n  command_ownership: shared\n");
+  EXPECT_FALSE(load_daemon_config(shared.path()).transport.exclusive_commands);
+
+  expect_error("dds:\n  ownership_strength: -1\n", 2, "dds.ownership_strength", "");
+  expect_error("dds:\n  command_ownership: shared\n  ownership_strength: 5\n", 3,
+               "dds.ownership_strength", "needs exclusive ownership");
+  expect_error("dds:\n  command_ownership: sometimes\n", 2, "dds.command_ownership", "");
+}
+
 }  // namespace
 }  // namespace fuzzynav::server::config

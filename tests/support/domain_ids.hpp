@@ -33,6 +33,10 @@ inline constexpr Block kLiveliness{210, 4};
 inline constexpr Block kWireConformance{220, 1};
 inline constexpr Block kWireConformanceRos2{221, 1};
 inline constexpr Block kInteropViewer{222, 4};  // one per pairing
+// 214: tests/failover/hot_standby_failover.sh as ctest hot_standby_failover (a shell script: it
+// repeats the number); 215, 216: the goal acknowledgement tests of
+// tests/integration/daemon_test.cpp; 217: the script's default, for benchmark runs by hand.
+inline constexpr Block kHotStandby{214, 4};
 inline constexpr Block kCycloneConfig{229, 1};
 inline constexpr Block kOversizedScan{230, 2};  // one per daemon backend
 
@@ -42,7 +46,8 @@ inline constexpr std::array kBlocks = {
     kRobotChurn,        kFaultInjection,   kDaemonRecording,     kSecurityTransport,
     kSecurityEpisode,   kTransportInterop, kLiveliness,          kWireConformance,
     kCycloneConfig,     kOversizedScan,    kRos2Profile,         kRos2ClosedLoop,
-    kRos2Wire,          kVizLive,          kWireConformanceRos2, kInteropViewer};
+    kRos2Wire,          kVizLive,          kWireConformanceRos2, kInteropViewer,
+    kHotStandby};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {

@@ -81,6 +81,12 @@ inline transport::StatusSample full_status() {
   s.lateness = {4.0, 5.0, 6.0};
   s.latency = {7.0, 8.0, 9.0};
   s.last_error = "stale sonar";
+  s.service_name = "fuzzynavd-standby";
+  s.ownership_strength = -62;
+  s.goal_seq = 63;
+  s.goal_stamp_ns = -64;
+  s.goal_x_m = 6.5;
+  s.goal_y_m = -6.75;
   return s;
 }
 
@@ -173,7 +179,10 @@ inline bool same_wire(const transport::StatusSample& a, const transport::StatusS
          a.stale_events == b.stale_events && a.deadline_missed == b.deadline_missed &&
          a.liveliness_lost == b.liveliness_lost && a.commands == b.commands &&
          a.records_dropped == b.records_dropped && same(a.compute, b.compute) &&
-         same(a.lateness, b.lateness) && same(a.latency, b.latency) && a.last_error == b.last_error;
+         same(a.lateness, b.lateness) && same(a.latency, b.latency) &&
+         a.last_error == b.last_error && a.service_name == b.service_name &&
+         a.ownership_strength == b.ownership_strength && a.goal_seq == b.goal_seq &&
+         a.goal_stamp_ns == b.goal_stamp_ns && a.goal_x_m == b.goal_x_m && a.goal_y_m == b.goal_y_m;
 }
 
 inline bool same_wire(const transport::DebugSample& a, const transport::DebugSample& b) {
