@@ -7,5 +7,12 @@ fuzzynav_add_gtest(NAME test_sim LABEL unit
           mover_episode_test.cpp
   LIBS fuzzynav::sim_episode fuzzynav::sim_report fuzzynav::alloc_counter)
 fuzzynav_add_gtest(NAME test_sim_app LABEL unit
-  SOURCES sim_config_test.cpp bench_test.cpp
+  SOURCES sim_config_test.cpp bench_test.cpp moving_avoidance_test.cpp
   LIBS fuzzynav::sim_app)
+
+# fuzzynav-sim worlds dynamic as a process: the shipped worlds come back byte for byte.
+add_test(NAME sim_worlds_dynamic_cli
+  COMMAND ${CMAKE_COMMAND} -DSIM=$<TARGET_FILE:fuzzynav-sim> -DSRC=${PROJECT_SOURCE_DIR}
+          -DBARN=${FUZZYNAV_BARN_DIR} -DWORK=${CMAKE_CURRENT_BINARY_DIR}/worlds_cli
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/worlds_cli.cmake)
+set_tests_properties(sim_worlds_dynamic_cli PROPERTIES LABELS unit TIMEOUT 120)
