@@ -80,3 +80,7 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   blocked_turn_to_way_s: 2.0 # governor blocks the way: turn towards the subgoal first (a gap is
   blocked_aligned_rad: 0.4 #   entered straight) this long, unless facing it within this; then away
   blocked_turn_steering: 0.6 # ... turning at least this hard (normalised steering)
+  moving_horizon_s: 2.0    # moving obstacles (returns in space seen free, followed as objects):
+  moving_predicted_steps: 2 #   not marked in memory; predicted points at 1 s and 2 s for the
+  moving_min_speed_mps: 0.15 #  obstacle unit; the command that keeps moving_margin_m from
+  moving_margin_m: 0.15    #   them over the horizon (slower, a stop, turning); 0 s: off

@@ -6,6 +6,7 @@ add_library(fuzzynav_planner STATIC
   command_mapping.cpp
   local_planner.cpp
   trap_escape.cpp
+  moving_obstacles.cpp
   obstacle_memory.cpp
   subgoal_search.cpp
   navigator.cpp

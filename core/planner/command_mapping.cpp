@@ -60,7 +60,7 @@ template <typename Skip, typename Reach>
 void for_each_return(const Perception& perception, const RobotLimits& limits,
                      const CommandParams& params, Skip skip, Reach reach) noexcept {
   for (const ObstaclePoint& o : perception.obstacles()) {
-    if (skip(o)) continue;
+    if (o.reading == kPredictedPoint || skip(o)) continue;
     const double band_m = band_of(o, perception, limits, params);
     reach(o.position_m, band_m);
     if (o.half_cone_rad == 0.0) continue;

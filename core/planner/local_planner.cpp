@@ -289,6 +289,30 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& any_st
     out.command.linear_mps =
         std::min(out.command.linear_mps, fraction * input.limits.max_linear_mps);
   }
+  if (config_.mode == TrapMode::kNavigator) {
+    // Moving obstacles: the nearest command that lets them pass (slower, a stop, or turning
+    // harder) instead of driving into where one will be.
+    const geometry::Pose pose{{input.pose.x_m, input.pose.y_m}, input.pose.theta_rad};
+    const bool first = state.last_step_ns < 0;
+    const Command reference =
+        first ? Command{input.linear_mps, input.angular_radps, 0.0} : state.last_command;
+    const Command avoiding = state.navigation->movers.avoid(
+        pose, out.command, reference, dt_s, input.limits, perception,
+        std::span<const std::uint8_t>(state.navigation->moving.data(),
+                                      std::min(input.readings.size(), kMaxReadings)),
+        moving_params(config_.navigator));
+    if (avoiding.linear_mps != out.command.linear_mps ||
+        avoiding.angular_radps != out.command.angular_radps) {
+      out.command = avoiding;
+      if (out.command.linear_mps > 0.0) {  // the still obstacles' governor, on the new arc
+        const double fraction =
+            arc_braking_speed_fraction(perception, input.limits, braking_params,
+                                       out.command.angular_radps / out.command.linear_mps);
+        out.command.linear_mps =
+            std::min(out.command.linear_mps, fraction * input.limits.max_linear_mps);
+      }
+    }
+  }
   out.diag.mode = plan_result.mode;
   out.diag.trap_events = state.trap_events;
   state.last_command = out.command;

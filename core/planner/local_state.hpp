@@ -9,7 +9,7 @@
 //   APF: LocalState 6.2 kB;  VFH+: VfhPlanner::State 6.4 kB;
 //   fuzzy: FuzzyPlanner::State 24.8 kB (of it the per-reading evaluations 16 kB), and the
 //   buffers of its four fuzzy::Workspace 4.6 kB: 29.4 kB.
-// Mode navigator adds the NavigationState the state owns, 0.54 MB (the obstacle memory's grid
+// Mode navigator adds the NavigationState the state owns, 0.55 MB (the obstacle memory's grid
 // and the search's arrays); modes paper and escape have none.
 #include <array>
 #include <cstdint>

@@ -66,17 +66,9 @@ void append_memory_points(const NavigatorParams& p, const PlannerInput& input,
   for (int s = 0; s < sectors && perception.point_count < perception.points.size(); ++s) {
     if (!std::isfinite(best[static_cast<std::size_t>(s)])) continue;
     const geometry::Vec2& q = where[static_cast<std::size_t>(s)];
-    ObstaclePoint& o = perception.points[perception.point_count++];
-    o.position_m = q;
-    o.distance_m = q.norm();
     // The cell's centre: its obstacle may stand up to half a cell nearer.
-    o.clearance_m = o.distance_m - radius - 0.5 * res;
-    o.angle_rad = geometry::bearing_of(q);
-    o.reading = kMemoryPoint;
-    o.mount_m = {0.0, 0.0};
-    o.bearing_rad = o.angle_rad;
-    o.range_m = o.distance_m;
-    o.half_cone_rad = 0.0;
+    const ObstaclePoint& o = perception.points[perception.point_count++] =
+        added_point(q, radius, 0.5 * res, kMemoryPoint);
     perception.min_clearance_m = std::min(perception.min_clearance_m, o.clearance_m);
   }
 }
@@ -105,7 +97,18 @@ bool same_goal(const Goal& a, const Goal& b) noexcept {
 
 }  // namespace
 
+MovingParams moving_params(const NavigatorParams& params) noexcept {
+  MovingParams m;
+  m.horizon_s = params.moving_horizon_s;
+  m.predicted_steps = params.moving_predicted_steps;
+  m.min_speed_mps = params.moving_min_speed_mps;
+  m.margin_m = params.moving_margin_m;
+  return m;
+}
+
 void NavigationState::reset() noexcept {
+  movers.reset();
+  moving.fill(0);
   way_length = 0;
   way_progress = 0;
   searching = false;
@@ -137,8 +140,18 @@ NavigationResult navigate(const NavigatorParams& params, const PlannerInput& inp
     }
     nav.goal = input.goal;
   }
-  nav.memory.update(input.readings, input.pose, dt_s);
   const geometry::Pose pose{{input.pose.x_m, input.pose.y_m}, input.pose.theta_rad};
+  // Moving obstacles first (the memory of before this scan tells where space was free), then
+  // the memory without their returns, then their predicted points.
+  const MovingParams moving = moving_params(params);
+  const std::span<std::uint8_t> moving_readings(nav.moving.data(),
+                                                std::min(input.readings.size(), kMaxReadings));
+  const bool follow = moving.horizon_s > 0.0;
+  if (follow) nav.movers.update(perception, pose, nav.memory, now_ns, moving, moving_readings);
+  nav.memory.update(
+      input.readings, input.pose, dt_s,
+      follow ? std::span<const std::uint8_t>(moving_readings) : std::span<const std::uint8_t>{});
+  if (follow) nav.movers.append_predicted(perception, pose, input.limits.radius_m, moving);
   const geometry::Vec2 goal{input.goal.x_m, input.goal.y_m};
   const double radius = input.limits.radius_m;
   append_memory_points(params, input, pose, nav.memory, perception);

@@ -11,17 +11,22 @@
 //      search runs every replan_period_s, and at once when remembered obstacles block the way
 //      ahead; a new way replaces the old only when it is cheaper by switch_hysteresis (or the
 //      old one is blocked), so the robot does not flip between two ways round;
-//   4. when the search proves there is no way (every reachable cell expanded), the step says
+//   4. moving obstacles (moving_obstacles.hpp): returns in space the memory holds free are
+//      followed as objects; a moving one is not marked in the memory, adds predicted points
+//      (where it will be) for the obstacle unit, and the step's command is changed to the
+//      nearest one that lets it pass (LocalPlanner, MovingObstacles::avoid());
+//   5. when the search proves there is no way (every reachable cell expanded), the step says
 //      so with status no_path instead of wandering: a differential robot first looks around
 //      once (turns in place a full turn, which re-senses the arcs that may have closed a gap),
 //      then stops; searches go on every replan period, and the memory fades, so a door that
 //      opens or a wrongly marked arc is found again by a later search.
-// The state is NavigationState (one per robot, 0.54 MB), made with the planner's state in
+// The state is NavigationState (one per robot, 0.55 MB), made with the planner's state in
 // mode navigator (LocalPlanner::make_state()) and owned by it (LocalState::navigation); the
 // step allocates nothing and is deterministic.
 #include <array>
 #include <cstdint>
 
+#include "core/planner/moving_obstacles.hpp"
 #include "core/planner/obstacle_memory.hpp"
 #include "core/planner/perception.hpp"
 #include "core/planner/planner_config.hpp"
@@ -34,7 +39,9 @@ struct NavigationState {
 
   ObstacleMemory memory;
   SubgoalSearch search;
-  std::array<geometry::Vec2, kMaxWay> way{};  // the way followed (world), from its start
+  MovingObstacles movers;                           // moving obstacles followed
+  std::array<std::uint8_t, kMaxReadings> moving{};  // this scan: reading k is of a moving one
+  std::array<geometry::Vec2, kMaxWay> way{};        // the way followed (world), from its start
   std::size_t way_length = 0;
   std::size_t way_progress = 0;  // index of the way point nearest the robot
   bool searching = false;
@@ -59,6 +66,9 @@ struct NavigationResult {
   geometry::Vec2 subgoal_m{0.0, 0.0};  // world frame
   double way_clearance_m = 1e300;      // least clearance along the way to the subgoal (speed rule)
 };
+
+// The moving-obstacle parameters of mode navigator (navigator.moving_*).
+MovingParams moving_params(const NavigatorParams& params) noexcept;
 
 // Fuses the scan, appends memory points to `perception` (as many as fit), advances the search
 // by its budget and picks the subgoal. `dt_s`: time since the previous step.

@@ -203,8 +203,8 @@ void ObstacleMemory::decay(double dt_s) noexcept {
   }
 }
 
-void ObstacleMemory::update(std::span<const RangeReading> readings, const Pose2D& pose,
-                            double dt_s) noexcept {
+void ObstacleMemory::update(std::span<const RangeReading> readings, const Pose2D& pose, double dt_s,
+                            std::span<const std::uint8_t> moving) noexcept {
   if (side_ == 0 || !std::isfinite(pose.x_m) || !std::isfinite(pose.y_m) ||
       !std::isfinite(pose.theta_rad) || std::abs(pose.x_m) > 1e7 || std::abs(pose.y_m) > 1e7) {
     return;
@@ -230,7 +230,9 @@ void ObstacleMemory::update(std::span<const RangeReading> readings, const Pose2D
       if (!usable(r)) continue;
       const bool nothing = r.range_m >= r.max_range_m;
       const double range = std::min(r.range_m, r.max_range_m);
-      if (hits && (nothing || range > mark_range_m_)) continue;
+      if (hits && (nothing || range > mark_range_m_ || (k < moving.size() && moving[k] != 0))) {
+        continue;
+      }
       const double reach = hits ? range : std::min(range - (nothing ? 0.0 : res), clear_range_m_);
       if (!hits && reach <= 0.0) continue;
       const double half = std::clamp(0.5 * r.cone_width_rad, 0.0, 1.5);

@@ -49,7 +49,10 @@ class ObstacleMemory {
 
   // Fuses one scan taken at `pose` (world frame); `dt_s` since the previous update decays
   // every cell. Readings that are invalid or not finite are skipped.
-  void update(std::span<const RangeReading> readings, const Pose2D& pose, double dt_s) noexcept;
+  // `moving[k]` != 0: reading k's return is a moving obstacle (moving_obstacles.hpp): its inside
+  // is cleared, its arc not marked, so it leaves no wall behind.
+  void update(std::span<const RangeReading> readings, const Pose2D& pose, double dt_s,
+              std::span<const std::uint8_t> moving = {}) noexcept;
 
   bool initialised() const noexcept { return side_ > 0; }
   int side() const noexcept { return side_; }

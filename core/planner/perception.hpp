@@ -30,6 +30,26 @@ struct ObstaclePoint {
 
 // ObstaclePoint::reading of a point the navigator adds from its obstacle memory.
 inline constexpr std::uint16_t kMemoryPoint = 0xFFFF;
+// ... and of one it predicts for a moving obstacle (moving_obstacles.hpp): the fuzzy obstacle
+// unit judges it, the braking governor does not (it judges where things are).
+inline constexpr std::uint16_t kPredictedPoint = 0xFFFE;
+
+// A point the navigator adds (kMemoryPoint, kPredictedPoint) at q (robot frame), as if a narrow
+// beam from the robot's centre had seen it; `shrink_m` more is taken off its clearance.
+inline ObstaclePoint added_point(const geometry::Vec2& q, double radius_m, double shrink_m,
+                                 std::uint16_t reading) noexcept {
+  ObstaclePoint o;
+  o.position_m = q;
+  o.distance_m = q.norm();
+  o.clearance_m = o.distance_m - radius_m - shrink_m;
+  o.angle_rad = geometry::bearing_of(q);
+  o.reading = reading;
+  o.mount_m = {0.0, 0.0};
+  o.bearing_rad = o.angle_rad;
+  o.range_m = o.distance_m;
+  o.half_cone_rad = 0.0;
+  return o;
+}
 
 // points beyond point_count are uninitialised (`Perception p{};` zeroes them, for tests).
 struct Perception {

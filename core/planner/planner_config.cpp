@@ -274,6 +274,17 @@ std::vector<Field> fields() {
       real<&C::navigator, &NavigatorParams::blocked_turn_steering>(
           "navigator.blocked_turn_steering", "", 0.0, 1.0,
           "... at this normalised steering at least"),
+      real<&C::navigator, &NavigatorParams::moving_horizon_s>(
+          "navigator.moving_horizon_s", "s", 0.0, 10.0,
+          "moving obstacles are predicted this far ahead (0: not followed)"),
+      integer<&C::navigator, &NavigatorParams::moving_predicted_steps>(
+          "navigator.moving_predicted_steps", 0, 10,
+          "... as points at this many moments for the fuzzy obstacle unit"),
+      real<&C::navigator, &NavigatorParams::moving_min_speed_mps>(
+          "navigator.moving_min_speed_mps", "m/s", 0.05, 5.0, "slower objects are still"),
+      real<&C::navigator, &NavigatorParams::moving_margin_m>(
+          "navigator.moving_margin_m", "m", 0.0, 2.0,
+          "the command keeps the disc this much clear of a moving object over the horizon"),
   };
 }
 

@@ -124,6 +124,15 @@ struct NavigatorParams {
   double blocked_aligned_rad = 0.4;
   // ... at this normalised steering at least (the fuzzy rule's own when it turns harder).
   double blocked_turn_steering = 0.6;
+  // Moving obstacles (moving_obstacles.hpp): returns in space seen free are followed as
+  // objects; a moving one is not marked in the memory, also stands where it will be within
+  // moving_horizon_s for the fuzzy obstacle unit (at moving_predicted_steps moments), and the
+  // command is changed so that the disc keeps moving_margin_m from it over that horizon.
+  // 0 s turns it off.
+  double moving_horizon_s = 2.0;
+  int moving_predicted_steps = 2;
+  double moving_min_speed_mps = 0.15;
+  double moving_margin_m = 0.15;
 };
 
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.

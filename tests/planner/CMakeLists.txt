@@ -16,5 +16,5 @@ fuzzynav_add_gtest(NAME test_planner_realtime LABEL unit
   SOURCES realtime_test.cpp
   LIBS fuzzynav::planner fuzzynav::alloc_counter)
 fuzzynav_add_gtest(NAME test_planner_navigator LABEL unit
-  SOURCES navigator_test.cpp
+  SOURCES navigator_test.cpp moving_obstacles_test.cpp
   LIBS fuzzynav::planner fuzzynav::alloc_counter)

@@ -7,7 +7,7 @@ fuzzynav_add_gtest(NAME test_sim LABEL unit
           mover_episode_test.cpp
   LIBS fuzzynav::sim_episode fuzzynav::sim_report fuzzynav::alloc_counter)
 fuzzynav_add_gtest(NAME test_sim_app LABEL unit
-  SOURCES sim_config_test.cpp bench_test.cpp
+  SOURCES sim_config_test.cpp bench_test.cpp moving_avoidance_test.cpp
   LIBS fuzzynav::sim_app)
 
 # fuzzynav-sim worlds dynamic as a process: the shipped worlds come back byte for byte.
