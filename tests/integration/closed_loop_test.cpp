@@ -18,10 +18,12 @@ namespace {
 using namespace std::chrono_literals;
 
 std::unique_ptr<ChildProcess> start_sim(const TempDir& dir, const std::string& config,
-                                        const std::string& world, const std::string& robot_id) {
+                                        const std::string& world, const std::string& robot_id,
+                                        const std::string& sensor = "ring16") {
   return std::make_unique<ChildProcess>(
       std::vector<std::string>{bin("fuzzynav-sim"), "run", "--world", world, "--link", "dds",
-                               "--robot-id", robot_id, "--json", dir.file(robot_id + ".json")},
+                               "--robot-id", robot_id, "--sensor", sensor, "--json",
+                               dir.file(robot_id + ".json")},
       logs_at(dir.file("sim_" + robot_id)),
       std::vector<std::string>{"FUZZYNAV_DAEMON_CONFIG=" + config});
 }
@@ -37,26 +39,34 @@ void expect_reached(ChildProcess& sim, const std::string& what, ChildProcess& da
   EXPECT_EQ(out.find("collision"), std::string::npos) << what << ": " << out;
 }
 
-void run_world(int domain, const std::string& tag, const std::string& world) {
+void run_world(int domain, const std::string& tag, const std::string& world,
+               const std::string& sensor = "ring16") {
   TempDir dir(tag);
   const std::string config = write_daemon_config(dir, domain);
   auto daemon = start_daemon(dir, config);
-  auto sim = start_sim(dir, config, world, tag);
+  auto sim = start_sim(dir, config, world, tag, sensor);
   expect_reached(*sim, world, *daemon);
   daemon->signal(SIGTERM);
   EXPECT_EQ(daemon->wait_exit(10s), 0) << daemon->err();
 }
 
 TEST(ClosedLoop, BarnWorldReachedWithoutCollision) {
-  run_world(171, "barn005", FUZZYNAV_BARN_DIR "/world_005.txt");
+  run_world(domains::kClosedLoop[1], "barn005", FUZZYNAV_BARN_DIR "/world_005.txt");
 }
 
 TEST(ClosedLoop, OpenFieldReachedWithoutCollision) {
-  run_world(172, "open", src("config/worlds/open_field.txt"));
+  run_world(domains::kClosedLoop[2], "open", src("config/worlds/open_field.txt"));
 }
 
 TEST(ClosedLoop, CorridorBendReachedWithoutCollision) {
-  run_world(173, "corridor", src("config/worlds/corridor_bend.txt"));
+  run_world(domains::kClosedLoop[3], "corridor", src("config/worlds/corridor_bend.txt"));
+}
+
+// Moving obstacles in real time: the daemon's navigator lets a cylinder walking head-on at the
+// robot pass (the simulator moves it by the episode clock), with the 72-beam lidar.
+TEST(ClosedLoop, ACylinderWalkingHeadOnIsAvoidedOverDds) {
+  run_world(domains::kClosedLoop[4], "head_on", src("config/worlds/scenarios/head_on.txt"),
+            "lidar72");
 }
 
 TEST(ClosedLoop, ThreeRobotsAtOnceEachReachItsOwnGoal) {

@@ -16,7 +16,7 @@ struct Block {
 
 inline constexpr Block kTransportLoopback{151, 3};
 inline constexpr Block kDaemon{161, 12};
-inline constexpr Block kClosedLoop{174, 1};
+inline constexpr Block kClosedLoop{140, 5};
 inline constexpr Block kEventMode{175, 1};
 inline constexpr Block kRobotChurn{176, 1};
 inline constexpr Block kFaultInjection{177, 4};
