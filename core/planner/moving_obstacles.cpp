@@ -127,6 +127,7 @@ void MovingObstacles::update(const Perception& perception, const geometry::Pose&
     candidate_[candidates_] = w;
     candidate_object_[candidates_] = static_cast<std::uint8_t>(best);
     candidate_reading_[candidates_] = o.reading;
+    candidate_spread_[candidates_] = o.range_m * std::sin(o.half_cone_rad);
     ++candidates_;
   }
 
@@ -264,7 +265,6 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
   const double dv = limits.max_linear_accel_mps2 * kCheckStepS;
   const double dw = limits.max_angular_accel_radps2 * kCheckStepS;
   const double reach_moving = limits.radius_m + params.margin_m;
-  const double reach_moving2 = reach_moving * reach_moving;
   const double reach_still2 = limits.radius_m * limits.radius_m;
   const double v_ref = std::clamp(reference.linear_mps, 0.0, v_max);
   const double w_ref = std::clamp(reference.angular_radps, -w_max, w_max);
@@ -326,8 +326,9 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
         if (ti < 0) continue;
         const Track& tr = tracks_[static_cast<std::size_t>(ti)];
         if (!moves(tr, params)) continue;
+        const double reach = reach_moving + candidate_spread_[c];
         gap2 = std::min(
-            gap2, (candidate_[c] + tr.velocity_mps * t - robot).squaredNorm() - reach_moving2);
+            gap2, (candidate_[c] + tr.velocity_mps * t - robot).squaredNorm() - reach * reach);
       }
       if (t <= kStillHorizonS + 1e-9) {
         for (std::size_t k = 0; k < stills; ++k) {

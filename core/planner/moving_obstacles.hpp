@@ -87,8 +87,9 @@ class MovingObstacles {
   // moving objects are followed: among commands near it (the planned speed, fractions of it,
   // a stop and full speed; the planned turn rate, half and full turn rate either way — a car
   // keeps the planned curvature), each driven from `reference` (the previous command) within
-  // the acceleration limits, the one nearest the planned whose disc keeps margin_m from every
-  // moving object's predicted points over horizon_s and touches no still scan point within
+  // the acceleration limits, the one nearest the planned whose disc keeps margin_m (plus a
+  // sonar point's spread across its cone) from every moving object's predicted points over
+  // horizon_s and touches no still scan point within
   // kStillHorizonS; when none does, the one that comes least near them. The result is
   // the first step towards it (within the limits over dt_s); `planned` itself with no moving
   // object.
@@ -110,6 +111,9 @@ class MovingObstacles {
   std::array<geometry::Vec2, kMaxReadings> candidate_{};  // world frame
   std::array<std::uint8_t, kMaxReadings> candidate_object_{};
   std::array<std::uint16_t, kMaxReadings> candidate_reading_{};
+  // How far off its place a candidate may be: a sonar return from anywhere across its cone,
+  // range * sin(half cone) to either side; 0 for a narrow beam.
+  std::array<double, kMaxReadings> candidate_spread_{};
   std::size_t candidates_ = 0;
   std::int64_t epoch_ns_ = 0;
   std::int64_t last_ns_ = 0;
