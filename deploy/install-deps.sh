@@ -24,8 +24,9 @@ packages=(
   chromium fonts-dejavu-core
   # tests and benchmarks (tshark: the RTPS wire conformance test; DEBIAN_FRONTEND=noninteractive
   # below answers wireshark-common/install-setuid with its default, no; rt-tests: cyclictest,
-  # the wake-up lateness reference of fuzzynav-bench loop)
-  libgtest-dev libgmock-dev googletest libbenchmark-dev tshark rt-tests
+  # the wake-up lateness reference of fuzzynav-bench loop; jq: the episode JSON and status of the
+  # hot standby failover test, tests/failover)
+  libgtest-dev libgmock-dev googletest libbenchmark-dev tshark rt-tests jq
   # the system test (tests/deploy/system_test.sh): boots systemd in a container
   systemd-container
 )

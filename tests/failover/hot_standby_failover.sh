@@ -119,6 +119,7 @@ start_daemon() {
   local name=$1 pid
   "$bin/fuzzynavd" --config "$work/$name.yaml" >"$work/$name.log" 2>&1 &
   pid=$!
+  disown "$pid"  # no job notice when it is killed; stop_pid and cleanup end it
   pids+=("$pid")
   for _ in $(seq 150); do
     if grep -q "ready: first control cycle" "$work/$name.log"; then
@@ -197,8 +198,6 @@ for triple in "${triples[@]}"; do
       wait "$sim" || sim_rc=$?
       stop_pid "$primary"
       stop_pid "$standby"
-      wait "$primary" 2>/dev/null || true
-      wait "$standby" 2>/dev/null || true
       pids=()
       if [[ $sim_rc != 0 || ! -s $json ]]; then
         cat "$work/sim.err" >&2
@@ -206,6 +205,12 @@ for triple in "${triples[@]}"; do
       fi
       line=$(jq -r '[.outcome, .longest_command_gap_s, .stale_stops, .commands_missing] | @tsv' "$json")
       printf '%s\t%s\t%s\t%s\n' "$triple" "$kind" "$trial" "$line" | tee -a "$results"
+      # A trial that did not fail over (not reached, or a gap over 1 s) keeps its logs.
+      if jq -e '.outcome != "reached" or .longest_command_gap_s > 1' "$json" >/dev/null; then
+        keep="$work/failed_${triple//\//}_${kind}_$trial"
+        mkdir -p "$keep"
+        cp "$work"/*.log "$work"/*.yaml "$work"/sim.* "$json" "$keep"/
+      fi
     done
   done
 done
