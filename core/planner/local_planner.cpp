@@ -280,15 +280,15 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& any_st
   }
   out.command =
       map_command(plan_result.request, input, state, config_.command, goal_distance_m, dt_s);
-  if (config_.mode == TrapMode::kNavigator && out.command.linear_mps > 0.0) {
-    // The disc sweeps an arc, not the straight band: cap the speed along the arc it turns on
-    // (the turn rate stays, so the robot can still turn away; a disc turning in place is safe).
-    const double fraction =
-        arc_braking_speed_fraction(perception, input.limits, braking_params,
-                                   out.command.angular_radps / out.command.linear_mps);
-    out.command.linear_mps =
-        std::min(out.command.linear_mps, fraction * input.limits.max_linear_mps);
-  }
+  // The disc sweeps an arc, not the straight band: cap the speed along the arc it turns on
+  // (the turn rate stays, so the robot can still turn away; a disc turning in place is safe).
+  const auto cap_on_arc = [&](Command& c) {
+    if (c.linear_mps <= 0.0) return;
+    const double fraction = arc_braking_speed_fraction(perception, input.limits, braking_params,
+                                                       c.angular_radps / c.linear_mps);
+    c.linear_mps = std::min(c.linear_mps, fraction * input.limits.max_linear_mps);
+  };
+  if (config_.mode == TrapMode::kNavigator) cap_on_arc(out.command);
   if (config_.mode == TrapMode::kNavigator) {
     // Moving obstacles: the nearest command that lets them pass (slower, a stop, or turning
     // harder) instead of driving into where one will be.
@@ -304,13 +304,7 @@ PlannerOutput LocalPlanner::step(const PlannerInput& input, PlannerState& any_st
     if (avoiding.linear_mps != out.command.linear_mps ||
         avoiding.angular_radps != out.command.angular_radps) {
       out.command = avoiding;
-      if (out.command.linear_mps > 0.0) {  // the still obstacles' governor, on the new arc
-        const double fraction =
-            arc_braking_speed_fraction(perception, input.limits, braking_params,
-                                       out.command.angular_radps / out.command.linear_mps);
-        out.command.linear_mps =
-            std::min(out.command.linear_mps, fraction * input.limits.max_linear_mps);
-      }
+      cap_on_arc(out.command);  // the still obstacles' governor, on the new arc
     }
   }
   out.diag.mode = plan_result.mode;

@@ -59,6 +59,7 @@ void MovingObstacles::reset() noexcept {
   tracks_.fill(Track{});
   objects_ = 0;
   candidates_ = 0;
+  moving_points_count_ = 0;
   started_ = false;
 }
 
@@ -78,6 +79,7 @@ void MovingObstacles::update(const Perception& perception, const geometry::Pose&
   std::fill(moving.begin(), moving.end(), std::uint8_t{0});
   objects_ = 0;
   candidates_ = 0;
+  moving_points_count_ = 0;
   if (!started_ || seconds_between(now_ns, last_ns_) < 0.0 ||
       seconds_between(now_ns, last_ns_) > 1.0) {
     reset();
@@ -206,10 +208,10 @@ void MovingObstacles::update(const Perception& perception, const geometry::Pose&
   }
   for (std::size_t c = 0; c < candidates_; ++c) {
     const int t = object_track_[candidate_object_[c]];
-    if (t >= 0 && moves(tracks_[static_cast<std::size_t>(t)], params) &&
-        candidate_reading_[c] < moving.size()) {
-      moving[candidate_reading_[c]] = 1;
-    }
+    if (t < 0 || !moves(tracks_[static_cast<std::size_t>(t)], params)) continue;
+    if (candidate_reading_[c] < moving.size()) moving[candidate_reading_[c]] = 1;
+    moving_points_[moving_points_count_++] = MovingPoint{
+        candidate_[c], tracks_[static_cast<std::size_t>(t)].velocity_mps, candidate_spread_[c]};
   }
 }
 
@@ -218,16 +220,12 @@ std::size_t MovingObstacles::append_predicted(Perception& perception, const geom
                                               const MovingParams& params) const noexcept {
   if (!(params.horizon_s > 0.0) || params.predicted_steps <= 0) return 0;
   std::size_t added = 0;
-  for (std::size_t c = 0; c < candidates_; ++c) {
-    const int ti = object_track_[candidate_object_[c]];
-    if (ti < 0) continue;
-    const Track& t = tracks_[static_cast<std::size_t>(ti)];
-    if (!moves(t, params)) continue;
+  for (std::size_t c = 0; c < moving_points_count_; ++c) {
+    const MovingPoint& mp = moving_points_[c];
     for (int s = 1; s <= params.predicted_steps; ++s) {
       if (perception.point_count == perception.points.size()) return added;
       const double ahead_s = params.horizon_s * s / params.predicted_steps;
-      const geometry::Vec2 q =
-          geometry::world_to_robot(pose, candidate_[c] + t.velocity_mps * ahead_s);
+      const geometry::Vec2 q = geometry::world_to_robot(pose, mp.at_m + mp.velocity_mps * ahead_s);
       perception.points[perception.point_count++] = added_point(q, radius_m, 0.0, kPredictedPoint);
       ++added;
     }
@@ -239,9 +237,9 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
                                const Command& reference, double dt_s, const RobotLimits& limits,
                                const Perception& perception, std::span<const std::uint8_t> moving,
                                const MovingParams& params) const noexcept {
-  if (!(params.horizon_s > 0.0) || moving_count(params) == 0) return planned;
+  if (!(params.horizon_s > 0.0) || moving_points_count_ == 0) return planned;
   // The still scan points the disc could reach within kStillHorizonS (world frame).
-  std::array<geometry::Vec2, kMaxReadings> still{};
+  std::array<geometry::Vec2, kMaxReadings> still;
   std::size_t stills = 0;
   const double still_reach = limits.max_linear_mps * kStillHorizonS + limits.radius_m + 0.2;
   for (std::size_t i = 0; i < perception.point_count && stills < still.size(); ++i) {
@@ -271,13 +269,10 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
 
   // Nothing moving can come within reach over the horizon: the planned command stands.
   bool relevant = false;
-  for (std::size_t c = 0; c < candidates_ && !relevant; ++c) {
-    const int ti = object_track_[candidate_object_[c]];
-    if (ti < 0) continue;
-    const Track& tr = tracks_[static_cast<std::size_t>(ti)];
-    if (!moves(tr, params)) continue;
-    const double closing = (tr.velocity_mps.norm() + v_max) * params.horizon_s + reach_moving;
-    relevant = (candidate_[c] - pose.position_m).squaredNorm() < closing * closing;
+  for (std::size_t c = 0; c < moving_points_count_ && !relevant; ++c) {
+    const MovingPoint& mp = moving_points_[c];
+    const double closing = (mp.velocity_mps.norm() + v_max) * params.horizon_s + reach_moving;
+    relevant = (mp.at_m - pose.position_m).squaredNorm() < closing * closing;
   }
   if (!relevant) return planned;
 
@@ -321,14 +316,11 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
       y += v * std::sin(th) * kCheckStepS;
       th += w * kCheckStepS;
       const geometry::Vec2 robot{x, y};
-      for (std::size_t c = 0; c < candidates_; ++c) {
-        const int ti = object_track_[candidate_object_[c]];
-        if (ti < 0) continue;
-        const Track& tr = tracks_[static_cast<std::size_t>(ti)];
-        if (!moves(tr, params)) continue;
-        const double reach = reach_moving + candidate_spread_[c];
-        gap2 = std::min(
-            gap2, (candidate_[c] + tr.velocity_mps * t - robot).squaredNorm() - reach * reach);
+      for (std::size_t c = 0; c < moving_points_count_; ++c) {
+        const MovingPoint& mp = moving_points_[c];
+        const double reach = reach_moving + mp.spread_m;
+        gap2 =
+            std::min(gap2, (mp.at_m + mp.velocity_mps * t - robot).squaredNorm() - reach * reach);
       }
       if (t <= kStillHorizonS + 1e-9) {
         for (std::size_t k = 0; k < stills; ++k) {

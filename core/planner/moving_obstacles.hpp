@@ -115,6 +115,15 @@ class MovingObstacles {
   // range * sin(half cone) to either side; 0 for a narrow beam.
   std::array<double, kMaxReadings> candidate_spread_{};
   std::size_t candidates_ = 0;
+  // This step's candidates that belong to a moving object, with its velocity (derived at the
+  // end of update(), so the prediction and the command check do not look the tracks up again).
+  struct MovingPoint {
+    geometry::Vec2 at_m;  // world frame
+    geometry::Vec2 velocity_mps;
+    double spread_m;
+  };
+  std::array<MovingPoint, kMaxReadings> moving_points_{};
+  std::size_t moving_points_count_ = 0;
   std::int64_t epoch_ns_ = 0;
   std::int64_t last_ns_ = 0;
   bool started_ = false;
