@@ -289,6 +289,43 @@ std::string derived_fastdds_profiles(const WorkDir& dir, bool udp_only, std::siz
   return path;
 }
 
+namespace {
+
+// config/planner.yaml as shipped, or (--planner-mode) a copy of it in `dir` in another mode:
+// the `mode:` line replaced and the rule files' paths made absolute, nothing else changed.
+std::string planner_config_for(const BenchOptions& options, const WorkDir& dir,
+                               const std::string& tag) {
+  const std::string shipped = source_path("config/planner.yaml");
+  if (options.planner_mode.empty()) {
+    return shipped;
+  }
+  std::ifstream in(shipped);
+  if (!in) {
+    throw std::runtime_error(shipped + ": cannot read");
+  }
+  const std::string rules_dir = source_path("config/rules/");
+  const std::string path = dir.file(tag + "_planner.yaml");
+  std::ofstream out(path);
+  bool mode_set = false;
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("mode:", 0) == 0) {
+      line = "mode: " + options.planner_mode + "  # fuzzynav-bench --planner-mode";
+      mode_set = true;
+    } else if (const auto at = line.find(": rules/"); at != std::string::npos) {
+      line = line.substr(0, at) + ": " + rules_dir + line.substr(at + 8);
+    }
+    out << line << "\n";
+  }
+  if (!mode_set || !out) {
+    throw std::runtime_error(path + ": could not write the planner config in mode " +
+                             options.planner_mode);
+  }
+  return path;
+}
+
+}  // namespace
+
 DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings,
                      const WorkDir& dir, const std::string& tag) {
   // Own domain per run (several benches and tests share the machine): 100..229 from the pid.
@@ -317,7 +354,7 @@ DaemonRun::DaemonRun(const BenchOptions& options, const DaemonSettings& settings
       << "  max_robots: " << settings.max_robots << "\n"
       << "  expire_timeout_s: 10.0\n"
       << "planner:\n"
-      << "  config: " << source_path("config/planner.yaml") << "\n"
+      << "  config: " << planner_config_for(options, dir, tag) << "\n"
       << "realtime:\n"
       << "  sched_fifo_priority: " << settings.fifo_priority << "\n"
       << "  mlockall: " << (settings.mlockall ? "true" : "false") << "\n"

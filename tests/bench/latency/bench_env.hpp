@@ -53,6 +53,7 @@ struct BenchOptions {
   int repeat = 5;                       // loop, e2e: complete runs per verdict (the median decides)
   std::size_t fleet_robots = 500;       // e2e: robots of the fleet-load row; 0: no such row
   double fleet_rate_hz = 20.0;          // e2e: their pose + sonar rate
+  std::string planner_mode;  // empty: config/planner.yaml as shipped; else its copy in that mode
 };
 
 // Everything the generated fuzzynavd.yaml sets.

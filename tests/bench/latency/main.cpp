@@ -45,6 +45,10 @@ CLI::Option* add_common(CLI::App& app, BenchOptions& o, bool both_backends = fal
   app.add_option("--work-dir", o.work_dir, "keep configs and logs here (default: temporary)");
   app.add_option("--daemon", o.daemon_path, "fuzzynavd executable (default: beside this tool)");
   app.add_option("--readings", o.readings, "sonar readings per scan")->check(CLI::Range(1, 256));
+  app.add_option(
+         "--planner-mode", o.planner_mode,
+         "the fuzzy planner's mode in the daemon (default: config/planner.yaml's, navigator)")
+      ->check(CLI::IsMember({"navigator", "paper", "escape"}));
   return backend;
 }
 
