@@ -84,3 +84,5 @@ navigator:                 # mode: navigator (core/planner/navigator.hpp)
   moving_predicted_steps: 2 #   not marked in memory; predicted points at 1 s and 2 s for the
   moving_min_speed_mps: 0.15 #  obstacle unit; the command that keeps moving_margin_m from
   moving_margin_m: 0.15    #   them over the horizon (slower, a stop, turning); 0 s: off
+  moving_reverse_fraction: 1.0 # ... or backing away at up to this fraction of max_linear_mps when
+                           #   nothing forward nor a stop keeps clear (differential drive; 0: never)

@@ -251,11 +251,13 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
   const double v_max = limits.max_linear_mps;
   const double w_max = limits.max_angular_radps;
   const double v_plan = std::clamp(planned.linear_mps, 0.0, v_max);
-  const std::array<double, 6> speeds{v_plan,        0.75 * v_plan, 0.5 * v_plan,
-                                     0.25 * v_plan, 0.0,           v_max};
   // A car keeps the planned curvature (its turn rate follows the speed); a differential robot
-  // may also turn harder either way.
+  // may also turn harder either way, and back away (reverse_fraction > 0).
   const bool car = limits.drive == DriveType::kAckermann;
+  const double v_back = car ? 0.0 : std::clamp(params.reverse_fraction, 0.0, 1.0) * v_max;
+  const std::array<double, 8> speeds{v_plan, 0.75 * v_plan, 0.5 * v_plan,  0.25 * v_plan,
+                                     0.0,    v_max,         -0.5 * v_back, -v_back};
+  const std::size_t speed_options = v_back > 0.0 ? speeds.size() : speeds.size() - 2;
   const double curvature = v_plan > 1e-9 ? planned.angular_radps / v_plan : 0.0;
   const std::array<double, 5> turns{planned.angular_radps, planned.angular_radps - 0.5 * w_max,
                                     planned.angular_radps + 0.5 * w_max, -w_max, w_max};
@@ -264,7 +266,10 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
   const double dw = limits.max_angular_accel_radps2 * kCheckStepS;
   const double reach_moving = limits.radius_m + params.margin_m;
   const double reach_still2 = limits.radius_m * limits.radius_m;
-  const double v_ref = std::clamp(reference.linear_mps, 0.0, v_max);
+  // Backing away drives where no governor looks: it keeps kReverseStillMarginM from still points.
+  const double reverse_reach = limits.radius_m + kReverseStillMarginM;
+  const double reach_still2_reverse = reverse_reach * reverse_reach;
+  const double v_ref = std::clamp(reference.linear_mps, -v_back, v_max);
   const double w_ref = std::clamp(reference.angular_radps, -w_max, w_max);
 
   // Nothing moving can come within reach over the horizon: the planned command stands.
@@ -284,11 +289,13 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
   };
   std::array<Option, speeds.size() * turns.size()> options{};
   std::size_t count = 0;
-  for (const double v_target : speeds) {
+  for (std::size_t s = 0; s < speed_options; ++s) {
+    const double v_target = speeds[s];
     for (std::size_t turn = 0; turn < turn_options; ++turn) {
       const double w_target = std::clamp(car ? curvature * v_target : turns[turn], -w_max, w_max);
-      const double cost =
-          std::abs(w_target - planned.angular_radps) / w_max + std::abs(v_target - v_plan) / v_max;
+      // Backing away comes after every forward option and the stop (each costs at most 3).
+      const double cost = std::abs(w_target - planned.angular_radps) / w_max +
+                          std::abs(v_target - v_plan) / v_max + (v_target < 0.0 ? 3.0 : 0.0);
       std::size_t at = count++;
       while (at > 0 && options[at - 1].cost > cost) {
         options[at] = options[at - 1];
@@ -324,7 +331,8 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
       }
       if (t <= kStillHorizonS + 1e-9) {
         for (std::size_t k = 0; k < stills; ++k) {
-          gap2 = std::min(gap2, (still[k] - robot).squaredNorm() - reach_still2);
+          gap2 = std::min(gap2, (still[k] - robot).squaredNorm() -
+                                    (v_target < 0.0 ? reach_still2_reverse : reach_still2));
         }
       }
       if (until_contact && gap2 < 0.0) break;
@@ -358,7 +366,7 @@ Command MovingObstacles::avoid(const geometry::Pose& pose, const Command& planne
   Command out;
   out.linear_mps = std::clamp(std::clamp(best_v, v_ref - limits.max_linear_accel_mps2 * step_s,
                                          v_ref + limits.max_linear_accel_mps2 * step_s),
-                              0.0, v_max);
+                              -v_back, v_max);
   out.angular_radps =
       car ? std::clamp(curvature * out.linear_mps, -w_max, w_max)
           : std::clamp(std::clamp(best_w, w_ref - limits.max_angular_accel_radps2 * step_s,

@@ -9,7 +9,8 @@
 //     receding one, whose predicted points lie farther off than the points it has now;
 //   - is checked against the robot's own motion over the next moments (avoid()): the command
 //     is changed to the nearest one (slower, down to a stop, or turning harder) with which the
-//     robot lets a crossing object pass instead of driving into its way.
+//     robot lets a crossing object pass instead of driving into its way, or (a differential
+//     robot, when nothing forward nor a stop keeps clear) backs away from it.
 //
 // 1. Candidates: a scan point whose world cell the memory holds free (log-odds < 0) with no
 //    remembered obstacle in the 3 x 3 cells around it (a still surface seen from a moving
@@ -42,6 +43,9 @@ struct MovingParams {
   double gate_m = 0.6;          // an object continues a track predicted this near
   double track_timeout_s = 0.5;
   double margin_m = 0.15;  // speed check: the disc keeps this much more from an object
+  // Backing away (differential drive only): reverse options at up to this fraction of the
+  // top speed, tried after every forward option and the stop. 0: never.
+  double reverse_fraction = 1.0;
 };
 
 class MovingObstacles {
@@ -52,6 +56,11 @@ class MovingObstacles {
   static constexpr double kHistorySpanS = 1.0;
   static constexpr int kConfirmHits = 6;
   static constexpr double kStillHorizonS = 1.0;
+  // Backing away (MovingParams::reverse_fraction) keeps this much more from still points than
+  // a forward option: the braking governors look ahead only. Tuned on static BARN's tune set
+  // (0 / 0.1 / 0.2 / 0.3 m: 95.5 / 95.8 / 97.2 / 97.5 % over seeds 1-3, collisions 2.5 / 1.1 /
+  // 0 / 0 %), with no loss on the moving-obstacle tune set.
+  static constexpr double kReverseStillMarginM = 0.3;
 
   struct Track {
     std::array<double, kHistory> t_s{};  // seconds since the tracker's epoch

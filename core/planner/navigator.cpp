@@ -103,6 +103,7 @@ MovingParams moving_params(const NavigatorParams& params) noexcept {
   m.predicted_steps = params.moving_predicted_steps;
   m.min_speed_mps = params.moving_min_speed_mps;
   m.margin_m = params.moving_margin_m;
+  m.reverse_fraction = params.moving_reverse_fraction;
   return m;
 }
 

@@ -285,6 +285,9 @@ std::vector<Field> fields() {
       real<&C::navigator, &NavigatorParams::moving_margin_m>(
           "navigator.moving_margin_m", "m", 0.0, 2.0,
           "the command keeps the disc this much clear of a moving object over the horizon"),
+      real<&C::navigator, &NavigatorParams::moving_reverse_fraction>(
+          "navigator.moving_reverse_fraction", "", 0.0, 1.0,
+          "... and may back away at up to this fraction of the top speed (0: never)"),
   };
 }
 

@@ -133,6 +133,9 @@ struct NavigatorParams {
   int moving_predicted_steps = 2;
   double moving_min_speed_mps = 0.15;
   double moving_margin_m = 0.15;
+  // A differential robot may also back away from a moving object when no forward command
+  // nor a stop keeps clear of it: at this fraction of max_linear_mps at most (0: never).
+  double moving_reverse_fraction = 1.0;
 };
 
 // BARN's Clearpath Jackal: circumscribed radius of its collision model, moderate limits.

@@ -2,7 +2,8 @@
 // moves through space seen free is followed with its velocity and flagged, a still or
 // jittering one is not, the memory leaves a moving return unmarked, an approaching object
 // adds predicted points nearer than it is while a receding one does not, and avoid() yields
-// to a crossing object while it leaves the command alone when nothing moves.
+// to a crossing object while it leaves the command alone when nothing moves, and backs away
+// from one coming head-on where nothing else keeps clear.
 #include "core/planner/moving_obstacles.hpp"
 
 #include <gtest/gtest.h>
@@ -208,6 +209,47 @@ TEST_F(Movers, AvoidYieldsToACrossingObjectAndLeavesTheCommandAloneOtherwise) {
   // Within the acceleration limits of one step.
   EXPECT_GE(avoiding.linear_mps, 0.8 - limits.max_linear_accel_mps2 * 0.1 - 1e-12);
   EXPECT_LE(std::abs(avoiding.angular_radps), limits.max_angular_accel_radps2 * 0.1 + 1e-12);
+}
+
+TEST_F(Movers, BetweenWallsItBacksAwayFromAFastObjectComingHeadOnUnlessTurnedOffOrBlocked) {
+  const RobotLimits limits = jackal_limits();
+  const Command planned{0.8, 0.0, 0.0};
+  const Command standing{0.0, 0.0, 0.0};
+  // Coming head-on at 1.2 m/s, 2.2 m off after the last step: a standing robot is met in about
+  // 1.1 s, and walls 0.7 m to either side leave no room to turn out of its way.
+  follow(12, [](int i) { return geometry::Vec2{3.5 - 0.12 * i, 0.0}; });
+  ASSERT_NE(moving_track(), nullptr);
+  const auto add_still = [&](double x, double y) {
+    ObstaclePoint& o = perception.points[perception.point_count++];
+    o.position_m = {x, y};
+    o.distance_m = std::hypot(x, y);
+    o.clearance_m = o.distance_m - limits.radius_m;
+    o.angle_rad = std::atan2(y, x);
+    o.reading = 12;  // a reading not flagged as moving
+    o.range_m = o.distance_m;
+  };
+  for (double x = -3.0; x <= 3.0; x += 0.1) {
+    add_still(x, 0.7);
+    add_still(x, -0.7);
+  }
+  const Perception walls = perception;
+  const Command backing =
+      tracker.avoid(pose, planned, standing, 0.1, limits, perception, moving, params);
+  EXPECT_LT(backing.linear_mps, 0.0) << "backs away";
+  EXPECT_GE(backing.linear_mps, -limits.max_linear_accel_mps2 * 0.1 - 1e-12) << "within limits";
+
+  MovingParams never = params;
+  never.reverse_fraction = 0.0;
+  const Command no_reverse =
+      tracker.avoid(pose, planned, standing, 0.1, limits, perception, moving, never);
+  EXPECT_GE(no_reverse.linear_mps, 0.0) << "reverse_fraction 0: never backwards";
+
+  // A wall 0.5 m behind (nearer than the radius plus kReverseStillMarginM): no backing into it.
+  perception = walls;
+  for (double y = -0.7; y <= 0.7; y += 0.1) add_still(-0.5, y);
+  const Command blocked =
+      tracker.avoid(pose, planned, standing, 0.1, limits, perception, moving, params);
+  EXPECT_GE(blocked.linear_mps, 0.0) << "the way back is walled";
 }
 
 TEST(MovingMemory, AMovingReturnIsNotMarkedButItsRayStillClears) {
