@@ -20,9 +20,12 @@ dds:
     permissions_ca: ../../build/pki/permissions_ca.pem
     governance: ../../build/pki/governance.p7s
     permissions: ../../build/pki/fuzzynavd/permissions.p7s
-    # Per-robot binding (default on): each listed robot's sonar, pose and commands travel in
-    # the DDS partition named after it, which only that robot's identity may use; samples a
-    # robot's partition carries under another robot id are refused. Robots not listed are not
-    # served. false: topic-level permissions only (make-dev-pki.sh with FUZZYNAV_BIND_ROBOTS=0).
+    # Per-robot binding (default on): each listed robot's sonar, pose, commands, goals and
+    # status travel in the DDS partition named after it, which only that robot's identity and
+    # the operators bound to it may use (operator.yaml); samples or goals a robot's partition
+    # carries under another robot id are refused (counted: "identity mismatches" in the status
+    # line, and logged). Robots not listed are not served. planner_debug stays in the default
+    # partition. false: topic-level permissions only (make-dev-pki.sh with
+    # FUZZYNAV_BIND_ROBOTS=0).
     bind_robots: true
     robots: [robot1, robot2]

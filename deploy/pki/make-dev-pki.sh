@@ -9,8 +9,9 @@
 #   OUT/permissions_ca.pem    permissions CA (signs governance and permissions)
 #   OUT/governance.p7s        config/security/governance.xml, S/MIME-signed
 #   OUT/<name>/cert.pem key.pem permissions.xml permissions.p7s
-#       for fuzzynavd (daemon), robot1, robot2 (robots, FUZZYNAV_ROBOTS), operator (operator)
-#       and intruder (authenticated, permitted nothing)
+#       for fuzzynavd (daemon), robot1, robot2 (robots, FUZZYNAV_ROBOTS), the operators
+#       (FUZZYNAV_OPERATORS: operator, bound to every robot, and operator2, bound to the last
+#       robot only) and intruder (authenticated, permitted nothing)
 #   OUT/rogue/permissions_ca.pem, OUT/intruder/permissions_rogue.p7s
 #       a CA nobody trusts and "everything allowed" permissions signed by it, for the tests of
 #       an intruder that signs its own permissions.
@@ -19,10 +20,14 @@
 # Environment: FUZZYNAV_TOPIC_PREFIX (default fuzzynav) is written into the permissions;
 # FUZZYNAV_RTPS_PROTECTION (default SIGN) is the governance's rtps_protection_kind;
 # FUZZYNAV_ROBOTS (default "robot1 robot2") names the robot identities;
-# FUZZYNAV_BIND_ROBOTS (default 1) grants each robot its own DDS partition only (and the daemon
-# every partition); 0 writes the topic-level permissions that dds.security.bind_robots: false
-# needs; FUZZYNAV_PKI_TEMPLATES names the folder of governance.xml, permissions.xml.in and
-# rules/ (default: config/security of this source tree, else the installed copy).
+# FUZZYNAV_OPERATORS (default "operator=robot1,robot2 operator2=robot2": every robot, and the
+# last one) names the operator identities, each with the robots it is bound to;
+# FUZZYNAV_BIND_ROBOTS (default 1) grants each robot its own DDS partition only, each operator
+# the partitions of its robots only (goals, status, and reading their data) and the daemon
+# every partition; 0 writes the topic-level permissions that dds.security.bind_robots: false
+# needs (every operator then reaches every robot); FUZZYNAV_PKI_TEMPLATES names the folder of
+# governance.xml, permissions.xml.in and rules/ (default: config/security of this source tree,
+# else the installed copy).
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -51,11 +56,29 @@ prefix=${FUZZYNAV_TOPIC_PREFIX:-fuzzynav}
 rtps_protection=${FUZZYNAV_RTPS_PROTECTION:-SIGN}
 robots=${FUZZYNAV_ROBOTS:-robot1 robot2}
 bind_robots=${FUZZYNAV_BIND_ROBOTS:-1}
-# Robot ids name DDS partitions: no wildcards (and nothing a shell or XML would mangle).
-for robot in $robots; do
-  case $robot in
-    *[!A-Za-z0-9_.-]* | '') echo "make-dev-pki.sh: bad robot id '$robot' (letters, digits, _ . - only)" >&2; exit 64 ;;
+last_robot=${robots##* }
+operators=${FUZZYNAV_OPERATORS:-operator=$(echo $robots | tr ' ' ',') operator2=$last_robot}
+# Robot ids name DDS partitions and identities name folders: no wildcards (and nothing a shell
+# or XML would mangle).
+check_name() { # what name
+  case $2 in
+    *[!A-Za-z0-9_.-]* | '') echo "make-dev-pki.sh: bad $1 '$2' (letters, digits, _ . - only)" >&2; exit 64 ;;
   esac
+}
+for robot in $robots; do check_name "robot id" "$robot"; done
+declare -A operator_robots # operator identity -> its robots, space-separated
+for entry in $operators; do
+  name=${entry%%=*} list=${entry#*=}
+  if [[ $entry != *=* || -z ${list//,/} ]]; then
+    echo "make-dev-pki.sh: FUZZYNAV_OPERATORS: '$entry' is not NAME=ROBOT[,ROBOT...]" >&2
+    exit 64
+  fi
+  check_name "operator identity" "$name"
+  case " fuzzynavd intruder rogue $robots " in
+    *" $name "*) echo "make-dev-pki.sh: FUZZYNAV_OPERATORS: the name '$name' is taken" >&2; exit 64 ;;
+  esac
+  for robot in ${list//,/ }; do check_name "robot id (operator $name)" "$robot"; done
+  operator_robots[$name]=${list//,/ }
 done
 days=3650
 org="/C=DE/O=fuzzynav"
@@ -100,15 +123,18 @@ sign() { # in.xml out.p7s ca-dir ca-name
 }
 
 # Permissions of `name` from the role's rules (config/security/rules/<role>.xml).
-# With the binding, a robot's rules name its own partition and the daemon's and the operator's
-# (reading, for a viewer) every partition ("*"); without it, no partition element: the default
+# With the binding, a robot's rules name its own partition, an operator's the partitions of its
+# robots and the daemon's every partition ("*"); without it, no partition element: the default
 # partition only, as the transport uses.
 partitions_of() { # name role
   if [[ $bind_robots != 1 ]]; then return; fi
+  local robot parts=
   case $2 in
-    robot) printf '          <partitions><partition>%s</partition></partitions>' "$1" ;;
-    daemon | operator) printf '          <partitions><partition>*</partition></partitions>' ;;
+    robot) parts="<partition>$1</partition>" ;;
+    operator) for robot in ${operator_robots[$1]}; do parts+="<partition>$robot</partition>"; done ;;
+    daemon) parts="<partition>*</partition>" ;;
   esac
+  if [[ -n $parts ]]; then printf '          <partitions>%s</partitions>' "$parts"; fi
 }
 
 make_permissions() { # name role out.xml
@@ -138,8 +164,9 @@ sign "$out/governance.xml" "$out/governance.p7s" "$out" permissions_ca
 # The rogue intruder trusts its own CA, so it needs a governance signed by it too.
 sign "$out/governance.xml" "$out/rogue/governance.p7s" "$out/rogue" permissions_ca
 
-entries="fuzzynavd:daemon operator:operator intruder:none"
+entries="fuzzynavd:daemon intruder:none"
 for robot in $robots; do entries+=" $robot:robot"; done
+for name in "${!operator_robots[@]}"; do entries+=" $name:operator"; done
 for entry in $entries; do
   name=${entry%%:*} role=${entry##*:}
   make_identity "$name"

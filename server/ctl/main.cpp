@@ -178,30 +178,52 @@ bool wait_acknowledged(Transport& t, const GoalSample& g, double ack_timeout_s) 
   return true;
 }
 
+// An operator has endpoints of its own only for the robots its config lists: the ROS 2
+// profile's namespaces, and with the per-robot binding the robots its identity is bound to.
+// Empty when `robot` is one of them (or none is named, or none are listed), else why not.
+std::string unlisted_robot_problem(const Transport& t, const std::string& robot) {
+  const TransportOptions& o = t.options();
+  const bool ros2 = o.profile == Profile::kRos2;
+  if (robot.empty() || (!ros2 && !robot_binding(o.security))) {
+    return {};
+  }
+  const auto& robots = ros2 ? o.ros2.namespaces : o.security.robots;
+  if (std::find(robots.begin(), robots.end(), robot) != robots.end()) {
+    return {};
+  }
+  if (ros2) {
+    return "robot '" + robot + "' is not a namespace of the config's dds.ros2.namespaces";
+  }
+  std::string listed;
+  for (const std::string& id : robots) {
+    listed += (listed.empty() ? "" : ", ") + id;
+  }
+  return "robot '" + robot +
+         "' is not one of this operator's robots (dds.security.robots: " + listed +
+         "); its identity's permissions grant only their partitions";
+}
+
 int run_goal(Transport& t, const std::string& robot, double x_m, double y_m, double tolerance_m,
              bool clear, double timeout_s, double ack_timeout_s, bool wait) {
+  if (const std::string problem = unlisted_robot_problem(t, robot); !problem.empty()) {
+    std::cerr << "fuzzynav-ctl: " << problem << "\n";
+    return kExitUsage;
+  }
   const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
-  while (t.matched(Topic::kGoal) == 0 && Clock::now() < deadline && !g_interrupted.load()) {
+  // The robot's own goal writer (the binding, the ROS 2 profile), else the shared one.
+  while (t.matched(Topic::kGoal, robot) == 0 && Clock::now() < deadline && !g_interrupted.load()) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
-  if (t.matched(Topic::kGoal) == 0) {
+  if (t.matched(Topic::kGoal, robot) == 0) {
     std::cerr << "fuzzynav-ctl: no fuzzynavd found on " << t.topic_name(Topic::kGoal) << " within "
               << timeout_s << " s (domain " << t.options().domain_id << ")\n";
     return kExitUnavailable;
   }
-  if (t.options().profile == Profile::kRos2) {
-    const auto& ns = t.options().ros2.namespaces;
-    if (std::find(ns.begin(), ns.end(), robot) == ns.end()) {
-      std::cerr << "fuzzynav-ctl: robot '" << robot
-                << "' is not a namespace of the config's dds.ros2.namespaces\n";
-      return kExitUsage;
-    }
-    if (wait) {
-      // /diagnostics carries no goal echo: the goal is sent unacknowledged.
-      std::cerr << "fuzzynav-ctl: the ROS 2 profile's diagnostics echo no goal: not waiting for "
-                   "an acknowledgement\n";
-      wait = false;
-    }
+  if (t.options().profile == Profile::kRos2 && wait) {
+    // /diagnostics carries no goal echo: the goal is sent unacknowledged.
+    std::cerr << "fuzzynav-ctl: the ROS 2 profile's diagnostics echo no goal: not waiting for "
+                 "an acknowledgement\n";
+    wait = false;
   }
   GoalSample g;
   g.robot_id.assign(robot);
@@ -238,6 +260,13 @@ int run_goal(Transport& t, const std::string& robot, double x_m, double y_m, dou
 }
 
 int run_status(Transport& t, const std::string& robot, bool json, bool watch, double timeout_s) {
+  // (/diagnostics of the ROS 2 profile carries every robot's status, listed or not.)
+  if (const std::string problem =
+          t.options().profile == Profile::kRos2 ? std::string() : unlisted_robot_problem(t, robot);
+      !problem.empty()) {
+    std::cerr << "fuzzynav-ctl: " << problem << "\n";
+    return kExitUsage;
+  }
   const auto first_deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
   bool any = false;
   bool header = false;

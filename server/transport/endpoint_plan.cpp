@@ -1,5 +1,8 @@
 #include "server/transport/endpoint_plan.hpp"
 
+#include <algorithm>
+#include <array>
+
 #include "server/transport/ros2/ros2_profile.hpp"
 #include "server/transport/transport_options.hpp"
 
@@ -7,8 +10,13 @@ namespace fuzzynav::server::transport {
 
 namespace {
 
+// The topics that the binding puts in each robot's partition; planner_debug stays in the
+// default partition.
+constexpr std::array<Topic, 5> kRobotTopics = {Topic::kCommand, Topic::kSonar, Topic::kPose,
+                                               Topic::kGoal, Topic::kStatus};
+
 bool per_robot(Topic topic) {
-  return topic == Topic::kSonar || topic == Topic::kPose || topic == Topic::kCommand;
+  return std::find(kRobotTopics.begin(), kRobotTopics.end(), topic) != kRobotTopics.end();
 }
 
 void check_partition(const std::string& id) {
@@ -36,13 +44,13 @@ void add_endpoint(EndpointPlan& plan, Endpoint e) {
 EndpointPlan plan_endpoints(Role role, const SecurityOptions& security) {
   EndpointPlan plan;
   const bool bound = robot_binding(security);
-  // The viewer reads the robots' partitions as the service does (its permissions grant every
-  // partition for reading), so it names the robots it shows.
-  const bool by_robot = bound && (role == Role::kService || role == Role::kViewer);
-  if (by_robot && role == Role::kViewer && security.robots.empty()) {
-    throw TransportError(
-        "DDS Security robot binding: the viewer needs the robot ids to show "
-        "(dds.security.robots), or dds.security.bind_robots: false");
+  // The operator and the viewer reach the robots' partitions as the service does (their
+  // permissions grant the partitions of their robots), so they name the robots they serve.
+  const bool by_robot = bound && role != Role::kRobot;
+  if (by_robot && role != Role::kService && security.robots.empty()) {
+    throw TransportError("DDS Security robot binding: the " + std::string(to_string(role)) +
+                         " needs the robot ids it is bound to (dds.security.robots), or "
+                         "dds.security.bind_robots: false");
   }
   std::string partition;
   if (bound && role == Role::kRobot) {
@@ -51,7 +59,7 @@ EndpointPlan plan_endpoints(Role role, const SecurityOptions& security) {
   }
   for (const Topic topic : kTopics) {
     if (by_robot && per_robot(topic)) {
-      plan.topics[index(topic)] = true;
+      plan.topics[index(topic)] = publishes(role, topic) || subscribes(role, topic);
       continue;  // below, one per robot
     }
     if (publishes(role, topic)) {
@@ -66,7 +74,7 @@ EndpointPlan plan_endpoints(Role role, const SecurityOptions& security) {
       check_partition(id);
       const std::size_t r = plan.robots.size();
       plan.robots.push_back(id);
-      for (const Topic topic : {Topic::kCommand, Topic::kSonar, Topic::kPose}) {
+      for (const Topic topic : kRobotTopics) {
         if (publishes(role, topic)) {
           add_endpoint(plan, {topic, Direction::kWriter, id, r, Wire::kFuzzynav, {}});
         }

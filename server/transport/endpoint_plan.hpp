@@ -1,16 +1,17 @@
 #pragma once
 // Which DDS endpoints a participant has, decided once from its role and security settings,
-// for every backend alike: each endpoint is a topic, a direction, a partition and, for the
-// service with the per-robot binding, the robot it serves. A backend creates exactly these.
+// for every backend alike: each endpoint is a topic, a direction, a partition and, with the
+// per-robot binding, the robot it serves. A backend creates exactly these.
 //   service:  sonar, pose, goal readers; cmd, status, planner_debug writers (default
-//             partition), or with dds.security.bind_robots per listed robot: a cmd writer and
-//             sonar and pose readers in the partition named after it (goal, status and
-//             planner_debug stay in the default)
+//             partition), or with dds.security.bind_robots per listed robot: a cmd and a status
+//             writer and sonar, pose and goal readers in the partition named after it
+//             (planner_debug stays in the default)
 //   robot:    sonar, pose, goal writers; cmd reader (its own partition with the binding)
-//   operator: goal writer; status reader
-//   viewer:   a reader of every topic (default partition), or with the binding: goal, status
-//             and planner_debug readers in the default partition and per listed robot cmd,
-//             sonar and pose readers in its partition, as the service has them
+//   operator: goal writer; status reader, or with the binding per robot it is bound to
+//             (dds.security.robots) a goal writer and a status reader in that robot's partition
+//   viewer:   a reader of every topic (default partition), or with the binding: a
+//             planner_debug reader in the default partition and per listed robot cmd, sonar,
+//             pose, goal and status readers in its partition, as the service has them
 // In the ROS 2 profile (ros2/ros2_profile.hpp) every robot is a namespace with topics of its
 // own: the service has per robot a LaserScan and/or Range reader, an Odometry and a PoseStamped
 // reader and a Twist writer, and one DiagnosticArray writer on /diagnostics (no planner_debug);
@@ -60,8 +61,9 @@ struct EndpointPlan {
   std::array<bool, kTopicCount> topics{};  // topics with at least one endpoint
   // The one writer of a topic (not per robot), by topic.
   std::array<std::optional<std::size_t>, kTopicCount> writer{};
-  // The writer of each of `robots`, by topic: commands (service, binding or ROS 2) and goals
-  // (operator, ROS 2); empty for a topic written by one shared writer.
+  // The writer of each of `robots`, by topic: commands and status (service, binding; commands
+  // in ROS 2) and goals (operator, binding or ROS 2); empty for a topic written by one shared
+  // writer.
   std::array<std::vector<std::size_t>, kTopicCount> robot_writer{};
 };
 
@@ -72,8 +74,8 @@ struct TransportOptions;
 void add_endpoint(EndpointPlan& plan, Endpoint e);
 
 // The fuzzynav profile's plan (names are set by plan_endpoints(options)). Throws
-// TransportError when a partition name cannot name a robot (robot_partition_problem), or for a
-// viewer with the binding and no robots listed.
+// TransportError when a partition name cannot name a robot (robot_partition_problem), or for an
+// operator or viewer with the binding and no robots listed.
 EndpointPlan plan_endpoints(Role role, const SecurityOptions& security);
 // Every endpoint of a participant with these options, named, in either profile.
 EndpointPlan plan_endpoints(const TransportOptions& options);

@@ -29,14 +29,18 @@ struct SecurityOptions {
   // fuzzynav-sim --no-goal on a robot identity, whose permissions rightly forbid goals.
   bool skip_denied_writers = false;
 
-  // Per-robot binding (with `enabled` only): every robot's sonar, pose and commands travel in
-  // a DDS partition named after its robot id, which its permissions alone grant. The service
-  // reads each listed robot's partition with readers of its own and drops samples keyed with
-  // another id; it writes each robot's commands in that robot's partition. Goals and status
-  // stay in the default partition. Off: topic-level permissions only.
+  // Per-robot binding (with `enabled` only): every robot's sonar, pose, commands, goals and
+  // status travel in a DDS partition named after its robot id, which the permissions grant only
+  // to that robot's identity, the daemon and the operators bound to that robot. The service
+  // reads and writes each listed robot's partition with endpoints of their own and drops
+  // samples keyed with another id; an operator has a goal writer and a status reader in the
+  // partition of each robot it is bound to. planner_debug stays in the default partition.
+  // Off: topic-level permissions only, everything in the default partition.
   bool bind_robots = true;
-  std::vector<std::string> robots;  // service role: the robot ids served (one partition each)
-  std::string partition;            // robot role: this robot's id
+  // Service: the robot ids served (one partition each). Operator and viewer: the robots this
+  // identity is bound to (its permissions grant their partitions).
+  std::vector<std::string> robots;
+  std::string partition;  // robot role: this robot's id
 };
 
 // Whether the per-robot binding applies to a participant with these options.

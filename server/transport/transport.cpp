@@ -45,10 +45,20 @@ std::string Transport::topic_name(Topic topic) const {
 }
 
 std::size_t Transport::matched(Topic topic) const noexcept {
+  return matched_of(topic, nullptr);
+}
+
+std::size_t Transport::matched(Topic topic, std::string_view robot_id) const noexcept {
+  return matched_of(topic, &robot_id);
+}
+
+std::size_t Transport::matched_of(Topic topic, const std::string_view* robot_id) const noexcept {
   std::size_t n = 0;
   if (matched_ != nullptr) {
     for (std::size_t e = 0; e < plan_.endpoints.size(); ++e) {
-      if (plan_.endpoints[e].topic == topic) {
+      const Endpoint& ep = plan_.endpoints[e];
+      if (ep.topic == topic &&
+          (robot_id == nullptr || !ep.robot || plan_.robots[*ep.robot] == *robot_id)) {
         n += matched_[e].load(std::memory_order_relaxed);
       }
     }
@@ -96,8 +106,9 @@ void Transport::create_all() {
     const Endpoint& ep = plan_.endpoints[e];
     const bool writer = ep.direction == Direction::kWriter;
     const std::string& name = ep.name;
-    // A robot's own writers carry its robot index in the ROS 2 profile: skippable too.
-    if (writer && (!ep.robot || options_.role == Role::kRobot) && security.enabled &&
+    // A robot's own writers carry its robot index in the ROS 2 profile, and an operator's goal
+    // writers theirs with the binding: skippable too (the service's per-robot writers never).
+    if (writer && (!ep.robot || options_.role != Role::kService) && security.enabled &&
         security.skip_denied_writers) {
       std::fprintf(stderr, "%s: no writer for %s (refused by %s); its samples are dropped\n",
                    std::string(backend_name()).c_str(), name.c_str(), security.permissions.c_str());

@@ -66,6 +66,9 @@ class Transport : private OutboxWriter {
   [[nodiscard]] const EndpointPlan& plan() const noexcept { return plan_; }
   // Remote endpoints matched on `topic`: readers when we publish it, writers when we read it.
   [[nodiscard]] std::size_t matched(Topic topic) const noexcept;
+  // The same, counting only the endpoints that carry `robot_id`: shared ones, and with the
+  // per-robot binding (or the ROS 2 profile) that robot's own.
+  [[nodiscard]] std::size_t matched(Topic topic, std::string_view robot_id) const noexcept;
 
   [[nodiscard]] Inbox& inbox() noexcept { return inbox_; }
   [[nodiscard]] Outbox& outbox() noexcept { return outbox_; }
@@ -129,6 +132,9 @@ class Transport : private OutboxWriter {
   template <class Sample>
   bool write_shared(const Sample& s);
   void create_all();
+  // matched(), of the endpoints of one robot (and the shared ones) when robot_id is given.
+  [[nodiscard]] std::size_t matched_of(Topic topic,
+                                       const std::string_view* robot_id) const noexcept;
   void refuse(std::size_t e, std::string_view robot_id) noexcept;
   void note_command(RobotState state) noexcept;
 

@@ -92,11 +92,15 @@ void add_transport_params(params::Schema& schema) {
                           "governance document, S/MIME-signed by the permissions CA"));
   schema.add(params::path("dds.security.permissions", "pki/fuzzynavd/permissions.p7s",
                           "this participant's permissions, S/MIME-signed by the permissions CA"));
-  schema.add(params::boolean("dds.security.bind_robots", true,
-                             "per-robot DDS partitions: a robot identity reaches only its own "
-                             "sonar, pose and commands (needs permissions that grant them)"));
-  schema.add(params::section("dds.security.robots",
-                             "fuzzynavd with bind_robots: the list of robot ids it serves"));
+  schema.add(params::boolean(
+      "dds.security.bind_robots", true,
+      "per-robot DDS partitions: a robot identity reaches only its own sonar, pose and commands, "
+      "an operator identity only the goals and status of its robots (needs permissions that "
+      "grant them)"));
+  schema.add(params::section(
+      "dds.security.robots",
+      "with bind_robots: the robot ids fuzzynavd serves, or that an operator (fuzzynav-ctl) or "
+      "viewer (fuzzynav-viz) is bound to: one partition each, as its permissions grant"));
 }
 
 namespace {
@@ -119,10 +123,14 @@ SecurityOptions security_options_from(const params::ParamValues& values, Role ro
   s.bind_robots = values.boolean("dds.security.bind_robots");
   s.robots = robot_list(values);
   // The ROS 2 profile binds robots by their topics (rt/<ns>/...): dds.ros2.namespaces lists them.
-  if (robot_binding(s) && role == Role::kService && s.robots.empty() && !ros2_profile) {
+  if (robot_binding(s) && role != Role::kRobot && s.robots.empty() && !ros2_profile) {
     values.fail("dds.security.robots",
-                "list the robot ids this daemon serves (each gets its own DDS partition), or "
-                "set dds.security.bind_robots: false");
+                role == Role::kService
+                    ? "list the robot ids this daemon serves (each gets its own DDS partition), "
+                      "or set dds.security.bind_robots: false"
+                    : "list the robot ids this " + std::string(to_string(role)) +
+                          " identity is bound to (its permissions grant their DDS partitions), "
+                          "or set dds.security.bind_robots: false");
   }
   if (s.enabled) {
     // Checked here, where the key's file and line are known; the backends check again.

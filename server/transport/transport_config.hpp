@@ -18,9 +18,8 @@ void add_transport_params(core::params::Schema& schema);
 
 // Options for `role` from validated values; the QoS file of the chosen backend must exist
 // (ConfigError naming file, line and key otherwise); with dds.security.enabled, so must every
-// security document, and the service role with bind_robots needs a robots list.
-// `backend_override` replaces dds.backend
-// when not empty (the --backend flag).
+// security document, and with bind_robots (fuzzynav profile) every role but the robot needs a
+// robots list. `backend_override` replaces dds.backend when not empty (the --backend flag).
 TransportOptions transport_options_from(const core::params::ParamValues& values, Role role,
                                         const std::string& backend_override = "");
 

@@ -1,8 +1,9 @@
 # DDS Security on both backends (label integration, loopback only). The development PKI is made
 # at build time by deploy/pki/make-dev-pki.sh into this build folder: private keys never enter
 # the source tree. Cyclone DDS 0.10 parses no domain id above 230 in governance and
-# permissions, so these tests use domains 196 (transport) and 197 (episode), each under its
-# own ctest resource lock: the tests of one binary run one after the other.
+# permissions, so these tests use domains 196 (transport), 197 (episode) and 30-35 (operator
+# binding), each under its own ctest resource lock: the tests of one binary run one after the
+# other.
 if(NOT FUZZYNAV_WITH_MIDDLEWARE OR NOT FUZZYNAV_WITH_FASTDDS OR NOT FUZZYNAV_WITH_CYCLONEDDS)
   return()
 endif()
@@ -49,6 +50,13 @@ fuzzynav_security_test(test_security_transport 196 60
 if(TARGET fuzzynavd AND TARGET fuzzynav-sim AND TARGET fuzzynav-ctl)
   fuzzynav_security_test(test_security_episode 197 120 secure_episode_test.cpp)
   add_dependencies(test_security_episode fuzzynavd fuzzynav-sim fuzzynav-ctl)
+endif()
+# Operators bound to their robots: an operator identity allowed only robot2 (operator2) tries to
+# set robot1's goal and read its status, against a fuzzynavd of each backend (domains 30-35, a
+# lock of their own).
+if(TARGET fuzzynavd AND TARGET fuzzynav-ctl)
+  fuzzynav_security_test(test_security_operator_binding 30 90 operator_binding_test.cpp)
+  add_dependencies(test_security_operator_binding fuzzynavd fuzzynav-ctl)
 endif()
 # A robot identity moving its writer into another robot's partition at run time (raw Fast DDS
 # API), against a Fast DDS and a Cyclone DDS service.

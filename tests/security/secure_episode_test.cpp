@@ -26,24 +26,10 @@ namespace {
 using namespace std::chrono_literals;
 using server::transport::Role;
 
-// A dds section for `backend` with the identity `name` of the test PKI (absolute paths).
+// A dds section for `backend` with the identity `name` of the test PKI.
 std::string dds_section(const std::string& backend, const std::string& name,
                         const std::string& extra = "") {
-  return "dds:\n  backend: " + backend + "\n  domain_id: " + std::to_string(kEpisodeDomain) +
-         "\n  fastdds_profiles: " + src("config/qos/fastdds_profiles.xml") +
-         "\n  cyclonedds_config: " + src("config/qos/cyclonedds.xml") +
-         "\n  security:\n    enabled: true" + "\n    identity_ca: " + pki("identity_ca.pem") +
-         "\n    identity_certificate: " + pki(name + "/cert.pem") +
-         "\n    private_key: " + pki(name + "/key.pem") +
-         "\n    permissions_ca: " + pki("permissions_ca.pem") +
-         "\n    governance: " + pki("governance.p7s") +
-         "\n    permissions: " + pki(name + "/permissions.p7s") + "\n" + extra;
-}
-
-std::string write_file(const TempDir& dir, const std::string& name, const std::string& text) {
-  const std::string path = dir.file(name);
-  std::ofstream(path) << text;
-  return path;
+  return secure_dds_section(backend, kEpisodeDomain, name, extra);
 }
 
 struct Pairing {
@@ -73,8 +59,8 @@ TEST_P(SecureEpisode, ReachesTheGoalWhileIntrudersAreIgnored) {
                      dds_section(GetParam().daemon, "fuzzynavd", "    robots: [robot1, robot2]\n"));
   std::vector<std::string> robots = {"robot1", "robot2"};
   robots.resize(static_cast<std::size_t>(GetParam().robots));
-  const std::string operator_config =
-      write_file(dir, "operator.yaml", dds_section(clients, "operator"));
+  const std::string operator_config = write_file(
+      dir, "operator.yaml", dds_section(clients, "operator", "    robots: [robot1, robot2]\n"));
   auto daemon = start_daemon(dir, daemon_config);
 
   auto plain = start_transport(Role::kRobot, GetParam().plain, "plain_intruder", std::nullopt,

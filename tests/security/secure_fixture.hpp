@@ -3,6 +3,7 @@
 // build folder) and transports that carry one of its identities. Each test binary has its own
 // DDS domain and ctest resource lock (tests/security/CMakeLists.txt says why).
 #include <chrono>
+#include <fstream>
 #include <memory>
 #include <optional>
 #include <string>
@@ -20,7 +21,8 @@ inline std::string pki(const std::string& relative) {
   return std::string(FUZZYNAV_TEST_PKI_DIR) + "/" + relative;
 }
 
-// The identity `name` of the PKI: fuzzynavd, robot1, robot2, operator or intruder.
+// The identity `name` of the PKI: fuzzynavd, robot1, robot2, operator (bound to robot1 and
+// robot2), operator2 (bound to robot2 only) or intruder (permitted nothing).
 inline server::transport::SecurityOptions identity(const std::string& name) {
   server::transport::SecurityOptions s;
   s.enabled = true;
@@ -57,9 +59,10 @@ inline server::transport::TransportOptions secure_options(
   o.max_robots = 8;
   if (security) {
     o.security = *security;
-    // The per-robot binding (on by default): the service serves robot1 and robot2, a robot
+    // The per-robot binding (on by default): the service serves robot1 and robot2, an
+    // operator or viewer is bound to both (the `operator` identity's permissions), a robot
     // lives in the partition of its name unless the test says otherwise.
-    if (role == server::transport::Role::kService && o.security.robots.empty()) {
+    if (role != server::transport::Role::kRobot && o.security.robots.empty()) {
       o.security.robots = {"robot1", "robot2"};
     }
     if (role == server::transport::Role::kRobot && o.security.partition.empty()) {
@@ -67,6 +70,28 @@ inline server::transport::TransportOptions secure_options(
     }
   }
   return o;
+}
+
+// A dds section for `backend` on `domain` with the identity `name` of the test PKI (absolute
+// paths); `extra` goes at the end, inside dds.security (4 spaces of indent).
+inline std::string secure_dds_section(const std::string& backend, int domain,
+                                      const std::string& name, const std::string& extra = "") {
+  return "dds:\n  backend: " + backend + "\n  domain_id: " + std::to_string(domain) +
+         "\n  fastdds_profiles: " + src("config/qos/fastdds_profiles.xml") +
+         "\n  cyclonedds_config: " + src("config/qos/cyclonedds.xml") +
+         "\n  security:\n    enabled: true" + "\n    identity_ca: " + pki("identity_ca.pem") +
+         "\n    identity_certificate: " + pki(name + "/cert.pem") +
+         "\n    private_key: " + pki(name + "/key.pem") +
+         "\n    permissions_ca: " + pki("permissions_ca.pem") +
+         "\n    governance: " + pki("governance.p7s") +
+         "\n    permissions: " + pki(name + "/permissions.p7s") + "\n" + extra;
+}
+
+inline std::string write_file(const TempDir& dir, const std::string& name,
+                              const std::string& text) {
+  const std::string path = dir.file(name);
+  std::ofstream(path) << text;
+  return path;
 }
 
 // A one-reading sonar scan of `robot`.

@@ -111,9 +111,11 @@ TEST_P(SecureTransport, OnlyPermittedIdentitiesExchangeData) {
   ASSERT_NE(goal, nullptr);
   EXPECT_DOUBLE_EQ(goal->goal.x_m, 3.0) << "the intruders' goal replaced the operator's";
   // Only the permitted writers matched the service's readers: robot1 (sonar, pose) and the
-  // operator (goal); robot1's goal writer was refused locally.
+  // operator (goal, one writer in each robot's partition); robot1's goal writer was refused
+  // locally.
   EXPECT_EQ(service->matched(Topic::kSonar), 1U);
-  EXPECT_EQ(service->matched(Topic::kGoal), 1U);
+  EXPECT_EQ(service->matched(Topic::kGoal), 2U);
+  EXPECT_EQ(service->matched(Topic::kGoal, "robot1"), 1U);
   EXPECT_EQ(service->matched(Topic::kCommand), 1U) << "only robot1 may read commands";
 
   // Commands reach robot1 and neither intruder.

@@ -14,6 +14,8 @@ struct Block {
   [[nodiscard]] constexpr int operator[](int i) const { return first + i; }
 };
 
+// tests/security/operator_binding_test.cpp: one per pairing of daemon and clients.
+inline constexpr Block kOperatorBinding{30, 6};
 inline constexpr Block kTransportLoopback{151, 3};
 inline constexpr Block kDaemon{161, 12};
 inline constexpr Block kClosedLoop{140, 5};
@@ -47,7 +49,7 @@ inline constexpr std::array kBlocks = {
     kSecurityEpisode,   kTransportInterop, kLiveliness,          kWireConformance,
     kCycloneConfig,     kOversizedScan,    kRos2Profile,         kRos2ClosedLoop,
     kRos2Wire,          kVizLive,          kWireConformanceRos2, kInteropViewer,
-    kHotStandby};
+    kHotStandby,        kOperatorBinding};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {

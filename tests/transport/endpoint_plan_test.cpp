@@ -81,26 +81,58 @@ TEST(EndpointPlan, TheViewerReadsEveryTopicAndWritesNothing) {
 
 TEST(EndpointPlan, TheServiceServesEachBoundRobotInItsOwnPartition) {
   const EndpointPlan plan = plan_endpoints(Role::kService, bound({"robot1", "robot2"}));
-  EXPECT_EQ(describe(plan),
-            (Lines{"goal reader", "status writer", "planner_debug writer", "cmd writer [robot1] #0",
-                   "sonar reader [robot1] #0", "pose reader [robot1] #0", "cmd writer [robot2] #1",
-                   "sonar reader [robot2] #1", "pose reader [robot2] #1"}));
+  EXPECT_EQ(
+      describe(plan),
+      (Lines{"planner_debug writer", "cmd writer [robot1] #0", "sonar reader [robot1] #0",
+             "pose reader [robot1] #0", "goal reader [robot1] #0", "status writer [robot1] #0",
+             "cmd writer [robot2] #1", "sonar reader [robot2] #1", "pose reader [robot2] #1",
+             "goal reader [robot2] #1", "status writer [robot2] #1"}));
   EXPECT_EQ(plan.robots, (Lines{"robot1", "robot2"}));
-  EXPECT_EQ(plan.robot_writer[index(Topic::kCommand)], (std::vector<std::size_t>{3, 6}));
+  EXPECT_EQ(plan.robot_writer[index(Topic::kCommand)], (std::vector<std::size_t>{1, 6}));
+  EXPECT_EQ(plan.robot_writer[index(Topic::kStatus)], (std::vector<std::size_t>{5, 10}));
   EXPECT_FALSE(plan.writer[index(Topic::kCommand)].has_value());
-  EXPECT_EQ(plan.writer[index(Topic::kDebug)], 2U);  // one shared writer, default partition
+  EXPECT_FALSE(plan.writer[index(Topic::kStatus)].has_value());
+  EXPECT_EQ(plan.writer[index(Topic::kDebug)], 0U);  // one shared writer, default partition
   EXPECT_TRUE(plan.topics[index(Topic::kSonar)]);
+  EXPECT_TRUE(plan.topics[index(Topic::kGoal)]);
 }
 
-// With the binding the viewer reads where the writers are: each listed robot's sonar, pose and
-// commands in that robot's partition (refusing foreign ids as the service does), the rest in
-// the default partition. It must name the robots: each such reader takes one robot's ids.
+// With the binding an operator reaches only the robots it is bound to: per robot a goal writer
+// and a status reader in that robot's partition, so a goal for another robot has no writer.
+TEST(EndpointPlan, ABoundOperatorWritesGoalsAndReadsStatusPerRobot) {
+  const EndpointPlan plan = plan_endpoints(Role::kOperator, bound({"robot2"}));
+  EXPECT_EQ(describe(plan), (Lines{"goal writer [robot2] #0", "status reader [robot2] #0"}));
+  EXPECT_EQ(plan.robots, (Lines{"robot2"}));
+  EXPECT_EQ(plan.robot_writer[index(Topic::kGoal)], (std::vector<std::size_t>{0}));
+  EXPECT_FALSE(plan.writer[index(Topic::kGoal)].has_value());
+  EXPECT_FALSE(plan.topics[index(Topic::kSonar)]);
+  EXPECT_FALSE(plan.topics[index(Topic::kDebug)]);
+  try {
+    (void)plan_endpoints(Role::kOperator, bound({}));
+    ADD_FAILURE() << "a bound operator without robots was planned";
+  } catch (const TransportError& e) {
+    EXPECT_NE(std::string(e.what()).find("operator needs the robot ids"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)plan_endpoints(Role::kOperator, bound({"robot*"})), TransportError);
+  SecurityOptions off = bound({"robot2"});
+  off.bind_robots = false;
+  EXPECT_EQ(describe(plan_endpoints(Role::kOperator, off)),
+            (Lines{"goal writer", "status reader"}));
+}
+
+// With the binding the viewer reads where the writers are: each listed robot's sonar, pose,
+// commands, goals and status in that robot's partition (refusing foreign ids as the service
+// does), planner_debug in the default partition. It must name the robots: each such reader
+// takes one robot's ids.
 TEST(EndpointPlan, ABoundViewerReadsEachListedRobotsPartition) {
   const EndpointPlan plan = plan_endpoints(Role::kViewer, bound({"robot1", "robot2"}));
-  EXPECT_EQ(describe(plan),
-            (Lines{"goal reader", "status reader", "planner_debug reader", "cmd reader [robot1] #0",
-                   "sonar reader [robot1] #0", "pose reader [robot1] #0", "cmd reader [robot2] #1",
-                   "sonar reader [robot2] #1", "pose reader [robot2] #1"}));
+  EXPECT_EQ(
+      describe(plan),
+      (Lines{"planner_debug reader", "cmd reader [robot1] #0", "sonar reader [robot1] #0",
+             "pose reader [robot1] #0", "goal reader [robot1] #0", "status reader [robot1] #0",
+             "cmd reader [robot2] #1", "sonar reader [robot2] #1", "pose reader [robot2] #1",
+             "goal reader [robot2] #1", "status reader [robot2] #1"}));
   EXPECT_EQ(plan.robots, (Lines{"robot1", "robot2"}));
   expect_reads_every_topic_and_writes_none(plan);
   EXPECT_THROW((void)plan_endpoints(Role::kViewer, bound({})), TransportError);
