@@ -6,7 +6,8 @@
 // writer in partition robot2, switches it to partition robot1 and writes goals keyed robot1.
 // Whatever happens on the way (set_qos refused, the remote access control refusing the
 // changed writer, or the service reading it in the other partition), the other robot must
-// never appear in the service's tables.
+// never appear in the service's tables. The goal case runs against a Fast DDS service only
+// (see the cases below).
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -149,8 +150,11 @@ INSTANTIATE_TEST_SUITE_P(
     Services, PartitionSwitch,
     ::testing::Values(SwitchCase{"fastdds", {"robot1", Topic::kSonar, "robot1", "robot2"}},
                       SwitchCase{"cyclonedds", {"robot1", Topic::kSonar, "robot1", "robot2"}},
-                      SwitchCase{"fastdds", {"operator2", Topic::kGoal, "robot2", "robot1"}},
-                      SwitchCase{"cyclonedds", {"operator2", Topic::kGoal, "robot2", "robot1"}}),
+                      // Fast DDS only: a Fast DDS operator2 never authenticates with a Cyclone
+                      // DDS service (the side that starts the PKI-DH handshake follows from the
+                      // two identities' GUIDs, which derive from their certificate subjects, and
+                      // here it is Fast DDS: README "Security", mixed vendors).
+                      SwitchCase{"fastdds", {"operator2", Topic::kGoal, "robot2", "robot1"}}),
     [](const auto& p) {
       return std::string(p.param.service) + "_" + p.param.move.identity + "_" +
              std::string(to_string(p.param.move.topic));
