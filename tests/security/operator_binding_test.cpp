@@ -9,7 +9,9 @@
 //       reader in partition robot1, so it never starts.
 // Throughout, robot1's status keeps the bound operator's goal (its goal_seq and x), while
 // operator2's goal for robot2 and operator's goal for robot1 are acknowledged. fuzzynavd and
-// fuzzynav-ctl run as processes, one participant each; this process holds one (the forger).
+// fuzzynav-ctl run as processes, one participant each; this process holds one at a time (a
+// refused reader, then the forger). No mixed pairing: a Fast DDS operator2 never authenticates
+// with a Cyclone DDS fuzzynavd (README "Security", mixed vendors).
 #include <gtest/gtest.h>
 
 #include <chrono>

@@ -96,9 +96,9 @@ std::string write_daemon_config(const TempDir& dir, const std::string& tail) {
   return path;
 }
 
-core::params::ConfigError daemon_config_error(const std::string& path) {
+core::params::ConfigError daemon_config_error(const std::string& path, Role role = Role::kService) {
   try {
-    (void)server::transport::load_transport_options(path, Role::kService);
+    (void)server::transport::load_transport_options(path, role);
   } catch (const core::params::ConfigError& e) {
     return e;
   }
@@ -129,6 +129,25 @@ TEST(SecurityConfig, RobotIdsMustNamePlainPartitions) {
     EXPECT_EQ(e.key(), "dds.security.robots") << bad << ": " << e.what();
     EXPECT_EQ(e.line(), 11) << bad << ": " << e.what();
   }
+}
+
+// An operator (fuzzynav-ctl) or viewer (fuzzynav-viz) with the binding names the robots its
+// identity is bound to: one goal writer and status reader (viewer: readers) per robot.
+TEST(SecurityConfig, ABoundOperatorOrViewerListsItsRobots) {
+  for (const Role role : {Role::kOperator, Role::kViewer}) {
+    TempDir dir("sec_cfg_operator_no_robots");
+    const auto e = daemon_config_error(write_daemon_config(dir, ""), role);
+    EXPECT_EQ(e.key(), "dds.security.robots") << e.what();
+    EXPECT_NE(e.reason().find("identity is bound to"), std::string::npos) << e.what();
+  }
+  TempDir dir("sec_cfg_operator_robots");
+  const auto o = server::transport::load_transport_options(
+      write_daemon_config(dir, "    robots: [robot2]\n"), Role::kOperator);
+  EXPECT_EQ(o.security.robots, (std::vector<std::string>{"robot2"}));
+  TempDir off("sec_cfg_operator_unbound");
+  EXPECT_TRUE(server::transport::load_transport_options(
+                  write_daemon_config(off, "    bind_robots: false\n"), Role::kOperator)
+                  .security.robots.empty());
 }
 
 TEST(SecurityConfig, RobotBindingOffNeedsNoRobots) {
