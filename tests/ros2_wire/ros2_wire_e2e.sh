@@ -9,8 +9,8 @@
 # Runs, each a fresh daemon on DDS domain 192 (tests/support/domain_ids.hpp, kRos2Wire): every
 # backend of BACKENDS (fastdds, cyclonedds: the Cyclone daemon against the Fast DDS tool is the
 # cross-vendor case), each with sensor_msgs/LaserScan and with sensor_msgs/Range as the sensor
-# input. A run: odometry and the sensor stream at 20 Hz for 6 s, the goal (reliable) after
-# 1.5 s, its cancel (the goal at NaN) after 4 s; the inputs stop, the daemon reports them stale,
+# input. A run: odometry and the sensor stream at 20 Hz for 6 s, the goal (reliable) 1.5 s
+# after both streams matched the daemon's readers, its cancel (the goal at NaN) 2.5 s later; the inputs stop, the daemon reports them stale,
 # and is stopped with SIGINT. rt/robot1/cmd_vel and rt/diagnostics are captured throughout.
 #
 # Usage: ros2_wire_e2e.sh SOURCE_DIR BINARY_DIR WORK_DIR [FUZZYNAVD [RAW_TOOL [BACKENDS]]]
@@ -123,6 +123,15 @@ run() {
       "${ranges[@]}" --count 120 --period-ms 50
   fi
   local w_sensor=$!
+  # The goal goes 1.5 s after both input streams flow (on a loaded machine the writers may
+  # match seconds after they start; a goal before the inputs would see no active state).
+  local flowing=0
+  for _ in $(seq 200); do
+    grep -q "a reader matched after" "$rundir/odom.log" 2>/dev/null &&
+      grep -q "a reader matched after" "$rundir/$sensor.log" 2>/dev/null && { flowing=1; break; }
+    sleep 0.1
+  done
+  ((flowing)) || { cat "$rundir/odom.log" "$rundir/$sensor.log"; fail "$name: the inputs matched no reader in 20 s"; }
   sleep 1.5
   raw_write goal "rt/$ns/goal_pose" geometry_msgs::msg::dds_::PoseStamped_ --reliable \
     --file "$in/goal.cdr" --count 1

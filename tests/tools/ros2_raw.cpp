@@ -268,6 +268,10 @@ int write_samples(const Common& c, const WriteArgs& a) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   const double match_s = seconds_since(t0);
+  // A caller may wait for this line (the stream is flowing) before its next step.
+  std::printf("fuzzynav-ros2-raw write: %s: a reader matched after %.2f s, writing\n",
+              c.topic.c_str(), match_s);
+  std::fflush(stdout);
 
   std::uint32_t refused = 0;
   auto next = Clock::now();
