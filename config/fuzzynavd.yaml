@@ -17,6 +17,11 @@ inputs:
 robots:
   max_robots: 16                 # fixed tables, ~95 kB per robot; at most 4096
   expire_timeout_s: 10.0
+  # A fleet split among daemons (server/README.md "Fleets"): this daemon serves a list of robots
+  # or one shard of them by id hash (32-bit FNV-1a of the id's bytes, mod count); not both.
+  # The others' samples are ignored (counted): no slot, command or status. Absent: every robot.
+  # serve: [robot1, robot2]
+  # shard: {count: 3, index: 0}  # robots whose hash % 3 == 0; a standby gets the same share
 
 planner:
   config: planner.yaml           # kind, mode, rule bases, gains (core/planner)

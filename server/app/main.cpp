@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
       const config::LoadedConfig loaded = config::load_daemon(path, options.backend_override);
       std::cout << path << ": ok (planner " << loaded.planner->name() << ", backend "
                 << loaded.config.transport.backend << ", domain "
-                << loaded.config.transport.domain_id << ")\n";
+                << loaded.config.transport.domain_id << ", serving "
+                << loaded.config.robots.share.describe() << ")\n";
       return 0;
     } catch (const std::exception& e) {
       std::cerr << e.what() << "\n";

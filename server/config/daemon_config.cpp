@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <utility>
 
 #include "core/params/config_error.hpp"
 #include "core/params/yaml_loader.hpp"
@@ -57,6 +58,16 @@ params::Schema build_schema() {
                 "robots served at once (fixed tables)"));
   s.add(real("robots.expire_timeout_s", "s", 0.1, 3600.0, 10.0,
              "a robot with no input for this long is forgotten (its state reset)"));
+  // A fleet split among daemons (server/README "Fleets"); absent: every robot.
+  s.add(section("robots.serve",
+                "serve only these robot ids, e.g. [robot1, robot2]; the others' samples are "
+                "ignored (counted), they get no slot, command or status here; absent: every "
+                "robot. Not with robots.shard"));
+  s.add(integer("robots.shard.count", "", 1, kMaxRobotsBound, 1,
+                "split the fleet into this many shards by robot id: 32-bit FNV-1a of the id's "
+                "bytes mod count; 1: no split"));
+  s.add(integer("robots.shard.index", "", 0, kMaxRobotsBound - 1, 0,
+                "serve the robots whose hash mod robots.shard.count is this (0..count-1)"));
   // Bounds: the planner's own (core::kRobotLimitBounds).
   const core::RobotLimitBounds& b = core::kRobotLimitBounds;
   s.add(real("robot.radius_m", "m", b.radius_m.min, b.radius_m.max, 0.3,
@@ -115,18 +126,47 @@ core::PlannerKind kind_from(const std::string& name, core::PlannerKind fallback)
   return fallback;
 }
 
+// Why `id` cannot be a robot id ("" when it can).
+std::string robot_id_problem(const std::string& id) {
+  if (id.empty()) {
+    return "not a robot id";
+  }
+  if (id.size() > realtime::kMaxRobotIdLength) {
+    return "robot id '" + id + "' is longer than " + std::to_string(realtime::kMaxRobotIdLength) +
+           " characters";
+  }
+  return {};
+}
+
 // record.robots: a YAML list of distinct robot ids (absent or empty: every robot).
 std::vector<std::string> record_robots(const params::ParamValues& values) {
-  return params::id_list(values, "record.robots", [](const std::string& id) {
-    if (id.empty()) {
-      return std::string("not a robot id");
+  return params::id_list(values, "record.robots", robot_id_problem);
+}
+
+// robots.serve or robots.shard: the daemon's share of a split fleet (default: every robot).
+transport::RobotShare robot_share(const params::ParamValues& v, std::size_t max_robots) {
+  const bool sharded = v.is_set("robots.shard.count") || v.is_set("robots.shard.index");
+  if (v.is_set("robots.serve")) {
+    if (sharded) {
+      v.fail("robots.serve", "give either robots.serve or robots.shard, not both");
     }
-    if (id.size() > realtime::kMaxRobotIdLength) {
-      return "robot id '" + id + "' is longer than " + std::to_string(realtime::kMaxRobotIdLength) +
-             " characters";
+    std::vector<std::string> ids = params::id_list(v, "robots.serve", robot_id_problem);
+    if (ids.empty()) {
+      v.fail("robots.serve", "an empty list serves no robot (leave it out to serve every robot)");
     }
-    return std::string();
-  });
+    if (ids.size() > max_robots) {
+      v.fail("robots.serve", std::to_string(ids.size()) + " robots but robots.max_robots is " +
+                                 std::to_string(max_robots));
+    }
+    return transport::RobotShare::listed(std::move(ids));
+  }
+  const auto count = static_cast<std::uint32_t>(v.integer("robots.shard.count"));
+  const auto index = static_cast<std::uint32_t>(v.integer("robots.shard.index"));
+  if (index >= count) {
+    v.fail("robots.shard.index",
+           "must be below robots.shard.count (" + std::to_string(count) + ")");
+  }
+  return transport::RobotShare::shard(count, index);
 }
 
 std::uint64_t mib(double v) {
@@ -204,6 +244,12 @@ DaemonConfig load_daemon_config(const std::string& path, const std::string& back
 
   c.transport = transport::transport_options_from(v, transport::Role::kService, backend_override);
   c.transport.max_robots = c.robots.max_robots;
+  c.robots.share = robot_share(v, c.robots.max_robots);
+  if (!c.robots.share.every_robot() && c.transport.profile == transport::Profile::kRos2) {
+    v.fail(v.is_set("robots.serve") ? "robots.serve" : "robots.shard.count",
+           "not with dds.profile ros2: list the daemon's robots in dds.ros2.namespaces");
+  }
+  c.transport.share = c.robots.share;
   if (c.transport.profile == transport::Profile::kRos2 &&
       c.transport.ros2.namespaces.size() > c.robots.max_robots) {
     v.fail("dds.ros2.namespaces", std::to_string(c.transport.ros2.namespaces.size()) +

@@ -12,6 +12,7 @@
 #include "core/planner/planner.hpp"
 #include "core/planner/planner_config.hpp"
 #include "server/record/recorder_options.hpp"
+#include "server/transport/robot_share.hpp"
 #include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::config {
@@ -42,6 +43,8 @@ struct InputConfig {
 struct RobotsConfig {
   std::size_t max_robots = 16;
   std::int64_t expire_ns = 10'000'000'000;  // no input for this long: the robot is forgotten
+  // robots.serve / robots.shard: this daemon's share of a split fleet (restart-only).
+  transport::RobotShare share;
 };
 
 struct RealtimeConfig {

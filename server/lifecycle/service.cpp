@@ -31,6 +31,9 @@ namespace {
 constexpr auto kSupervisorTick = std::chrono::milliseconds(20);
 constexpr std::int64_t kStatusPeriodNs = 1'000'000'000;
 constexpr auto kOfferTimeout = std::chrono::seconds(2);
+// How often at most a daemon of a split fleet says that it ignores the other shards' robots
+// (their samples keep coming, each is counted: the status line has the count).
+constexpr std::int64_t kShareLogPeriodNs = 60'000'000'000;
 
 std::int64_t monotonic_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
@@ -52,6 +55,9 @@ void warn_restart_only(const config::DaemonConfig& now, const config::DaemonConf
   }
   if (now.robots.max_robots != next.robots.max_robots) {
     warn("robots.max_robots");
+  }
+  if (!(now.robots.share == next.robots.share)) {
+    warn("robots.serve/robots.shard (the daemon's share of the fleet)");
   }
   if (now.transport.domain_id != next.transport.domain_id ||
       now.transport.backend != next.transport.backend ||
@@ -112,6 +118,7 @@ class Service {
  private:
   void reload();
   std::string status_line() const;
+  void log_outside_share(std::int64_t now_ns);
   void write_timing_report_if_asked() const;
 
   ServiceOptions options_;
@@ -122,6 +129,8 @@ class Service {
   std::unique_ptr<record::Recorder> recorder_;  // record.enabled
   std::uint32_t offers_ = 0;                    // accepted offers: the loop's generation
   std::unique_ptr<control::ControlLoop> loop_;
+  std::uint64_t outside_share_logged_ = 0;  // robots.serve/shard: samples ignored, as last logged
+  std::int64_t next_share_log_ns_ = 0;
   std::atomic<bool> stop_{false};
   std::atomic<bool> reloading_{false};
   std::thread reload_thread_;
@@ -161,12 +170,15 @@ int Service::run() {
       topics += " /" + ns;
     }
   }
-  log_->info("fuzzynavd: {} on domain {}, topics {}, QoS {}, planner {} ({}), period {:.1f} ms, {}",
-             cfg.transport.backend, cfg.transport.domain_id, topics, cfg.transport.qos_file,
-             configs_.current().planner->name(), cfg.planner_file,
-             static_cast<double>(cfg.loop.period_ns) / 1e6,
-             cfg.loop.trigger == config::LoopTrigger::kEvent ? "event-triggered (period = watchdog)"
-                                                             : "periodic");
+  log_->info(
+      "fuzzynavd: {} on domain {}, topics {}, QoS {}, planner {} ({}), period {:.1f} ms, {}, "
+      "serving {}",
+      cfg.transport.backend, cfg.transport.domain_id, topics, cfg.transport.qos_file,
+      configs_.current().planner->name(), cfg.planner_file,
+      static_cast<double>(cfg.loop.period_ns) / 1e6,
+      cfg.loop.trigger == config::LoopTrigger::kEvent ? "event-triggered (period = watchdog)"
+                                                      : "periodic",
+      cfg.robots.share.describe());
   loop_ = std::make_unique<control::ControlLoop>(configs_.current(), transport_->inbox(),
                                                  transport_->outbox());
   loop_->set_recorder(recorder_.get());
@@ -224,6 +236,7 @@ int Service::run() {
     }
     if (now >= next_status_ns) {
       notifier_.status(status_line());
+      log_outside_share(now);
       next_status_ns = now + kStatusPeriodNs;
     }
     if (const config::LoadedConfig* retired = loop_->take_retired()) {  // frees its states
@@ -249,7 +262,14 @@ int Service::run() {
   }
   transport_->stop();  // flushes the outbox and waits for the reliable stops to be acknowledged
   events.poll(monotonic_ns());
-  log_->info("stopped after {} cycles", loop_->stats().cycles);
+  // The share in force: the one the daemon started with (a reload does not change it).
+  const transport::RobotShare& share = transport_->inbox().share();
+  if (share.every_robot()) {
+    log_->info("stopped after {} cycles", loop_->stats().cycles);
+  } else {
+    log_->info("stopped after {} cycles; {} samples of robots outside {} ignored",
+               loop_->stats().cycles, transport_->counters().outside_share, share.describe());
+  }
   log_->flush();
   return kExitOk;
 }
@@ -305,15 +325,28 @@ void Service::reload() {
   reloading_.store(false);
 }
 
+// The first sample from another shard's robot is logged, then at most once a kShareLogPeriodNs.
+void Service::log_outside_share(std::int64_t now_ns) {
+  const std::uint64_t n = transport_->counters().outside_share;
+  if (n == outside_share_logged_ || now_ns < next_share_log_ns_) {
+    return;
+  }
+  log_->info("{} samples of robots outside this daemon's share ({}) ignored so far", n,
+             transport_->inbox().share().describe());
+  outside_share_logged_ = n;
+  next_share_log_ns_ = now_ns + kShareLogPeriodNs;
+}
+
 std::string Service::status_line() const {
   const control::LoopStats s = loop_->stats();
   const transport::EventCounters t = transport_->counters();
   return fmt::format(
       "cycles {}, robots {}, overruns {}, skipped {}, invalid samples {}, seq repeats {}, "
-      "seq regressions {}, robots expired {}, evicted {}, refused {}, identity mismatches {}{}",
+      "seq regressions {}, robots expired {}, evicted {}, refused {}, identity mismatches {}, "
+      "outside share {}{}",
       s.cycles, s.active_robots, s.overruns, s.skipped_slots, s.invalid_samples, s.seq_repeats,
       s.seq_regressions, s.robots_expired, s.robots_evicted, s.robots_refused,
-      t.identity_mismatches,
+      t.identity_mismatches, t.outside_share,
       recorder_ ? fmt::format(", records dropped {}", s.records_dropped) : std::string());
 }
 

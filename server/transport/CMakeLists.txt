@@ -2,7 +2,7 @@
 #                            plan, the dds: config section (backends link it).
 # fuzzynav::transport      — transport_core + make_transport() over every backend that is built.
 add_library(fuzzynav_transport_core STATIC
-  topics.cpp inbox.cpp outbox.cpp hop_trace.cpp endpoint_plan.cpp transport.cpp ros2/ros2_profile.cpp
+  topics.cpp robot_share.cpp inbox.cpp outbox.cpp hop_trace.cpp endpoint_plan.cpp transport.cpp ros2/ros2_profile.cpp
   config_search.cpp transport_config.cpp)
 target_compile_definitions(fuzzynav_transport_core PRIVATE
   FUZZYNAV_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")

@@ -1,5 +1,7 @@
 #include "server/transport/inbox.hpp"
 
+#include <utility>
+
 #include "server/transport/outbox.hpp"
 
 namespace fuzzynav::server::transport {
@@ -10,8 +12,10 @@ std::size_t capacity_of(Role role, Topic topic, std::size_t max_robots) {
 }
 }  // namespace
 
-Inbox::Inbox(Role role, std::size_t max_robots, realtime::Counters<EventCounters>& counters)
+Inbox::Inbox(Role role, std::size_t max_robots, realtime::Counters<EventCounters>& counters,
+             RobotShare share)
     : counters_(counters),
+      share_(std::move(share)),
       robots_(max_robots),
       sonar_bell_(capacity_of(role, Topic::kSonar, max_robots)),
       sonar_(capacity_of(role, Topic::kSonar, max_robots)),

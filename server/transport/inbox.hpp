@@ -1,8 +1,9 @@
 #pragma once
 // The receiving port: what DDS listener threads deliver and the reader thread (the control
 // loop, or a tool's main thread) reads.
-//   listener ──deliver<Sample>(robot_id, fill)──▶ directory slot ──▶ LatestTable<Sample>[slot]
-//                                                   └─ sonar: doorbell.ring(slot) (event mode)
+//   listener ──deliver<Sample>(robot_id, fill)──▶ share? ──▶ directory slot ──▶ LatestTable[slot]
+//                                                 │              └─ sonar: doorbell.ring(slot)
+//                                                 └─ another daemon's robot: counted, dropped
 //   reader ──robots(), latest_*(slot), sonar_doorbell(), release_robot(slot)
 // Only the tables of the topics the role reads are allocated. Delivering locks (listener
 // threads are not real-time); reading never locks, waits or allocates.
@@ -14,6 +15,7 @@
 #include "server/realtime/doorbell.hpp"
 #include "server/realtime/latest_value.hpp"
 #include "server/realtime/robot_directory.hpp"
+#include "server/transport/robot_share.hpp"
 #include "server/transport/samples.hpp"
 #include "server/transport/topics.hpp"
 
@@ -23,7 +25,10 @@ class Outbox;
 
 class Inbox {
  public:
-  Inbox(Role role, std::size_t max_robots, realtime::Counters<EventCounters>& counters);
+  // `share`: the robots this process serves (a daemon of a split fleet); a sample of any other
+  // robot is counted (outside_share) and dropped before it can claim a slot.
+  Inbox(Role role, std::size_t max_robots, realtime::Counters<EventCounters>& counters,
+        RobotShare share = {});
 
   // A scan delivered while the control thread is parked is answered by the delivering
   // thread through this outbox (Outbox::ring_and_reply); without one, delivery only rings.
@@ -32,12 +37,14 @@ class Inbox {
   // --- listener threads ---
   // Claims or finds the robot's slot, then fill(Sample&) converts the wire sample in place
   // (false: unusable, counted as invalid wire). The receive time is stamped before fill, which
-  // may refine it. The slot written, or nullopt (robot refused, or sample discarded).
+  // may refine it. The slot written, or nullopt (robot outside the share or refused, or sample
+  // discarded).
   template <class Sample, class Fill>
   std::optional<std::size_t> deliver(std::string_view robot_id, Fill&& fill);
 
   // --- the reader thread ---
   [[nodiscard]] const realtime::RobotDirectory& robots() const noexcept { return robots_; }
+  [[nodiscard]] const RobotShare& share() const noexcept { return share_; }
   // The transport's event counters (any thread).
   [[nodiscard]] const realtime::Counters<EventCounters>& counters() const noexcept {
     return counters_;
@@ -71,6 +78,7 @@ class Inbox {
   void ring(std::size_t slot) noexcept;
 
   realtime::Counters<EventCounters>& counters_;
+  const RobotShare share_;
   realtime::RobotDirectory robots_;
   realtime::Doorbell sonar_bell_;
   realtime::LatestTable<SonarSample> sonar_;
@@ -101,6 +109,10 @@ realtime::LatestTable<Sample>& Inbox::table() noexcept {
 
 template <class Sample, class Fill>
 std::optional<std::size_t> Inbox::deliver(std::string_view robot_id, Fill&& fill) {
+  if (!share_.serves(robot_id)) {
+    counters_.add(&EventCounters::outside_share);
+    return std::nullopt;
+  }
   const auto slot = robots_.find_or_claim(robot_id);
   if (!slot) {
     counters_.add(&EventCounters::robots_rejected);

@@ -42,6 +42,9 @@ struct EventCounters {
   // Samples that a robot's partition carried under another robot's id, refused before any table
   // saw them (DDS Security with dds.security.bind_robots).
   std::uint64_t identity_mismatches = 0;
+  // Samples of robots outside this daemon's share of a split fleet (robots.serve, robots.shard),
+  // dropped before they could claim a slot: another daemon serves them.
+  std::uint64_t outside_share = 0;
 };
 
 }  // namespace fuzzynav::server::transport

@@ -24,7 +24,7 @@ OutboxOptions outbox_options(const TransportOptions& o) {
 
 Transport::Transport(const TransportOptions& options)
     : options_(options),
-      inbox_(options.role, options.max_robots, counters_),
+      inbox_(options.role, options.max_robots, counters_, options.share),
       outbox_(outbox_options(options), counters_) {
   if (options.max_robots == 0) {
     throw TransportError("transport: max_robots must be at least 1");

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "server/transport/robot_share.hpp"
 #include "server/transport/security_options.hpp"
 #include "server/transport/topics.hpp"
 
@@ -57,6 +58,9 @@ struct TransportOptions {
   std::string participant_name = "fuzzynav";
   Role role = Role::kService;
   std::size_t max_robots = 64;
+  // Service role, a fleet split among daemons (robots.serve, robots.shard): the robots this
+  // daemon serves; samples of the others are dropped by the inbox. Default: every robot.
+  RobotShare share;
   // Fast DDS: false drops the profile's shared-memory transports (UDP only). true here keeps
   // the profile as written (tests and benchmarks choose through the profile file); the config
   // key dds.shared_memory defaults to false.

@@ -46,16 +46,10 @@ rm -rf "$work"
 mkdir -p "$work"
 
 pids=()
-cleanup() {
-  for p in "${pids[@]}"; do
-    kill -CONT "$p" 2>/dev/null || true
-    kill -KILL "$p" 2>/dev/null || true
-  done
-}
+fail_prefix=hot_standby_failover
+# shellcheck source=tests/failover/lib.sh
+source "$(dirname "$0")/lib.sh"
 trap cleanup EXIT
-fail() { echo "hot_standby_failover: FAIL: $*" >&2; exit 1; }
-
-backend_of() { case $1 in f) echo fastdds ;; c) echo cyclonedds ;; *) fail "backend '$1' (f or c)" ;; esac; }
 
 # expand the pairing names into P/S/R triples
 triples=()
@@ -71,77 +65,8 @@ for n in "${names[@]}"; do
   esac
 done
 
-# A straight 6 m run past a few posts: about 10 s at the planner's speed, the kill comes early.
 world="$work/failover_world.txt"
-cat >"$world" <<'EOF'
-# hot standby failover benchmark: open ground, posts off the straight line
-bounds -1 -4 8 4
-start 0 0 0
-goal 6 0
-goal_tolerance 0.5
-timeout 60
-circle 2.5 1.6 0.3
-circle 4.5 -1.7 0.3
-EOF
-
-# daemon_config NAME BACKEND STRENGTH
-daemon_config() {
-  cat >"$work/$1.yaml" <<EOF
-loop:
-  period_s: 0.05
-planner:
-  config: $src/config/planner.yaml
-dds:
-  backend: $2
-  domain_id: $domain
-  participant_name: fuzzynavd-$1
-  ownership_strength: $3
-  fastdds_profiles: $src/config/qos/fastdds_profiles.xml
-  cyclonedds_config: $src/config/qos/cyclonedds.xml
-EOF
-}
-
-# robot_config BACKEND: the robot's dds section, asking for exclusive ownership of the commands
-robot_config() {
-  cat >"$work/robot.yaml" <<EOF
-dds:
-  backend: $1
-  domain_id: $domain
-  command_ownership: exclusive
-  fastdds_profiles: $src/config/qos/fastdds_profiles.xml
-  cyclonedds_config: $src/config/qos/cyclonedds.xml
-EOF
-}
-
-# start_daemon NAME: sets $started to its pid once its first control cycle ran (not in a
-# subshell: the pid must reach the cleanup list)
-start_daemon() {
-  local name=$1 pid
-  "$bin/fuzzynavd" --config "$work/$name.yaml" >"$work/$name.log" 2>&1 &
-  pid=$!
-  disown "$pid"  # no job notice when it is killed; stop_pid and cleanup end it
-  pids+=("$pid")
-  for _ in $(seq 150); do
-    if grep -q "ready: first control cycle" "$work/$name.log"; then
-      started=$pid
-      return 0
-    fi
-    kill -0 "$pid" 2>/dev/null || { cat "$work/$name.log" >&2; fail "fuzzynavd $name exited"; }
-    sleep 0.1
-  done
-  cat "$work/$name.log" >&2
-  fail "fuzzynavd $name not ready in 15 s"
-}
-
-stop_pid() {
-  kill -CONT "$1" 2>/dev/null || true
-  kill -TERM "$1" 2>/dev/null || true
-  for _ in $(seq 50); do
-    kill -0 "$1" 2>/dev/null || return 0
-    sleep 0.1
-  done
-  kill -KILL "$1" 2>/dev/null || true
-}
+write_failover_world "$world"
 
 # owner_is ROBOT_BACKEND DAEMON: fuzzynav-ctl status says DAEMON owns robot ho_bot
 owner_is() {
@@ -218,17 +143,8 @@ done
 # Summary: nearest-rank percentiles of the gap per pairing and kind.
 echo
 echo "pairing (primary/standby/robot)  kind  trials  gap_p50_ms  gap_p99_ms  gap_max_ms  reached  stale_stops"
-awk -F'\t' 'NR > 1 { k = $1 "\t" $2; n[k]++; g[k, n[k]] = $5; if ($4 == "reached") r[k]++; s[k] += $6 }
-  END {
-    for (k in n) {
-      m = n[k]
-      for (i = 1; i <= m; i++) v[i] = g[k, i]
-      for (i = 2; i <= m; i++) { x = v[i]; j = i - 1; while (j >= 1 && v[j] > x) { v[j + 1] = v[j]; j-- } v[j + 1] = x }
-      p50 = v[int((m * 50 + 99) / 100)]; p99 = v[int((m * 99 + 99) / 100)]
-      split(k, kk, "\t")
-      printf "%-32s  %-4s  %6d  %10.1f  %10.1f  %10.1f  %7d  %11d\n", kk[1], kk[2], m, p50 * 1000, p99 * 1000, v[m] * 1000, r[k] + 0, s[k]
-    }
-  }' "$results" | sort
+awk -F'\t' 'NR > 1 { printf "%-32s  %-4s\t%s\t%d\t%s\n", $1, $2, $5, $4 == "reached", $6 }' \
+  "$results" | gap_summary
 echo "load: $(uptime)"
 
 if [[ -n $check_gap ]]; then

@@ -47,3 +47,16 @@ if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
             --pairings f/f/f,c/c/c,f/c/c --domain 214 --check-gap 0.4 --check-owner)
   set_tests_properties(hot_standby_failover PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+# A fleet split among daemons (issue 23): 3 shards by robot id hash (robots.shard), each with a
+# primary and a standby; 6 simulated robots; one primary SIGKILLed mid-episode: every robot
+# reaches its goal with no stale stop and no gap over 0.15 s, the killed shard's robots are then
+# owned by its standby, and no daemon serves another shard's robot (server/README "Fleets").
+# Domain 20 (kFleetShards).
+if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
+  add_test(NAME fleet_shards_failover
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/failover/fleet_shards.sh
+            --bin ${CMAKE_BINARY_DIR}/bin --src ${PROJECT_SOURCE_DIR}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/fleet_shards --trials 1 --domain 20
+            --check-gap 0.15)
+  set_tests_properties(fleet_shards_failover PROPERTIES LABELS integration TIMEOUT 180)
+endif()

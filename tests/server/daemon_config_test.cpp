@@ -155,6 +155,55 @@ TEST(DaemonConfig, MaxRobotsGoesTo4096) {
   expect_error("robots:\n  max_robots: 4097\n", 2, "robots.max_robots", "");
 }
 
+// A fleet split among daemons: robots.serve (a list) or robots.shard (the id's FNV-1a hash mod
+// count); the default serves every robot; the share goes to the transport's inbox.
+TEST(DaemonConfig, RobotShareFromServeOrShard) {
+  const DaemonConfig plain = load_daemon_config(source_path("config/fuzzynavd.yaml"));
+  EXPECT_TRUE(plain.robots.share.every_robot());
+  EXPECT_TRUE(plain.transport.share.every_robot());
+
+  const TempConfig listed("robots:\n  serve: [robot2, robot1]\n");
+  const DaemonConfig l = load_daemon_config(listed.path());
+  EXPECT_EQ(l.robots.share, transport::RobotShare::listed({"robot1", "robot2"}));
+  EXPECT_EQ(l.transport.share, l.robots.share);
+  EXPECT_TRUE(l.robots.share.serves("robot2"));
+  EXPECT_FALSE(l.robots.share.serves("robot3"));
+
+  const TempConfig sharded("robots:\n  shard: {count: 3, index: 2}\n");
+  const DaemonConfig s = load_daemon_config(sharded.path());
+  EXPECT_EQ(s.robots.share, transport::RobotShare::shard(3, 2));
+  EXPECT_EQ(s.transport.share, s.robots.share);
+  EXPECT_TRUE(s.robots.share.serves("robot1"));  // FNV-1a 0x57c906aa % 3 == 2
+  EXPECT_FALSE(s.robots.share.serves("robot2"));
+
+  const TempConfig one("robots:\n  shard:\n    count: 1\n");
+  EXPECT_TRUE(load_daemon_config(one.path()).robots.share.every_robot());
+}
+
+TEST(DaemonConfig, RobotShareErrorsNameFileLineAndKey) {
+  expect_error("robots:\n  shard: {count: 3, index: 3}\n", 2, "robots.shard.index",
+               "must be below robots.shard.count (3)");
+  expect_error("robots:\n  shard:\n    index: 1\n", 3, "robots.shard.index",
+               "must be below robots.shard.count (1)");
+  expect_error("robots:\n  shard:\n    count: 0\n", 3, "robots.shard.count", "");
+  expect_error("robots:\n  shard:\n    count: 5000\n", 3, "robots.shard.count", "");
+  expect_error("robots:\n  shard:\n    count: 3\n    index: -1\n", 4, "robots.shard.index", "");
+  expect_error("robots:\n  shard:\n    count: 3\n    offset: 1\n", 4, "robots.shard.offset", "");
+  expect_error("robots:\n  serve: [r1]\n  shard:\n    count: 2\n", 2, "robots.serve",
+               "either robots.serve or robots.shard");
+  expect_error("robots:\n  serve: []\n", 2, "robots.serve", "serves no robot");
+  expect_error("robots:\n  serve: [r1, r2, r1]\n", 2, "robots.serve", "listed twice");
+  expect_error("robots:\n  serve: robot1\n", 2, "robots.serve", "list of robot ids");
+  expect_error("robots:\n  serve:\n    - r1\n    - " + std::string(64, 'x') + "\n", 4,
+               "robots.serve", "longer than 63");
+  expect_error("robots:\n  max_robots: 2\n  serve: [r1, r2, r3]\n", 3, "robots.serve",
+               "3 robots but robots.max_robots is 2");
+  expect_error(
+      "robots:\n  shard: {count: 2, index: 1}\ndds:\n  profile: ros2\n  ros2:\n"
+      "    namespaces: [r1]\n",
+      2, "robots.shard.count", "dds.ros2.namespaces");
+}
+
 TEST(TransportConfig, OtherToolsReadOnlyTheDdsSection) {
   const TempConfig cfg("loop:\n  period_s: 0.02\ndds:\n  domain_id: 17\n  topic_prefix: fleet\n");
   const transport::TransportOptions o =

@@ -37,6 +37,9 @@ inline constexpr Block kInteropViewer{222, 4};  // one per pairing
 // repeats the number); 215, 216: the goal acknowledgement tests of
 // tests/integration/daemon_test.cpp; 217: the script's default, for benchmark runs by hand.
 inline constexpr Block kHotStandby{214, 4};
+// 20: tests/failover/fleet_shards.sh as ctest fleet_shards_failover (a shell script: it repeats
+// the number); 25: the script's default, for benchmark runs by hand; 21-24 spare.
+inline constexpr Block kFleetShards{20, 6};
 inline constexpr Block kCycloneConfig{229, 1};
 inline constexpr Block kOversizedScan{230, 2};  // one per daemon backend
 
@@ -47,7 +50,7 @@ inline constexpr std::array kBlocks = {
     kSecurityEpisode,   kTransportInterop, kLiveliness,          kWireConformance,
     kCycloneConfig,     kOversizedScan,    kRos2Profile,         kRos2ClosedLoop,
     kRos2Wire,          kVizLive,          kWireConformanceRos2, kInteropViewer,
-    kHotStandby};
+    kHotStandby,        kFleetShards};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {

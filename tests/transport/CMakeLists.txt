@@ -5,7 +5,7 @@ if(NOT FUZZYNAV_WITH_MIDDLEWARE)
 endif()
 fuzzynav_add_gtest(NAME test_transport_ports LABEL unit
   SOURCES inbox_test.cpp outbox_test.cpp endpoint_plan_test.cpp make_transport_test.cpp
-          ros2_profile_test.cpp
+          ros2_profile_test.cpp robot_share_test.cpp
   LIBS fuzzynav::transport fuzzynav::alloc_counter)
 if(TARGET fuzzynav_transport_fastdds)
   fuzzynav_add_gtest(NAME test_transport_fastdds_wire LABEL unit

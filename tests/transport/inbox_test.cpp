@@ -100,5 +100,37 @@ TEST(Inbox, AViewerReadsEveryTopic) {
   EXPECT_EQ(service.latest_debug(0), nullptr);
 }
 
+// A daemon of a split fleet (RobotShare): another shard's robot takes no slot, not even when
+// slots are free, and its samples are counted, not received; the share's robots fill the
+// table as before. robot1 and robot4 hash to shard 2 of 3, robot2 to shard 0
+// (robot_share_test.cpp).
+TEST(Inbox, ARobotOutsideTheShareTakesNoSlot) {
+  realtime::Counters<EventCounters> counters;
+  Inbox inbox(Role::kService, 2, counters, RobotShare::shard(3, 2));
+  {
+    const fuzzynav::testing::AllocationScope scope;
+    EXPECT_FALSE(inbox.deliver<SonarSample>("robot2", with_seq<SonarSample>(1)).has_value());
+    EXPECT_FALSE(inbox.deliver<GoalSample>("robot2", with_seq<GoalSample>(2)).has_value());
+    EXPECT_EQ(inbox.deliver<SonarSample>("robot1", with_seq<SonarSample>(3)), 0U);
+    EXPECT_EQ(inbox.deliver<PoseSample>("robot4", with_seq<PoseSample>(4)), 1U);
+    EXPECT_EQ(scope.allocations(), 0U);
+  }
+  EXPECT_EQ(inbox.robots().size(), 2U);
+  EXPECT_EQ(inbox.robots().id(0).view(), "robot1");
+  EXPECT_EQ(inbox.robots().id(1).view(), "robot4");
+  EXPECT_FALSE(inbox.robots().find("robot2").has_value());
+  EXPECT_EQ(inbox.sonar_doorbell().take(0), 1U);  // only robot1's scan rang
+  const EventCounters c = counters.snapshot();
+  EXPECT_EQ(c.outside_share, 2U);
+  EXPECT_EQ(c.received[index(Topic::kSonar)], 1U);
+  EXPECT_EQ(c.received[index(Topic::kGoal)], 0U);
+  EXPECT_EQ(c.robots_rejected, 0U);
+
+  Inbox listed(Role::kService, 4, counters, RobotShare::listed({"robot2"}));
+  EXPECT_FALSE(listed.deliver<SonarSample>("robot1", with_seq<SonarSample>(1)).has_value());
+  EXPECT_EQ(listed.deliver<SonarSample>("robot2", with_seq<SonarSample>(1)), 0U);
+  EXPECT_EQ(counters.snapshot().outside_share, 3U);
+}
+
 }  // namespace
 }  // namespace fuzzynav::server::transport
