@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <functional>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 namespace fuzzynav::server::transport {
 

@@ -341,7 +341,11 @@ TEST(Daemon, SighupWithARestartOnlyKeyWarnsAndAppliesTheRest) {
   auto daemon = start_daemon(dir, config);
   FakeRobot robot(kDomain, "restart_bot");
   ASSERT_NO_FATAL_FAILURE(drive_to_active(robot, *daemon));
-  write_daemon_config(dir, kDomain, "loop:\n  period_s: 0.02\n  deadline_budget_s: 0.015\n");
+  // The share too is restart-only: restart_bot (FNV-1a 0x2ee2118a, even) is outside shard 1 of
+  // 2, and the daemon keeps serving it.
+  write_daemon_config(dir, kDomain,
+                      "loop:\n  period_s: 0.02\n  deadline_budget_s: 0.015\n"
+                      "robots:\n  shard: {count: 2, index: 1}\n");
   daemon->signal(SIGHUP);
   ASSERT_TRUE(wait_until(
       [&] { return daemon->err().find("takes effect at the next restart") != std::string::npos; },
@@ -350,6 +354,7 @@ TEST(Daemon, SighupWithARestartOnlyKeyWarnsAndAppliesTheRest) {
   EXPECT_NE(daemon->err().find("loop period/budget"), std::string::npos) << daemon->err();
   EXPECT_TRUE(wait_until(
       [&] { return daemon->err().find("configuration swapped") != std::string::npos; }, 10s));
+  EXPECT_NE(daemon->err().find("robots.serve/robots.shard"), std::string::npos) << daemon->err();
   EXPECT_TRUE(robot.drive_until(RobotState::kActive, 3s));
   EXPECT_TRUE(daemon->running());
 }
