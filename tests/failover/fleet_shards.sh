@@ -66,7 +66,8 @@ shards=3
 export LC_ALL=C  # the hash below reads bytes
 
 # fnv1a32 ID: 32-bit FNV-1a of the id's bytes, as fuzzynavd's robots.shard computes it
-# (server/transport/robot_share.hpp), written again here so the test checks the daemon's
+# (server/transport/robot_share.hpp), written again here: the test checks the daemon's hash
+# against this one, not against itself
 fnv1a32() {
   local s=$1 h=2166136261 i c
   for ((i = 0; i < ${#s}; i++)); do

@@ -58,5 +58,6 @@ if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
             --bin ${CMAKE_BINARY_DIR}/bin --src ${PROJECT_SOURCE_DIR}
             --work ${CMAKE_CURRENT_BINARY_DIR}/fleet_shards --trials 1 --domain 20
             --check-gap 0.15)
-  set_tests_properties(fleet_shards_failover PROPERTIES LABELS integration TIMEOUT 180)
+  # 13 processes: it takes both cores of the CI host, so ctest -j2 runs nothing beside it.
+  set_tests_properties(fleet_shards_failover PROPERTIES LABELS integration TIMEOUT 180 PROCESSORS 2)
 endif()
