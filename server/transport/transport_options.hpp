@@ -58,8 +58,8 @@ struct TransportOptions {
   std::string participant_name = "fuzzynav";
   Role role = Role::kService;
   std::size_t max_robots = 64;
-  // Service role, a fleet split among daemons (robots.serve, robots.shard): the robots this
-  // daemon serves; samples of the others are dropped by the inbox. Default: every robot.
+  // The robots whose samples the inbox admits, the others' are dropped: a daemon's share of a
+  // split fleet (robots.serve, robots.shard), a robot's own id (fuzzynav-sim). Default: every.
   RobotShare share;
   // Fast DDS: false drops the profile's shared-memory transports (UDP only). true here keeps
   // the profile as written (tests and benchmarks choose through the profile file); the config

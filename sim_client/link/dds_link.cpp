@@ -61,7 +61,10 @@ void DdsLink::start(const EpisodeSetup& setup) {
     // With DDS Security the robot's endpoints live in its own partition, which only its
     // identity's permissions grant (SecurityOptions::bind_robots).
     o.security.partition = options_.robot_id;
-    o.max_robots = 4;  // we only read our own commands
+    // Every robot's commands arrive on the keyed command topic; the inbox admits only ours, so
+    // a fleet on one domain cannot fill its few slots with other robots' ids first.
+    o.share = transport::RobotShare::listed({options_.robot_id});
+    o.max_robots = 4;
     if (o.profile == transport::Profile::kRos2) {
       // As a ROS 2 robot: its namespace is the robot id, Range per sonar or a LaserScan in,
       // Odometry and goal_pose out, Twist back.

@@ -53,6 +53,7 @@ done
   { echo "--robots-per-shard 1..4" >&2; exit 64; }
 [[ $split == hash || $split == list ]] || { echo "--split hash or list" >&2; exit 64; }
 [[ -z $kill_shard || $kill_shard =~ ^[0-2]$ ]] || { echo "--kill-shard 0..2" >&2; exit 64; }
+bin=$(realpath "$bin") src=$(realpath "$src")  # the configs written below name them
 rm -rf "$work"
 mkdir -p "$work"
 
@@ -123,18 +124,21 @@ robot_config cyclonedds "$work/robot-c.yaml"
 ctl_config="$work/robot-${robot_b[0]}.yaml"
 
 # owners_are PHASE JSON: fuzzynav-ctl status names, for every robot, the daemon JSON maps it to
-# ({"robot1": "fuzzynavd-s2-primary", ...}) as the owner; three tries (a one-shot status may
-# miss a daemon's status of a robot when two arrive within one poll)
+# ({"robot1": "fuzzynavd-s2-primary", ...}) as its owner, in one of up to 8 one-shot runs (a
+# one-shot status lists the robots and daemons heard within 0.6 s of the first status: early in
+# the episodes some are not there yet, and two statuses of one robot within one 5 ms poll hide
+# one of them). The runs' rows are kept in $work/ctl_PHASE.out.
 owners_are() {
   local out
-  for _ in 1 2 3; do
+  for _ in $(seq 8); do
     out=$(timeout 20 "$bin/fuzzynav-ctl" --config "$ctl_config" --timeout 5 status --json \
-      2>>"$work/ctl.err") || continue
+      2>>"$work/ctl.err") || { sleep 0.5; continue; }
     echo "$out" >>"$work/ctl_$1.out"
-    echo "$out" | jq -s -e --argjson want "$2" \
+    jq -s -e --argjson want "$2" \
       '. as $rows | all($want | to_entries[];
          .key as $r | .value as $d | any($rows[]; .robot_id == $r and .service_name == $d and .owner == "owner"))' \
-      >/dev/null && return 0
+      "$work/ctl_$1.out" >/dev/null && return 0
+    sleep 0.3
   done
   return 1
 }
@@ -193,7 +197,7 @@ for trial in $(seq "$trials"); do
     want_before=$(jq -c --arg r "$id" --arg d "fuzzynavd-s$s-primary" '.[$r] = $d' <<<"$want_before")
     want_after=$(jq -c --arg r "$id" --arg d "fuzzynavd-s$s-$after" '.[$r] = $d' <<<"$want_after")
   done
-  owners_are before "$want_before" ||
+  owners_are "before_$trial" "$want_before" ||
     fail "trial $trial: fuzzynav-ctl does not name each robot's shard primary as its owner ($want_before)"
   while ((SECONDS - linked < kill_after)); do sleep 0.1; done
   for id in "${robots[@]}"; do
@@ -203,8 +207,10 @@ for trial in $(seq "$trials"); do
   kill -KILL "${daemon_pid[s$killed-primary]}"
   echo "trial $trial: SIGKILLed fuzzynavd-s$killed-primary"
   sleep 2  # the killed primary's last status ages past fuzzynav-ctl's 1.5 s
-  owners_are after "$want_after" ||
+  owners_are "after_$trial" "$want_after" ||
     fail "trial $trial: after the kill fuzzynav-ctl does not name the owners $want_after"
+  ! jq -e -s --arg d "fuzzynavd-s$killed-primary" 'any(.[]; .service_name == $d)' \
+    "$work/ctl_after_$trial.out" >/dev/null || fail "trial $trial: a status of the killed primary after the kill"
 
   for id in "${robots[@]}"; do
     rc=0

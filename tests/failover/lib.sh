@@ -4,9 +4,23 @@
 # folder), domain (the DDS domain id), pids=() (every process started, for cleanup) and
 # fail_prefix (the script's name in messages), and traps cleanup on EXIT.
 
+# SIGTERM first: a `timeout` wrapper passes it on to its child (a SIGKILL would leave the child
+# running); SIGKILL to whatever still runs 2 s later.
 cleanup() {
+  local p alive
   for p in "${pids[@]}"; do
     kill -CONT "$p" 2>/dev/null || true
+    kill -TERM "$p" 2>/dev/null || true
+  done
+  for _ in $(seq 20); do
+    alive=0
+    for p in "${pids[@]}"; do
+      if kill -0 "$p" 2>/dev/null; then alive=1; fi
+    done
+    [[ $alive == 1 ]] || break
+    sleep 0.1
+  done
+  for p in "${pids[@]}"; do
     kill -KILL "$p" 2>/dev/null || true
   done
 }
