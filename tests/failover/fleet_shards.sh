@@ -7,8 +7,9 @@
 # shard's primary is SIGKILLed. Checks, per trial:
 #   - every robot reaches its goal, with no stale stop and a longest command gap <= --check-gap
 #     (the killed shard's robots fail over to their standby; the others never notice);
-#   - fuzzynav-ctl status names each robot's shard primary as its owner before the kill, and
-#     the killed shard's standby after it;
+#   - fuzzynav-ctl status (--watch, all along) names each robot's shard primary as its owner
+#     before the kill; from 2 s after it, the killed shard's standby and the other shards'
+#     primaries, and it hears nothing more of the killed primary;
 #   - every status of the run (fuzzynav-ctl status --watch, all along) comes from a daemon of
 #     the robot's own shard, and both daemons of each shard served each of its robots: no
 #     daemon serves (and so commands) another shard's robot;
@@ -121,26 +122,14 @@ world="$work/failover_world.txt"
 write_failover_world "$world"
 robot_config fastdds "$work/robot-f.yaml"
 robot_config cyclonedds "$work/robot-c.yaml"
-ctl_config="$work/robot-${robot_b[0]}.yaml"
+ctl_config="$work/robot-${robot_b[0]}.yaml"  # fuzzynav-ctl's dds section
 
-# owners_are PHASE JSON: fuzzynav-ctl status names, for every robot, the daemon JSON maps it to
-# ({"robot1": "fuzzynavd-s2-primary", ...}) as its owner, in one of up to 8 one-shot runs (a
-# one-shot status lists the robots and daemons heard within 0.6 s of the first status: early in
-# the episodes some are not there yet, and two statuses of one robot within one 5 ms poll hide
-# one of them). The runs' rows are kept in $work/ctl_PHASE.out.
-owners_are() {
-  local out
-  for _ in $(seq 8); do
-    out=$(timeout 20 "$bin/fuzzynav-ctl" --config "$ctl_config" --timeout 5 status --json \
-      2>>"$work/ctl.err") || { sleep 0.5; continue; }
-    echo "$out" >>"$work/ctl_$1.out"
-    jq -s -e --argjson want "$2" \
-      '. as $rows | all($want | to_entries[];
-         .key as $r | .value as $d | any($rows[]; .robot_id == $r and .service_name == $d and .owner == "owner"))' \
-      "$work/ctl_$1.out" >/dev/null && return 0
-    sleep 0.3
-  done
-  return 1
+# owners_named FILE JSON: in FILE (fuzzynav-ctl status --json rows), each robot of JSON
+# ({"robot1": "fuzzynavd-s2-primary", ...}) has a status of that daemon judged its owner
+owners_named() {
+  jq -s -e --argjson want "$2" '. as $rows | all($want | to_entries[];
+      .key as $r | .value as $d | any($rows[]; .robot_id == $r and .service_name == $d and .owner == "owner"))' \
+    "$1" >/dev/null
 }
 
 results="$work/results.tsv"
@@ -197,26 +186,25 @@ for trial in $(seq "$trials"); do
     want_before=$(jq -c --arg r "$id" --arg d "fuzzynavd-s$s-primary" '.[$r] = $d' <<<"$want_before")
     want_after=$(jq -c --arg r "$id" --arg d "fuzzynavd-s$s-$after" '.[$r] = $d' <<<"$want_after")
   done
-  owners_are "before_$trial" "$want_before" ||
-    fail "trial $trial: fuzzynav-ctl does not name each robot's shard primary as its owner ($want_before)"
   while ((SECONDS - linked < kill_after)); do sleep 0.1; done
   for id in "${robots[@]}"; do
     [[ ${shard_of[$id]} != "$killed" ]] || kill -0 "${sim_pid[$id]}" 2>/dev/null ||
       fail "trial $trial: $id's episode ended before the kill (--kill-after $kill_after)"
   done
+  # The owners come from the statuses the watch printed (each judged as it came): no fuzzynav-ctl
+  # is started meanwhile, whose discovery by every participant would load the host.
+  rows_before_kill=$(wc -l <"$work/watch.jsonl")
   kill -KILL "${daemon_pid[s$killed-primary]}"
   echo "trial $trial: SIGKILLed fuzzynavd-s$killed-primary"
   sleep 2  # the killed primary's last status ages past fuzzynav-ctl's 1.5 s
-  owners_are "after_$trial" "$want_after" ||
-    fail "trial $trial: after the kill fuzzynav-ctl does not name the owners $want_after"
-  ! jq -e -s --arg d "fuzzynavd-s$killed-primary" 'any(.[]; .service_name == $d)' \
-    "$work/ctl_after_$trial.out" >/dev/null || fail "trial $trial: a status of the killed primary after the kill"
+  rows_before_after=$(wc -l <"$work/watch.jsonl")
 
   for id in "${robots[@]}"; do
     rc=0
     wait "${sim_pid[$id]}" || rc=$?
     [[ $rc == 0 && -s $work/$id.json ]] || { cat "$work/$id.err" >&2; fail "trial $trial: fuzzynav-sim $id exit $rc"; }
   done
+  sleep 1.5  # three more statuses of each robot and daemon, for the after-kill check below
   kill -TERM "$watch" 2>/dev/null || true
   wait "$watch" || true
   for name in "${!daemon_pid[@]}"; do
@@ -235,8 +223,23 @@ for trial in $(seq "$trials"); do
     i=$((i + 1))
   done
 
-  # No daemon served a robot of another shard, and both daemons of a shard served each robot.
+  # Before the kill each robot's shard primary owned it; from 2 s after it, the killed shard's
+  # standby and the other shards' primaries did, and the killed primary sent nothing. (The
+  # watch keeps one status per robot: when both daemons of a shard send theirs within one poll,
+  # one is missed, and a daemon missed for 1.5 s is judged silent. So a standby may now and then
+  # be judged owner while its primary lives: the check asks for the right owner, not for no
+  # other.)
   [[ -s $work/watch.jsonl ]] || fail "trial $trial: fuzzynav-ctl status --watch heard no status"
+  head -n "$rows_before_kill" "$work/watch.jsonl" >"$work/watch_before_kill.jsonl"
+  tail -n +"$((rows_before_after + 1))" "$work/watch.jsonl" >"$work/watch_after_kill.jsonl"
+  owners_named "$work/watch_before_kill.jsonl" "$want_before" ||
+    fail "trial $trial: fuzzynav-ctl status did not name each robot's shard primary its owner before the kill ($want_before)"
+  owners_named "$work/watch_after_kill.jsonl" "$want_after" ||
+    fail "trial $trial: fuzzynav-ctl status did not name the owners $want_after after the kill"
+  ! jq -e -s --arg d "fuzzynavd-s$killed-primary" 'any(.[]; .service_name == $d)' \
+    "$work/watch_after_kill.jsonl" >/dev/null || fail "trial $trial: a status of the killed primary 2 s after the kill"
+
+  # No daemon served a robot of another shard, and both daemons of a shard served each robot.
   shard_map=$(for id in "${robots[@]}"; do printf '%s %s\n' "$id" "${shard_of[$id]}"; done |
     jq -R -s -c 'split("\n") | map(select(length > 0) | split(" ")) | map({(.[0]): .[1]}) | add')
   foreign=$(jq -r --argjson shard "$shard_map" \

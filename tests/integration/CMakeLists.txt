@@ -48,15 +48,16 @@ if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
   set_tests_properties(hot_standby_failover PROPERTIES LABELS integration TIMEOUT 300)
 endif()
 # A fleet split among daemons (issue 23): 3 shards by robot id hash (robots.shard), each with a
-# primary and a standby; 6 simulated robots; one primary SIGKILLed mid-episode: every robot
-# reaches its goal with no stale stop and no gap over 0.15 s, the killed shard's robots are then
-# owned by its standby, and no daemon serves another shard's robot (server/README "Fleets").
+# primary and a standby; 6 simulated robots; a primary SIGKILLed mid-episode, in 3 trials each
+# shard's once (daemons f/f, c/c, f/c): every robot reaches its goal with no stale stop and no
+# gap over 0.15 s, the killed shard's robots are then owned by its standby, and no daemon serves
+# another shard's robot (server/README "Fleets"). About 40 s.
 # Domain 20 (kFleetShards).
 if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
   add_test(NAME fleet_shards_failover
     COMMAND ${PROJECT_SOURCE_DIR}/tests/failover/fleet_shards.sh
             --bin ${CMAKE_BINARY_DIR}/bin --src ${PROJECT_SOURCE_DIR}
-            --work ${CMAKE_CURRENT_BINARY_DIR}/fleet_shards --trials 1 --domain 20
+            --work ${CMAKE_CURRENT_BINARY_DIR}/fleet_shards --trials 3 --domain 20
             --check-gap 0.15)
   # 13 processes: it takes both cores of the CI host, so ctest -j2 runs nothing beside it.
   set_tests_properties(fleet_shards_failover PROPERTIES LABELS integration TIMEOUT 180 PROCESSORS 2)
