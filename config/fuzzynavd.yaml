@@ -54,3 +54,7 @@ dds:
   ownership_strength: 0          # 0: shared ownership of the commands (no standby)
   command_ownership: auto        # auto (exclusive when ownership_strength > 0) | shared | exclusive;
                                  # a robot's own config sets exclusive when its daemons have a standby
+  # Fast DDS Discovery Server (server/README.md "Discovery Server"): discover through these
+  # servers only, e.g. ["10.0.0.5:11811"] for `fastdds discovery -i 0 -l 10.0.0.5 -p 11811`
+  # (entry n is server id n; the port defaults to 11811). []: simple discovery. fastdds only.
+  fastdds_discovery_servers: []

@@ -12,6 +12,9 @@ packages=(
   g++-aarch64-linux-gnu
   # middleware
   libfastrtps-dev libfastcdr-dev fastddsgen
+  # the Fast DDS Discovery Server (`fastdds discovery`, dds.fastdds_discovery_servers) and its
+  # test, tests/discovery_server
+  fastdds-tools
   cyclonedds-dev cyclonedds-tools
   # core libraries
   libeigen3-dev libspdlog-dev libfmt-dev libyaml-cpp-dev libcli11-dev libsystemd-dev
@@ -27,6 +30,8 @@ packages=(
   # the wake-up lateness reference of fuzzynav-bench loop; jq: the episode JSON and status of the
   # hot standby failover test, tests/failover)
   libgtest-dev libgmock-dev googletest libbenchmark-dev tshark rt-tests jq
+  # ip netns, veth pairs and a bridge: the test hosts of tests/failover/netns_hosts.sh; ss
+  iproute2
   # the system test (tests/deploy/system_test.sh): boots systemd in a container
   systemd-container
 )

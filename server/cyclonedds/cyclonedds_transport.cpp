@@ -435,6 +435,11 @@ dds_listener_t* make_listener(CycloneEndpoint& e, bool writer) {
 }  // namespace
 
 void CycloneDdsTransport::open() {
+  if (!options().fastdds_discovery_servers.empty()) {
+    throw TransportError(
+        "cyclonedds: a Fast DDS Discovery Server has Fast DDS clients only "
+        "(dds.fastdds_discovery_servers must be empty)");
+  }
   std::string path = options().qos_file;
   if (path.empty()) {
     path = transport::default_qos_file("cyclonedds");

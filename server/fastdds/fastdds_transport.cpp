@@ -324,6 +324,7 @@ void FastDdsTransport::open() {
   if (!options().shared_memory) {
     drop_shared_memory(pqos, options().qos_file);
   }
+  use_discovery_servers(pqos, options().fastdds_discovery_servers);
   if (options().security.enabled) {
     add_security_properties(pqos, options().security);
   }

@@ -1,12 +1,12 @@
 #include "server/fastdds/participant_transports.hpp"
 
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
 
 #include <algorithm>
 #include <memory>
-
-#include "server/transport/transport_options.hpp"
 
 namespace fuzzynav::server::fastdds {
 
@@ -29,6 +29,33 @@ void drop_shared_memory(eprosima::fastdds::dds::DomainParticipantQos& qos,
     throw transport::TransportError(
         (profiles.empty() ? std::string("the built-in QoS") : profiles) +
         ": the participant has no transport but shared memory, and dds.shared_memory is false");
+  }
+}
+
+void use_discovery_servers(eprosima::fastdds::dds::DomainParticipantQos& qos,
+                           const std::vector<transport::DiscoveryServer>& servers) {
+  namespace rtps = eprosima::fastrtps::rtps;
+  if (servers.empty()) {
+    return;
+  }
+  rtps::BuiltinAttributes& builtin = qos.wire_protocol().builtin;
+  builtin.discovery_config.discoveryProtocol = rtps::DiscoveryProtocol_t::CLIENT;
+  builtin.discovery_config.m_DiscoveryServers.clear();
+  builtin.initialPeersList.clear();
+  for (std::size_t id = 0; id < servers.size(); ++id) {
+    const transport::DiscoveryServer& s = servers[id];
+    eprosima::fastdds::rtps::RemoteServerAttributes server;
+    rtps::Locator_t locator;
+    locator.kind = LOCATOR_KIND_UDPv4;
+    if (!rtps::get_server_client_default_guidPrefix(static_cast<int>(id), server.guidPrefix) ||
+        !rtps::IPLocator::setIPv4(locator, s.address)) {
+      throw transport::TransportError("fastdds: Discovery Server " + std::to_string(id) + " (" +
+                                      s.address + ":" + std::to_string(s.port) +
+                                      "): no GUID prefix or address for it");
+    }
+    locator.port = s.port;
+    server.metatrafficUnicastLocatorList.push_back(locator);
+    builtin.discovery_config.m_DiscoveryServers.push_back(server);
   }
 }
 

@@ -1,10 +1,13 @@
 #include "server/transport/transport_config.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/params/config_error.hpp"
@@ -76,6 +79,13 @@ void add_transport_params(params::Schema& schema) {
       "ownership of the cmd topic; writer and reader must agree or they do not match. auto: "
       "exclusive when dds.ownership_strength > 0. A robot's (or viewer's) config whose daemons "
       "run a hot standby sets exclusive (or uses the daemon's config, whose strength says so)"));
+  schema.add(params::section(
+      "dds.fastdds_discovery_servers",
+      "Fast DDS Discovery Server: a list of \"ADDRESS:PORT\" (IPv4; the port defaults to 11811), "
+      "e.g. [\"10.0.0.5:11811\"]; the participant is then a CLIENT of these servers and "
+      "discovers nothing without them. The n-th entry (from 0) is the server that `fastdds "
+      "discovery -i n` runs. Empty: simple discovery (the profile's initial peers). Not with "
+      "backend cyclonedds"));
   // DDS Security: the defaults are the layout of `deploy/pki/make-dev-pki.sh pki` beside the
   // config file, for the daemon's identity; a robot or operator config names its own.
   schema.add(params::boolean("dds.security.enabled", false,
@@ -193,6 +203,83 @@ std::vector<Ros2Frame> frame_list(const params::ParamValues& values) {
   return frames;
 }
 
+// A server id is one byte of the GUID prefix `fastdds discovery -i ID` gives its server.
+constexpr std::size_t kMaxDiscoveryServers = 256;
+
+// Parses the decimal number `text` (digits only, no leading zero) into `out` if <= `max`.
+bool parse_decimal(std::string_view text, unsigned max, unsigned& out) {
+  if (text.empty() || text.size() > 5 || (text.size() > 1 && text[0] == '0')) {
+    return false;
+  }
+  unsigned v = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') {
+      return false;
+    }
+    v = v * 10 + static_cast<unsigned>(c - '0');
+  }
+  if (v > max) {
+    return false;
+  }
+  out = v;
+  return true;
+}
+
+// "ADDRESS[:PORT]" as a server, or why it is not one.
+std::string discovery_server_problem(const std::string& entry, DiscoveryServer& server) {
+  const std::size_t colon = entry.find(':');
+  const std::string address = entry.substr(0, colon);
+  std::array<unsigned, 4> octets{};
+  std::size_t begin = 0;
+  for (std::size_t i = 0; i < octets.size(); ++i) {
+    const std::size_t dot = i < 3 ? address.find('.', begin) : address.size();
+    if (dot == std::string::npos ||
+        !parse_decimal(std::string_view(address).substr(begin, dot - begin), 255, octets[i])) {
+      return "'" + entry + "': the address must be dotted IPv4, e.g. 10.0.0.5:11811";
+    }
+    begin = dot + 1;
+  }
+  if (octets[0] == 0 || octets[0] >= 224) {
+    return "'" + entry + "': the address must be a unicast IPv4 address";
+  }
+  unsigned port = 11811;
+  if (colon != std::string::npos &&
+      (!parse_decimal(std::string_view(entry).substr(colon + 1), 65535, port) || port == 0)) {
+    return "'" + entry + "': the port must be a number from 1 to 65535";
+  }
+  server.address = address;
+  server.port = static_cast<std::uint16_t>(port);
+  return "";
+}
+
+std::vector<DiscoveryServer> discovery_server_list(const params::ParamValues& values) {
+  const std::string key = "dds.fastdds_discovery_servers";
+  const YAML::Node node = values.section(key);
+  std::vector<DiscoveryServer> servers;
+  if (!node || node.IsNull()) {
+    return servers;
+  }
+  if (!node.IsSequence()) {
+    values.fail(key, "must be a list of \"ADDRESS:PORT\", e.g. [\"10.0.0.5:11811\"]");
+  }
+  for (const YAML::Node& item : node) {
+    DiscoveryServer s;
+    std::string why = item.IsScalar() ? discovery_server_problem(item.Scalar(), s)
+                                      : "each server is a string \"ADDRESS:PORT\"";
+    if (why.empty() && std::find(servers.begin(), servers.end(), s) != servers.end()) {
+      why = "'" + item.Scalar() + "' is listed twice";
+    }
+    if (why.empty() && servers.size() == kMaxDiscoveryServers) {
+      why = "at most " + std::to_string(kMaxDiscoveryServers) + " servers (ids 0 to 255)";
+    }
+    if (!why.empty()) {
+      throw params::ConfigError(values.file(), params::line_of(item), key, why);
+    }
+    servers.push_back(s);
+  }
+  return servers;
+}
+
 Ros2Options ros2_options_from(const params::ParamValues& values) {
   Ros2Options r;
   r.namespaces = params::id_list(values, "dds.ros2.namespaces",
@@ -262,6 +349,12 @@ TransportOptions transport_options_from(const params::ParamValues& values, Role 
   }
   if (role != Role::kService) {
     o.participant_name = std::string("fuzzynav_") + std::string(to_string(role));
+  }
+  o.fastdds_discovery_servers = discovery_server_list(values);
+  if (!o.fastdds_discovery_servers.empty() && o.backend != "fastdds") {
+    values.fail("dds.fastdds_discovery_servers",
+                "a Fast DDS Discovery Server has Fast DDS clients only, but the backend is " +
+                    o.backend + " (Cyclone DDS 0.10 discovers by SPDP: leave the list empty)");
   }
   o.profile = values.text("dds.profile") == "ros2" ? Profile::kRos2 : Profile::kFuzzynav;
   o.security = security_options_from(values, role, o.profile == Profile::kRos2);

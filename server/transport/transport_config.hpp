@@ -11,7 +11,7 @@ namespace fuzzynav::server::transport {
 
 // Adds dds.backend, dds.domain_id, dds.fastdds_profiles, dds.cyclonedds_config,
 // dds.topic_prefix, dds.participant_name, dds.reply_on_receive, dds.hop_trace,
-// dds.ownership_strength, dds.command_ownership and dds.security.*
+// dds.ownership_strength, dds.command_ownership, dds.fastdds_discovery_servers and dds.security.*
 // (enabled, identity_ca, identity_certificate, private_key, permissions_ca, governance,
 // permissions, bind_robots, robots).
 void add_transport_params(core::params::Schema& schema);

@@ -45,6 +45,15 @@ struct Ros2Options {
   bool operator==(const Ros2Options&) const = default;
 };
 
+// A Fast DDS Discovery Server (dds.fastdds_discovery_servers) as its clients reach it: UDPv4
+// address and port. The n-th server of the list (from 0) is the one `fastdds discovery -i n`
+// starts: its GUID prefix follows from n, as with ROS_DISCOVERY_SERVER.
+struct DiscoveryServer {
+  std::string address;  // dotted IPv4
+  std::uint16_t port = 11811;
+  bool operator==(const DiscoveryServer&) const = default;
+};
+
 struct TransportOptions {
   std::string backend = "fastdds";
   Profile profile = Profile::kFuzzynav;
@@ -71,6 +80,9 @@ struct TransportOptions {
   bool exclusive_commands = false;      // dds.command_ownership (auto: ownership_strength > 0)
   std::int32_t ownership_strength = 0;  // dds.ownership_strength (service role)
   SecurityOptions security;             // off by default
+  // Fast DDS: the participant is a Discovery Server CLIENT of these servers (discovery goes
+  // only through them: no initial peers, no multicast). Empty: simple discovery.
+  std::vector<DiscoveryServer> fastdds_discovery_servers;
 };
 
 class TransportError : public std::runtime_error {

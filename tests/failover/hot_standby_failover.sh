@@ -45,17 +45,13 @@ done
 rm -rf "$work"
 mkdir -p "$work"
 
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do
-    kill -CONT "$p" 2>/dev/null || true
-    kill -KILL "$p" 2>/dev/null || true
-  done
-}
-trap cleanup EXIT
+# shellcheck source=tests/failover/lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+trap failover_cleanup EXIT
 fail() { echo "hot_standby_failover: FAIL: $*" >&2; exit 1; }
 
-backend_of() { case $1 in f) echo fastdds ;; c) echo cyclonedds ;; *) fail "backend '$1' (f or c)" ;; esac; }
+world="$work/failover_world.txt"
+failover_world "$world"
 
 # expand the pairing names into P/S/R triples
 triples=()
@@ -70,78 +66,6 @@ for n in "${names[@]}"; do
     *) fail "pairing '$n'" ;;
   esac
 done
-
-# A straight 6 m run past a few posts: about 10 s at the planner's speed, the kill comes early.
-world="$work/failover_world.txt"
-cat >"$world" <<'EOF'
-# hot standby failover benchmark: open ground, posts off the straight line
-bounds -1 -4 8 4
-start 0 0 0
-goal 6 0
-goal_tolerance 0.5
-timeout 60
-circle 2.5 1.6 0.3
-circle 4.5 -1.7 0.3
-EOF
-
-# daemon_config NAME BACKEND STRENGTH
-daemon_config() {
-  cat >"$work/$1.yaml" <<EOF
-loop:
-  period_s: 0.05
-planner:
-  config: $src/config/planner.yaml
-dds:
-  backend: $2
-  domain_id: $domain
-  participant_name: fuzzynavd-$1
-  ownership_strength: $3
-  fastdds_profiles: $src/config/qos/fastdds_profiles.xml
-  cyclonedds_config: $src/config/qos/cyclonedds.xml
-EOF
-}
-
-# robot_config BACKEND: the robot's dds section, asking for exclusive ownership of the commands
-robot_config() {
-  cat >"$work/robot.yaml" <<EOF
-dds:
-  backend: $1
-  domain_id: $domain
-  command_ownership: exclusive
-  fastdds_profiles: $src/config/qos/fastdds_profiles.xml
-  cyclonedds_config: $src/config/qos/cyclonedds.xml
-EOF
-}
-
-# start_daemon NAME: sets $started to its pid once its first control cycle ran (not in a
-# subshell: the pid must reach the cleanup list)
-start_daemon() {
-  local name=$1 pid
-  "$bin/fuzzynavd" --config "$work/$name.yaml" >"$work/$name.log" 2>&1 &
-  pid=$!
-  disown "$pid"  # no job notice when it is killed; stop_pid and cleanup end it
-  pids+=("$pid")
-  for _ in $(seq 150); do
-    if grep -q "ready: first control cycle" "$work/$name.log"; then
-      started=$pid
-      return 0
-    fi
-    kill -0 "$pid" 2>/dev/null || { cat "$work/$name.log" >&2; fail "fuzzynavd $name exited"; }
-    sleep 0.1
-  done
-  cat "$work/$name.log" >&2
-  fail "fuzzynavd $name not ready in 15 s"
-}
-
-stop_pid() {
-  kill -CONT "$1" 2>/dev/null || true
-  kill -TERM "$1" 2>/dev/null || true
-  for _ in $(seq 50); do
-    kill -0 "$1" 2>/dev/null || return 0
-    sleep 0.1
-  done
-  kill -KILL "$1" 2>/dev/null || true
-}
 
 # owner_is ROBOT_BACKEND DAEMON: fuzzynav-ctl status says DAEMON owns robot ho_bot
 owner_is() {
@@ -170,17 +94,7 @@ for triple in "${triples[@]}"; do
       start_daemon standby
       standby=$started
       json="$work/episode.json"
-      rm -f "$json"
-      timeout 120 "$bin/fuzzynav-sim" --config "$src/config/sim.yaml" run --world "$world" \
-        --link dds --dds-config "$work/robot.yaml" --robot-id ho_bot --json "$json" \
-        >"$work/sim.out" 2>"$work/sim.err" &
-      sim=$!
-      pids+=("$sim")
-      # the episode clock starts once the sim has discovered the daemons
-      for _ in $(seq 100); do
-        grep -q "dds link:" "$work/sim.err" 2>/dev/null && break
-        sleep 0.1
-      done
+      start_robot "$world" "$json"
       if [[ $check_owner == 1 ]]; then
         owner_is "$rb" primary || fail "$triple: fuzzynav-ctl does not name the primary as owner"
       else

@@ -47,3 +47,29 @@ if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
             --pairings f/f/f,c/c/c,f/c/c --domain 214 --check-gap 0.4 --check-owner)
   set_tests_properties(hot_standby_failover PROPERTIES LABELS integration TIMEOUT 300)
 endif()
+# Hot standby across hosts (issue 23): primary, standby and robot each in a network namespace of
+# their own, joined by veth pairs to a bridge, on a subnet that exists only in those namespaces;
+# the primary SIGKILLed mid-episode per pairing (f/f/f, c/c/c, c/c/f): goal reached, no stale
+# stop, no gap over 0.15 s, and the veths carried the traffic. Needs root: without `ip netns`
+# it skips (exit 77). Domains 10-12 (kNetnsHosts).
+if(FUZZYNAV_WITH_FASTDDS AND FUZZYNAV_WITH_CYCLONEDDS)
+  add_test(NAME netns_hosts_failover
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/failover/netns_hosts.sh
+            --bin ${CMAKE_BINARY_DIR}/bin --src ${PROJECT_SOURCE_DIR}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/netns_hosts_failover
+            --pairings f/f/f,c/c/c,c/c/f --domain 10 --check-gap 0.15)
+  set_tests_properties(netns_hosts_failover PROPERTIES LABELS integration TIMEOUT 120
+    SKIP_RETURN_CODE 77)
+endif()
+# Fast DDS Discovery Server: fuzzynavd, fuzzynav-sim and fuzzynav-ctl as clients of a
+# `fastdds discovery` server on 127.0.0.1 (port 11816): no match while it is not running, an
+# episode to the goal once it is. Skips (exit 77) without fastdds-tools. Domain 16
+# (kDiscoveryServer).
+if(FUZZYNAV_WITH_FASTDDS)
+  add_test(NAME discovery_server
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/discovery_server/discovery_server.sh
+            --bin ${CMAKE_BINARY_DIR}/bin --src ${PROJECT_SOURCE_DIR}
+            --work ${CMAKE_CURRENT_BINARY_DIR}/discovery_server --domain 16 --port 11816)
+  set_tests_properties(discovery_server PROPERTIES LABELS integration TIMEOUT 120
+    SKIP_RETURN_CODE 77)
+endif()

@@ -37,6 +37,11 @@ inline constexpr Block kInteropViewer{222, 4};  // one per pairing
 // repeats the number); 215, 216: the goal acknowledgement tests of
 // tests/integration/daemon_test.cpp; 217: the script's default, for benchmark runs by hand.
 inline constexpr Block kHotStandby{214, 4};
+// Shell scripts too (they repeat the numbers): tests/failover/netns_hosts.sh as ctest
+// netns_hosts_failover, one domain per pairing from 10; tests/discovery_server/
+// discovery_server.sh as ctest discovery_server on 16.
+inline constexpr Block kNetnsHosts{10, 6};
+inline constexpr Block kDiscoveryServer{16, 4};
 inline constexpr Block kCycloneConfig{229, 1};
 inline constexpr Block kOversizedScan{230, 2};  // one per daemon backend
 
@@ -47,7 +52,7 @@ inline constexpr std::array kBlocks = {
     kSecurityEpisode,   kTransportInterop, kLiveliness,          kWireConformance,
     kCycloneConfig,     kOversizedScan,    kRos2Profile,         kRos2ClosedLoop,
     kRos2Wire,          kVizLive,          kWireConformanceRos2, kInteropViewer,
-    kHotStandby};
+    kHotStandby,        kNetnsHosts,       kDiscoveryServer};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {
