@@ -1,3 +1,4 @@
+# shellcheck shell=bash disable=SC2154,SC2034  # sourced: the caller sets bin, src, work, domain
 # Shared pieces of the failover scripts (issue 23), sourced: the episode world, the daemons' and
 # the robot's configs, starting a daemon or the robot and stopping a process. The caller sets
 # bin, src, work and domain, defines fail MESSAGE (prints and exits 1), and runs

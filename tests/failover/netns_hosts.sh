@@ -59,6 +59,7 @@ subnet=10.213.23
 declare -A addr=([d1]=$subnet.1 [d2]=$subnet.2 [r]=$subnet.3)
 hosts=(d1 d2 r)
 ns_prefix="fzn$$"
+netns_remove_stale fzn
 if ip -4 -o addr show | grep -q " inet $subnet\."; then
   fail "the root namespace has an address in $subnet.0/24: the test's subnet must exist only in its namespaces"
 fi

@@ -1,3 +1,4 @@
+# shellcheck shell=bash disable=SC2154  # sourced: the caller sets src
 # Network namespaces as test hosts, sourced by tests/failover/netns_hosts.sh: a bridge
 # namespace, host namespaces joined to its bridge by veth pairs, their checks and packet
 # counters, and each host's DDS files. The caller defines fail MESSAGE and skip MESSAGE (exit 77)
@@ -14,6 +15,22 @@ netns_cleanup() {
     ip netns del "$ns" 2>/dev/null || echo "netns: could not delete namespace $ns" >&2
   done
   made_netns=()
+}
+
+# netns_remove_stale PREFIX: deletes the namespaces PREFIX<pid>-* of runs that are gone (a run
+# killed outright, e.g. by a ctest timeout, cannot clean up); those of live runs stay
+netns_remove_stale() {
+  local ns pid p
+  for ns in $(ip netns list 2>/dev/null | awk '{ print $1 }' | grep -E "^$1[0-9]+-" || true); do
+    pid=${ns#"$1"}
+    pid=${pid%%-*}
+    kill -0 "$pid" 2>/dev/null && continue
+    for p in $(ip netns pids "$ns" 2>/dev/null); do
+      kill -KILL "$p" 2>/dev/null || true
+    done
+    ip netns del "$ns" 2>/dev/null && echo "netns: deleted $ns, left by a run that is gone" >&2
+  done
+  return 0
 }
 
 # netns_add NS: a new namespace with lo up; skip when namespaces are not permitted here

@@ -208,6 +208,7 @@ TEST(TransportConfig, OwnershipStrengthAndCommandOwnership) {
 // role; an empty list (the shipped file) keeps simple discovery; bad entries name their line.
 TEST(TransportConfig, FastDdsDiscoveryServers) {
   using transport::DiscoveryServer;
+  const std::string key = "dds.fastdds_discovery_servers";
   EXPECT_TRUE(load_daemon_config(source_path("config/fuzzynavd.yaml"))
                   .transport.fastdds_discovery_servers.empty());
 
@@ -219,39 +220,8 @@ TEST(TransportConfig, FastDdsDiscoveryServers) {
     EXPECT_EQ(transport::load_transport_options(two.path(), role).fastdds_discovery_servers,
               expected);
   }
-  const TempConfig block("dds:\n  fastdds_discovery_servers:\n    - 192.168.1.20:65535\n");
-  EXPECT_EQ(load_daemon_config(block.path()).transport.fastdds_discovery_servers,
-            (std::vector<DiscoveryServer>{{"192.168.1.20", 65535}}));
-
-  const std::string key = "dds.fastdds_discovery_servers";
-  const std::string list = "dds:\n  fastdds_discovery_servers:\n    - \"127.0.0.1:11811\"\n    - ";
-  expect_error("dds:\n  fastdds_discovery_servers: \"127.0.0.1:11811\"\n", 2, key,
-               "must be a list");
-  for (const char* address : {"10.0.0:11811", "10.0.0.256", "10.0.0.01", "10.0.0.5.6",
-                              "localhost:11811", "\"::1\"", "\":11811\"", "10.0.0.-5"}) {
-    expect_error(list + address + "\n", 5, key, "dotted IPv4");
-  }
-  for (const char* address : {"0.0.0.0:11811", "239.255.0.1:7400", "255.255.255.255"}) {
-    expect_error(list + address + "\n", 5, key, "unicast");
-  }
-  for (const char* port : {"127.0.0.2:0", "127.0.0.2:65536", "\"127.0.0.2:\"", "127.0.0.2:118a",
-                           "127.0.0.2:011811", "127.0.0.2:1:2"}) {
-    expect_error(list + port + "\n", 5, key, "port must be a number from 1 to 65535");
-  }
-  // The same server twice, its port given or defaulted.
-  expect_error(list + "127.0.0.1\n", 5, key, "listed twice");
-  expect_error(list + "{address: 127.0.0.1}\n", 5, key, "each server is a string");
-  std::string many = "dds:\n  fastdds_discovery_servers:\n";
-  for (int i = 0; i < 257; ++i) {
-    many += "    - 10.0." + std::to_string(i / 200) + "." + std::to_string(1 + i % 200) + "\n";
-  }
-  expect_error(many, 3 + 256, key, "at most 256 servers");
-
-  // Cyclone DDS has no Discovery Server client: a clear error, from the file or from --backend.
-  expect_error(
-      "dds:\n  backend: cyclonedds\n  cyclonedds_config: qos/fastdds_profiles.xml\n"
-      "  fastdds_discovery_servers: [\"127.0.0.1:11811\"]\n",
-      4, key, "Fast DDS clients only, but the backend is cyclonedds");
+  // Cyclone DDS has no Discovery Server client: a clear error, from --backend here (the configs
+  // of one test share a folder, so this comes before the expect_error ones below).
   std::ofstream(std::filesystem::path(two.path()).parent_path() / "qos/cyclonedds.xml")
       << "<CycloneDDS/>\n";
   try {
@@ -261,6 +231,39 @@ TEST(TransportConfig, FastDdsDiscoveryServers) {
     EXPECT_EQ(e.line(), 2) << e.what();
     EXPECT_EQ(e.key(), key) << e.what();
   }
+
+  const TempConfig block("dds:\n  fastdds_discovery_servers:\n    - 192.168.1.20:65535\n");
+  EXPECT_EQ(load_daemon_config(block.path()).transport.fastdds_discovery_servers,
+            (std::vector<DiscoveryServer>{{"192.168.1.20", 65535}}));
+
+  const std::string list = "dds:\n  fastdds_discovery_servers:\n    - \"127.0.0.1:11811\"\n    - ";
+  expect_error("dds:\n  fastdds_discovery_servers: \"127.0.0.1:11811\"\n", 2, key,
+               "must be a list");
+  for (const char* address : {"10.0.0:11811", "10.0.0.256", "10.0.0.01", "10.0.0.5.6",
+                              "localhost:11811", "\"::1\"", "\":11811\"", "10.0.0.-5"}) {
+    expect_error(list + address + "\n", 4, key, "dotted IPv4");
+  }
+  for (const char* address : {"0.0.0.0:11811", "239.255.0.1:7400", "255.255.255.255"}) {
+    expect_error(list + address + "\n", 4, key, "unicast");
+  }
+  for (const char* port : {"127.0.0.2:0", "127.0.0.2:65536", "\"127.0.0.2:\"", "127.0.0.2:118a",
+                           "127.0.0.2:011811", "127.0.0.2:1:2"}) {
+    expect_error(list + port + "\n", 4, key, "port must be a number from 1 to 65535");
+  }
+  // The same server twice, its port given or defaulted.
+  expect_error(list + "127.0.0.1\n", 4, key, "listed twice");
+  expect_error(list + "{address: 127.0.0.1}\n", 4, key, "each server is a string");
+  std::string many = "dds:\n  fastdds_discovery_servers:\n";
+  for (int i = 0; i < 257; ++i) {
+    many += "    - 10.0." + std::to_string(i / 200) + "." + std::to_string(1 + i % 200) + "\n";
+  }
+  expect_error(many, 3 + 256, key, "at most 256 servers");
+
+  // ... and from the file.
+  expect_error(
+      "dds:\n  backend: cyclonedds\n  cyclonedds_config: qos/fastdds_profiles.xml\n"
+      "  fastdds_discovery_servers: [\"127.0.0.1:11811\"]\n",
+      4, key, "Fast DDS clients only, but the backend is cyclonedds");
 }
 
 }  // namespace
