@@ -95,17 +95,7 @@ for triple in "${triples[@]}"; do
       start_daemon standby
       standby=$started
       json="$work/episode.json"
-      rm -f "$json"
-      timeout 120 "$bin/fuzzynav-sim" --config "$src/config/sim.yaml" run --world "$world" \
-        --link dds --dds-config "$work/robot.yaml" --robot-id ho_bot --json "$json" \
-        >"$work/sim.out" 2>"$work/sim.err" &
-      sim=$!
-      pids+=("$sim")
-      # the episode clock starts once the sim has discovered the daemons
-      for _ in $(seq 100); do
-        grep -q "dds link:" "$work/sim.err" 2>/dev/null && break
-        sleep 0.1
-      done
+      start_robot "$world" "$json"  # returns once the sim has discovered the daemons
       if [[ $check_owner == 1 ]]; then
         owner_is "$rb" primary || fail "$triple: fuzzynav-ctl does not name the primary as owner"
       else

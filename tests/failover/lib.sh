@@ -1,8 +1,11 @@
 # shellcheck shell=bash disable=SC2154  # bin, src, work, domain, fail_prefix: set by the caller
-# Shared by the failover scripts (hot_standby_failover.sh, fleet_shards.sh); sourced, not run.
-# The caller sets bin (the executables), src (the source tree: config/), work (a scratch
-# folder), domain (the DDS domain id), pids=() (every process started, for cleanup) and
-# fail_prefix (the script's name in messages), and traps cleanup on EXIT.
+# Shared by the failover scripts (hot_standby_failover.sh, fleet_shards.sh, netns_hosts.sh) and
+# tests/discovery_server/discovery_server.sh; sourced, not run. The caller sets bin (the
+# executables), src (the source tree: config/), work (a scratch folder), domain (the DDS domain
+# id), pids=() (every process started, for cleanup) and fail_prefix (the script's name in
+# messages), or defines its own fail MESSAGE, and traps cleanup on EXIT. A command prefix (e.g.
+# `ip netns exec NS`) runs a process elsewhere; its pid stays the process's own as long as the
+# prefix execs it.
 
 # SIGTERM first: a `timeout` wrapper passes it on to its child (a SIGKILL would leave the child
 # running); SIGKILL to whatever still runs 2 s later.
@@ -43,8 +46,9 @@ circle 4.5 -1.7 0.3
 WORLD
 }
 
-# daemon_config NAME BACKEND STRENGTH [YAML]: writes $work/NAME.yaml; YAML (more top-level
-# sections, e.g. a robots: share) is appended
+# daemon_config NAME BACKEND STRENGTH [YAML [FASTDDS_XML CYCLONE_XML]]: writes $work/NAME.yaml;
+# YAML (more top-level sections, e.g. a robots: share) is appended; the QoS files are the
+# shipped ones unless given
 daemon_config() {
   cat >"$work/$1.yaml" <<EOF
 loop:
@@ -56,29 +60,32 @@ dds:
   domain_id: $domain
   participant_name: fuzzynavd-$1
   ownership_strength: $3
-  fastdds_profiles: $src/config/qos/fastdds_profiles.xml
-  cyclonedds_config: $src/config/qos/cyclonedds.xml
+  fastdds_profiles: ${5:-$src/config/qos/fastdds_profiles.xml}
+  cyclonedds_config: ${6:-$src/config/qos/cyclonedds.xml}
 ${4:-}
 EOF
 }
 
-# robot_config BACKEND [PATH]: the robot's dds section (default $work/robot.yaml), asking for
-# exclusive ownership of the commands
+# robot_config BACKEND [PATH [FASTDDS_XML CYCLONE_XML]]: the robot's dds section (default
+# $work/robot.yaml), asking for exclusive ownership of the commands
 robot_config() {
   cat >"${2:-$work/robot.yaml}" <<EOF
 dds:
   backend: $1
   domain_id: $domain
   command_ownership: exclusive
-  fastdds_profiles: $src/config/qos/fastdds_profiles.xml
-  cyclonedds_config: $src/config/qos/cyclonedds.xml
+  fastdds_profiles: ${3:-$src/config/qos/fastdds_profiles.xml}
+  cyclonedds_config: ${4:-$src/config/qos/cyclonedds.xml}
 EOF
 }
 
-# launch_daemon NAME: starts fuzzynavd on $work/NAME.yaml, logging to $work/NAME.log, and sets
-# $started to its pid (call it directly, not in a subshell: the pid must reach pids)
+# launch_daemon NAME [PREFIX...]: starts fuzzynavd on $work/NAME.yaml, logging to
+# $work/NAME.log, and sets $started to its pid (call it directly, not in a subshell: the pid
+# must reach pids)
 launch_daemon() {
-  "$bin/fuzzynavd" --config "$work/$1.yaml" >"$work/$1.log" 2>&1 &
+  local name=$1
+  shift
+  "$@" "$bin/fuzzynavd" --config "$work/$name.yaml" >"$work/$name.log" 2>&1 &
   started=$!
   disown "$started"  # no job notice when it is killed; stop_pid and cleanup end it
   pids+=("$started")
@@ -95,10 +102,28 @@ await_ready() {
   fail "fuzzynavd $1 not ready in 15 s"
 }
 
-# start_daemon NAME: launch_daemon, then await_ready; $started is its pid
+# start_daemon NAME [PREFIX...]: launch_daemon, then await_ready; $started is its pid
 start_daemon() {
-  launch_daemon "$1"
+  launch_daemon "$@"
   await_ready "$1" "$started"
+}
+
+# start_robot WORLD JSON [PREFIX...]: fuzzynav-sim as robot ho_bot over DDS ($work/robot.yaml),
+# its episode JSON to JSON; sets $sim to its pid once its DDS link is up (the episode clock
+# starts when it has discovered the daemons)
+start_robot() {
+  local world=$1 json=$2
+  shift 2
+  rm -f "$json"
+  "$@" timeout 120 "$bin/fuzzynav-sim" --config "$src/config/sim.yaml" run --world "$world" \
+    --link dds --dds-config "$work/robot.yaml" --robot-id ho_bot --json "$json" \
+    >"$work/sim.out" 2>"$work/sim.err" &
+  sim=$!
+  pids+=("$sim")
+  for _ in $(seq 100); do
+    grep -q "dds link:" "$work/sim.err" 2>/dev/null && break
+    sleep 0.1
+  done
 }
 
 # stop_pid PID: SIGTERM (after a SIGCONT), SIGKILL if it still runs 5 s later

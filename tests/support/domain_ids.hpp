@@ -42,6 +42,11 @@ inline constexpr Block kHotStandby{214, 4};
 // 20: tests/failover/fleet_shards.sh as ctest fleet_shards_failover (a shell script: it repeats
 // the number); 25: the script's default, for benchmark runs by hand; 21-24 spare.
 inline constexpr Block kFleetShards{20, 6};
+// Shell scripts too (they repeat the numbers): tests/failover/netns_hosts.sh as ctest
+// netns_hosts_failover, one domain per pairing from 10; tests/discovery_server/
+// discovery_server.sh as ctest discovery_server on 16.
+inline constexpr Block kNetnsHosts{10, 6};
+inline constexpr Block kDiscoveryServer{16, 4};
 inline constexpr Block kCycloneConfig{229, 1};
 inline constexpr Block kOversizedScan{230, 2};  // one per daemon backend
 
@@ -52,7 +57,8 @@ inline constexpr std::array kBlocks = {
     kSecurityEpisode,   kTransportInterop, kLiveliness,          kWireConformance,
     kCycloneConfig,     kOversizedScan,    kRos2Profile,         kRos2ClosedLoop,
     kRos2Wire,          kVizLive,          kWireConformanceRos2, kInteropViewer,
-    kHotStandby,        kOperatorBinding,  kFleetShards};
+    kHotStandby,        kOperatorBinding,  kFleetShards,         kNetnsHosts,
+    kDiscoveryServer};
 constexpr bool disjoint() {
   for (std::size_t i = 0; i < kBlocks.size(); ++i) {
     if (kBlocks[i].first < 1 || kBlocks[i].first + kBlocks[i].count > 232) {
