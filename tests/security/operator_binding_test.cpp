@@ -16,10 +16,10 @@
 
 #include <chrono>
 #include <csignal>
+#include <cstdlib>
 #include <memory>
 #include <optional>
 #include <ostream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -61,18 +61,33 @@ struct GoalEcho {
   unsigned long long goal_seq = 0;
   double goal_x_m = 0.0;
 };
+// The number after `"key":` in a JSON line (fuzzynav-ctl writes no spaces there); nullopt when
+// the key is not in it.
+std::optional<double> json_number(const std::string& line, const std::string& key) {
+  const std::string tag = "\"" + key + "\":";
+  const std::size_t at = line.find(tag);
+  if (at == std::string::npos) {
+    return std::nullopt;
+  }
+  const char* begin = line.c_str() + at + tag.size();
+  char* end = nullptr;
+  const double v = std::strtod(begin, &end);
+  if (end == begin) {
+    return std::nullopt;
+  }
+  return v;
+}
+
 std::optional<GoalEcho> goal_echo(const std::string& json_lines, const std::string& robot) {
   std::istringstream in(json_lines);
-  const std::regex seq(R"re("goal_seq":([0-9]+))re");
-  const std::regex x(R"re("goal_x_m":(-?[0-9.]+))re");
   for (std::string line; std::getline(in, line);) {
     if (line.find("\"robot_id\":\"" + robot + "\"") == std::string::npos) {
       continue;
     }
-    std::smatch s;
-    std::smatch m;
-    if (std::regex_search(line, s, seq) && std::regex_search(line, m, x)) {
-      return GoalEcho{std::stoull(s[1].str()), std::stod(m[1].str())};
+    const std::optional<double> seq = json_number(line, "goal_seq");
+    const std::optional<double> x = json_number(line, "goal_x_m");
+    if (seq && x && *seq >= 0.0) {
+      return GoalEcho{static_cast<unsigned long long>(*seq), *x};
     }
   }
   return std::nullopt;
