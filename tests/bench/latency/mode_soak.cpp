@@ -1,12 +1,12 @@
 // soak: the daemon at rate_hz with `robots` robots publishing at the same rate for `seconds`
 // (1 h in the full run): RSS growth sampled every sample_s, loop misses, invalid samples,
 // stale verdicts, commands received. The daemon's control thread runs under SCHED_FIFO.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <regex>
 
 #include "tests/bench/latency/modes.hpp"
 #include "tests/bench/latency/ticker.hpp"
@@ -216,21 +216,29 @@ Report run_soak(const BenchOptions& options) {
   if (!options.record_dir.empty()) {
     // The daemon's last words on it: "recording: N cycles in F file(s), B bytes; D dropped
     // (queue full), L lost (write errors: E)".
+    // sscanf, not std::regex: GCC 12's <regex> trips -Werror=maybe-uninitialized under the
+    // asan preset (as in tests/integration/test_clients.hpp).
     const std::string log = daemon.log();
-    const std::regex line(
-        R"(recording: (\d+) cycles in (\d+) file\(s\), (\d+) bytes; (\d+) dropped \(queue full\), (\d+) lost \(write errors: (\d+)\))");
-    std::smatch m;
-    const bool found = std::regex_search(log, m, line);
+    std::array<unsigned long long, 7> v{};  // v[1..6]: the six numbers, in the line's order
+    bool found = false;
+    for (std::size_t at = log.find("recording: "); at != std::string::npos && !found;
+         at = log.find("recording: ", at + 1)) {
+      found = std::sscanf(log.c_str() + at,
+                          "recording: %llu cycles in %llu file(s), %llu bytes; %llu dropped "
+                          "(queue full), %llu lost (write errors: %llu)",
+                          &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]) == 6;
+    }
     const auto field = [&](int i) -> std::uint64_t {
-      return found ? static_cast<std::uint64_t>(std::stoull(m[i].str())) : 0;
+      return found ? static_cast<std::uint64_t>(v[static_cast<std::size_t>(i)]) : 0;
     };
+    const auto text = [&](int i) { return std::to_string(field(i)); };
     const double robot_hours = static_cast<double>(options.robots) * wall_s / 3600.0;
     const double bytes = static_cast<double>(field(3));
-    t.rows.push_back({"recorded cycles (daemon)", found ? m[1].str() : "no summary in its log"});
-    t.rows.push_back({"recording files / bytes", found ? m[2].str() + " / " + m[3].str() : "-"});
+    t.rows.push_back({"recorded cycles (daemon)", found ? text(1) : "no summary in its log"});
+    t.rows.push_back({"recording files / bytes", found ? text(2) + " / " + text(3) : "-"});
     t.rows.push_back({"records dropped (statuses / daemon)",
-                      std::to_string(records_dropped) + " / " + (found ? m[4].str() : "-")});
-    t.rows.push_back({"records lost to write errors", found ? m[5].str() : "-"});
+                      std::to_string(records_dropped) + " / " + (found ? text(4) : "-")});
+    t.rows.push_back({"records lost to write errors", found ? text(5) : "-"});
     t.rows.push_back({"file size per robot-hour (MB)", fmt_num(bytes / robot_hours / 1e6, 1)});
     t.rows.push_back({"recorded bytes per cycle",
                       fmt_num(bytes / std::max(1.0, static_cast<double>(field(1))), 0)});
