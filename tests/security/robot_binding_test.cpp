@@ -47,7 +47,9 @@ class RobotBinding : public ::testing::TestWithParam<Pairing> {};
 // A robot of `backend` whose endpoints matched the service's. Across vendors the PKI-DH
 // handshake fails whenever Fast DDS initiates it against Cyclone DDS (README "Security"),
 // which depends on the participants' GUIDs; a robot whose handshake failed is replaced by a
-// fresh participant (new GUID), at most three times, and the attempts are reported.
+// fresh participant (new GUID), at most three times, and the attempts are reported. A
+// same-vendor Fast DDS handshake stalled too, once in nine runs of the integration label at
+// load 2-4 (nothing matched in 45 s): it gets the same three attempts, 20 s each.
 std::unique_ptr<server::transport::Transport> matched_robot(const std::string& backend,
                                                             const std::string& name, bool mixed) {
   for (int attempt = 1;; ++attempt) {
@@ -59,10 +61,11 @@ std::unique_ptr<server::transport::Transport> matched_robot(const std::string& b
           return robot->matched(Topic::kCommand) == 1 && robot->matched(Topic::kSonar) == 1 &&
                  robot->matched(Topic::kPose) == 1;
         },
-        mixed ? 15s : 45s);
-    if (up || !mixed || attempt == 3) {
+        mixed ? 15s : 20s);
+    if (up || attempt == 3) {
       if (attempt > 1) {
-        std::printf("%s: matched on attempt %d (mixed-vendor handshake)\n", name.c_str(), attempt);
+        std::printf("%s: matched on attempt %d (%s handshake)\n", name.c_str(), attempt,
+                    mixed ? "mixed-vendor" : "same-vendor");
       }
       return robot;
     }
@@ -83,7 +86,7 @@ TEST_P(RobotBinding, RobotsReachOnlyTheirOwnData) {
                service->matched(Topic::kCommand) == 2 && robot1->matched(Topic::kCommand) == 1 &&
                robot2->matched(Topic::kCommand) == 1;
       },
-      10s))
+      20s))
       << "secured discovery did not complete: service matched sonar "
       << service->matched(Topic::kSonar) << ", cmd " << service->matched(Topic::kCommand);
   EXPECT_EQ(robot1->matched(Topic::kSonar), 1U);
