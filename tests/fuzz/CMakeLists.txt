@@ -97,6 +97,7 @@ fuzz_target(NAME fuzz_config RUNS 400
           ${_server}/transport/transport_config.cpp ${_server}/transport/ros2/ros2_profile.cpp
           ${_server}/transport/endpoint_plan.cpp
           ${_server}/transport/config_search.cpp
+          ${_server}/transport/robot_share.cpp
   LIBS fuzzynav::planner fuzzynav::params Threads::Threads)
 target_compile_definitions(fuzz_config PRIVATE
   FUZZYNAV_SOURCE_CONFIG_DIR="${PROJECT_SOURCE_DIR}/config")
